@@ -25,6 +25,17 @@ Mat3 read_rotation(const YamlReader& r, const std::string& key, const Mat3& fall
   return m;
 }
 
+FtFilterConfig read_ft_filter(const YamlReader& f, FtFilterConfig c) {
+  f.reject_unknown({"type", "cutoff_hz", "window"});
+  const std::string type = f.choice_or("type", "lowpass", {"none", "lowpass", "moving_mean"});
+  c.type = type == "none"      ? FtFilterType::kNone
+           : type == "lowpass" ? FtFilterType::kLowPass
+                               : FtFilterType::kMovingMean;
+  c.cutoff_hz = f.number_or("cutoff_hz", c.cutoff_hz, 1e-3, 1e4);
+  c.window = static_cast<int>(f.integer_or("window", c.window, 1, 10000));
+  return c;
+}
+
 }  // namespace
 
 ControllerConfig read_controller_config(const YamlReader& doc) {
@@ -46,15 +57,7 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
     c.teleoperation.R_RE_TB = read_rotation(*t, "R_RE_TB", c.teleoperation.R_RE_TB);
     c.teleoperation.R_RB_TB = read_rotation(*t, "R_RB_TB", c.teleoperation.R_RB_TB);
   }
-  if (auto f = doc.optional_child("ft_filter")) {
-    f->reject_unknown({"type", "cutoff_hz", "window"});
-    const std::string type = f->choice_or("type", "lowpass", {"none", "lowpass", "moving_mean"});
-    c.ft_filter.type = type == "none"      ? FtFilterType::kNone
-                       : type == "lowpass" ? FtFilterType::kLowPass
-                                           : FtFilterType::kMovingMean;
-    c.ft_filter.cutoff_hz = f->number_or("cutoff_hz", c.ft_filter.cutoff_hz, 1e-3, 1e4);
-    c.ft_filter.window = static_cast<int>(f->integer_or("window", c.ft_filter.window, 1, 10000));
-  }
+  if (auto f = doc.optional_child("ft_filter")) c.ft_filter = read_ft_filter(*f, c.ft_filter);
   if (auto f = doc.optional_child("force")) {
     f->reject_unknown({"desired_force_n", "integral_limit_ns"});
     c.force.desired_force_n = f->number_or("desired_force_n", c.force.desired_force_n, -100.0, 100.0);
@@ -74,7 +77,7 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
     c.friction.static_speed_m_per_s = f->number_or("static_speed_m_per_s", c.friction.static_speed_m_per_s, 0.0, 1.0);
   }
   if (auto o = doc.optional_child("orientation")) {
-    o->reject_unknown({"enabled", "max_step_deg", "contact_on_n", "contact_off_n", "deadband_deg"});
+    o->reject_unknown({"enabled", "max_step_deg", "contact_on_n", "contact_off_n", "deadband_deg", "gain", "filter"});
     c.orientation.enabled = o->boolean_or("enabled", c.orientation.enabled);
     c.orientation.max_step_rad = o->number_or("max_step_deg", c.orientation.max_step_rad / kDeg, 0.0, 90.0) * kDeg;
     c.orientation.contact_on_n = o->number_or("contact_on_n", c.orientation.contact_on_n, 0.0, 1e3);
@@ -82,6 +85,11 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
     if (c.orientation.contact_off_n > c.orientation.contact_on_n)
       o->fail("contact_off_n", "must not exceed contact_on_n (hysteresis)");
     c.orientation.deadband_rad = o->number_or("deadband_deg", c.orientation.deadband_rad / kDeg, 0.0, 90.0) * kDeg;
+    c.orientation.gain = o->number_or("gain", c.orientation.gain, 1e-3, 1.0);
+    if (auto f = o->optional_child("filter")) {
+      c.orientation.own_filter = true;
+      c.orientation.filter = read_ft_filter(*f, c.orientation.filter);
+    }
   }
   if (auto s = doc.optional_child("safety")) {
     s->reject_unknown({"max_force_n", "max_tilt_deg", "max_translation_per_tick_m", "max_rotation_per_tick_deg",

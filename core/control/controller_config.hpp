@@ -69,6 +69,18 @@ struct OrientationConfig {
   double contact_off_n = 0.75;
   /// No turn while the angle to −F_e is below this (rad); 0 is the paper's law.
   double deadband_rad = 0.0;
+  /// The fraction of the misalignment turned per tick before θ_thresh applies:
+  /// θ = min(gain·angle, θ_thresh). 1 is Eq. (45) literally — a dead-beat loop that,
+  /// behind a low-pass F/T filter, rings; below 1 the loop is first order with a
+  /// bandwidth of about gain/period (0.3 at 20 ms: ~2.4 Hz).
+  double gain = 1.0;
+  /// The force whose direction the tool follows. By default F_e itself (the
+  /// paper: one filter for force and direction). With `own_filter`, the
+  /// compensated force through this filter instead: the direction may then be
+  /// followed faster than the force loop can tolerate in its magnitude (a surface
+  /// with ridges turns its normal faster than a 0.5 Hz force filter passes).
+  bool own_filter = false;
+  FtFilterConfig filter{FtFilterType::kLowPass, 4.0, 10};
 };
 
 struct SafetyConfig {

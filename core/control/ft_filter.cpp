@@ -29,9 +29,12 @@ Wrench FtFilter::step(const Wrench& sample, double dt) noexcept {
         break;
       }
       // y_k = y_{k-1} + α (x_k − y_{k-1}),  α = dt / (τ + dt),  τ = 1 / (2π f_c)
-      const double tau = 1.0 / (2.0 * M_PI * config_.cutoff_hz);
-      const double alpha = dt / (tau + dt);
-      state_ += alpha * (x - state_);
+      if (dt != alpha_dt_) {  // recomputed only when the period changes
+        const double tau = 1.0 / (2.0 * M_PI * config_.cutoff_hz);
+        alpha_ = dt / (tau + dt);
+        alpha_dt_ = dt;
+      }
+      state_ += alpha_ * (x - state_);
       break;
     }
     case FtFilterType::kMovingMean: {

@@ -24,6 +24,8 @@ class FtFilter {
   FtFilterConfig config_;
   bool primed_ = false;
   Vec6 state_ = Vec6::Zero();
+  double alpha_dt_ = -1.0;  ///< the dt alpha_ was computed for
+  double alpha_ = 0.0;
   std::vector<Vec6, Eigen::aligned_allocator<Vec6>> window_;
   Vec6 window_sum_ = Vec6::Zero();
   int window_count_ = 0;

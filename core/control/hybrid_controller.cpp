@@ -8,6 +8,7 @@ HybridController::HybridController(const ControllerConfig& config, const Paramet
       teleop_(config.teleoperation),
       load_(params.load),
       filter_(config.ft_filter),
+      orientation_filter_(config.orientation.filter),
       friction_(config.friction, params.friction.mu_k),
       admittance_z_(params.gains, config.force),
       admittance_xy_(config.xy_admittance),
@@ -25,6 +26,7 @@ void HybridController::reset() noexcept {
   started_ = false;
   teleop_.reset();
   filter_.reset();
+  orientation_filter_.reset();
   admittance_z_.reset();
   admittance_xy_.reset();
   orientation_.reset();
@@ -71,6 +73,9 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   // The F/T filter (Sec. 3.2: F_e is the force after filtering and compensation).
   const Wrench filtered = filter_.step(compensated, dt);
   const Vec3 F_e = filtered.force;
+  // The force whose direction the tool follows (Eq. 43): F_e, or the same
+  // compensated force through the orientation loop's own filter.
+  const Vec3 F_dir = config_.orientation.own_filter ? orientation_filter_.step(compensated, dt).force : F_e;
 
   ControllerOutput out;
   out.external_SS.force = F_e;
@@ -88,7 +93,12 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   const Pose base = config_.target_base == TargetBase::kCurrentPose ? in.tcp_RB : base_RB_;
   const Mat3 R_RB_RE = base.q.normalized().toRotationMatrix();
   teleop_.update(in.haptic, base.q);
-  const Mat3 R_RE_RE2 = orientation_.step(F_e);
+  // Eq. (48) turns the base orientation R_RB_RE, so V_tar is taken in the base's
+  // axes: the measured direction carried from SS (the robot's actual tool) into
+  // the base frame. With target_base: current_pose the two frames coincide (the
+  // paper's law literally); with the previous target as base the robot's lag
+  // behind its target stays out of the orientation loop.
+  const Mat3 R_RE_RE2 = orientation_.step(R_RB_RE.transpose() * (R_RB_SS * F_dir));
   out.in_contact = orientation_.in_contact();
 
   Pose target;

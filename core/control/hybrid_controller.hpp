@@ -50,6 +50,7 @@ class HybridController {
   TeleoperationMapping teleop_;
   LoadCompensator load_;
   FtFilter filter_;
+  FtFilter orientation_filter_;  ///< used only with OrientationConfig::own_filter
   FrictionCompensator friction_;
   VariableStiffnessAdmittance admittance_z_;
   ClassicalAdmittance2 admittance_xy_;

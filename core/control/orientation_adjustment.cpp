@@ -33,8 +33,9 @@ Mat3 OrientationAdjuster::step(const Vec3& F_e_SS) noexcept {
   const Vec3 v_rot = v_cur.cross(v_tar);
   const double n = v_rot.norm();
   if (n < 1e-12 * magnitude) return Mat3::Identity();  // aligned, or pulling straight back: no defined axis
-  // Eq. (45): θ = min(arccos(V_cur·V_tar / |V_cur||V_tar|), θ_thresh)
-  last_step_ = std::min(misalignment_, config_.max_step_rad);
+  // Eq. (45): θ = min(arccos(V_cur·V_tar / |V_cur||V_tar|), θ_thresh), the angle
+  // scaled by the loop gain first (1: the paper's law)
+  last_step_ = std::min(config_.gain * misalignment_, config_.max_step_rad);
   return rodrigues(v_rot / n, last_step_);
 }
 

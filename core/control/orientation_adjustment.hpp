@@ -2,7 +2,8 @@
 // Autonomous orientation adjustment, Eqs. (42)–(48): the tool Z (V_cur) turns
 // towards the direction of the resultant external force reversed (V_tar = −F_e)
 // about V_cur × V_tar, by at most θ_thresh per tick (Eq. 45), and only while in
-// contact (|F_e| above a threshold, with hysteresis).
+// contact (|F_e| above a threshold, with hysteresis). An optional loop gain < 1
+// turns a fraction of the angle per tick (OrientationConfig::gain).
 
 #include "core/control/controller_config.hpp"
 #include "core/control/types.hpp"

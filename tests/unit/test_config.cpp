@@ -51,6 +51,8 @@ TEST(ControllerConfigFile, ErrorsNameFileAndKey) {
             std::string::npos);
   EXPECT_NE(error_of("ft_filter: {window: 2.5}").find("ft_filter.window: expected an integer"), std::string::npos);
   EXPECT_NE(error_of("orientation: {contact_on_n: 1, contact_off_n: 2}").find("contact_off_n"), std::string::npos);
+  EXPECT_NE(error_of("orientation: {gain: 1.5}").find("gain"), std::string::npos);
+  EXPECT_NE(error_of("orientation: {filter: {type: kalman}}").find("type"), std::string::npos);
   EXPECT_NE(error_of("safety: [1, 2]").find("key safety: expected a mapping"), std::string::npos);
   EXPECT_NE(error_of("a: [1, 2").find("c.yaml:"), std::string::npos);  // syntax error with a line number
 }
@@ -58,6 +60,14 @@ TEST(ControllerConfigFile, ErrorsNameFileAndKey) {
 TEST(ControllerConfigFile, DegreesAreConverted) {
   const ControllerConfig c = parse_controller_config("orientation: {max_step_deg: 1.0}", "c.yaml");
   EXPECT_NEAR(c.orientation.max_step_rad, M_PI / 180.0, 1e-15);
+  EXPECT_EQ(c.orientation.gain, 1.0);       // the paper's Eq. (45)
+  EXPECT_FALSE(c.orientation.own_filter);  // the paper: the direction of F_e itself
+  const ControllerConfig o = parse_controller_config(
+      "orientation: {gain: 0.2, filter: {type: lowpass, cutoff_hz: 2}}", "c.yaml");
+  EXPECT_EQ(o.orientation.gain, 0.2);
+  EXPECT_TRUE(o.orientation.own_filter);
+  EXPECT_EQ(o.orientation.filter.type, FtFilterType::kLowPass);
+  EXPECT_EQ(o.orientation.filter.cutoff_hz, 2.0);
 }
 
 TEST(ParametersFile, RoundTripsAndMerges) {

@@ -96,6 +96,57 @@ TEST(HybridController, TurnsTowardsTheSurfaceNormalInContact) {
   EXPECT_LT(angle, 1e-9);  // tool Z aligned with the inward normal
 }
 
+TEST(HybridController, OrientationCanFollowItsOwnFasterFilter) {
+  // A slow force filter for the force loop, a faster one for the direction: the
+  // force loop sees the slow F_e, the tool turns with the fast one.
+  Parameters p;
+  p.friction.mu_k = 0.0;
+  ControllerConfig shared = plain_config();
+  shared.ft_filter = {FtFilterType::kLowPass, 0.5, 10};
+  shared.orientation.max_step_rad = 10.0 * M_PI / 180.0;
+  ControllerConfig own = shared;
+  own.orientation.own_filter = true;
+  own.orientation.filter = {FtFilterType::kNone, 1.0, 1};
+  HybridController a(shared, p), b(own, p);
+  const Pose pose = start_pose();
+  // Contact from the first tick (the filters start primed), then the force tilts by 0.04 rad
+  // (below the safety layer's 3° per tick).
+  const Vec3 straight(0, 0, -5.0), tilted(5.0 * std::sin(0.04), 0, -5.0 * std::cos(0.04));
+  a.step(make_input(0.0, pose, straight), kDt);
+  b.step(make_input(0.0, pose, straight), kDt);
+  const ControllerOutput oa = a.step(make_input(kDt, pose, tilted), kDt);
+  const ControllerOutput ob = b.step(make_input(kDt, pose, tilted), kDt);
+  EXPECT_EQ(oa.external_SS.force, ob.external_SS.force);  // the force loop's F_e is the same
+  const auto turned = [&](const ControllerOutput& o) {
+    return Eigen::AngleAxisd(pose.q.conjugate() * o.cmd_RB.q).angle();
+  };
+  EXPECT_NEAR(turned(ob), 0.04, 1e-9);  // the unfiltered direction, all of it (below θ_thresh)
+  const double alpha = kDt / (1.0 / (2.0 * M_PI * 0.5) + kDt);
+  const Vec3 slow = straight + alpha * (tilted - straight);
+  EXPECT_NEAR(turned(oa), std::atan2(std::abs(slow.x()), -slow.z()), 1e-9);  // the slow F_e's direction
+}
+
+TEST(HybridController, OrientationMisalignmentIsTakenInTheTargetFrameNotTheLaggingPose) {
+  // The robot lags its target: the measured tool is still upright while the
+  // commanded one has already turned by 0.04 rad towards a normal tilted 0.08 rad.
+  // The force, measured in SS (the actual tool), is carried into the target's
+  // frame: the next step turns only the remaining 0.04 rad, not 0.08 past it.
+  Parameters p;
+  p.friction.mu_k = 0.0;
+  ControllerConfig cfg = plain_config();
+  cfg.orientation.max_step_rad = 0.04;
+  HybridController c(cfg, p);
+  const Vec3 n_RB(std::sin(0.08), 0.0, -std::cos(0.08));  // inward normal
+  const Pose upright = start_pose();
+  const Vec3 F_SS = upright.q.conjugate() * (-5.0 * n_RB);
+  const ControllerOutput first = c.step(make_input(0.0, upright, F_SS), kDt);
+  const double z1 = std::acos((first.cmd_RB.q * Vec3::UnitZ()).dot(n_RB));
+  EXPECT_NEAR(z1, 0.04, 1e-9);  // θ_thresh of the 0.08 rad
+  const ControllerOutput second = c.step(make_input(kDt, upright, F_SS), kDt);  // pose still upright
+  ASSERT_EQ(second.safety, SafetyReason::kOk);
+  EXPECT_NEAR(std::acos(std::min(1.0, (second.cmd_RB.q * Vec3::UnitZ()).dot(n_RB))), 0.0, 1e-7);
+}
+
 TEST(HybridController, TeleoperationOnlyUsesEq2AndEq4) {
   ControllerConfig cfg = plain_config();
   cfg.mode = ControlMode::kTeleoperation;

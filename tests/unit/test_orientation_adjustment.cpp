@@ -38,6 +38,29 @@ TEST(OrientationAdjustment, StepIsMinOfAngleAndThresholdAboutTheRightAxis) {
   }
 }
 
+TEST(OrientationAdjustment, LoopGainTurnsThatFractionOfTheAngleBelowTheThreshold) {
+  OrientationConfig cfg;
+  cfg.max_step_rad = 2.0 * kDeg;
+  cfg.gain = 0.25;
+  const double angles_deg[] = {1.0, 4.0, 7.9, 8.1, 20.0};
+  for (const double a : angles_deg) {
+    OrientationAdjuster adj(cfg);
+    const Vec3 v_tar(std::sin(a * kDeg), 0.0, std::cos(a * kDeg));  // −F_e tilted by a about +y
+    const Eigen::AngleAxisd aa(adj.step(-5.0 * v_tar));
+    EXPECT_NEAR(aa.angle(), std::min(0.25 * a, 2.0) * kDeg, 1e-12) << a;
+    EXPECT_NEAR(aa.axis().y(), 1.0, 1e-12);
+    EXPECT_NEAR(adj.misalignment(), a * kDeg, 1e-12);
+  }
+  // A first-order loop: with perfect tracking the angle decays by (1 − gain) per tick.
+  OrientationAdjuster adj(cfg);
+  double angle = 6.0 * kDeg;
+  for (int k = 0; k < 5; ++k) {
+    const Vec3 v_tar(std::sin(angle), 0.0, std::cos(angle));
+    angle -= Eigen::AngleAxisd(adj.step(-5.0 * v_tar)).angle();
+    EXPECT_NEAR(angle, 6.0 * kDeg * std::pow(0.75, k + 1), 1e-12);
+  }
+}
+
 TEST(OrientationAdjustment, NoTurnOutOfContactAndHysteresis) {
   OrientationConfig cfg;
   cfg.contact_on_n = 1.5;

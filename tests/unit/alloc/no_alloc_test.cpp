@@ -53,6 +53,9 @@ TEST(RealTime, StepAllocatesNothingInEveryMode) {
       ControllerConfig cfg;
       cfg.mode = mode;
       cfg.ft_filter.type = filter;
+      cfg.orientation.own_filter = true;  // the orientation loop's own filter, of every type too
+      cfg.orientation.filter.type = filter;
+      cfg.orientation.gain = 0.5;
       Parameters params;
       params.load.gravity_n = 4.9;
       HybridController c(cfg, params);  // allocation is allowed here
