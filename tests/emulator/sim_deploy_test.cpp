@@ -1,8 +1,9 @@
 // Integration: `hrcscan deploy` against the three emulators with sim::World
 // supplying the contact physics behind them, a 10 s scan of the belly phantom
-// (belly_hrc's operator and controller, starting 4 mm above the skin); its
-// force and contact metrics must match a pure simulator run of the same
-// scenario within 10 % (the tool-angle metrics within 50 %, see below).
+// (belly_hrc's operator, the default controller with the tuned gains of
+// data/params/tuned.yaml — what a user deploys — starting 4 mm above the skin,
+// so the 10 s hold the touch, settling and stroking); every metric must match a
+// pure simulator run of the same scenario within 10 % (or a small absolute floor).
 //
 // The world is lock-stepped to the command stream: each TT joint target the
 // EC emulator receives becomes the world's target for one control period of
@@ -79,15 +80,14 @@ void expect_close(const char* key, double deploy, double sim, double floor, doub
 
 TEST(DeployAgainstSimulator, TenSecondScanMatchesThePureSimulatorWithinTenPercent) {
   // The belly phantom and volunteer_a, as data/scenarios/belly_hrc.yaml, starting 4 mm above
-  // the skin so the 10 s hold contact, settling and stroking. The controller mapping goes
+  // the skin; the default controller and the tuned gains (the paper's gains creep towards
+  // f_d for ~10 s after so short an approach, DESIGN.md). The controller mapping goes
   // verbatim into deploy.yaml too.
-  const std::string controller_yaml = std::string("{file: ") + HRCSCAN_DATA_DIR +
-                                      "/config/controller.yaml, ft_filter: {type: lowpass, cutoff_hz: 0.5}, "
-                                      "orientation: {max_step_deg: 0.05}}";
+  const std::string controller_yaml = std::string("{file: ") + HRCSCAN_DATA_DIR + "/config/controller.yaml}";
   experiments::Scenario scenario = experiments::parse_scenario(
       "name: deploy_vs_sim\nphantom: belly\noperator: volunteer_a\nmode: hybrid\nduration_s: 30\nseed: 1\n"
       "start: {height_m: 0.004}\ncontroller: " + controller_yaml + "\nparams: " + HRCSCAN_DATA_DIR +
-          "/params/paper.yaml\nload: truth\n",
+          "/params/tuned.yaml\nload: truth\n",
       "deploy_vs_sim.yaml", HRCSCAN_DATA_DIR);
   scenario.duration_s = kScanS;
 
@@ -240,12 +240,11 @@ TEST(DeployAgainstSimulator, TenSecondScanMatchesThePureSimulatorWithinTenPercen
   expect_close("within_1n_fraction", d.within_1n_fraction, s.within_1n_fraction, 0.02);
   expect_close("within_2n_fraction", d.within_2n_fraction, s.within_2n_fraction, 0.02);
   expect_close("peak_force_n", d.peak_force_n, s.peak_force_n, 0.1);
-  // The tool-to-normal angle is path dependent: the orientation loop (Eqs. 42-48) walks after
-  // the friction residual with nothing pulling it back to one trajectory, so a single tick whose
-  // state arrives late (a starved thread on a loaded machine) shifts the rest of the run. With
-  // no late tick the angles agree to a few percent; they are held to 50 % here.
-  expect_close("mean_normal_angle_deg", d.mean_normal_angle_deg, s.mean_normal_angle_deg, 0.2, 0.5);
-  expect_close("p95_normal_angle_deg", d.p95_normal_angle_deg, s.p95_normal_angle_deg, 0.2, 0.5);
+  // The tool-to-normal angle is path dependent (the orientation loop integrates); since
+  // the loop takes its misalignment in the target's frame (HybridController) a late
+  // tick no longer shifts the rest of the run, and the angles too are held to 10 %.
+  expect_close("mean_normal_angle_deg", d.mean_normal_angle_deg, s.mean_normal_angle_deg, 0.2);
+  expect_close("p95_normal_angle_deg", d.p95_normal_angle_deg, s.p95_normal_angle_deg, 0.2);
   expect_close("contact_lost_fraction", d.contact_lost_fraction, s.contact_lost_fraction, 0.02);
   expect_close("mean_true_normal_force_n", d.mean_true_normal_force_n, s.mean_true_normal_force_n, 0.1);
   EXPECT_EQ(d.safety_stops, s.safety_stops);
