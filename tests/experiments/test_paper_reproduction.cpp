@@ -70,10 +70,11 @@ TEST_F(PaperGains, SettleTrackAndStayBelowThePeak) {
 TEST_F(PaperGains, KeepTheToolNormalOnTheBelly) { EXPECT_LE(summary("belly").mean_normal_angle_deg, 5.0); }
 
 // Known miss (see the issue 5 report): on the chest the mean tool-to-normal
-// angle is ~7°. The rib ridges (1.5 mm high, 16 mm wide, every 26 mm across the
-// strokes) tilt the skin normal under the probe by up to ~16° at ~2 Hz while it
-// slides; the orientation loop turns at most 0.5° per tick (25°/s) towards a
-// force direction filtered at 0.5 Hz, so it follows the dome but not the ribs.
+// angle is ~6.3°. The rib ridges (1.5 mm high, every 26 mm across the strokes)
+// tilt the skin normal under the probe by ±5° at ~1.4 Hz on top of the dome's
+// ±12° while it slides; the orientation loop (gain 0.2, own 2 Hz filter) follows
+// the dome but not the ribs, and a faster loop chatters through the probe's
+// inertia in the F/T reading (README, "The orientation loop").
 TEST_F(PaperGains, DISABLED_KeepTheToolNormalOnTheChest) { EXPECT_LE(summary("chest").mean_normal_angle_deg, 5.0); }
 
 TEST_F(HrcVsTeleoperation, TeleoperationOnlyVariesAtLeastThreeTimesMore) {
