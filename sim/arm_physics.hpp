@@ -21,7 +21,7 @@ namespace hrcscan::sim {
 struct PhysicsOptions {
   double dt_s = 0.001;          ///< physics step (the paper's sensor rate: 1 kHz)
   double gravity_m_s2 = 9.81;   ///< along −Z of RB
-  int solver_iterations = 10;   ///< sequential-impulse iterations per step
+  int solver_iterations = 5;    ///< sequential-impulse iterations per step
   /// The joint servos: a PD loop on each joint with velocity feed-forward,
   /// q̈ = ω²(q_d − q) + 2ζω(q̇_d − q̇), within the URDF's effort (as the
   /// motor's impulse bound) and velocity limits. Bullet's motor gains are set

@@ -43,7 +43,7 @@ struct WorldConfig {
   double control_period_s = 0.02;   ///< the controller's tick; a multiple of physics_dt_s
   double stroke_start_s = 2.0;      ///< the operator starts stroking at this time
   double settle_s = 0.3;            ///< physics run at the start pose before time 0
-  int solver_iterations = 10;  ///< see PhysicsOptions
+  int solver_iterations = 5;   ///< see PhysicsOptions
   double servo_frequency_hz = 30.0;  ///< the joint servos' bandwidth, see PhysicsOptions
   FtSensorConfig ft;
   TeleoperationConfig teleoperation;  ///< the operator's mapping; keep it equal to the controller's
