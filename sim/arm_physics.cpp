@@ -62,7 +62,6 @@ struct ArmPhysics::Impl {
     kp = w_dt * w_dt;
     kd = std::min(1.0, 2.0 * options.servo_damping_ratio * w_dt);
     world.setGravity(btVector3(0, 0, -options.gravity_m_s2));
-    world.setForceUpdateAllAabbs(false);  // the skin is static: its box is computed once
     btContactSolverInfo& info = world.getSolverInfo();
     info.m_numIterations = options.solver_iterations;
     info.m_jointFeedbackInJointFrame = true;  // wrench about the joint pivot, in child axes
