@@ -8,6 +8,7 @@ add_library(hrcscan_emulators STATIC
 target_link_libraries(hrcscan_emulators PUBLIC hrcscan_drivers PRIVATE hrcscan_warnings)
 
 file(GLOB HRCSCAN_EMULATOR_TESTS CONFIGURE_DEPENDS test_*.cpp)
+list(FILTER HRCSCAN_EMULATOR_TESTS EXCLUDE REGEX "/test_touch_bridge\\.cpp$")  # its own target, below
 hrcscan_add_test(NAME hrcscan_emulator_tests LABEL emulator TIMEOUT 120 SOURCES ${HRCSCAN_EMULATOR_TESTS}
   LIBS hrcscan_emulators)
 # The deploy tests run the `hrcscan` CLI as a process.
@@ -26,3 +27,15 @@ endif()
 add_executable(hrcscan_emulate emulate_main.cpp)
 target_link_libraries(hrcscan_emulate PRIVATE hrcscan_emulators hrcscan_warnings)
 target_compile_definitions(hrcscan_emulate PRIVATE HRCSCAN_DATA_DIR="${HRCSCAN_DATA_DIR}")
+
+# The real Touch bridge (core/drivers/touch_bridge.cpp) against a fake HDAPI
+# (fake_openhaptics/: a scripted stylus, no OpenHaptics), run as a process by its test.
+add_executable(hrcscan_touch_bridge_fake ${PROJECT_SOURCE_DIR}/core/drivers/touch_bridge.cpp
+  fake_openhaptics/fake_hd.cpp)
+target_include_directories(hrcscan_touch_bridge_fake PRIVATE fake_openhaptics)
+target_link_libraries(hrcscan_touch_bridge_fake PRIVATE hrcscan_drivers Threads::Threads hrcscan_warnings)
+hrcscan_add_test(NAME hrcscan_touch_bridge_test LABEL emulator TIMEOUT 120 SOURCES test_touch_bridge.cpp
+  LIBS hrcscan_drivers)
+target_compile_definitions(hrcscan_touch_bridge_test PRIVATE
+  HRCSCAN_TOUCH_BRIDGE_FAKE="$<TARGET_FILE:hrcscan_touch_bridge_fake>")
+add_dependencies(hrcscan_touch_bridge_test hrcscan_touch_bridge_fake)
