@@ -11,6 +11,7 @@
 #include <HD/hd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -64,6 +65,16 @@ HDCallbackCode HDCALLBACK servo_callback(void* user) {
   return HD_CALLBACK_CONTINUE;
 }
 
+// A whole decimal number in [lo, hi], or false (atoi would take "49200abc").
+bool parse_int(const char* text, int lo, int hi, int& out) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(text, &end, 10);
+  if (errno != 0 || end == text || *end != '\0' || v < lo || v > hi) return false;
+  out = static_cast<int>(v);
+  return true;
+}
+
 void usage() {
   std::fprintf(stderr,
                "usage: hrcscan_touch_bridge --address A.B.C.D --port N [--device NAME] [--rate HZ]\n"
@@ -83,19 +94,21 @@ int main(int argc, char** argv) {
     if (arg == "--address" && has_value) {
       address = argv[++i];
     } else if (arg == "--port" && has_value) {
-      port = std::atoi(argv[++i]);
+      if (!parse_int(argv[++i], 1, 65535, port)) {
+        usage();
+        return 2;
+      }
     } else if (arg == "--device" && has_value) {
       device = argv[++i];
     } else if (arg == "--rate" && has_value) {
-      rate = std::atoi(argv[++i]);
+      if (!parse_int(argv[++i], 100, 2000, rate)) {
+        usage();
+        return 2;
+      }
     } else {
       usage();
       return 2;
     }
-  }
-  if (port <= 0 || port > 65535 || rate < 100 || rate > 2000) {
-    usage();
-    return 2;
   }
   try {
     hrcscan::drivers::HapticUdpSender sender(address, static_cast<std::uint16_t>(port));
@@ -103,10 +116,14 @@ int main(int argc, char** argv) {
     state.sender = &sender;
     state.epoch = std::chrono::steady_clock::now();
 
+    // Ctrl-C from here on stops through the shutdown below (hdDisableDevice).
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
     HHD hd = hdInitDevice(device.empty() ? HD_DEFAULT_DEVICE : device.c_str());
     HDErrorInfo error = hdGetError();
     if (HD_DEVICE_ERROR(error)) {
-      std::fprintf(stderr, "hrcscan_touch_bridge: cannot open the haptic device (HD error 0x%x)\n",
+      std::fprintf(stderr, "hrcscan_touch_bridge: cannot open the haptic device '%s': %s (HD error 0x%x)\n",
+                   device.empty() ? "default" : device.c_str(), hdGetErrorString(error.errorCode),
                    static_cast<unsigned>(error.errorCode));
       return 1;
     }
@@ -116,18 +133,19 @@ int main(int argc, char** argv) {
     hdStartScheduler();
     error = hdGetError();
     if (HD_DEVICE_ERROR(error)) {
-      std::fprintf(stderr, "hrcscan_touch_bridge: cannot start the scheduler (HD error 0x%x)\n",
-                   static_cast<unsigned>(error.errorCode));
+      std::fprintf(stderr, "hrcscan_touch_bridge: cannot start the scheduler: %s (HD error 0x%x)\n",
+                   hdGetErrorString(error.errorCode), static_cast<unsigned>(error.errorCode));
       hdDisableDevice(hd);
       return 1;
     }
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
     std::fprintf(stderr, "hrcscan_touch_bridge: streaming to %s:%d at %d Hz (Ctrl-C stops)\n", address.c_str(), port,
                  rate);
+    // React to Ctrl-C or a device error within 50 ms; report once a second.
     long last = 0;
+    int ticks = 0;
     while (!g_stop && !state.device_error) {
-      std::this_thread::sleep_for(std::chrono::seconds(1));
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (++ticks % 20 != 0) continue;
       const long sent = state.sent.load();
       std::fprintf(stderr, "\rsent %ld packets (%ld/s), %ld send errors   ", sent, sent - last, state.send_errors.load());
       last = sent;

@@ -254,6 +254,8 @@ TEST(TouchBridge, BadUsageExitsTwoWithTheUsageLine) {
   const std::vector<std::vector<std::string>> cases = {
       {"--address", "127.0.0.1", "--port", "0"},
       {"--address", "127.0.0.1", "--port", "70000"},
+      {"--address", "127.0.0.1", "--port", port + "abc"},
+      {"--address", "127.0.0.1", "--port", port, "--rate", "1000Hz"},
       {"--address", "127.0.0.1", "--port", port, "--bogus"},
       {"--address", "127.0.0.1", "--port", port, "--rate", "50"},
       {"--address", "127.0.0.1", "--port"},
@@ -280,7 +282,8 @@ TEST(TouchBridge, DeviceThatFailsToInitialiseExitsOneNamingTheError) {
     EXPECT_EQ(bridge.wait(15.0), 1) << bridge.stderr_text();
     const std::string err = bridge.stderr_text();
     EXPECT_EQ(count_lines(err), 1) << err;
-    EXPECT_NE(err.find("cannot open the haptic device (HD error 0x300)"), std::string::npos) << err;  // HD_DEVICE_FAULT
+    EXPECT_NE(err.find("cannot open the haptic device 'default': Device fault (HD error 0x300)"), std::string::npos)
+        << err;  // HD_DEVICE_FAULT
   }
   {
     BridgeProcess bridge({"--address", "127.0.0.1", "--port", port, "--device", "Left Touch"}, {}, "nodevice");
@@ -288,7 +291,9 @@ TEST(TouchBridge, DeviceThatFailsToInitialiseExitsOneNamingTheError) {
     EXPECT_EQ(bridge.wait(15.0), 1) << bridge.stderr_text();
     const std::string err = bridge.stderr_text();
     EXPECT_EQ(count_lines(err), 1) << err;
-    EXPECT_NE(err.find("cannot open the haptic device (HD error 0x300)"), std::string::npos) << err;
+    EXPECT_NE(err.find("cannot open the haptic device 'Left Touch': Device fault (HD error 0x300)"),
+              std::string::npos)
+        << err;
   }
 }
 

@@ -197,6 +197,21 @@ HDErrorInfo hdGetError(void) {
   return e;
 }
 
+HDstring hdGetErrorString(HDerror errorCode) {
+  switch (errorCode) {
+    case HD_SUCCESS: return "No error";
+    case HD_INVALID_ENUM: return "Invalid enumerant";
+    case HD_INVALID_VALUE: return "Invalid value";
+    case HD_INVALID_OPERATION: return "Invalid operation";
+    case HD_BAD_HANDLE: return "Invalid device handle";
+    case HD_DEVICE_FAULT: return "Device fault";
+    case HD_DEVICE_ALREADY_INITIATED: return "Device already initiated";
+    case HD_ILLEGAL_BEGIN: return "Illegal begin frame";
+    case HD_ILLEGAL_END: return "Illegal end frame";
+    default: return "Unknown error";
+  }
+}
+
 void hdMakeCurrentDevice(HHD hHD) {
   FakeDevice& d = dev();
   if (!valid_device(d, hHD)) {

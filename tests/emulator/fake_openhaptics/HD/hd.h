@@ -85,6 +85,7 @@ typedef unsigned long HDSchedulerHandle;
 
 HHD hdInitDevice(HDstring pConfigName);
 HDErrorInfo hdGetError(void);
+HDstring hdGetErrorString(HDerror errorCode);
 void hdMakeCurrentDevice(HHD hHD);
 HHD hdGetCurrentDevice(void);
 void hdDisableDevice(HHD hHD);
