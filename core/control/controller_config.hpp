@@ -61,8 +61,9 @@ struct FrictionCompensationConfig {
 
 struct OrientationConfig {
   bool enabled = true;
-  /// θ_thresh of Eq. (45): the largest turn per control tick (rad). 0.5°/tick = 25°/s.
-  double max_step_rad = 0.5 * 3.14159265358979323846 / 180.0;
+  /// θ_thresh of Eq. (45): the largest turn per control tick (rad). The paper gives
+  /// no figure; 1°/tick = 50°/s (reached only beyond gain·angle > 1°, i.e. 5° off).
+  double max_step_rad = 1.0 * 3.14159265358979323846 / 180.0;
   /// Contact is entered when |F_e| rises above this (N) ...
   double contact_on_n = 1.5;
   /// ... and left when it falls below this (N): hysteresis against chatter.
@@ -70,10 +71,11 @@ struct OrientationConfig {
   /// No turn while the angle to −F_e is below this (rad); 0 is the paper's law.
   double deadband_rad = 0.0;
   /// The fraction of the misalignment turned per tick before θ_thresh applies:
-  /// θ = min(gain·angle, θ_thresh). 1 is Eq. (45) literally — a dead-beat loop that,
-  /// behind a low-pass F/T filter, rings; below 1 the loop is first order with a
-  /// bandwidth of about gain/period (0.3 at 20 ms: ~2.4 Hz).
-  double gain = 1.0;
+  /// θ = min(gain·angle, θ_thresh). 1 is Eq. (45) literally: a dead-beat loop that,
+  /// behind the 2 Hz F/T filter, rings through the probe's inertia in the reading
+  /// (README, "The orientation loop") and makes a run's angles hinge on single ticks.
+  /// 0.2 (a departure from the paper): a first-order loop, time constant ~5 ticks.
+  double gain = 0.2;
   /// The force whose direction the tool follows. By default F_e itself (the
   /// paper: one filter for force and direction). With `own_filter`, the
   /// compensated force through this filter instead: the direction may then be

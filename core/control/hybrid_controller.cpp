@@ -93,12 +93,14 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   const Pose base = config_.target_base == TargetBase::kCurrentPose ? in.tcp_RB : base_RB_;
   const Mat3 R_RB_RE = base.q.normalized().toRotationMatrix();
   teleop_.update(in.haptic, base.q);
-  // Eq. (48) turns the base orientation R_RB_RE, so V_tar is taken in the base's
-  // axes: the measured direction carried from SS (the robot's actual tool) into
-  // the base frame. With target_base: current_pose the two frames coincide (the
-  // paper's law literally); with the previous target as base the robot's lag
-  // behind its target stays out of the orientation loop.
-  const Mat3 R_RE_RE2 = orientation_.step(R_RB_RE.transpose() * (R_RB_SS * F_dir));
+  // V_tar is taken in SS as measured and the turn applied to the base (Eq. 48):
+  // the measured pose never enters the orientation loop. Carrying V_tar into the
+  // base frame with the measured R_RB_SS would take the robot's lag out of the
+  // loop, but a pose one tick staler than the force (a monitor frame that has
+  // not arrived yet) then reads as a turn of the surface: positive feedback that
+  // tilted a deploy run by 45°. The robot's lag instead acts as one tick of delay,
+  // which the loop gain (< 1) tolerates.
+  const Mat3 R_RE_RE2 = orientation_.step(F_dir);
   out.in_contact = orientation_.in_contact();
 
   Pose target;
@@ -125,8 +127,7 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
 
   if (const SafetyReason r = safety_.check_target(target, last_.cmd_RB); r != SafetyReason::kOk) {
     safety_.latch(r, in.tcp_RB);
-    last_ = out;
-    last_.cmd_RB = target;
+    last_ = out;  // its cmd_RB is never sent: hold_output() sends the hold pose
     return hold_output();
   }
   out.cmd_RB = target;

@@ -31,7 +31,10 @@ friction_compensation:       # Eq. (25)
 
 orientation:                 # Eqs. (42)-(48)
   enabled: true
-  max_step_deg: 0.5          # θ_thresh per tick
+  max_step_deg: 1.0          # θ_thresh per tick (the paper gives none)
+  gain: 0.2                  # turn gain·angle per tick (Eq. 45 is gain 1: it rings, README)
+                             # filter: {type: lowpass, cutoff_hz: 2}  # own F/T filter for the
+                             #   direction; without it the direction of F_e (the paper)
   contact_on_n: 1.5          # enter contact above |F_e| ...
   contact_off_n: 0.75        # ... leave below (hysteresis)
   deadband_deg: 0

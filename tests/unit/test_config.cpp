@@ -60,7 +60,7 @@ TEST(ControllerConfigFile, ErrorsNameFileAndKey) {
 TEST(ControllerConfigFile, DegreesAreConverted) {
   const ControllerConfig c = parse_controller_config("orientation: {max_step_deg: 1.0}", "c.yaml");
   EXPECT_NEAR(c.orientation.max_step_rad, M_PI / 180.0, 1e-15);
-  EXPECT_EQ(c.orientation.gain, 1.0);       // the paper's Eq. (45)
+  EXPECT_EQ(c.orientation.gain, 0.2);       // the default (Eq. 45 literally is 1)
   EXPECT_FALSE(c.orientation.own_filter);  // the paper: the direction of F_e itself
   const ControllerConfig o = parse_controller_config(
       "orientation: {gain: 0.2, filter: {type: lowpass, cutoff_hz: 2}}", "c.yaml");

@@ -104,6 +104,7 @@ TEST(HybridController, OrientationCanFollowItsOwnFasterFilter) {
   ControllerConfig shared = plain_config();
   shared.ft_filter = {FtFilterType::kLowPass, 0.5, 10};
   shared.orientation.max_step_rad = 10.0 * M_PI / 180.0;
+  shared.orientation.gain = 1.0;  // Eq. (45) literally: the whole angle below θ_thresh
   ControllerConfig own = shared;
   own.orientation.own_filter = true;
   own.orientation.filter = {FtFilterType::kNone, 1.0, 1};
@@ -126,25 +127,26 @@ TEST(HybridController, OrientationCanFollowItsOwnFasterFilter) {
   EXPECT_NEAR(turned(oa), std::atan2(std::abs(slow.x()), -slow.z()), 1e-9);  // the slow F_e's direction
 }
 
-TEST(HybridController, OrientationMisalignmentIsTakenInTheTargetFrameNotTheLaggingPose) {
-  // The robot lags its target: the measured tool is still upright while the
-  // commanded one has already turned by 0.04 rad towards a normal tilted 0.08 rad.
-  // The force, measured in SS (the actual tool), is carried into the target's
-  // frame: the next step turns only the remaining 0.04 rad, not 0.08 past it.
+TEST(HybridController, OrientationTurnDependsOnTheForceNotOnTheMeasuredPose) {
+  // The turn is Eq. (45) of the force in SS, applied to the previous target (Eq. 48):
+  // a measured pose that lags or is stale (a late monitor frame) changes nothing.
   Parameters p;
   p.friction.mu_k = 0.0;
   ControllerConfig cfg = plain_config();
-  cfg.orientation.max_step_rad = 0.04;
-  HybridController c(cfg, p);
-  const Vec3 n_RB(std::sin(0.08), 0.0, -std::cos(0.08));  // inward normal
+  HybridController a(cfg, p), b(cfg, p);
   const Pose upright = start_pose();
-  const Vec3 F_SS = upright.q.conjugate() * (-5.0 * n_RB);
-  const ControllerOutput first = c.step(make_input(0.0, upright, F_SS), kDt);
-  const double z1 = std::acos((first.cmd_RB.q * Vec3::UnitZ()).dot(n_RB));
-  EXPECT_NEAR(z1, 0.04, 1e-9);  // θ_thresh of the 0.08 rad
-  const ControllerOutput second = c.step(make_input(kDt, upright, F_SS), kDt);  // pose still upright
-  ASSERT_EQ(second.safety, SafetyReason::kOk);
-  EXPECT_NEAR(std::acos(std::min(1.0, (second.cmd_RB.q * Vec3::UnitZ()).dot(n_RB))), 0.0, 1e-7);
+  Pose lagging = upright;
+  lagging.q = Quat(Eigen::AngleAxisd(0.02, Vec3::UnitY())) * upright.q;  // 1.1° off
+  const Vec3 F_SS(5.0 * std::sin(0.08), 0.0, -5.0 * std::cos(0.08));
+  a.step(make_input(0.0, upright, F_SS), kDt);
+  b.step(make_input(0.0, upright, F_SS), kDt);
+  const ControllerOutput oa = a.step(make_input(kDt, upright, F_SS), kDt);
+  const ControllerOutput ob = b.step(make_input(kDt, lagging, F_SS), kDt);
+  ASSERT_EQ(oa.safety, SafetyReason::kOk);
+  ASSERT_EQ(ob.safety, SafetyReason::kOk);
+  EXPECT_LT(oa.cmd_RB.q.angularDistance(ob.cmd_RB.q), 1e-12);
+  // Two turns of gain·angle (0.2·0.08 rad) about the same axis.
+  EXPECT_NEAR(oa.cmd_RB.q.angularDistance(upright.q), 2 * 0.2 * 0.08, 1e-12);
 }
 
 TEST(HybridController, TeleoperationOnlyUsesEq2AndEq4) {
@@ -202,6 +204,8 @@ TEST(HybridController, FrictionOfEitherSignIsRemovedBeforeTheFilterSoTheToolStay
   // default low-pass filter: the friction estimate must match the force of the same tick,
   // or the orientation adjustment chases friction at every reversal.
   ControllerConfig cfg;  // default: 2 Hz low-pass
+  cfg.orientation.gain = 1.0;  // Eq. (45) literally, 0.5° per tick: the figures below are for these
+  cfg.orientation.max_step_rad = 0.5 * M_PI / 180.0;
   Parameters p;
   p.friction.mu_k = 0.6;
   HybridController c(cfg, p);

@@ -17,6 +17,7 @@ constexpr double kDeg = M_PI / 180.0;
 TEST(OrientationAdjustment, StepIsMinOfAngleAndThresholdAboutTheRightAxis) {
   OrientationConfig cfg;
   cfg.max_step_rad = 2.0 * kDeg;
+  cfg.gain = 1.0;  // Eq. (45) literally
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int i = 0; i < 100; ++i) {
