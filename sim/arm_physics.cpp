@@ -6,6 +6,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointFeedback.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <LinearMath/btQuickprof.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
@@ -24,6 +25,20 @@ Quat eig(const btQuaternion& q) { return Quat(q.w(), q.x(), q.y(), q.z()); }
 // Collision groups: only the tip and the skin ever meet.
 constexpr int kTipGroup = 1;
 constexpr int kSkinGroup = 2;
+
+// Bullet's built-in profiler (BT_PROFILE in every step) keeps per-thread trees
+// behind a thread-index lookup: worth ~10 % per run when two worlds step in two
+// threads of one process (a batch with -j 2). Nothing here reads it.
+void no_profile_enter(const char*) {}
+void no_profile_leave() {}
+void disable_bullet_profiler() {
+  static const bool done = [] {
+    btSetCustomEnterProfileZoneFunc(&no_profile_enter);
+    btSetCustomLeaveProfileZoneFunc(&no_profile_leave);
+    return true;
+  }();
+  (void)done;
+}
 
 btVector3 diagonal_inertia(const Mat3& I) {
   return btVector3(std::max(I(0, 0), 1e-9), std::max(I(1, 1), 1e-9), std::max(I(2, 2), 1e-9));
@@ -57,6 +72,7 @@ struct ArmPhysics::Impl {
   JointVector integral = JointVector::Zero();  // the servos' integral action (rad)
 
   Impl(const ArmModel& m, const Phantom* p, const PhysicsOptions& o) : model(m), phantom(p), options(o) {
+    disable_bullet_profiler();
     detail::register_phantom_collision(dispatcher);
     const double w_dt = 2.0 * 3.14159265358979323846 * options.servo_frequency_hz * options.dt_s;
     kp = w_dt * w_dt;
