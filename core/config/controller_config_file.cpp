@@ -41,7 +41,7 @@ FtFilterConfig read_ft_filter(const YamlReader& f, FtFilterConfig c) {
 ControllerConfig read_controller_config(const YamlReader& doc) {
   ControllerConfig c;
   doc.reject_unknown({"mode", "period_s", "target_base", "teleoperation", "ft_filter", "force", "xy_admittance",
-                      "friction_compensation", "orientation", "safety"});
+                      "friction_compensation", "orientation", "inertia_compensation", "safety"});
   c.mode = doc.choice_or("mode", "hybrid", {"hybrid", "teleoperation"}) == "hybrid" ? ControlMode::kHybrid
                                                                                      : ControlMode::kTeleoperation;
   c.period_s = doc.number_or("period_s", c.period_s, 1e-4, 1.0);
@@ -90,6 +90,13 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
       c.orientation.own_filter = true;
       c.orientation.filter = read_ft_filter(*f, c.orientation.filter);
     }
+  }
+  if (auto i = doc.optional_child("inertia_compensation")) {
+    i->reject_unknown({"enabled", "delay_ticks", "tcp_in_SS_m", "gravity_m_s2"});
+    c.inertia.enabled = i->boolean_or("enabled", c.inertia.enabled);
+    c.inertia.delay_ticks = static_cast<int>(i->integer_or("delay_ticks", c.inertia.delay_ticks, 1, 5));
+    c.inertia.tcp_in_SS_m = to_vec(i->vec3_or("tcp_in_SS_m", to_arr(c.inertia.tcp_in_SS_m)));
+    c.inertia.gravity_m_s2 = i->number_or("gravity_m_s2", c.inertia.gravity_m_s2, 1.0, 20.0);
   }
   if (auto s = doc.optional_child("safety")) {
     s->reject_unknown({"max_force_n", "max_tilt_deg", "max_translation_per_tick_m", "max_rotation_per_tick_deg",

@@ -85,6 +85,17 @@ struct OrientationConfig {
   FtFilterConfig filter{FtFilterType::kLowPass, 4.0, 10};
 };
 
+/// Optional: removes the load's inertial force m·a from the F/T reading, with a
+/// predicted from the controller's own recent targets (the robot follows them
+/// `delay_ticks` behind, interpolating linearly within each tick — measured in
+/// the simulator and to be measured on a robot). Not in the paper.
+struct InertiaCompensationConfig {
+  bool enabled = false;
+  int delay_ticks = 1;                    ///< 1..5
+  Vec3 tcp_in_SS_m = Vec3(0, 0, 0.12);   ///< the TCP in SS: the load's CoG relative to the TCP follows
+  double gravity_m_s2 = 9.81;             ///< to turn G into a mass
+};
+
 struct SafetyConfig {
   double max_force_n = 20.0;                 ///< |F_e| above this stops
   double max_tilt_rad = 45.0 * 3.14159265358979323846 / 180.0;  ///< tool Z from its start direction
@@ -106,6 +117,7 @@ struct ControllerConfig {
   XyAdmittanceConfig xy_admittance;
   FrictionCompensationConfig friction;
   OrientationConfig orientation;
+  InertiaCompensationConfig inertia;
   SafetyConfig safety;
 };
 

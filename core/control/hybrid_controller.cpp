@@ -13,6 +13,7 @@ HybridController::HybridController(const ControllerConfig& config, const Paramet
       admittance_z_(params.gains, config.force),
       admittance_xy_(config.xy_admittance),
       orientation_(config.orientation),
+      inertia_(config.inertia, params.load, config.period_s),
       safety_(config.safety) {
   last_.desired_force_n = config.force.desired_force_n;
 }
@@ -31,6 +32,7 @@ void HybridController::reset() noexcept {
   admittance_xy_.reset();
   orientation_.reset();
   e_xy_previous_.setZero();
+  inertia_.reset();
 }
 
 ControllerOutput HybridController::hold_output() const noexcept {
@@ -69,6 +71,8 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   // low-pass filter the force lags the velocity and every stroke reversal would
   // subtract friction of the wrong sign.
   const Vec3 v_RE = first ? Vec3::Zero() : Vec3(R_RB_SS.transpose() * (in.tcp_RB.p - previous_tcp_RB_.p) / dt);
+  // The load's inertia (optional, not in the paper): the reading had −m·a.
+  if (config_.inertia.enabled) compensated.force += inertia_.force_SS(R_RB_SS);
   compensated.force = friction_.compensate(compensated.force, v_RE);
   // The F/T filter (Sec. 3.2: F_e is the force after filtering and compensation).
   const Wrench filtered = filter_.step(compensated, dt);
@@ -133,6 +137,7 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   out.cmd_RB = target;
   out.safety = SafetyReason::kOk;
   base_RB_ = target;
+  inertia_.push_target(target);
   last_ = out;
   return out;
 }

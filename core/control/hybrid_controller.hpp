@@ -13,6 +13,7 @@
 #include "core/control/controller_io.hpp"
 #include "core/control/friction_compensation.hpp"
 #include "core/control/ft_filter.hpp"
+#include "core/control/inertia_compensation.hpp"
 #include "core/control/load_compensation.hpp"
 #include "core/control/orientation_adjustment.hpp"
 #include "core/control/parameters.hpp"
@@ -55,6 +56,7 @@ class HybridController {
   VariableStiffnessAdmittance admittance_z_;
   ClassicalAdmittance2 admittance_xy_;
   OrientationAdjuster orientation_;
+  InertiaCompensator inertia_;
   SafetySupervisor safety_;
 
   bool started_ = false;

@@ -39,6 +39,12 @@ orientation:                 # Eqs. (42)-(48)
   contact_off_n: 0.75        # ... leave below (hysteresis)
   deadband_deg: 0
 
+inertia_compensation:        # not in the paper: remove the load's m·a from the reading,
+  enabled: false             #   a predicted from our own targets (the robot delay_ticks behind)
+  delay_ticks: 1             # the simulator's inner loop; measure it on a robot first
+  tcp_in_SS_m: [0, 0, 0.12]  # the TCP in SS (the shipped probe: tip 0.12 m out along Z)
+  gravity_m_s2: 9.81
+
 safety:
   max_force_n: 20
   max_tilt_deg: 45

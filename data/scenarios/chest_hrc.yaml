@@ -25,12 +25,13 @@ controller:
   # is unstable with the 2 Hz default (a translation-step stop within 1 s):
   # 0.5 Hz keeps it stable.
   ft_filter: {type: lowpass, cutoff_hz: 0.5}
-  # The orientation loop with its own 2 Hz view of the force direction and a
-  # first-order gain of 0.2 per tick (1 deg/tick at most): Eq. (45) with gain 1
-  # behind the 0.5 Hz filter lags the normal by ~0.3 s. Faster is not better here:
-  # each turn about the tip moves the probe's centre of mass, and the tick-mean
-  # F/T reading sees m*a (about 35x the turn at the Nyquist rate), which a
-  # faster filter or gain feeds back into a 25 Hz chatter.
-  orientation: {gain: 0.2, max_step_deg: 1.0, filter: {type: lowpass, cutoff_hz: 2}}
+  # The orientation loop: its own 5 Hz view of the force direction, a first-order
+  # gain of 0.2 per tick (2 deg/tick at most), and the load's inertia removed
+  # from the reading. Each turn about the tip moves the probe's centre of gravity
+  # and the tick-mean F/T reading sees m*a (about 35x the turn at the Nyquist
+  # rate): without inertia_compensation a view faster than ~2 Hz chatters at 25 Hz.
+  # (README, "The orientation loop".) Not in the paper, which gives neither.
+  orientation: {gain: 0.2, max_step_deg: 2.0, filter: {type: lowpass, cutoff_hz: 5}}
+  inertia_compensation: {enabled: true}
 params: ../params/paper.yaml
 load: truth

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "experiments/mode_comparison.hpp"
 #include "experiments/parallel_runs.hpp"
@@ -27,6 +28,13 @@ class PaperGains : public ::testing::Test {
     std::vector<RunJob> jobs;
     for (const char* phantom : {"belly", "chest"})
       jobs.push_back({load_scenario(kScenarios + "/" + phantom + "_hrc.yaml"), false, {}});
+    // The chest again with seeds 2 and 3 (other phantom poses, noise and strokes): its
+    // angle is held on the mean of three seeds, not on one lucky run.
+    for (const std::uint64_t seed : {2, 3}) {
+      RunJob job{load_scenario(kScenarios + "/chest_hrc.yaml"), false, {}};
+      job.scenario.world.seed = seed;
+      jobs.push_back(job);
+    }
     runs_ = new std::vector<RunOutcome>(run_jobs(jobs));
   }
   static void TearDownTestSuite() {
@@ -69,13 +77,20 @@ TEST_F(PaperGains, SettleTrackAndStayBelowThePeak) {
 
 TEST_F(PaperGains, KeepTheToolNormalOnTheBelly) { EXPECT_LE(summary("belly").mean_normal_angle_deg, 5.0); }
 
-// Known miss (see the issue 5 report): on the chest the mean tool-to-normal
-// angle is ~6.3°. The rib ridges (1.5 mm high, every 26 mm across the strokes)
+// On the chest the rib ridges (1.5 mm high, every 26 mm across the strokes)
 // tilt the skin normal under the probe by ±5° at ~1.4 Hz on top of the dome's
-// ±12° while it slides; the orientation loop (gain 0.2, own 2 Hz filter) follows
-// the dome but not the ribs, and a faster loop chatters through the probe's
-// inertia in the F/T reading (README, "The orientation loop").
-TEST_F(PaperGains, DISABLED_KeepTheToolNormalOnTheChest) { EXPECT_LE(summary("chest").mean_normal_angle_deg, 5.0); }
+// ±12°: the scenario's orientation loop (gain 0.2, own 5 Hz filter, the load's
+// inertia compensated) follows the dome and part of the ribs. Seed 1 and the
+// mean over seeds 1-3; seeds 4-5 give 4.7° and 5.5° (the issue 5 note).
+TEST_F(PaperGains, KeepTheToolNormalOnTheChest) {
+  EXPECT_LE(summary("chest").mean_normal_angle_deg, 5.0);
+  double mean = 0.0;
+  for (std::size_t i : {std::size_t{1}, std::size_t{2}, std::size_t{3}}) {
+    std::printf("chest seed %zu: mean tool-to-normal angle %.2f deg\n", i, (*runs_)[i].summary.mean_normal_angle_deg);
+    mean += (*runs_)[i].summary.mean_normal_angle_deg / 3.0;
+  }
+  EXPECT_LE(mean, 5.0);
+}
 
 TEST_F(HrcVsTeleoperation, TeleoperationOnlyVariesAtLeastThreeTimesMore) {
   ASSERT_EQ(pairs_->size(), 8u);

@@ -10,6 +10,8 @@
 #include "core/robot/kinematics.hpp"
 #include "sim/arm_physics.hpp"
 #include "sim/phantom_file.hpp"
+#include "sim/world.hpp"
+#include "core/control/hybrid_controller.hpp"
 
 namespace hrcscan::sim {
 namespace {
@@ -52,6 +54,59 @@ TEST(SensorInertia, ReadingIsMassTimesGravityMinusAcceleration) {
   }
   EXPECT_GT(peak_inertia, 0.5 * m * amp * w * w);  // the shaking is really felt ...
   EXPECT_LT(worst, 0.02 * peak_inertia);            // ... and it is m·(g − a)
+}
+
+}  // namespace
+}  // namespace hrcscan::sim
+
+namespace hrcscan::sim {
+namespace {
+
+// The controller's inertia compensation (core/control/inertia_compensation) in the
+// physics: the operator moves the probe in free space (teleoperation with tremor),
+// so the compensated reading should be zero but for the load's m·a; predicted from
+// the controller's own targets, it removes most of it.
+double free_space_rms_force(bool compensate, double* touched) {
+  WorldConfig cfg = make_world_config("belly", "volunteer_b", ScanMode::kTeleoperation, 3);
+  cfg.start_height_m = 0.15;
+  World w(cfg);
+  ControllerConfig cc;
+  cc.mode = ControlMode::kTeleoperation;
+  cc.ft_filter.type = FtFilterType::kNone;
+  cc.inertia.enabled = compensate;
+  cc.inertia.tcp_in_SS_m = w.arm().R_probe_SS().transpose() * w.arm().tcp_in_probe.p;
+  Parameters p;
+  p.load.gravity_n = w.arm().load_mass_kg() * 9.81;
+  p.load.com_SS = w.arm().load_com_SS();
+  p.load.force_bias_SS = cfg.ft.force_bias_n;
+  p.load.torque_bias_SS = cfg.ft.torque_bias_nm;
+  HybridController controller(cc, p);
+  struct Rms : TickSink {
+    World* w = nullptr;
+    long n = 0, k = 0;
+    double sum = 0.0, contact = 0.0;
+    void write(const ControllerInput&, const ControllerOutput& out) override {
+      if (++k < 25) return;  // after the stylus is engaged
+      sum += out.external_SS.force.squaredNorm();
+      contact += w->last_tick_truth().contact_fraction;
+      ++n;
+    }
+  } sink;
+  sink.w = &w;
+  w.run_ticks(controller, 150, &sink, false);
+  *touched = sink.contact;
+  return std::sqrt(sink.sum / static_cast<double>(sink.n));
+}
+
+TEST(SensorInertia, ControllerInertiaCompensationRemovesMostOfTheLoadsInertialForce) {
+  double touched_off = 0.0, touched_on = 0.0;
+  const double off = free_space_rms_force(false, &touched_off);
+  const double on = free_space_rms_force(true, &touched_on);
+  std::printf("free-space |F_e| RMS: %.4f N uncompensated, %.4f N with the inertia compensation\n", off, on);
+  EXPECT_EQ(touched_off, 0.0);  // really free space
+  EXPECT_EQ(touched_on, 0.0);
+  EXPECT_GT(off, 0.05);        // the operator's motion is felt ...
+  EXPECT_LT(on, 0.5 * off);    // ... and mostly removed
 }
 
 }  // namespace

@@ -52,6 +52,7 @@ TEST(ControllerConfigFile, ErrorsNameFileAndKey) {
   EXPECT_NE(error_of("ft_filter: {window: 2.5}").find("ft_filter.window: expected an integer"), std::string::npos);
   EXPECT_NE(error_of("orientation: {contact_on_n: 1, contact_off_n: 2}").find("contact_off_n"), std::string::npos);
   EXPECT_NE(error_of("orientation: {gain: 1.5}").find("gain"), std::string::npos);
+  EXPECT_NE(error_of("inertia_compensation: {delay_ticks: 9}").find("delay_ticks"), std::string::npos);
   EXPECT_NE(error_of("orientation: {filter: {type: kalman}}").find("type"), std::string::npos);
   EXPECT_NE(error_of("safety: [1, 2]").find("key safety: expected a mapping"), std::string::npos);
   EXPECT_NE(error_of("a: [1, 2").find("c.yaml:"), std::string::npos);  // syntax error with a line number
@@ -68,6 +69,12 @@ TEST(ControllerConfigFile, DegreesAreConverted) {
   EXPECT_TRUE(o.orientation.own_filter);
   EXPECT_EQ(o.orientation.filter.type, FtFilterType::kLowPass);
   EXPECT_EQ(o.orientation.filter.cutoff_hz, 2.0);
+  EXPECT_FALSE(c.inertia.enabled);  // not in the paper: off unless asked for
+  const ControllerConfig i = parse_controller_config(
+      "inertia_compensation: {enabled: true, delay_ticks: 2, tcp_in_SS_m: [0, 0, 0.1]}", "c.yaml");
+  EXPECT_TRUE(i.inertia.enabled);
+  EXPECT_EQ(i.inertia.delay_ticks, 2);
+  EXPECT_EQ(i.inertia.tcp_in_SS_m, Vec3(0, 0, 0.1));
 }
 
 TEST(ParametersFile, RoundTripsAndMerges) {

@@ -56,6 +56,7 @@ TEST(RealTime, StepAllocatesNothingInEveryMode) {
       cfg.orientation.own_filter = true;  // the orientation loop's own filter, of every type too
       cfg.orientation.filter.type = filter;
       cfg.orientation.gain = 0.5;
+      cfg.inertia.enabled = true;
       Parameters params;
       params.load.gravity_n = 4.9;
       HybridController c(cfg, params);  // allocation is allowed here
