@@ -26,12 +26,17 @@ CalibrationSamples collect_calibration(RobotInterface& robot, ForceTorqueSensor&
   if (!robot.read_state(state)) fail(robot, "read_state");
   Quat from = state.tcp_RB.q;
   double t = clock.now();
+  // Read on every tick, moving or not: the interface's reading is the mean over the last period
+  // only if it is read every period (the Net F/T driver averages all records since its last
+  // read, so a first read after a move would average the whole move into the sample).
+  FtSample ft;
   auto tick = [&](const Quat& q) {
     if (!robot.send_target(tcp_pose_for_sensor(p_SS_RB, q, tcp_in_SS)))
       fail(robot, "send_target (moving to orientation " + std::to_string(out.samples.size() + 1) + " of " +
                       std::to_string(orientations_RB_SS.size()) + ")");
     t += dt;
     clock.sleep_until(t);
+    if (!sensor.read(ft)) fail(sensor, "F/T read");
   };
   const Quat start = from;
   auto move = [&](const Quat& a, const Quat& b) {
@@ -58,8 +63,6 @@ CalibrationSamples collect_calibration(RobotInterface& robot, ForceTorqueSensor&
     Eigen::Vector4d q_sum = Eigen::Vector4d::Zero();
     for (int k = 0; k < average; ++k) {
       tick(to);
-      FtSample ft;
-      if (!sensor.read(ft)) fail(sensor, "F/T read");
       if (!robot.read_state(state)) fail(robot, "read_state");
       sum.force += ft.wrench_SS.force;
       sum.torque += ft.wrench_SS.torque;
