@@ -13,15 +13,13 @@
 #include <unistd.h>
 
 #include "core/control/hybrid_controller.hpp"
-#include "core/drivers/elite_robot.hpp"
 #include "core/drivers/haptic_udp.hpp"
-#include "core/drivers/netft_sensor.hpp"
-#include "core/drivers/wall_clock.hpp"
 #include "core/io/input_error.hpp"
 #include "core/io/tick_log.hpp"
 #include "core/robot/session.hpp"
 #include "experiments/cli/verb.hpp"
 #include "experiments/deploy_config.hpp"
+#include "experiments/deploy_devices.hpp"
 
 namespace hrcscan::cli {
 
@@ -74,28 +72,24 @@ class DeployVerb final : public Verb {
     if (!log_.empty()) cfg.log_path = log_;
     if (duration_s_ >= 0.0) cfg.duration_s = duration_s_;
 
-    drivers::WallClock clock;
-    cfg.robot.epoch = cfg.ft.epoch = cfg.haptic.epoch = clock.epoch();
-    drivers::EliteRobot robot(cfg.robot);  // reads the URDF: InputError on a bad file
+    DeployDevices devices(cfg);  // reads the URDF: InputError on a bad file
     HybridController controller(cfg.controller, cfg.params);
 
     std::unique_ptr<drivers::HapticUdpDevice> haptic;
-    drivers::NetFtSensor ft(cfg.ft);
-    const char* step = "haptic device";
+    const char* step = "haptic device: ";
     try {
       haptic = std::make_unique<drivers::HapticUdpDevice>(cfg.haptic);
       status("waiting for haptic packets on " + cfg.haptic.bind_address + ":" + std::to_string(haptic->port()));
       haptic->wait_for_first();
-      step = "F/T sensor";
-      status("starting the Net F/T at " + cfg.ft.address + ":" + std::to_string(cfg.ft.port));
-      ft.start();
-      step = "robot";
-      status("connecting to the Elite controller at " + cfg.robot.address);
-      robot.connect();
+      step = "";  // the devices name themselves
+      devices.connect([this](const std::string& text) { status(text); });
     } catch (const drivers::DriverError& e) {
-      std::cerr << "hrcscan deploy: " << step << ": " << e.what() << "\n";
+      std::cerr << "hrcscan deploy: " << step << e.what() << "\n";
       return 1;
     }
+    drivers::EliteRobot& robot = devices.robot();
+    drivers::NetFtSensor& ft = devices.ft();
+    drivers::WallClock& clock = devices.clock();
 
     if (cfg.log_path.has_parent_path()) std::filesystem::create_directories(cfg.log_path.parent_path());
     std::ofstream log(cfg.log_path);
@@ -129,8 +123,7 @@ class DeployVerb final : public Verb {
       InterruptGuard guard;
       result = session.run(&g_interrupted);
     }
-    robot.close();  // holds first (clears the TT buffer and stops) if still streaming
-    ft.stop();
+    devices.close();
     log.flush();
     if (tty && !quiet_) std::fputc('\n', stderr);
 
