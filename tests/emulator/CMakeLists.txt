@@ -39,3 +39,10 @@ hrcscan_add_test(NAME hrcscan_touch_bridge_test LABEL emulator TIMEOUT 120 SOURC
 target_compile_definitions(hrcscan_touch_bridge_test PRIVATE
   HRCSCAN_TOUCH_BRIDGE_FAKE="$<TARGET_FILE:hrcscan_touch_bridge_fake>")
 add_dependencies(hrcscan_touch_bridge_test hrcscan_touch_bridge_fake)
+
+# The collection verbs with --robot DEPLOY.yaml against the emulators, then the fits.
+if(TARGET hrcscan_identification AND TARGET hrcscan)
+  hrcscan_add_test(NAME hrcscan_collect_emulator_test LABEL emulator TIMEOUT 600 SOURCES collect_emulator_test.cpp
+    LIBS hrcscan_emulators hrcscan_identification)
+  add_dependencies(hrcscan_collect_emulator_test hrcscan)
+endif()

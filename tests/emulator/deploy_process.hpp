@@ -1,6 +1,7 @@
 #pragma once
-// `hrcscan deploy` run as a child process for the tests, its stdout and
-// stderr captured in files of a directory; killed if still running at the end.
+// An `hrcscan <verb>` (`hrcscan deploy` by default: DeployProcess) run as a
+// child process for the tests, its stdout and stderr captured in files of a
+// directory; killed if still running at the end.
 
 #include <fcntl.h>
 #include <signal.h>
@@ -30,11 +31,12 @@ inline std::string read_text(const fs::path& p) {
   return s.str();
 }
 
-/// A running `hrcscan deploy` with its stderr captured.
-class DeployProcess {
+/// A running `hrcscan <verb>` with its stderr captured.
+class HrcscanProcess {
  public:
-  DeployProcess(const std::vector<std::string>& args, const fs::path& dir) : err_(dir / "stderr.txt") {
-    std::vector<std::string> argv_s = {std::string(HRCSCAN_BINARY_DIR) + "/bin/hrcscan", "deploy"};
+  HrcscanProcess(const std::string& verb, const std::vector<std::string>& args, const fs::path& dir)
+      : err_(dir / "stderr.txt") {
+    std::vector<std::string> argv_s = {std::string(HRCSCAN_BINARY_DIR) + "/bin/hrcscan", verb};
     argv_s.insert(argv_s.end(), args.begin(), args.end());
     std::vector<char*> argv;
     for (auto& a : argv_s) argv.push_back(a.data());
@@ -47,7 +49,7 @@ class DeployProcess {
     posix_spawn_file_actions_destroy(&actions);
     if (rc != 0) pid_ = -1;
   }
-  ~DeployProcess() {
+  ~HrcscanProcess() {
     if (pid_ > 0 && !exited_) {
       kill(pid_, SIGKILL);
       waitpid(pid_, nullptr, 0);
@@ -81,6 +83,12 @@ class DeployProcess {
   bool exited_ = false;
   int code_ = -1;
   fs::path err_;
+};
+
+/// A running `hrcscan deploy` with its stderr captured.
+class DeployProcess : public HrcscanProcess {
+ public:
+  DeployProcess(const std::vector<std::string>& args, const fs::path& dir) : HrcscanProcess("deploy", args, dir) {}
 };
 
 

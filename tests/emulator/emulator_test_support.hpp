@@ -2,12 +2,16 @@
 // Shared pieces of the emulator tests: the EC66 model, a 20 ms control loop
 // that stops at the first driver failure, and the latency bound.
 
+#include <unistd.h>
+
 #include <chrono>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <thread>
 
 #include "core/robot/interfaces.hpp"
+#include "tests/emulator/ec_controller_emulator.hpp"
 
 namespace hrcscan::emulator::testing {
 
@@ -18,6 +22,23 @@ inline JointVector ec66_home() {
   JointVector q;
   q << 0, -1.1850623, 0.9936606, 1.7621980, -1.5707963, 1.5707963;
   return q;
+}
+
+/// The EC emulator with the EC66 at its home joints.
+inline EcEmulatorOptions ec66_home_emulator() {
+  EcEmulatorOptions o;
+  o.urdf = ec66_urdf();
+  o.q0_rad = ec66_home();
+  return o;
+}
+
+/// A fresh, empty directory for one test's files: <temp>/<prefix>_<pid>_<name>.
+inline std::filesystem::path fresh_test_dir(const std::string& prefix, const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / (prefix + "_" + std::to_string(getpid()) + "_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
 }
 
 inline constexpr double kPeriod = 0.02;

@@ -40,13 +40,8 @@ std::uint16_t free_udp_port() {
 class DeployRig {
  public:
   explicit DeployRig(const std::string& name) : chain_(SerialChain::from_urdf_file(ec66_urdf())) {
-    dir_ = fs::temp_directory_path() / ("hrcscan_deploy_" + std::to_string(getpid()) + "_" + name);
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    EcEmulatorOptions eo;
-    eo.urdf = ec66_urdf();
-    eo.q0_rad = ec66_home();
-    ec_ = std::make_unique<EcControllerEmulator>(eo);
+    dir_ = fresh_test_dir("hrcscan_deploy", name);
+    ec_ = std::make_unique<EcControllerEmulator>(ec66_home_emulator());
     NetFtEmulatorOptions fo;
     fo.wrench = [this](double) { return surface_wrench(); };
     ft_ = std::make_unique<NetFtEmulator>(fo);
