@@ -10,10 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -64,84 +61,48 @@ std::uint16_t free_udp_port() {
   return drivers::local_port(probe);
 }
 
-/// hrcscan_touch_bridge_fake as a child process, stderr captured in a file; the
-/// test's own HRCSCAN_FAKE_HD_* variables are dropped, `env` added. Killed at the end.
+/// hrcscan_touch_bridge_fake as a child process in its own directory; the test's
+/// own HRCSCAN_FAKE_HD_* variables are dropped, `env` added.
 class BridgeProcess {
  public:
-  BridgeProcess(const std::vector<std::string>& args, const std::vector<std::string>& env, const std::string& name) {
-    dir_ = fs::temp_directory_path() / ("hrcscan_touch_bridge_" + std::to_string(getpid()) + "_" + name);
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    err_ = dir_ / "stderr.txt";
-    std::vector<std::string> argv_s = {bridge_binary()};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<std::string> env_s;
-    for (char** e = environ; *e != nullptr; ++e) {
-      if (std::strncmp(*e, "HRCSCAN_FAKE_HD_", 16) != 0) env_s.emplace_back(*e);
-    }
-    env_s.insert(env_s.end(), env.begin(), env.end());
-    std::vector<char*> argv, envp;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    for (auto& e : env_s) envp.push_back(e.data());
-    envp.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, (dir_ / "stdout.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, 2, err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), envp.data()) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&actions);
-  }
+  BridgeProcess(const std::vector<std::string>& args, const std::vector<std::string>& env, const std::string& name)
+      : dir_(make_dir(name)), process_(argv_of(args), dir_, &environment(env)) {}
   ~BridgeProcess() {
-    if (pid_ > 0 && !exited_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
+    process_.signal(SIGKILL);
+    process_.wait(5.0);
     std::error_code ignored;
     fs::remove_all(dir_, ignored);
   }
-  BridgeProcess(const BridgeProcess&) = delete;
-  BridgeProcess& operator=(const BridgeProcess&) = delete;
-
-  bool started() const { return pid_ > 0; }
-  bool running() {
-    if (pid_ <= 0 || exited_) return false;
-    int status = 0;
-    if (waitpid(pid_, &status, WNOHANG) == pid_) {
-      exited_ = true;
-      code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      return false;
-    }
-    return true;
-  }
-  /// Exit code, or -1 if still running after `timeout_s`.
-  int wait(double timeout_s) {
-    const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
-    while (running()) {
-      if (Clock::now() > deadline) return -1;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return code_;
-  }
-  /// True once stderr contains `text` (false if the process exits first or after `timeout_s`).
-  bool wait_for_stderr(const std::string& text, double timeout_s) {
-    const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
-    for (;;) {
-      if (stderr_text().find(text) != std::string::npos) return true;
-      if (!running() || Clock::now() > deadline) return stderr_text().find(text) != std::string::npos;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-  }
-  void signal(int sig) {
-    if (pid_ > 0 && !exited_) kill(pid_, sig);
-  }
-  std::string stderr_text() const { return testing::read_text(err_); }
+  bool started() const { return process_.started(); }
+  bool running() { return process_.running(); }
+  int wait(double timeout_s) { return process_.wait(timeout_s); }
+  bool wait_for_stderr(const std::string& text, double timeout_s) { return process_.wait_for_stderr(text, timeout_s); }
+  void signal(int sig) { process_.signal(sig); }
+  std::string stderr_text() const { return process_.stderr_text(); }
 
  private:
-  fs::path dir_, err_;
-  pid_t pid_ = -1;
-  bool exited_ = false;
-  int code_ = -1;
+  static fs::path make_dir(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / ("hrcscan_touch_bridge_" + std::to_string(getpid()) + "_" + name);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+  }
+  static std::vector<std::string> argv_of(const std::vector<std::string>& args) {
+    std::vector<std::string> argv = {bridge_binary()};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return argv;
+  }
+  const std::vector<std::string>& environment(const std::vector<std::string>& extra) {
+    for (char** e = environ; *e != nullptr; ++e) {
+      if (std::strncmp(*e, "HRCSCAN_FAKE_HD_", 16) != 0) env_.emplace_back(*e);
+    }
+    env_.insert(env_.end(), extra.begin(), extra.end());
+    return env_;
+  }
+
+  std::vector<std::string> env_;  // declared before process_: built first
+  fs::path dir_;
+  testing::ChildProcess process_;
 };
 
 drivers::HapticUdpOptions receiver_options(Clock::time_point epoch) {
