@@ -13,6 +13,7 @@
 
 #include "core/io/atomic_file.hpp"
 #include "core/io/input_error.hpp"
+#include "experiments/cli/interrupt_guard.hpp"
 #include "experiments/cli/verb.hpp"
 #include "experiments/deploy_devices.hpp"
 #include "identification/calibration_collection.hpp"
@@ -156,8 +157,10 @@ class CollectCalibrationVerb final : public Verb {
     collect_.max_angular_speed_rad_s = std::min(collect_.max_angular_speed_rad_s, safe);
     std::fprintf(stderr, "hrcscan collect-calibration: turning at up to %.3f rad/s (joint speed limits x %.2f)\n",
                  collect_.max_angular_speed_rad_s, cfg.robot.max_joint_speed_fraction);
-    const CalibrationSamples samples = collect_calibration(robot, devices.ft(), devices.clock(),
-                                                           plan.orientations_RB_SS, ss.p, tcp_in_SS, collect_, out_);
+    const CalibrationSamples samples = collect_interruptibly(robot, [&](RobotInterface& r) {
+      return collect_calibration(r, devices.ft(), devices.clock(), plan.orientations_RB_SS, ss.p, tcp_in_SS, collect_,
+                                 out_);
+    });
     devices.close();
     write_file_atomically(out_, calibration_samples_csv(samples.samples));
     std::fprintf(stderr, "hrcscan collect-calibration: %zu samples in %.1f s; wrote %s\n", samples.samples.size(),

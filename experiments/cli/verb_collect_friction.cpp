@@ -12,6 +12,7 @@
 #include "core/config/yaml_reader.hpp"
 #include "core/io/atomic_file.hpp"
 #include "core/io/input_error.hpp"
+#include "experiments/cli/interrupt_guard.hpp"
 #include "experiments/cli/verb.hpp"
 #include "experiments/deploy_devices.hpp"
 #include "identification/friction_collection.hpp"
@@ -102,8 +103,9 @@ class CollectFrictionVerb final : public Verb {
     const Vec3 z_start_RB = state.tcp_RB.q * Vec3::UnitZ();
     const auto normal = [z_start_RB](const Pose&) { return z_start_RB; };
     options_.control_period_s = cfg.period_s;
-    const FrictionSamples samples =
-        collect_friction(robot, devices.ft(), devices.clock(), load, normal, options_, out_);
+    const FrictionSamples samples = collect_interruptibly(robot, [&](RobotInterface& r) {
+      return collect_friction(r, devices.ft(), devices.clock(), load, normal, options_, out_);
+    });
     devices.close();
     write_file_atomically(out_, friction_samples_csv(samples.samples));
     std::fprintf(stderr,

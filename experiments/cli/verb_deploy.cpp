@@ -17,41 +17,13 @@
 #include "core/io/input_error.hpp"
 #include "core/io/tick_log.hpp"
 #include "core/robot/session.hpp"
+#include "experiments/cli/interrupt_guard.hpp"
 #include "experiments/cli/verb.hpp"
 #include "experiments/deploy_config.hpp"
 #include "experiments/deploy_devices.hpp"
 
 namespace hrcscan::cli {
 
-namespace {
-
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_interrupt(int) { g_interrupted = true; }
-
-/// Installs the Ctrl-C / SIGTERM handler for the lifetime of the object.
-class InterruptGuard {
- public:
-  InterruptGuard() {
-    g_interrupted = false;
-    struct sigaction sa {};
-    sa.sa_handler = on_interrupt;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~InterruptGuard() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
-};
-
-}  // namespace
 
 class DeployVerb final : public Verb {
  public:
@@ -121,7 +93,7 @@ class DeployVerb final : public Verb {
     SessionResult result;
     {
       InterruptGuard guard;
-      result = session.run(&g_interrupted);
+      result = session.run(&guard.flag());
     }
     devices.close();
     log.flush();

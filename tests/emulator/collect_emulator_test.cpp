@@ -259,5 +259,20 @@ TEST(CollectOnEmulators, NothingListeningOnTheRobotPortExitsOneWithTheReason) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(CollectOnEmulators, CtrlCHoldsTheRobotAndWritesNothing) {
+  CollectRig rig("sigint", std::nullopt);
+  const fs::path config = rig.write_config(), out = rig.dir() / "S.csv";
+  HrcscanProcess p("collect-calibration", {"--robot", config.string(), "--out", out.string()}, rig.dir());
+  ASSERT_TRUE(p.started());
+  ASSERT_TRUE(p.wait_for_stderr("turning at up to", 60.0)) << p.stderr_text();  // moving between poses
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  p.interrupt();
+  const int code = p.wait(30.0);
+  const std::string err = p.stderr_text();
+  EXPECT_EQ(code, 1) << err;
+  EXPECT_NE(err.find("interrupted (Ctrl-C): the robot holds; nothing written"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 }  // namespace
 }  // namespace hrcscan::emulator

@@ -1,0 +1,63 @@
+#pragma once
+// Ctrl-C on the real robot: a handler that only raises a flag (InterruptGuard),
+// and a robot that refuses new targets once it is raised, holding instead
+// (InterruptibleRobot) — so a collection loop written against RobotInterface
+// ends at its next tick with the arm still, and the verb reports it.
+
+#include <atomic>
+#include <csignal>
+#include <stdexcept>
+#include <string>
+
+#include "core/robot/interfaces.hpp"
+
+namespace hrcscan::cli {
+
+/// SIGINT and SIGTERM raise flag() for the lifetime of the guard (then the old handlers return).
+class InterruptGuard {
+ public:
+  InterruptGuard();
+  ~InterruptGuard();
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+  const std::atomic<bool>& flag() const;
+  bool interrupted() const { return flag().load(); }
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+/// `robot`, except that once `stop` is raised send_target() holds the robot and
+/// fails with "interrupted (Ctrl-C)".
+class InterruptibleRobot final : public RobotInterface {
+ public:
+  InterruptibleRobot(RobotInterface& robot, const std::atomic<bool>& stop) : robot_(robot), stop_(stop) {}
+  bool read_state(RobotState& state) override { return robot_.read_state(state); }
+  bool send_target(const Pose& tcp_RB) override;
+  void hold() override { robot_.hold(); }
+  const std::string& last_error() const override { return interrupted_ ? error_ : robot_.last_error(); }
+
+ private:
+  RobotInterface& robot_;
+  const std::atomic<bool>& stop_;
+  bool interrupted_ = false;
+  std::string error_ = "interrupted (Ctrl-C)";
+};
+
+/// Runs `collect(robot)` with Ctrl-C holding the robot: an interrupted run
+/// throws std::runtime_error("interrupted (Ctrl-C): the robot holds; nothing written").
+template <class Collect>
+auto collect_interruptibly(RobotInterface& robot, Collect&& collect) {
+  InterruptGuard guard;
+  InterruptibleRobot interruptible(robot, guard.flag());
+  try {
+    return collect(static_cast<RobotInterface&>(interruptible));
+  } catch (const std::exception&) {
+    if (guard.interrupted()) throw std::runtime_error("interrupted (Ctrl-C): the robot holds; nothing written");
+    throw;
+  }
+}
+
+}  // namespace hrcscan::cli
