@@ -71,8 +71,8 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   // low-pass filter the force lags the velocity and every stroke reversal would
   // subtract friction of the wrong sign.
   const Vec3 v_RE = first ? Vec3::Zero() : Vec3(R_RB_SS.transpose() * (in.tcp_RB.p - previous_tcp_RB_.p) / dt);
-  // The load's inertia (optional, not in the paper): the reading had −m·a.
-  if (config_.inertia.enabled) compensated.force += inertia_.force_SS(R_RB_SS);
+  // The load's inertia (optional, not in the paper; zero when off): the reading had −m·a.
+  compensated.force += inertia_.force_SS(R_RB_SS);
   compensated.force = friction_.compensate(compensated.force, v_RE);
   // The F/T filter (Sec. 3.2: F_e is the force after filtering and compensation).
   const Wrench filtered = filter_.step(compensated, dt);

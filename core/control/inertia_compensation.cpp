@@ -14,6 +14,7 @@ InertiaCompensator::InertiaCompensator(const InertiaCompensationConfig& config, 
 }
 
 void InertiaCompensator::push_target(const Pose& target_RB) noexcept {
+  if (!config_.enabled) return;
   for (int i = kCapacity - 1; i > 0; --i) targets_[i] = targets_[i - 1];
   targets_[0] = target_RB;
   count_ = std::min(count_ + 1, kCapacity);
@@ -26,7 +27,7 @@ Vec3 InertiaCompensator::cog_acceleration_RB() const noexcept {
   // from target k−d−1 to k−d during the tick that ends now, after k−d−2 to k−d−1:
   // the mean acceleration over it is the second difference of those three.
   const int d = config_.delay_ticks;
-  if (count_ < d + 2) return Vec3::Zero();
+  if (!config_.enabled || count_ < d + 2) return Vec3::Zero();
   const double T = period_s_;
   return (cog_RB(d - 1) - 2.0 * cog_RB(d) + cog_RB(d + 1)) / (T * T);
 }

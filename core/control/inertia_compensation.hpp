@@ -23,9 +23,10 @@ class InertiaCompensator {
  public:
   InertiaCompensator(const InertiaCompensationConfig& config, const LoadParameters& load, double period_s) noexcept;
 
-  /// Records the target sent this tick (newest first).
+  /// Records the target sent this tick (newest first); nothing when disabled.
   void push_target(const Pose& target_RB) noexcept;
-  /// The force to add to a reading in SS: +m·R_RB_SSᵀ·a_CoG (zero until enough targets are known).
+  /// The force to add to a reading in SS: +m·R_RB_SSᵀ·a_CoG (zero when disabled
+  /// or until enough targets are known).
   Vec3 force_SS(const Mat3& R_RB_SS) const noexcept;
   /// a_CoG in RB (m/s²) over the tick the current reading averages.
   Vec3 cog_acceleration_RB() const noexcept;

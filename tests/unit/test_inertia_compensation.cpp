@@ -80,5 +80,13 @@ TEST(InertiaCompensation, DelayUsesOlderTargets) {
   EXPECT_EQ(d2.cog_acceleration_RB(), Vec3::Zero());
 }
 
+TEST(InertiaCompensation, DisabledAddsNothing) {
+  InertiaCompensationConfig off = config(1);
+  off.enabled = false;
+  InertiaCompensator c(off, load(), kT);
+  for (int k = 0; k < 5; ++k) c.push_target({Vec3(0.01 * k * k, 0, 0), Quat::Identity()});
+  EXPECT_EQ(c.force_SS(Mat3::Identity()), Vec3::Zero());
+}
+
 }  // namespace
 }  // namespace hrcscan
