@@ -18,7 +18,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <sstream>
 
 #include "core/config/parameters_file.hpp"
 #include "core/io/csv_table.hpp"
@@ -47,26 +46,6 @@ struct TickTruthRow {
   Vec3 tcp_p = Vec3::Zero();  ///< what the world published: the TCP position ...
   Vec3 force = Vec3::Zero();  ///< ... and the F/T force
 };
-
-/// Column `name` of a CSV file as numbers (the tick log's safety column as 1 = ok).
-std::vector<double> column(const fs::path& path, const std::string& name) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
-  const auto col = static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
-  std::vector<double> out;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
-    if (col >= cells.size()) continue;
-    out.push_back(name == "safety" ? (cells[col] == "ok" ? 1.0 : 0.0) : std::stod(cells[col]));
-  }
-  return out;
-}
 
 /// |deploy − sim| <= max(relative · |sim|, floor).
 void expect_close(const char* key, double deploy, double sim, double floor, double relative = 0.10) {
@@ -199,27 +178,27 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
 
   // The deploy run's trace: the controller's side from its tick log, the truth from the world.
   const fs::path log = dir / "log.csv";
-  const std::vector<double> fez = column(log, "fez"), fd = column(log, "fd"), ok = column(log, "safety");
-  ASSERT_EQ(fez.size(), static_cast<std::size_t>(std::lround(kScanS / 0.02))) << err;
-  ASSERT_GE(truth.size(), fez.size());
+  const CsvTable tick_log = CsvTable::read(log);
+  const std::size_t ticks = tick_log.rows();
+  ASSERT_EQ(ticks, static_cast<std::size_t>(std::lround(kScanS / 0.02))) << err;
+  ASSERT_GE(truth.size(), ticks);
+  const auto vec3 = [&](std::size_t k, const char* x, const char* y, const char* z) {
+    return Vec3(tick_log.number(k, x), tick_log.number(k, y), tick_log.number(k, z));
+  };
   experiments::RunTrace trace;
-  for (std::size_t k = 0; k < fez.size(); ++k) {
-    trace.push(0.02 * static_cast<double>(k), fez[k], fd[k], truth[k].normal_n, truth[k].contact, truth[k].angle_rad,
-               ok[k] > 0.5);
+  out.stale_ticks = 0;
+  for (std::size_t k = 0; k < ticks; ++k) {
+    trace.push(0.02 * static_cast<double>(k), tick_log.number(k, "fez"), tick_log.number(k, "fd"), truth[k].normal_n,
+               truth[k].contact, truth[k].angle_rad, tick_log.text(k, tick_log.index("safety")) == "ok");
+    // A tick that read the previous step's monitor frame or a mix of two steps' F/T records.
+    const bool pose_ok = (vec3(k, "px", "py", "pz") - truth[k].tcp_p).norm() < 1e-5;
+    const bool ft_ok = (vec3(k, "fx", "fy", "fz") - truth[k].force).norm() < 1e-5;
+    if (!pose_ok || !ft_ok) ++out.stale_ticks;
   }
   trace.wall_time_s = kScanS;
   out.summary = experiments::summarize(trace);
   out.late_advances = late_advances;
-  // A tick that read the previous step's monitor frame or a mix of two steps' F/T records.
-  const std::vector<double> px = column(log, "px"), py = column(log, "py"), pz = column(log, "pz");
-  const std::vector<double> fx = column(log, "fx"), fy = column(log, "fy"), fz = column(log, "fz");
-  out.stale_ticks = 0;
-  for (std::size_t k = 0; k < fez.size(); ++k) {
-    const bool pose_ok = (Vec3(px[k], py[k], pz[k]) - truth[k].tcp_p).norm() < 1e-5;
-    const bool ft_ok = (Vec3(fx[k], fy[k], fz[k]) - truth[k].force).norm() < 1e-5;
-    if (!pose_ok || !ft_ok) ++out.stale_ticks;
-  }
-  std::printf("ticks fed stale readings: %ld of %zu\n", out.stale_ticks, fez.size());
+  std::printf("ticks fed stale readings: %ld of %zu\n", out.stale_ticks, ticks);
   if (const char* keep = std::getenv("HRCSCAN_KEEP_DEPLOY_LOG")) fs::copy_file(log, keep, fs::copy_options::overwrite_existing);
   fs::remove_all(dir);
 }
