@@ -2,6 +2,7 @@
 // One control tick's inputs and outputs: the columns of the tick log (DESIGN.md).
 
 #include <cstdint>
+#include <limits>
 
 #include "core/control/types.hpp"
 
@@ -34,6 +35,9 @@ struct ControllerInput {
   double t = 0.0;        ///< tick time (s)
   Pose tcp_RB;           ///< measured TCP pose in RB
   Wrench ft_SS;          ///< raw F/T reading in SS (mean over the tick)
+  /// Per-axis extremes of the raw force over the tick's records (SS); NaN: not reported.
+  Vec3 ft_force_min_SS = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vec3 ft_force_max_SS = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   HapticSample haptic;   ///< haptic tip pose in TB and clutch button
   /// Time stamps of the three readings; the safety supervisor stops on stale data.
   /// Replay sets them to t.

@@ -8,6 +8,7 @@
 // them throws inside the control loop.
 
 #include <array>
+#include <limits>
 #include <string>
 
 #include "core/control/types.hpp"
@@ -27,6 +28,12 @@ struct RobotState {
 struct FtSample {
   double stamp_s = 0.0;
   Wrench wrench_SS;
+  /// Per-axis extremes of the raw force over the tick's records (SS, N), so that a
+  /// short impact is seen unfiltered; NaN where the source cannot tell (one record
+  /// per tick: equal to the mean). The safety supervisor bounds the largest
+  /// compensated force of the tick from these.
+  Vec3 force_min_SS = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vec3 force_max_SS = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
 /// A haptic reading with its time stamp.

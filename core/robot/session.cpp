@@ -37,6 +37,8 @@ bool Session::tick(double t_s) {
     in.tcp_stamp = state_.stamp_s;
     in.ft_SS = ft_sample_.wrench_SS;
     in.ft_stamp = ft_sample_.stamp_s;
+    in.ft_force_min_SS = ft_sample_.force_min_SS;
+    in.ft_force_max_SS = ft_sample_.force_max_SS;
     in.haptic = haptic_reading_.sample;
     in.haptic_stamp = haptic_reading_.stamp_s;
   }
