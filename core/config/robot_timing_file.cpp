@@ -1,0 +1,45 @@
+#include "core/config/robot_timing_file.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/io/csv_table.hpp"
+
+namespace hrcscan {
+
+RobotTiming read_robot_timing(const YamlReader& y, RobotTiming t) {
+  y.reject_unknown({"lookahead_s", "monitor_period_s", "monitor_age_s", "ft_period_s", "jitter_s"});
+  t.lookahead_s = y.number_or("lookahead_s", t.lookahead_s, kMinLookaheadS, kMaxLookaheadS);
+  t.monitor_period_s = y.number_or("monitor_period_s", t.monitor_period_s, 1e-4, 1.0);
+  t.monitor_age_s = y.number_or("monitor_age_s", t.monitor_age_s, 0.0, 1.0);
+  t.ft_period_s = y.number_or("ft_period_s", t.ft_period_s, 1e-4, 0.1);
+  t.jitter_s = y.number_or("jitter_s", t.jitter_s, 0.0, 0.5);
+  return t;
+}
+
+RobotTiming load_robot_timing(const std::filesystem::path& path) {
+  const YamlReader doc = YamlReader::load(path);
+  return read_robot_timing(doc.child("timing"));
+}
+
+RobotTiming load_deploy_timing(const std::filesystem::path& deploy_yaml) {
+  const YamlReader doc = YamlReader::load(deploy_yaml);
+  RobotTiming t;
+  if (auto robot = doc.optional_child("robot"))
+    t.lookahead_s = robot->number_or("lookahead_s", t.lookahead_s, kMinLookaheadS, kMaxLookaheadS);
+  if (auto timing = doc.optional_child("timing")) t = read_robot_timing(*timing, t);
+  return t;
+}
+
+std::string robot_timing_yaml(const RobotTiming& t) {
+  std::ostringstream o;
+  o << "timing:\n"
+    << "  lookahead_s: " << format_double(t.lookahead_s) << "\n"
+    << "  monitor_period_s: " << format_double(t.monitor_period_s) << "\n"
+    << "  monitor_age_s: " << format_double(t.monitor_age_s) << "\n"
+    << "  ft_period_s: " << format_double(t.ft_period_s) << "\n"
+    << "  jitter_s: " << format_double(t.jitter_s) << "\n";
+  return o.str();
+}
+
+}  // namespace hrcscan

@@ -1,0 +1,32 @@
+#pragma once
+// The timing block (core/robot/robot_timing.hpp) in YAML, as scenarios, timing
+// files written by `hrcscan identify-latency` and deploy files carry it:
+//
+//   timing:
+//     lookahead_s: 0.1         # TT lookahead, 0.01–1.0
+//     monitor_period_s: 0.008  # state frames
+//     monitor_age_s: 0.0       # transport age of a frame
+//     ft_period_s: 0.001       # F/T record period
+//     jitter_s: 0.0            # arrival jitter of each target, uniform [0, jitter_s]
+//
+// Every key is optional (absent: the value in `defaults`), validated (finite,
+// non-negative, lookahead within the EC's range) and unknown keys are rejected.
+
+#include <filesystem>
+#include <string>
+
+#include "core/config/yaml_reader.hpp"
+#include "core/robot/robot_timing.hpp"
+
+namespace hrcscan {
+
+/// Reads the keys of a timing mapping over `defaults`. Throws InputError naming file and key.
+RobotTiming read_robot_timing(const YamlReader& timing, RobotTiming defaults = {});
+/// A timing file: a document with a top-level `timing:` mapping.
+RobotTiming load_robot_timing(const std::filesystem::path& path);
+/// The timing of a deploy file: its robot.lookahead_s, and a `timing:` section if it has one.
+RobotTiming load_deploy_timing(const std::filesystem::path& deploy_yaml);
+/// YAML text of a timing file (`timing:` and its five keys).
+std::string robot_timing_yaml(const RobotTiming& timing);
+
+}  // namespace hrcscan

@@ -1,0 +1,37 @@
+#pragma once
+// What a real robot adds between a target and its effect, and between the
+// world and the controller's view of it (DESIGN.md, "Robot timing"). The
+// simulator plays it (sim::World), `hrcscan identify-latency` measures it on a
+// robot, and tuned gains record the range they were validated for.
+//
+// Command path (Elite EC transparent transmission, TT): the k-th target is
+// due at  due_k = max(arrival_k + lookahead, due_(k−1) + t)  (t = the control
+// period) and the arm moves linearly to it during the t before due_k; with an
+// empty buffer it holds. State path: the joints are sampled in monitor frames
+// every `monitor_period_s`; a frame reaches the controller `monitor_age_s`
+// later. F/T: one record every `ft_period_s`, the tick reading is the mean of
+// the tick's records.
+
+namespace hrcscan {
+
+struct RobotTiming {
+  /// TT lookahead (s): the EC accepts 0.01–1.0. The shipped deploy file's 0.1.
+  double lookahead_s = 0.1;
+  double monitor_period_s = 0.008;  ///< the EC's 8056 state frames (8 ms)
+  double monitor_age_s = 0.0;       ///< transport age of a frame when it is read (s)
+  double ft_period_s = 0.001;       ///< F/T record period (the Net F/T's 1 kHz here)
+  /// Each target arrives up to this much later than sent (uniform in [0, jitter_s],
+  /// seeded): network and scheduling jitter. 0: none.
+  double jitter_s = 0.0;
+
+  /// The delay from a target leaving the controller to the arm reaching it,
+  /// on average (s): the lookahead plus half the jitter. What a gain set's
+  /// validated latency range is compared with.
+  double command_latency_s() const { return lookahead_s + 0.5 * jitter_s; }
+};
+
+/// The EC's accepted lookahead range (s).
+inline constexpr double kMinLookaheadS = 0.01;
+inline constexpr double kMaxLookaheadS = 1.0;
+
+}  // namespace hrcscan
