@@ -5,48 +5,51 @@
 
 namespace hrcscan::experiments {
 
-bool meets_targets(const RunSummary& s, double desired_force_n, const GainTargets& t) {
-  return !std::isnan(s.settling_time_s) && s.settling_time_s <= t.settling_s && s.steady_rms_error_n <= t.steady_rms_n &&
-         s.peak_force_n <= t.peak_factor * std::abs(desired_force_n) && s.safety_stops == 0;
+double steady_rms_budget(const std::string& name, double lookahead_s, const GainTargets& t) {
+  double budget = t.steady_rms_n;
+  if (lookahead_s > t.short_latency_s + 1e-9) budget *= t.long_latency_factor;
+  if (name.find("chest") != std::string::npos) budget *= t.chest_factor;
+  return budget;
+}
+
+bool meets_targets(const RunSummary& s, const std::string& name, double lookahead_s, double desired_force_n,
+                   const GainTargets& t) {
+  const bool approach_ok = std::isnan(s.approach_speed_m_s) || s.approach_speed_m_s <= t.approach_speed_m_s + 1e-3;
+  return s.safety_stops == 0 && approach_ok && !std::isnan(s.settling_time_s) && s.settling_time_s <= t.settling_s &&
+         s.first_contact_peak_n <= t.peak_factor * std::abs(desired_force_n) && s.within_1n_fraction >= t.within_1n &&
+         s.steady_rms_error_n <= steady_rms_budget(name, lookahead_s, t);
 }
 
 std::vector<GainComparisonRow> compare_gains(const std::vector<NamedGains>& gains, const std::vector<Scenario>& scenarios,
-                                             const std::vector<std::uint64_t>& seeds, double stiff_n_per_m,
+                                             const std::vector<std::uint64_t>& seeds, const RunConditions& conditions,
                                              int threads, const GainTargets& targets) {
-  std::vector<Scenario> variants;
-  std::vector<std::string> names;
-  for (const auto& sc : scenarios) {
-    variants.push_back(sc);
-    names.push_back(sc.name);
-    if (stiff_n_per_m > 0.0) {
-      Scenario stiff = sc;
-      stiff.world.stiffness_override_n_per_m = stiff_n_per_m;
-      stiff.world.stiffness_scale = 1.0;
-      variants.push_back(stiff);
-      names.push_back(sc.name + " (" + std::to_string(std::lround(stiff_n_per_m)) + " N/m)");
-    }
-  }
+  const std::vector<ConditionedScenario> variants = expand_conditions(scenarios, conditions);
+  const std::size_t L = std::max<std::size_t>(1, conditions.lookahead_s.size());
   std::vector<RunJob> jobs;
   std::vector<GainComparisonRow> rows;
-  for (std::size_t v = 0; v < variants.size(); ++v)
+  for (std::size_t v = 0; v < variants.size(); v += L)
     for (const auto seed : seeds) {
       GainComparisonRow row;
-      row.scenario = names[v];
+      row.scenario = variants[v].label;
       row.seed = seed;
+      for (std::size_t l = 0; l < L; ++l) row.lookahead_s.push_back(variants[v + l].lookahead_s);
       rows.push_back(row);
-      for (const auto& g : gains) {
-        RunJob job{variants[v], true, g.gains};
-        job.scenario.world.seed = seed;
-        jobs.push_back(std::move(job));
-      }
+      for (const auto& g : gains)
+        for (std::size_t l = 0; l < L; ++l) {
+          RunJob job{variants[v + l].scenario, true, g.gains};
+          job.scenario.world.seed = seed;
+          jobs.push_back(std::move(job));
+        }
     }
   const std::vector<RunOutcome> runs = run_jobs(jobs, threads);
   std::size_t k = 0;
   for (auto& row : rows)
-    for (std::size_t g = 0; g < gains.size(); ++g, ++k) {
-      row.per_gains.push_back(runs[k].summary);
-      row.meets.push_back(meets_targets(runs[k].summary, jobs[k].scenario.controller.force.desired_force_n, targets));
-    }
+    for (std::size_t g = 0; g < gains.size(); ++g)
+      for (std::size_t l = 0; l < L; ++l, ++k) {
+        row.per_run.push_back(runs[k].summary);
+        row.meets.push_back(meets_targets(runs[k].summary, jobs[k].scenario.name, row.lookahead_s[l],
+                                          jobs[k].scenario.controller.force.desired_force_n, targets));
+      }
   return rows;
 }
 
@@ -55,41 +58,55 @@ std::string gain_comparison_table(const std::vector<NamedGains>& gains, const st
   char buf[256];
   auto fmt = [](double v, const char* f) {
     char b[32];
-    if (std::isnan(v)) return std::string("  n/a");
+    if (std::isnan(v)) return std::string("n/a");
     std::snprintf(b, sizeof b, f, v);
     return std::string(b);
   };
-  std::snprintf(buf, sizeof buf, "%-26s %5s", "scenario", "seed");
+  const std::size_t L = rows.empty() ? 1 : rows.front().lookahead_s.size();
+  std::snprintf(buf, sizeof buf, "%-34s %5s", "scenario", "seed");
   out += buf;
-  for (const auto& g : gains) {
-    std::snprintf(buf, sizeof buf, " | %-42s", g.name.c_str());
-    out += buf;
-  }
-  out += "\n";
-  std::snprintf(buf, sizeof buf, "%-26s %5s", "", "");
-  out += buf;
-  for (std::size_t i = 0; i < gains.size(); ++i) out += " | settle_s  rms_N  peak_N  in1N  stops  ok";
-  out += "\n";
-  std::vector<int> ok(gains.size(), 0);
-  for (const auto& row : rows) {
-    std::snprintf(buf, sizeof buf, "%-26s %5llu", row.scenario.c_str(), static_cast<unsigned long long>(row.seed));
-    out += buf;
-    for (std::size_t g = 0; g < row.per_gains.size(); ++g) {
-      const RunSummary& s = row.per_gains[g];
-      std::snprintf(buf, sizeof buf, " | %8s %6s %7s %5s %6ld  %-3s", fmt(s.settling_time_s, "%.2f").c_str(),
-                    fmt(s.steady_rms_error_n, "%.3f").c_str(), fmt(s.peak_force_n, "%.2f").c_str(),
-                    fmt(s.within_1n_fraction, "%.2f").c_str(), s.safety_stops, row.meets[g] ? "yes" : "no");
+  for (const auto& g : gains)
+    for (std::size_t l = 0; l < L; ++l) {
+      const double la = rows.empty() ? 0.0 : rows.front().lookahead_s[l];
+      std::snprintf(buf, sizeof buf, " | %-40s", (g.name + " @" + std::to_string(std::lround(la * 1000)) + " ms").c_str());
       out += buf;
-      ok[g] += row.meets[g] ? 1 : 0;
+    }
+  out += "\n";
+  std::snprintf(buf, sizeof buf, "%-34s %5s", "", "");
+  out += buf;
+  for (std::size_t i = 0; i < gains.size() * L; ++i) out += " | settle_s rms_N  peak_N in1N  stops ok ";
+  out += "\n";
+  std::vector<int> ok(gains.size() * L, 0);
+  for (const auto& row : rows) {
+    std::snprintf(buf, sizeof buf, "%-34s %5llu", row.scenario.c_str(), static_cast<unsigned long long>(row.seed));
+    out += buf;
+    for (std::size_t c = 0; c < row.per_run.size(); ++c) {
+      const RunSummary& s = row.per_run[c];
+      std::snprintf(buf, sizeof buf, " | %8s %6s %6s %5s %5ld  %-3s", fmt(s.settling_time_s, "%.2f").c_str(),
+                    fmt(s.steady_rms_error_n, "%.3f").c_str(), fmt(s.first_contact_peak_n, "%.2f").c_str(),
+                    fmt(s.within_1n_fraction, "%.2f").c_str(), s.safety_stops, row.meets[c] ? "yes" : "no");
+      out += buf;
+      ok[c] += row.meets[c] ? 1 : 0;
     }
     out += "\n";
   }
   for (std::size_t g = 0; g < gains.size(); ++g) {
-    std::snprintf(buf, sizeof buf, "%s (kp %.4g, ki %.4g, kd %.4g, b %.4g N·s/m): targets met on %d of %zu runs\n",
-                  gains[g].name.c_str(), gains[g].gains.kp, gains[g].gains.ki, gains[g].gains.kd,
-                  gains[g].gains.damping_ns_per_m, ok[g], rows.size());
+    const ForceGains& gg = gains[g].gains;
+    std::snprintf(buf, sizeof buf, "%s (kp %.4g, ki %.4g, kd %.4g, b %.4g N·s/m%s): targets met", gains[g].name.c_str(),
+                  gg.kp, gg.ki, gg.kd, gg.damping_ns_per_m,
+                  gg.reference_stiffness_n_per_m > 0.0
+                      ? (" at " + std::to_string(std::lround(gg.reference_stiffness_n_per_m)) + " N/m, scheduled").c_str()
+                      : "");
     out += buf;
+    for (std::size_t l = 0; l < L; ++l) {
+      std::snprintf(buf, sizeof buf, "%s %d of %zu @%ld ms", l ? "," : "", ok[g * L + l], rows.size(),
+                    std::lround((rows.empty() ? 0.0 : rows.front().lookahead_s[l]) * 1000));
+      out += buf;
+    }
+    out += "\n";
   }
+  out += "(peak_N: the first-contact peak |f_ez|; targets: no stop, approach <= 0.02 m/s, peak <= 1.5|f_d|, settled "
+         "<= 1.5 s after first contact, within ±1 N >= 0.9, steady RMS <= 0.15 N belly / 0.3 N chest, x2 beyond 40 ms)\n";
   return out;
 }
 

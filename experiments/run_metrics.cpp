@@ -75,6 +75,14 @@ RunSummary summarize(const RunTrace& tr) {
     return s;
   }
   s.first_contact_s = tr.t_s[first];
+  for (std::size_t i = first; i < n && tr.t_s[i] < s.first_contact_s + kFirstContactWindow - kTimeEps; ++i)
+    s.first_contact_peak_n = std::max(s.first_contact_peak_n, std::abs(tr.f_ez_n[i]));
+  if (tr.gap_m.size() == n) {
+    for (std::size_t i = 1; i <= first; ++i)
+      s.approach_speed_m_s = std::max(s.approach_speed_m_s, (tr.gap_m[i - 1] - tr.gap_m[i]) / (tr.t_s[i] - tr.t_s[i - 1]));
+  } else {
+    s.approach_speed_m_s = kNaN;
+  }
 
   const std::size_t settle = settling_index(tr, first);
   s.settling_time_s = settle < n ? tr.t_s[settle] - tr.t_s[first] : kNaN;
@@ -144,7 +152,7 @@ const std::vector<const char*>& summary_keys() {
       "settling_time_s", "steady_rms_error_n", "within_1n_fraction", "within_2n_fraction", "peak_force_n",
       "mean_normal_angle_deg", "p95_normal_angle_deg", "contact_lost_fraction", "safety_stops", "sim_time_s",
       "wall_time_s", "real_time_factor", "first_contact_s", "scan_force_mean_n", "scan_force_std_n",
-      "mean_true_normal_force_n", "ticks"};
+      "mean_true_normal_force_n", "first_contact_peak_n", "approach_speed_m_s", "ticks"};
   return keys;
 }
 
@@ -165,6 +173,8 @@ double summary_value(const RunSummary& s, const std::string& key) {
   if (key == "scan_force_mean_n") return s.scan_force_mean_n;
   if (key == "scan_force_std_n") return s.scan_force_std_n;
   if (key == "mean_true_normal_force_n") return s.mean_true_normal_force_n;
+  if (key == "first_contact_peak_n") return s.first_contact_peak_n;
+  if (key == "approach_speed_m_s") return s.approach_speed_m_s;
   if (key == "ticks") return static_cast<double>(s.ticks);
   return kNaN;
 }

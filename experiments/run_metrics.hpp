@@ -10,6 +10,9 @@
 //   steady window   from the settling tick to the end (from first contact if
 //                   the run never settles): steady_rms_error_n, within_1n/2n_fraction
 //   peak_force_n    max |f_ez| over the whole run
+//   first_contact_peak_n  max |f_ez| over the kFirstContactWindow after first contact
+//   approach_speed_m_s    the fastest the tip closed its true gap to the skin, per
+//                   tick, before first contact (needs the trace's gap; NaN without)
 //   angles          over the ticks after first contact that are in true contact
 //   contact_lost    fraction of the ticks after first contact with no true contact
 //   safety_stops    transitions of the safety state from ok to a stop
@@ -30,6 +33,8 @@ inline constexpr double kSettleBand = 1.0;  ///< N
 inline constexpr double kSettleHold = 1.0;  ///< s
 /// The scan window starts this long after first contact (s): the approach transient is excluded.
 inline constexpr double kScanWindowDelay = 5.0;
+/// The first-contact transient: this long after first contact (s).
+inline constexpr double kFirstContactWindow = 3.0;
 
 struct RunSummary {
   double settling_time_s = 0.0;      ///< NaN: never settled
@@ -49,6 +54,8 @@ struct RunSummary {
   double scan_force_mean_n = 0.0;    ///< mean f_ez over the scan window
   double scan_force_std_n = 0.0;     ///< standard deviation of f_ez over the scan window
   double mean_true_normal_force_n = 0.0;  ///< mean true normal force over the steady window
+  double first_contact_peak_n = 0.0;  ///< max |f_ez| in the first kFirstContactWindow of contact
+  double approach_speed_m_s = 0.0;    ///< fastest closing speed of the true gap before contact (NaN: unknown)
   long ticks = 0;
 };
 

@@ -18,13 +18,15 @@ struct RunTrace {
   std::vector<std::uint8_t> safety_ok;  ///< 1 while the safety state is ok
   /// Measured TCP position in RB (m); optional (empty, or one entry per tick).
   std::vector<double> x_m, y_m, z_m;
+  /// True tip gap above the skin along its normal (m, < 0 pressed in); optional.
+  std::vector<double> gap_m;
   double wall_time_s = 0.0;           ///< wall-clock time the run took (s)
 
   std::size_t size() const { return t_s.size(); }
   void reserve(std::size_t n) {
     t_s.reserve(n); f_ez_n.reserve(n); f_d_n.reserve(n); true_normal_n.reserve(n);
     contact.reserve(n); angle_rad.reserve(n); safety_ok.reserve(n);
-    x_m.reserve(n); y_m.reserve(n); z_m.reserve(n);
+    x_m.reserve(n); y_m.reserve(n); z_m.reserve(n); gap_m.reserve(n);
   }
   void push_position(double x, double y, double z) {
     x_m.push_back(x); y_m.push_back(y); z_m.push_back(z);

@@ -8,6 +8,7 @@
 
 #include "core/config/controller_config_file.hpp"
 #include "core/config/parameters_file.hpp"
+#include "core/config/robot_timing_file.hpp"
 #include "core/config/yaml_reader.hpp"
 #include "core/io/input_error.hpp"
 #include "sim/operator_profile.hpp"
@@ -67,6 +68,33 @@ Parameters read_params(const YamlReader& doc, const std::filesystem::path& base_
   return parse_parameters(emitter.c_str(), doc.file() + ": key params");
 }
 
+/// `timing:` — a mapping of RobotTiming keys, optionally over a `deploy:` file's
+/// timing (what is tuned is what is deployed) or a timing `file:` (written by
+/// `hrcscan identify-latency`); or a path to either kind of file.
+RobotTiming read_timing(const YamlReader& doc, const std::filesystem::path& base_dir) {
+  if (!doc.has("timing")) return RobotTiming{};
+  const YAML::Node node = doc.node()["timing"];
+  auto from_file = [&](const std::string& key, const std::string& p) {
+    const auto path = resolve(base_dir, p);
+    if (!std::filesystem::exists(path)) doc.fail(key, "file '" + path.string() + "' does not exist");
+    const YamlReader f = YamlReader::load(path);
+    if (f.has("timing") && !f.has("robot")) return load_robot_timing(path);
+    if (f.has("robot")) return load_deploy_timing(path);
+    doc.fail(key, "'" + path.string() + "' is neither a timing file (timing:) nor a deploy file (robot:)");
+  };
+  if (node.IsScalar()) return from_file("timing", node.Scalar());
+  if (!node.IsMap()) doc.fail("timing", "expected a mapping of timing keys or a path to a timing or deploy file");
+  RobotTiming base;
+  YAML::Node keys = YAML::Clone(node);
+  for (const char* k : {"deploy", "file"}) {
+    if (!node[k]) continue;
+    if (!node[k].IsScalar()) doc.fail(std::string("timing.") + k, "expected a path");
+    base = from_file(std::string("timing.") + k, node[k].Scalar());
+    keys.remove(k);
+  }
+  return read_robot_timing(YamlReader(keys, doc.file(), "timing"), base);
+}
+
 }  // namespace
 
 const char* scan_mode_name(sim::ScanMode mode) {
@@ -77,7 +105,7 @@ Scenario parse_scenario(const std::string& text, const std::string& name, const 
   const YamlReader doc = YamlReader::parse(text, name);
   if (doc.node().IsNull()) throw InputError(name, "empty scenario (expected phantom, operator, mode, duration_s, seed, start)");
   doc.reject_unknown({"name", "phantom", "operator", "mode", "duration_s", "seed", "start", "controller", "params",
-                      "load", "stiffness_scale", "stiffness_n_per_m", "stroke_start_s"});
+                      "load", "stiffness_scale", "stiffness_n_per_m", "stroke_start_s", "timing"});
   Scenario s;
   s.name = doc.string_or("name", std::filesystem::path(name).stem().string());
 
@@ -122,6 +150,7 @@ Scenario parse_scenario(const std::string& text, const std::string& name, const 
       doc.fail("controller.period_s", "must be a whole multiple of the 1 ms physics step");
   }
 
+  s.world.timing = read_timing(doc, base_dir);
   s.params = read_params(doc, base_dir);
   s.load_from_truth = doc.choice_or("load", "truth", {"truth", "params"}) == "truth";
   return s;

@@ -16,6 +16,9 @@
 //   load: truth                  # truth: the simulator's true load and sensor bias | params
 //   stiffness_scale: 1.0         # optional: a stiffer or softer variant of the phantom
 //   stiffness_n_per_m: 0         # optional: > 0 replaces the phantom's k_0
+//   timing: {lookahead_s: 0.06}  # optional: the robot's timing (core/config/robot_timing_file.hpp),
+//   #timing: {deploy: ../deploy/loopback.yaml}  or {file: timing.yaml, jitter_s: 0.002}, or a path
+//   #  (default: the shipped deploy file's: lookahead 0.1 s, 8 ms monitor frames, 1 kHz F/T)
 //
 // Relative paths are relative to the scenario file. Every key is validated and
 // unknown keys are rejected: a malformed scenario is an InputError naming the

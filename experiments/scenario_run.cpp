@@ -27,6 +27,7 @@ class TruthSink final : public TickSink {
     trace_.push(in.t, out.external_SS.force.z(), out.desired_force_n, truth.normal_force_n, truth.contact_fraction,
                 angle, out.safety == SafetyReason::kOk);
     trace_.push_position(in.tcp_RB.p.x(), in.tcp_RB.p.y(), in.tcp_RB.p.z());
+    trace_.gap_m.push_back(world_.tip_gap_m());
     if (writer_) {
       const sim::SurfacePoint s = world_.surface_under_tool();
       auto& x = writer_->extra();

@@ -19,30 +19,64 @@ double run_cost(const RunOutcome& run, const TuningCostWeights& w) {
   }
   const double rms = count > 0 ? std::sqrt(sq / static_cast<double>(count)) : 0.0;
   const double fd = tr.size() > 0 ? std::abs(tr.f_d_n[0]) : 0.0;
-  const double overshoot = std::max(0.0, s.peak_force_n - fd);
+  const double overshoot = std::max(0.0, s.first_contact_peak_n - fd);
   const double settling = std::isnan(s.settling_time_s) ? s.sim_time_s : s.settling_time_s;
   return rms + w.overshoot * overshoot + w.settling * settling + w.stop * static_cast<double>(s.safety_stops);
 }
 
-identification::GainEvaluation evaluate_gains(const ForceGains& gains, const std::vector<Scenario>& scenarios,
-                                              const std::vector<std::uint64_t>& seeds, int threads,
-                                              const TuningCostWeights& w, double duration_s) {
+namespace {
+std::vector<RunOutcome> run_all(const ForceGains& gains, const std::vector<ConditionedScenario>& variants,
+                                const std::vector<std::uint64_t>& seeds, int threads) {
   std::vector<RunJob> jobs;
-  for (const auto& sc : scenarios)
+  for (const auto& v : variants)
     for (const auto seed : seeds) {
-      RunJob job{sc, true, gains};
+      RunJob job{v.scenario, true, gains};
       job.scenario.world.seed = seed;
-      if (duration_s > 0.0) job.scenario.duration_s = duration_s;
       jobs.push_back(std::move(job));
     }
-  const std::vector<RunOutcome> runs = run_jobs(jobs, threads);
+  return run_jobs(jobs, threads);
+}
+}  // namespace
+
+identification::GainEvaluation evaluate_gains(const ForceGains& gains, const std::vector<ConditionedScenario>& variants,
+                                              const std::vector<std::uint64_t>& seeds, int threads,
+                                              const TuningCostWeights& w) {
+  const std::vector<RunOutcome> runs = run_all(gains, variants, seeds, threads);
   identification::GainEvaluation e;
+  double worst = 0.0, sum = 0.0;
   for (const auto& r : runs) {
-    e.cost += run_cost(r, w);
-    e.peak_force_n = std::max(e.peak_force_n, r.summary.peak_force_n);
+    const double j = run_cost(r, w);
+    worst = std::max(worst, j);
+    sum += j;
+    e.peak_force_n = std::max(e.peak_force_n, r.summary.first_contact_peak_n);
   }
-  e.cost /= static_cast<double>(std::max<std::size_t>(1, runs.size()));
+  e.cost = worst + sum / static_cast<double>(std::max<std::size_t>(1, runs.size()));
   return e;
+}
+
+bool run_is_stable(const RunSummary& s) {
+  return s.safety_stops == 0 && !std::isnan(s.settling_time_s) && s.steady_rms_error_n < 1.0;
+}
+
+double stability_boundary(const ForceGains& gains, const std::vector<ConditionedScenario>& variants,
+                          const std::vector<std::uint64_t>& seeds, double lo, double hi, int steps, int threads) {
+  auto stable_at = [&](double lookahead) {
+    std::vector<ConditionedScenario> at = variants;
+    for (auto& v : at) {
+      v.scenario.world.timing.lookahead_s = lookahead;
+      v.lookahead_s = lookahead;
+    }
+    for (const auto& r : run_all(gains, at, seeds, threads))
+      if (!run_is_stable(r.summary)) return false;
+    return true;
+  };
+  if (!stable_at(lo)) return lo;
+  if (stable_at(hi)) return hi;
+  for (int i = 0; i < steps; ++i) {
+    const double mid = std::sqrt(lo * hi);
+    (stable_at(mid) ? lo : hi) = mid;
+  }
+  return lo;
 }
 
 }  // namespace hrcscan::experiments

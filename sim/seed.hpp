@@ -16,6 +16,6 @@ constexpr std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
 }
 
 /// The streams used by sim::World.
-enum SeedStream : std::uint64_t { kPhantomPose = 1, kSensorNoise = 2, kOperator = 3, kSight = 4 };
+enum SeedStream : std::uint64_t { kPhantomPose = 1, kSensorNoise = 2, kOperator = 3, kSight = 4, kTiming = 5 };
 
 }  // namespace hrcscan::sim

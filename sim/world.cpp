@@ -35,7 +35,12 @@ World::World(const WorldConfig& config) : config_(config) {
   steps_per_tick_ = std::lround(ratio);
   if (config.physics_dt_s <= 0.0 || steps_per_tick_ < 1 || std::abs(ratio - steps_per_tick_) > 1e-6)
     throw InputError("world config", "control_period_s must be a whole multiple of physics_dt_s");
-  steps_per_ft_sample_ = std::max<long>(1, std::lround(config.ft_period_s / config.physics_dt_s));
+  steps_per_ft_sample_ = std::max<long>(1, std::lround(config.timing.ft_period_s / config.physics_dt_s));
+  const RobotTiming& timing = config.timing;
+  if (!(timing.lookahead_s > 0.0) || !(timing.monitor_period_s > 0.0) || !(timing.monitor_age_s >= 0.0) ||
+      !(timing.jitter_s >= 0.0) || !std::isfinite(timing.lookahead_s + timing.monitor_period_s +
+                                                  timing.monitor_age_s + timing.jitter_s))
+    throw InputError("world config", "timing: lookahead and monitor period must be > 0, age and jitter >= 0");
 
   const auto urdf = urdf_path(config);
   ArmModel model = load_arm_model(urdf, config.tcp_link, config.ft_joint);
@@ -73,7 +78,9 @@ World::World(const WorldConfig& config) : config_(config) {
     throw InputError("world config", "start pose not reachable (start_height_m / start_x_m / start_y_m)");
   for (int i = 0; i < 6; ++i) start_q_[i] = ik_out_[i];
   physics_->reset(start_q_);
-  q_from_ = q_to_ = start_q_;
+  jitter_rng_.seed(derive_seed(config.seed, kTiming));
+  tt_ = std::make_unique<TtPlayback>(timing.lookahead_s, config.control_period_s, start_q_, -config.settle_s);
+  monitor_ = std::make_unique<MonitorFrames>(timing.monitor_period_s, timing.monitor_age_s, config.physics_dt_s);
 
   // Settle at the start pose, then start the clock at 0 with one tick's mean ready.
   const long settle = std::max<long>(steps_per_tick_, std::lround(config.settle_s / config.physics_dt_s));
@@ -83,25 +90,26 @@ World::World(const WorldConfig& config) : config_(config) {
   }
   finish_window();
   steps_ = 0;
-  segment_start_ = 0;
+  tt_ = std::make_unique<TtPlayback>(timing.lookahead_s, config.control_period_s, start_q_, 0.0);
+  monitor_->reset(0.0, physics_->q());
 }
 
 World::~World() = default;
 
 void World::step_physics() {
-  const long into = steps_ + 1 - segment_start_;
-  const double alpha = std::min(1.0, static_cast<double>(into) / static_cast<double>(steps_per_tick_));
-  const JointVector dq = q_to_ - q_from_;
-  const JointVector q_d = q_from_ + alpha * dq;
-  const JointVector qd_d = alpha < 1.0 ? JointVector(dq / config_.control_period_s) : JointVector::Zero();
-  physics_->set_motor_targets(q_d, qd_d);
+  // The set-point at the end of this step, as the EC plays its TT buffer.
+  tt_->setpoint(static_cast<double>(steps_ + 1) * config_.physics_dt_s, q_d_, qd_d_);
+  physics_->set_motor_targets(q_d_, qd_d_);
   physics_->step();
   ++steps_;
+  monitor_->record(now(), physics_->q());
 
   if (steps_ % steps_per_ft_sample_ == 0) {
     const Wrench w = sensor_->sample(physics_->sensor_wrench_SS());
     ft_sum_.force += w.force;
     ft_sum_.torque += w.torque;
+    ft_min_ = ft_count_ == 0 ? w.force : Vec3(ft_min_.cwiseMin(w.force));
+    ft_max_ = ft_count_ == 0 ? w.force : Vec3(ft_max_.cwiseMax(w.force));
     ++ft_count_;
   }
   const ContactState c = physics_->contact();
@@ -125,6 +133,8 @@ void World::finish_window() {
   if (ft_count_ > 0) {
     ft_mean_.force = ft_sum_.force / static_cast<double>(ft_count_);
     ft_mean_.torque = ft_sum_.torque / static_cast<double>(ft_count_);
+    ft_mean_min_ = ft_min_;
+    ft_mean_max_ = ft_max_;
   }
   if (truth_steps_ > 0) {
     const double n = static_cast<double>(truth_steps_);
@@ -153,19 +163,20 @@ void World::sleep_until(double t_s) {
 }
 
 bool World::read_state(RobotState& state) {
-  state.stamp_s = now();
-  state.q = physics_->q();
+  double stamp = 0.0;
+  if (!monitor_->latest(now(), stamp, state.q)) {
+    error_ = "no monitor frame has arrived yet";
+    return false;
+  }
+  state.stamp_s = stamp;
   for (int i = 0; i < 6; ++i) ik_seed_[i] = state.q[i];
   state.tcp_RB = chain_->fk(ik_seed_);
   return true;
 }
 
 bool World::send_target(const Pose& tcp_RB) {
-  // Continue from where the interpolation is now.
-  const long into = steps_ - segment_start_;
-  const double alpha = std::min(1.0, static_cast<double>(into) / static_cast<double>(steps_per_tick_));
-  const JointVector q_now = q_from_ + alpha * (q_to_ - q_from_);
-  for (int i = 0; i < 6; ++i) ik_seed_[i] = q_to_[i];
+  const JointVector& seed = tt_->last_target();
+  for (int i = 0; i < 6; ++i) ik_seed_[i] = seed[i];
   if (!chain_->ik(tcp_RB, ik_seed_, ik_out_)) {
     const Pose reached = chain_->fk(ik_out_);
     const double dp = (reached.p - tcp_RB.p).norm();
@@ -176,21 +187,28 @@ bool World::send_target(const Pose& tcp_RB) {
       return false;
     }
   }
-  q_from_ = q_now;
-  for (int i = 0; i < 6; ++i) q_to_[i] = ik_out_[i];
-  segment_start_ = steps_;
+  double arrival = now();
+  if (config_.timing.jitter_s > 0.0)
+    arrival += std::uniform_real_distribution<double>(0.0, config_.timing.jitter_s)(jitter_rng_);
+  JointVector q;
+  for (int i = 0; i < 6; ++i) q[i] = ik_out_[i];
+  tt_->push(arrival, q);
   error_.clear();
   return true;
 }
 
-void World::hold() {
-  q_from_ = q_to_ = physics_->q();
-  segment_start_ = steps_;
+void World::hold() { tt_->clear(now()); }
+
+bool World::brake() {
+  tt_->clear(now());
+  return true;
 }
 
 bool World::read(FtSample& sample) {
   sample.stamp_s = now();
   sample.wrench_SS = ft_mean_;
+  sample.force_min_SS = ft_mean_min_;
+  sample.force_max_SS = ft_mean_max_;
   return true;
 }
 

@@ -2,8 +2,10 @@
 // sim::World: the simulated robot, F/T sensor, haptic master and clock, so the
 // core Session runs over it unchanged. Its clock advances the physics: each
 // sleep_until steps Bullet at physics_dt_s, the joint motors tracking the IK of
-// the last target interpolated over the control period (the robot's inner
-// position loop), the F/T sensor sampled at 1 kHz and averaged over the tick.
+// the targets as an Elite EC plays its TT buffer at the configured lookahead
+// (sim/tt_playback.hpp; the robot's inner position loop), the measured joints
+// read in monitor frames (sim/monitor_frames.hpp), the F/T sensor sampled at its
+// record rate and averaged over the tick (WorldConfig::timing).
 // The ground truth (true contact force, skin normal, tool-to-normal angle) is
 // there for the metrics.
 //
@@ -17,6 +19,7 @@
 //   world.last_tick_truth(), world.tool_normal_angle_rad() ...   // for the metrics
 
 #include <memory>
+#include <random>
 #include <string>
 
 #include "core/control/hybrid_controller.hpp"
@@ -26,8 +29,10 @@
 #include "sim/arm_model.hpp"
 #include "sim/arm_physics.hpp"
 #include "sim/ft_sensor_model.hpp"
+#include "sim/monitor_frames.hpp"
 #include "sim/operator_model.hpp"
 #include "sim/phantom.hpp"
+#include "sim/tt_playback.hpp"
 #include "sim/world_config.hpp"
 
 namespace hrcscan::sim {
@@ -50,12 +55,18 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  // RobotInterface: TCP pose from the joint positions through the URDF's FK.
+  // RobotInterface: TCP pose through the URDF's FK of the joints of the newest
+  // monitor frame that has arrived; stamped when it arrived.
   bool read_state(RobotState& state) override;
-  /// IK of the target (seeded by the previous solution); the joints reach it at
-  /// the end of the coming control period. False if the IK does not converge.
+  /// IK of the target (seeded by the previous one) into the TT buffer: the joints
+  /// reach it at max(now + jitter + lookahead, previous due + period). False if
+  /// the IK does not converge.
   bool send_target(const Pose& tcp_RB) override;
+  /// Empties the TT buffer: the set-point stops where it is (EC's stop).
   void hold() override;
+  /// Empties the TT buffer too (the EC's tt_clear_servo_joint_buf): targets sent
+  /// from now on play as usual.
+  bool brake() override;
   // ForceTorqueSensor: the mean of the 1 kHz samples over the last tick, SS.
   bool read(FtSample& sample) override;
   // HapticDevice: the simulated operator's stylus.
@@ -109,15 +120,18 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
   long steps_per_tick_ = 20;
   long steps_per_ft_sample_ = 1;
   JointVector start_q_ = JointVector::Zero();
-  // Motor target interpolation over one control period.
-  JointVector q_from_ = JointVector::Zero();
-  JointVector q_to_ = JointVector::Zero();
-  long segment_start_ = 0;
+  // The robot's timing: targets through the TT buffer, joints read in monitor frames.
+  std::unique_ptr<TtPlayback> tt_;
+  std::unique_ptr<MonitorFrames> monitor_;
+  std::mt19937_64 jitter_rng_;
+  JointVector q_d_ = JointVector::Zero(), qd_d_ = JointVector::Zero();
   Eigen::VectorXd ik_seed_, ik_out_;
   // Window accumulators (one clock advance).
   Wrench ft_sum_;
+  Vec3 ft_min_ = Vec3::Zero(), ft_max_ = Vec3::Zero();
   long ft_count_ = 0;
   Wrench ft_mean_;
+  Vec3 ft_mean_min_ = Vec3::Zero(), ft_mean_max_ = Vec3::Zero();
   double truth_fn_sum_ = 0.0, truth_ft_sum_ = 0.0;
   long truth_contact_steps_ = 0;
   long truth_steps_ = 0;

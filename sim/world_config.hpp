@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/control/controller_config.hpp"
+#include "core/robot/robot_timing.hpp"
 #include "sim/ft_sensor_model.hpp"
 #include "sim/operator_model.hpp"
 #include "sim/operator_profile.hpp"
@@ -37,9 +38,12 @@ struct WorldConfig {
   double start_x_m = std::numeric_limits<double>::quiet_NaN();
   double start_y_m = std::numeric_limits<double>::quiet_NaN();
   double physics_dt_s = 0.001;      ///< the physics step
-  /// The F/T sensor's sample period (the paper's 1 kHz); rounded to a whole
-  /// number of physics steps (at least one).
-  double ft_period_s = 0.001;
+  /// The robot's timing (core/robot/robot_timing.hpp): the TT lookahead the arm
+  /// plays its targets at, the monitor frames the measured joints come in, the
+  /// F/T record period (rounded to a whole number of physics steps, at least
+  /// one) and the targets' arrival jitter. Defaults: the shipped deploy file
+  /// (data/deploy/loopback.yaml: lookahead 0.1 s, 8 ms frames, 1 kHz F/T).
+  RobotTiming timing;
   double control_period_s = 0.02;   ///< the controller's tick; a multiple of physics_dt_s
   double stroke_start_s = 2.0;      ///< the operator starts stroking at this time
   double settle_s = 0.3;            ///< physics run at the start pose before time 0

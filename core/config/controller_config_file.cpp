@@ -59,9 +59,23 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
   }
   if (auto f = doc.optional_child("ft_filter")) c.ft_filter = read_ft_filter(*f, c.ft_filter);
   if (auto f = doc.optional_child("force")) {
-    f->reject_unknown({"desired_force_n", "integral_limit_ns"});
+    f->reject_unknown({"desired_force_n", "integral_limit_ns", "max_approach_speed_m_s", "max_retract_speed_m_s",
+                        "contact_on_n", "contact_off_n", "stiffness_estimation"});
     c.force.desired_force_n = f->number_or("desired_force_n", c.force.desired_force_n, -100.0, 100.0);
     c.force.integral_limit_ns = f->number_or("integral_limit_ns", c.force.integral_limit_ns, 0.0, 1e6);
+    c.force.max_approach_speed_m_s = f->number_or("max_approach_speed_m_s", c.force.max_approach_speed_m_s, 0.0, 1.0);
+    c.force.max_retract_speed_m_s = f->number_or("max_retract_speed_m_s", c.force.max_retract_speed_m_s, 0.0, 1.0);
+    c.force.contact_on_n = f->number_or("contact_on_n", c.force.contact_on_n, 0.0, 100.0);
+    c.force.contact_off_n = f->number_or("contact_off_n", c.force.contact_off_n, 0.0, c.force.contact_on_n);
+    if (auto e = f->optional_child("stiffness_estimation")) {
+      auto& k = c.force.stiffness_estimation;
+      e->reject_unknown({"forgetting", "min_step_m", "initial_n_per_m", "min_n_per_m", "max_n_per_m"});
+      k.forgetting = e->number_or("forgetting", k.forgetting, 0.5, 1.0);
+      k.min_step_m = e->number_or("min_step_m", k.min_step_m, 0.0, 0.01);
+      k.min_n_per_m = e->number_or("min_n_per_m", k.min_n_per_m, 1.0, 1e7);
+      k.max_n_per_m = e->number_or("max_n_per_m", k.max_n_per_m, k.min_n_per_m, 1e7);
+      k.initial_n_per_m = e->number_or("initial_n_per_m", k.initial_n_per_m, k.min_n_per_m, k.max_n_per_m);
+    }
   }
   if (auto a = doc.optional_child("xy_admittance")) {
     a->reject_unknown({"mass_kg", "damping_ns_per_m", "stiffness_n_per_m", "max_offset_m"});

@@ -28,6 +28,8 @@ void merge(const YamlReader& doc, Parameters& p) {
     p.gains.ki = g->number_or("ki", p.gains.ki, -1e3, 1e3);
     p.gains.kd = g->number_or("kd", p.gains.kd, -1e3, 1e3);
     p.gains.damping_ns_per_m = g->number_or("damping_ns_per_m", p.gains.damping_ns_per_m, 1e-6, 1e7);
+    p.gains.reference_stiffness_n_per_m =
+        g->number_or("reference_stiffness_n_per_m", p.gains.reference_stiffness_n_per_m, 0.0, 1e7);
   }
 }
 
@@ -72,6 +74,8 @@ std::string parameters_yaml(const Parameters& p, bool load, bool friction, bool 
       << "  ki: " << format_double(p.gains.ki) << "\n"
       << "  kd: " << format_double(p.gains.kd) << "\n"
       << "  damping_ns_per_m: " << format_double(p.gains.damping_ns_per_m) << "\n";
+  if (gains && p.gains.reference_stiffness_n_per_m > 0.0)
+    o << "  reference_stiffness_n_per_m: " << format_double(p.gains.reference_stiffness_n_per_m) << "\n";
   return o.str();
 }
 
@@ -92,6 +96,8 @@ nlohmann::json parameters_json(const Parameters& p, bool load, bool friction, bo
                   {"ki", p.gains.ki},
                   {"kd", p.gains.kd},
                   {"damping_ns_per_m", p.gains.damping_ns_per_m}};
+  if (gains && p.gains.reference_stiffness_n_per_m > 0.0)
+    j["gains"]["reference_stiffness_n_per_m"] = p.gains.reference_stiffness_n_per_m;
   return j;
 }
 

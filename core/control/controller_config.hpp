@@ -37,10 +37,42 @@ struct FtFilterConfig {
   int window = 10;  ///< moving-mean window, ticks
 };
 
+/// The online estimate of the surface stiffness k_e that schedules b (not in the
+/// paper: its "variable stiffness" taken one step further). Used when the gains
+/// name a reference stiffness (ForceGains::reference_stiffness_n_per_m > 0).
+struct StiffnessEstimationConfig {
+  /// Forgetting factor of the recursive least squares, per accepted sample:
+  /// the estimate remembers roughly 1/(1 − λ) samples of motion.
+  double forgetting = 0.95;
+  /// A tick whose tool motion along its Z is below this (m) is not a sample:
+  /// force and position noise would dominate it.
+  double min_step_m = 2e-5;
+  /// The estimate before any sample, and the range it is held to (N/m). Starting
+  /// at the stiff end makes the first contact the slow, stable one.
+  double initial_n_per_m = 3000.0;
+  double min_n_per_m = 300.0;
+  double max_n_per_m = 3000.0;
+};
+
 struct ForceControlConfig {
   double desired_force_n = -5.0;  ///< f_d (negative: pressing), the paper: −5 N
   /// Optional anti-windup: |∫Δf dt| is clamped to this (N·s). <= 0 disables (the paper's law).
   double integral_limit_ns = 0.0;
+  /// The guarded approach (a departure from Eq. 37, whose free-space approach
+  /// ẋ_c = (k_p|f_d| + k_i|f_d|t)/b is unbounded — 0.36 m/s at once with gains
+  /// tuned for a stiff contact — or, with a large b, crawls): out of contact the
+  /// tool moves towards the surface at exactly this speed (m/s) and ∫Δf is not
+  /// charged; in contact ẋ_c of Eq. (37) is held to [−max_retract, +max_approach]
+  /// and ∫Δf is not charged further while held at a limit (conditional
+  /// integration). 0: the paper's law, unlimited.
+  double max_approach_speed_m_s = 0.02;
+  /// Contact (for the approach) is entered when the force along f_d exceeds this (N) ...
+  double contact_on_n = 1.0;
+  /// ... and left when it falls below this (N): then the guarded approach resumes.
+  double contact_off_n = 0.5;
+  /// |ẋ_c| away from the surface is limited to this (m/s) in contact; 0: no limit.
+  double max_retract_speed_m_s = 0.05;
+  StiffnessEstimationConfig stiffness_estimation;
 };
 
 /// Classical admittance on X/Y of RE, Eq. (40): m·ë + b·ė + k·e = F'_e.

@@ -51,8 +51,13 @@ struct ControllerOutput {
   Wrench external_SS;       ///< compensated external wrench F_e (gravity, bias, friction removed, filtered)
   double desired_force_n = 0.0;  ///< f_d
   double stiffness_kv = 0.0;     ///< k_v of Eq. (35) (0 while e = 0)
+  /// The estimated surface stiffness along the tool axis (N/m; StiffnessEstimator).
+  double stiffness_estimate_n_per_m = 0.0;
   SafetyReason safety = SafetyReason::kOk;
   bool in_contact = false;
+  /// The guarded approach touched this tick: the robot should discard its queued
+  /// targets (RobotInterface::brake); this target continues from the measured pose.
+  bool brake = false;
 };
 
 }  // namespace hrcscan

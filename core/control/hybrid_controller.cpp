@@ -14,6 +14,7 @@ HybridController::HybridController(const ControllerConfig& config, const Paramet
       admittance_xy_(config.xy_admittance),
       orientation_(config.orientation),
       inertia_(config.inertia, params.load, config.period_s),
+      stiffness_(config.force.stiffness_estimation),
       safety_(config.safety) {
   last_.desired_force_n = config.force.desired_force_n;
 }
@@ -33,12 +34,14 @@ void HybridController::reset() noexcept {
   orientation_.reset();
   e_xy_previous_.setZero();
   inertia_.reset();
+  stiffness_.reset();
 }
 
 ControllerOutput HybridController::hold_output() const noexcept {
   ControllerOutput out = last_;
   out.cmd_RB = safety_.hold_pose();
   out.safety = safety_.reason();
+  out.brake = false;
   return out;
 }
 
@@ -94,7 +97,7 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
     return hold_output();
   }
 
-  const Pose base = config_.target_base == TargetBase::kCurrentPose ? in.tcp_RB : base_RB_;
+  Pose base = config_.target_base == TargetBase::kCurrentPose ? in.tcp_RB : base_RB_;
   const Mat3 R_RB_RE = base.q.normalized().toRotationMatrix();
   teleop_.update(in.haptic, base.q);
   // V_tar is taken in SS as measured and the turn applied to the base (Eq. 48):
@@ -111,7 +114,20 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   if (config_.mode == ControlMode::kHybrid) {
     // Eq. (40): ΔX_RE = (R_RE_TB·S·ΔX_TB + e)·λ' + ẋ_c·Δt·λ   (e enters as its change this tick)
     const Eigen::Vector2d e_xy = admittance_xy_.step(F_e.head<2>(), dt);
-    const double xdot_c = admittance_z_.step(F_e.z(), dt);
+    // The surface stiffness along the tool axis from the measured motion and the
+    // compensated (unfiltered) force, scheduling b (ForceGains::reference_stiffness_n_per_m).
+    const double pressing = admittance_z_.desired_force() < 0.0 ? -compensated.force.z() : compensated.force.z();
+    const double s_tool = (R_RB_SS.col(2)).dot(in.tcp_RB.p);
+    admittance_z_.schedule(stiffness_.update(pressing, s_tool, admittance_z_.in_contact()));
+    out.stiffness_estimate_n_per_m = stiffness_.estimate();
+    const double xdot_c = admittance_z_.step(F_e.z(), dt, compensated.force.z());
+    if (admittance_z_.touched()) {
+      // First touch from the guarded approach: the robot discards its queued
+      // approach (Session → RobotInterface::brake) and this target continues from
+      // where the arm is, not from the approach it will not finish.
+      out.brake = true;
+      base.p = in.tcp_RB.p;
+    }
     const Vec3 tele_RE = teleop_.delta_RE();
     Vec3 dX_RE;
     dX_RE.x() = tele_RE.x() + (e_xy.x() - e_xy_previous_.x());
@@ -129,7 +145,9 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
     target.q = teleop_.engaged() ? teleop_.orientation_RB() : base.q.normalized();
   }
 
-  if (const SafetyReason r = safety_.check_target(target, last_.cmd_RB); r != SafetyReason::kOk) {
+  // After a brake the arm is where it was measured, not at the last command.
+  if (const SafetyReason r = safety_.check_target(target, out.brake ? in.tcp_RB : last_.cmd_RB);
+      r != SafetyReason::kOk) {
     safety_.latch(r, in.tcp_RB);
     last_ = out;  // its cmd_RB is never sent: hold_output() sends the hold pose
     return hold_output();

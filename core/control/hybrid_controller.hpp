@@ -18,6 +18,7 @@
 #include "core/control/orientation_adjustment.hpp"
 #include "core/control/parameters.hpp"
 #include "core/control/safety_supervisor.hpp"
+#include "core/control/stiffness_estimator.hpp"
 #include "core/control/teleoperation.hpp"
 #include "core/control/variable_stiffness_admittance.hpp"
 
@@ -57,6 +58,7 @@ class HybridController {
   ClassicalAdmittance2 admittance_xy_;
   OrientationAdjuster orientation_;
   InertiaCompensator inertia_;
+  StiffnessEstimator stiffness_;
   SafetySupervisor safety_;
 
   bool started_ = false;

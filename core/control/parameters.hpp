@@ -34,6 +34,10 @@ struct ForceGains {
   double ki = 0.1;
   double kd = 0.3;
   double damping_ns_per_m = 100.0;  ///< b (N·s/m)
+  /// > 0: b is scheduled on the estimated surface stiffness k̂_e,
+  /// b(k̂_e) = b·k̂_e / reference — the contact loop gain k_e·(k_p + 1)/b then stays
+  /// that of the reference surface on every surface (not in the paper). 0: b fixed.
+  double reference_stiffness_n_per_m = 0.0;
 };
 
 struct Parameters {

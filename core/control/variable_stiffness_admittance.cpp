@@ -2,31 +2,61 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace hrcscan {
+namespace {
+constexpr double kUnlimited = std::numeric_limits<double>::infinity();
+}  // namespace
 
 VariableStiffnessAdmittance::VariableStiffnessAdmittance(const ForceGains& gains,
                                                          const ForceControlConfig& config) noexcept
-    : gains_(gains), config_(config) {}
+    : gains_(gains), damping_(gains.damping_ns_per_m), config_(config) {}
+
+void VariableStiffnessAdmittance::schedule(double k_hat) noexcept {
+  if (gains_.reference_stiffness_n_per_m > 0.0 && k_hat > 0.0 && std::isfinite(k_hat))
+    damping_ = gains_.damping_ns_per_m * k_hat / gains_.reference_stiffness_n_per_m;
+}
 
 void VariableStiffnessAdmittance::reset() noexcept {
   primed_ = false;
   integral_ = df_prev_ = velocity_ = e_ = kv_ = 0.0;
+  limited_ = in_contact_ = touched_ = false;
 }
 
-double VariableStiffnessAdmittance::step(double f_e, double dt) noexcept {
+double VariableStiffnessAdmittance::step(double f_e, double dt, double contact_f_e) noexcept {
   const double f_d = config_.desired_force_n;
   // Eq. (33): Δf = f_e − f_d
   const double df = f_e - f_d;
   const double ddf = primed_ ? (df - df_prev_) / dt : 0.0;
   const double pid = gains_.kp * df + gains_.ki * integral_ + gains_.kd * ddf;
   // Eq. (37): ẋ_c = ((k_p + 1)Δf + k_i∫Δf + k_dΔḟ + f_d) / b
-  velocity_ = (df + pid + f_d) / gains_.damping_ns_per_m;
+  const double law = (df + pid + f_d) / damping_;
+  // The guarded approach and the speed limits (departures from Eq. 37, see
+  // ForceControlConfig): contact by the force along f_d, with hysteresis.
+  const double f_contact = std::isnan(contact_f_e) ? f_e : contact_f_e;
+  const double pressing = f_d < 0.0 ? -f_contact : f_contact;
+  const bool was_in_contact = in_contact_;
+  in_contact_ = in_contact_ ? pressing > config_.contact_off_n : pressing > config_.contact_on_n;
+  touched_ = in_contact_ && !was_in_contact && config_.max_approach_speed_m_s > 0.0;
+  const double up = config_.max_approach_speed_m_s > 0.0 ? config_.max_approach_speed_m_s : kUnlimited;
+  const double down = config_.max_retract_speed_m_s > 0.0 ? config_.max_retract_speed_m_s : kUnlimited;
+  bool charge = true;
+  if (!in_contact_ && up < kUnlimited) {
+    velocity_ = up;  // out of contact: towards the surface at the approach speed
+    charge = false;
+  } else {
+    velocity_ = std::clamp(law, -down, up);
+    // Conditional integration: Δf > 0 drives ẋ_c up, so it is not integrated while
+    // ẋ_c is held at the upper limit (nor Δf < 0 at the lower one).
+    charge = !((law > up && df > 0.0) || (law < -down && df < 0.0));
+  }
+  limited_ = velocity_ != law;
   // Eq. (37): x_c(t) = x_c(t − 1) + ẋ_c Δt  (e = x_c − x_r, x_r fixed)
   e_ += velocity_ * dt;
   // Eq. (35): k_v = −(k_p Δf + k_i ∫Δf + k_d Δḟ) / e
   kv_ = std::abs(e_) > 1e-12 ? -pid / e_ : 0.0;
-  integral_ += df * dt;
+  if (charge) integral_ += df * dt;
   if (config_.integral_limit_ns > 0.0)
     integral_ = std::clamp(integral_, -config_.integral_limit_ns, config_.integral_limit_ns);
   df_prev_ = df;

@@ -3,7 +3,12 @@
 // a PID on the force error Δf = f_e − f_d sets the stiffness k_v online, and
 // the commanded velocity follows Eq. (37) (ERRATA):
 //   ẋ_c = ((k_p + 1)·Δf + k_i·∫Δf dt + k_d·Δḟ + f_d) / b,   x_c(t) = x_c(t−1) + ẋ_c·Δt.
-// Positive ẋ_c moves along +Z of RE, into the surface.
+// Positive ẋ_c moves along +Z of RE, into the surface. Departure (ForceControlConfig):
+// out of contact the tool approaches at max_approach_speed with ∫Δf frozen; in
+// contact ẋ_c is limited to [−max_retract_speed, +max_approach_speed] with
+// conditional integration while limited.
+
+#include <limits>
 
 #include "core/control/controller_config.hpp"
 #include "core/control/parameters.hpp"
@@ -17,9 +22,18 @@ class VariableStiffnessAdmittance {
   /// One step with the measured force f_e (N, along tool Z). Returns ẋ_c (m/s).
   /// ∫Δf is the left Riemann sum up to this tick (so at t = 0 the integral is 0),
   /// Δḟ the backward difference (0 on the first step).
-  double step(double f_e, double dt) noexcept;
+  /// `contact_f_e` (N, along tool Z; NaN: f_e) is the force the guarded approach
+  /// detects contact on — the unfiltered one, so the filter's lag does not add to
+  /// the command latency at first touch.
+  double step(double f_e, double dt, double contact_f_e = std::numeric_limits<double>::quiet_NaN()) noexcept;
+  /// Whether the last step entered contact from the guarded approach (first touch).
+  bool touched() const noexcept { return touched_; }
 
   double velocity() const noexcept { return velocity_; }
+  /// Whether the last ẋ_c was held at a speed limit.
+  bool limited() const noexcept { return limited_; }
+  /// Whether the force along f_d says contact (the guarded approach is over).
+  bool in_contact() const noexcept { return in_contact_; }
   /// e = x_c − x_r: the displacement commanded since the start (m).
   double displacement() const noexcept { return e_; }
   double integral() const noexcept { return integral_; }
@@ -28,10 +42,17 @@ class VariableStiffnessAdmittance {
   double stiffness() const noexcept { return kv_; }
   double desired_force() const noexcept { return config_.desired_force_n; }
 
+  /// Schedules b on the estimated surface stiffness (N/m): b·k̂_e/reference when
+  /// the gains name a reference stiffness, else b stays fixed.
+  void schedule(double stiffness_estimate_n_per_m) noexcept;
+  /// The b in use (N·s/m).
+  double damping() const noexcept { return damping_; }
+
   void reset() noexcept;
 
  private:
   ForceGains gains_;
+  double damping_;
   ForceControlConfig config_;
   bool primed_ = false;
   double integral_ = 0.0;
@@ -39,6 +60,9 @@ class VariableStiffnessAdmittance {
   double velocity_ = 0.0;
   double e_ = 0.0;
   double kv_ = 0.0;
+  bool limited_ = false;
+  bool in_contact_ = false;
+  bool touched_ = false;
 };
 
 }  // namespace hrcscan

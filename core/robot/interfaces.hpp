@@ -60,6 +60,11 @@ class RobotInterface : public virtual ErrorSource {
   virtual bool send_target(const Pose& tcp_RB) = 0;
   /// Stops motion and holds the current pose (a protective stop). Best effort.
   virtual void hold() = 0;
+  /// Discards the targets sent but not yet played (an Elite EC's TT buffer): the
+  /// arm stops where it is and goes on accepting targets. The controller asks for
+  /// it at first touch, so the approach queued behind the command latency does
+  /// not press on. Returns false where the robot cannot (then nothing happens).
+  virtual bool brake() { return false; }
 };
 
 /// A six-axis force/torque sensor.

@@ -50,9 +50,12 @@ bool Session::tick(double t_s) {
                        " (t = " + std::to_string(t_s) + " s)";
     }
     robot_.hold();
-  } else if (!robot_.send_target(out.cmd_RB)) {
-    fault("robot", robot_, t_s);
-    robot_.hold();
+  } else {
+    if (out.brake) robot_.brake();
+    if (!robot_.send_target(out.cmd_RB)) {
+      fault("robot", robot_, t_s);
+      robot_.hold();
+    }
   }
   last_input_ = in;
   have_input_ = true;

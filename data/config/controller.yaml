@@ -18,6 +18,20 @@ ft_filter:                   # applied after gravity/bias compensation
 force:                       # Eqs. (32)-(37)
   desired_force_n: -5.0      # f_d; negative = pressing (the paper: -5 N)
   integral_limit_ns: 0       # anti-windup |∫Δf dt| limit in N·s; 0 = off (the paper's law)
+  max_approach_speed_m_s: 0.02  # out of contact: towards the surface at this speed, ∫Δf frozen; in
+                             #   contact ẋ_c no faster into it, ∫Δf not charged while held. A
+                             #   departure from Eq. (37), whose approach (k_p|f_d| + k_i|f_d|t)/b is
+                             #   unbounded. 0 = the paper's law
+  contact_on_n: 1.0          # contact for the approach: force along f_d above this ...
+  contact_off_n: 0.5         # ... and lost below this (the approach resumes)
+  max_retract_speed_m_s: 0.05   # |ẋ_c| away from the surface; 0 = off
+  stiffness_estimation:      # k̂_e online (RLS on Δf = k_e·Δs along the tool axis); it schedules
+                             #   b = b_ref·k̂_e/k_ref when the gains name reference_stiffness_n_per_m
+    forgetting: 0.95         # per accepted sample (~20 samples of memory)
+    min_step_m: 0.00002      # a tick moving less is no sample
+    initial_n_per_m: 3000    # before any sample: the stiff end (slow, stable first contact)
+    min_n_per_m: 300         # the estimate is held to this range
+    max_n_per_m: 3000
 
 xy_admittance:               # Eq. (40): m ë + b ė + k e = F'_e on RE x/y
   mass_kg: 0

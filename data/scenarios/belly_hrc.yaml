@@ -33,5 +33,15 @@ controller:
   # (README, "The orientation loop".) Not in the paper, which gives neither.
   orientation: {gain: 0.2, max_step_deg: 2.0, filter: {type: lowpass, cutoff_hz: 5}}
   inertia_compensation: {enabled: true}
+  # The paper's law as written: its free-space approach (k_p|f_d| + k_i|f_d|t)/b
+  # charges the integral on the way down, which is where its initial overshoot
+  # comes from; the default guarded approach (0.02 m/s, integral frozen) is
+  # not the paper's.
+  force: {max_approach_speed_m_s: 0, max_retract_speed_m_s: 0}
+# The robot follows each target within one control tick (TT lookahead = the
+# 20 ms period): the timing the paper's figures imply and this reproduction
+# assumes. A real EC plays its buffer later (data/deploy: 0.1 s); see the
+# robust tuning in the README for what latency does to a gain set.
+timing: {lookahead_s: 0.02}
 params: ../params/paper.yaml
 load: truth

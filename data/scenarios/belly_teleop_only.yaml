@@ -27,3 +27,5 @@ controller:
   ft_filter: {type: lowpass, cutoff_hz: 0.5}
 params: ../params/paper.yaml
 load: truth
+# As the HRC scenario: the robot follows each target within one tick.
+timing: {lookahead_s: 0.02}

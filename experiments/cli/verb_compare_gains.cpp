@@ -1,4 +1,5 @@
-// hrcscan compare-gains: gain sets side by side on the same runs (seeds and stiff variants).
+// hrcscan compare-gains: gain sets side by side on the same runs (seeds, stiffness
+// variants, start heights), one column per command latency.
 
 #include <iostream>
 
@@ -16,7 +17,13 @@ class CompareGainsVerb final : public Verb {
     app.add_option("--gains", gains_, "parameters YAMLs whose gains are compared, comma-separated")
         ->required()->delimiter(',')->check(CLI::ExistingFile);
     app.add_option("--seeds", seeds_, "seeds, comma-separated")->delimiter(',');
-    app.add_option("--stiff", stiff_, "also run each phantom with this stiffness (N/m; 0: no)");
+    app.add_option("--stiff", stiff_,
+                   "phantom stiffnesses to run, N/m, comma-separated; 0 = the phantom's own (default 0,3000)");
+    app.add_option("--latency", latency_, "TT lookaheads, s, comma-separated: one column each (default: the scenario's)");
+    app.add_option("--heights", heights_, "start heights above the skin, m, comma-separated (default: the scenario's)");
+    app.add_option("--duration", duration_,
+                   "simulated seconds after the expected first contact (default: the scenario's duration)")
+        ->check(CLI::Range(5.0, 3600.0));
     app.add_option("-j,--jobs", jobs_, "parallel runs (default: all cores)");
   }
   int run() override {
@@ -26,7 +33,12 @@ class CompareGainsVerb final : public Verb {
     for (const auto& g : gains_)
       sets.push_back({std::filesystem::path(g).stem().string(), load_parameters(g).gains});
     std::vector<std::uint64_t> seeds(seeds_.begin(), seeds_.end());
-    const auto rows = experiments::compare_gains(sets, scenarios, seeds, stiff_, jobs_);
+    experiments::RunConditions c;
+    c.stiffness_n_per_m = experiments::parse_number_list(stiff_, "--stiff");
+    if (!latency_.empty()) c.lookahead_s = experiments::parse_number_list(latency_, "--latency");
+    if (!heights_.empty()) c.start_height_m = experiments::parse_number_list(heights_, "--heights");
+    c.duration_after_contact_s = duration_;
+    const auto rows = experiments::compare_gains(sets, scenarios, seeds, c, jobs_);
     std::cout << experiments::gain_comparison_table(sets, rows) << std::flush;
     return 0;
   }
@@ -34,7 +46,8 @@ class CompareGainsVerb final : public Verb {
  private:
   std::vector<std::string> scenarios_, gains_;
   std::vector<unsigned long> seeds_ = {1001, 1002, 1003};
-  double stiff_ = 3000.0;
+  std::string stiff_ = "0,3000", latency_, heights_;
+  double duration_ = 0.0;
   int jobs_ = 0;
 };
 

@@ -1,4 +1,6 @@
-// hrcscan tune: NLopt over kp, ki, kd, b on simulated scans -> gains.yaml and a convergence plot.
+// hrcscan tune: NLopt over kp, ki, kd, b on simulated scans under a set of
+// conditions (command latency, stiffness, start height, seeds) -> gains.yaml with
+// the range it was validated for, its stability boundary and a convergence plot.
 
 #include <cmath>
 #include <cstdio>
@@ -6,12 +8,15 @@
 #include <nlohmann/json.hpp>
 
 #include "core/config/parameters_file.hpp"
+#include "core/config/robot_timing_file.hpp"
+#include "core/io/csv_table.hpp"
 #include "core/io/atomic_file.hpp"
 #include "core/io/input_error.hpp"
 #include "experiments/cli/verb.hpp"
 #include "experiments/gain_comparison.hpp"
 #include "experiments/plot_script.hpp"
 #include "experiments/progress_bar.hpp"
+#include "experiments/run_conditions.hpp"
 #include "experiments/tuning_cost.hpp"
 
 namespace hrcscan::cli {
@@ -24,15 +29,28 @@ class TuneVerb final : public Verb {
     app.add_option("--seeds", seeds_, "seeds per scenario used for tuning (1..N)")->check(CLI::Range(1, 100));
     app.add_option("--budget", budget_, "evaluations of the cost (global + local)")->check(CLI::Range(8, 100000));
     app.add_option("--out", out_, "gains YAML to write (gains section); also <out>.convergence.csv/.png")->required();
-    app.add_option("--duration", duration_, "simulated seconds per tuning run (default: the scenario's)")
+    app.add_option("--duration", duration_,
+                   "simulated seconds per run after the expected first contact (default 8; the approach from the "
+                   "start height at force.max_approach_speed_m_s comes on top)")
         ->check(CLI::Range(5.0, 3600.0));
+    app.add_option("--latency", latency_,
+                   "command latency range a,b (s, TT lookahead): runs at a, (a+b)/2 and b (default 0.02,0.12)");
+    app.add_option("--deploy", deploy_, "tune for the timing of this deploy YAML (its lookahead) instead of --latency")
+        ->check(CLI::ExistingFile);
+    app.add_option("--timing", timing_, "tune for this timing file (hrcscan identify-latency) instead of --latency")
+        ->check(CLI::ExistingFile);
+    app.add_option("--stiff", stiff_, "phantom stiffnesses, N/m, comma-separated; 0 = the phantom's own (default 300,0,3000)");
+    app.add_option("--heights", heights_, "start heights above the skin, m, comma-separated (default 0.005,0.2)");
+    app.add_option("--schedule-reference", schedule_reference_,
+                   "schedule b on the estimated stiffness with this reference (N/m); 0: one fixed b (default 1000)")
+        ->check(CLI::Range(0.0, 1e6));
+    app.add_flag("--no-boundary", no_boundary_, "skip the stability-boundary bisection");
     app.add_option("--global", global_, "global algorithm: crs2 | direct-l")->check(CLI::IsMember({"crs2", "direct-l"}));
     app.add_option("--local", local_, "local algorithm: cobyla | bobyqa")->check(CLI::IsMember({"cobyla", "bobyqa"}));
     app.add_option("--global-fraction", global_fraction_, "share of the budget for the global phase")
         ->check(CLI::Range(0.1, 0.95));
     app.add_option("--validate-seeds", validate_seeds_, "seeds for the final table (default: 1001..1003, unused)")
         ->delimiter(',');
-    app.add_option("--stiff", stiff_, "stiffness of the stiff variants in the table (N/m; 0: none)");
     app.add_option("-j,--jobs", jobs_, "parallel runs (default: all cores)");
     app.add_option("--seed", seed_, "NLopt's random seed");
     app.add_flag("--json", json_, "print the gains as JSON on stdout (instead of YAML)");
@@ -46,22 +64,54 @@ class TuneVerb final : public Verb {
     for (const auto s : validate_seeds_)
       if (s >= 1 && s <= seeds_) throw InputError("--validate-seeds", "seed " + std::to_string(s) + " is a tuning seed");
 
+    // The conditions: latency, stiffness, start height.
+    experiments::RunConditions conditions;
+    if (!deploy_.empty() || !timing_.empty()) {
+      if (!deploy_.empty() && !timing_.empty()) throw InputError("--deploy/--timing", "give one of them, not both");
+      const RobotTiming t = !deploy_.empty() ? load_deploy_timing(deploy_) : load_robot_timing(timing_);
+      for (auto& sc : scenarios) sc.world.timing = t;
+      conditions.lookahead_s = {t.lookahead_s};
+    } else {
+      const std::vector<double> range = experiments::parse_number_list(latency_, "--latency");
+      if (range.size() != 2 || !(range[0] <= range[1]))
+        throw InputError("--latency", "expected a range a,b with a <= b (s), got '" + latency_ + "'");
+      conditions.lookahead_s = range[0] == range[1] ? std::vector<double>{range[0]}
+                                                    : std::vector<double>{range[0], 0.5 * (range[0] + range[1]), range[1]};
+    }
+    conditions.stiffness_n_per_m = experiments::parse_number_list(stiff_, "--stiff");
+    conditions.start_height_m = experiments::parse_number_list(heights_, "--heights");
+    conditions.duration_after_contact_s = duration_;
+    const std::vector<experiments::ConditionedScenario> variants = experiments::expand_conditions(scenarios, conditions);
+    double k_lo = 1e300, k_hi = 0.0;
+    for (const auto& v : variants) {
+      k_lo = std::min(k_lo, v.stiffness_n_per_m);
+      k_hi = std::max(k_hi, v.stiffness_n_per_m);
+    }
+    const double l_lo = conditions.lookahead_s.front(), l_hi = conditions.lookahead_s.back();
+
     identification::GainTuningOptions options;
     options.budget = budget_;
     options.global_fraction = global_fraction_;
     options.global = global_ == "crs2" ? identification::GlobalAlgorithm::kCrs2 : identification::GlobalAlgorithm::kDirectL;
     options.local = local_ == "cobyla" ? identification::LocalAlgorithm::kCobyla : identification::LocalAlgorithm::kBobyqa;
-    options.peak_limit_n = scenarios.front().controller.safety.max_force_n;
+    // b up to 4000 N·s/m: behind 120 ms the contact loop gain k_e·(k_p + 1)/b must stay
+    // near 2 s⁻¹, i.e. b ≈ 500·(k_p + 1) N·s/m per 1000 N/m (DESIGN.md).
+    options.bounds.hi.damping_ns_per_m = 4000.0;
     options.seed = seed_;
     options.start = scenarios.front().params.gains;
 
-    std::cerr << "tuning on " << scenarios.size() << " scenario(s) x " << seeds.size() << " seed(s), budget " << budget_
-              << " evaluations, peak <= " << options.peak_limit_n << " N\n";
+    options.peak_limit_n = 1.5 * std::abs(scenarios.front().controller.force.desired_force_n);
+    std::cerr << "tuning on " << variants.size() << " variant(s) (" << scenarios.size() << " scenario(s) x "
+              << conditions.stiffness_n_per_m.size() << " stiffness x " << conditions.start_height_m.size()
+              << " start height x " << conditions.lookahead_s.size() << " latency) x " << seeds.size()
+              << " seed(s), budget " << budget_ << " evaluations, first-contact peak <= " << options.peak_limit_n
+              << " N\n";
     experiments::ProgressBar bar(budget_, "evals");
-    const auto cost = [&](const ForceGains& g) {
-      return experiments::evaluate_gains(g, scenarios, seeds, jobs_, {}, duration_);
+    const auto cost = [&](ForceGains g) {
+      g.reference_stiffness_n_per_m = schedule_reference_;
+      return experiments::evaluate_gains(g, variants, seeds, jobs_);
     };
-    const auto result = identification::tune_gains(cost, options, [&](const identification::TuningStep& s) {
+    auto result = identification::tune_gains(cost, options, [&](const identification::TuningStep& s) {
       char note[96];
       std::snprintf(note, sizeof note, "best cost %.4f (%s)", s.best, s.phase.c_str());
       bar.update(s.index, note);
@@ -69,15 +119,39 @@ class TuneVerb final : public Verb {
     bar.finish();
     if (!result.feasible) std::cerr << "warning: no evaluated gain set met the peak-force constraint\n";
 
+    result.best.reference_stiffness_n_per_m = schedule_reference_;
+
+    // The stability boundary: the largest lookahead at which the tuned gains stay
+    // stable on the stiffest variants, from the short start.
+    double boundary = std::nan("");
+    if (!no_boundary_) {
+      std::vector<experiments::ConditionedScenario> stiffest;
+      for (const auto& v : variants)
+        if (v.stiffness_n_per_m >= k_hi && v.lookahead_s == l_lo &&
+            v.scenario.world.start_height_m == conditions.start_height_m.front())
+          stiffest.push_back(v);
+      std::cerr << "stability boundary: bisecting the lookahead on " << stiffest.size() << " stiffest variant(s)...\n";
+      boundary = experiments::stability_boundary(result.best, stiffest, {seeds.front()}, l_lo, 1.0, 6, jobs_);
+      std::cerr << "stability boundary: stable up to a lookahead of " << boundary << " s at " << k_hi << " N/m\n";
+    }
+
     Parameters p;
     p.gains = result.best;
-    char header[512];
+    char header[1024];
     std::snprintf(header, sizeof header,
-                  "# Tuned by `hrcscan tune` (NLopt %s then %s, %d evaluations) on %zu scenario(s) x %zu seed(s).\n"
-                  "# Mean cost %.6g (RMS force error + overshoot and settling penalties), peak %.3f N.\n",
-                  global_.c_str(), local_.c_str(), result.evaluations, scenarios.size(), seeds.size(),
-                  result.best_value.cost, result.best_value.peak_force_n);
-    write_file_atomically(out_, std::string(header) + parameters_yaml(p, false, false, true));
+                  "# Tuned by `hrcscan tune` (NLopt %s then %s, %d evaluations) on %zu variant(s) x %zu seed(s):\n"
+                  "# latency %.3g-%.3g s, stiffness %.0f-%.0f N/m, start heights %s m%s.\n"
+                  "# Cost (max + mean over runs of RMS error + overshoot and settling penalties) %.6g, first-contact "
+                  "peak %.3f N.\n# Stability boundary: stable up to a lookahead of %.3f s at %.0f N/m.\n",
+                  global_.c_str(), local_.c_str(), result.evaluations, variants.size(), seeds.size(), l_lo, l_hi, k_lo,
+                  k_hi, heights_.c_str(),
+                  schedule_reference_ > 0.0 ? ", b scheduled on the estimated stiffness" : "", result.best_value.cost,
+                  result.best_value.peak_force_n, boundary, k_hi);
+    char validated[256];
+    std::snprintf(validated, sizeof validated, "  validated: {latency_s: [%s, %s], stiffness_n_per_m: [%s, %s]}\n",
+                  format_double(l_lo).c_str(), format_double(l_hi).c_str(), format_double(k_lo).c_str(),
+                  format_double(k_hi).c_str());
+    write_file_atomically(out_, std::string(header) + parameters_yaml(p, false, false, true) + validated);
     const std::string csv = out_ + ".convergence.csv", png = out_ + ".convergence.png";
     write_file_atomically(csv, identification::tuning_history_csv(result.history));
     std::string error;
@@ -94,21 +168,23 @@ class TuneVerb final : public Verb {
     std::vector<std::uint64_t> vseeds(validate_seeds_.begin(), validate_seeds_.end());
     if (vseeds.empty()) vseeds = {1001, 1002, 1003};
     const std::vector<experiments::NamedGains> sets = {{"paper", ForceGains{}}, {"tuned", result.best}};
-    const auto rows = experiments::compare_gains(sets, scenarios, vseeds, stiff_, jobs_);
+    const auto rows = experiments::compare_gains(sets, scenarios, vseeds, conditions, jobs_);
     std::cout << "\n" << experiments::gain_comparison_table(sets, rows) << std::flush;
     return 0;
   }
 
  private:
   std::vector<std::string> scenarios_;
-  long seeds_ = 2;
+  long seeds_ = 1;
   int budget_ = 120;
   std::string out_;
-  double duration_ = 0.0;
+  double duration_ = 8.0;
+  std::string latency_ = "0.02,0.12", deploy_, timing_, stiff_ = "300,0,3000", heights_ = "0.005,0.2";
+  double schedule_reference_ = 1000.0;
+  bool no_boundary_ = false;
   std::string global_ = "crs2", local_ = "cobyla";
   double global_fraction_ = 0.6;
   std::vector<long> validate_seeds_;
-  double stiff_ = 3000.0;
   int jobs_ = 0;
   std::uint64_t seed_ = 1;
   bool json_ = false;

@@ -19,7 +19,7 @@ endif()
 # Integration: deploy against the emulators with the simulator behind them.
 if(TARGET hrcscan_sim AND TARGET hrcscan)
   hrcscan_add_test(NAME hrcscan_deploy_sim_test LABEL emulator TIMEOUT 180 SOURCES sim_deploy_test.cpp
-    LIBS hrcscan_emulators hrcscan_experiments)
+    tt_model_test.cpp LIBS hrcscan_emulators hrcscan_experiments)
   add_dependencies(hrcscan_deploy_sim_test hrcscan)
 endif()
 

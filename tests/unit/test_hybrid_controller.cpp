@@ -22,8 +22,13 @@ ControllerConfig plain_config() {
 TEST(HybridController, FreeSpaceApproachMovesAlongToolZTowardsTheSurface) {
   HybridController c(plain_config(), Parameters{});
   const ControllerOutput out = c.step(make_input(0.0, start_pose()), kDt);
-  // Tool Z points down (−Z of RB): Eq. (37) gives +k_p·|f_d|/b along tool Z = downwards.
-  EXPECT_NEAR(out.cmd_RB.p.z(), 0.30 - 0.08 * 5.0 / 100.0 * kDt, 1e-15);
+  // Tool Z points down (−Z of RB): the guarded approach moves along +tool Z = downwards.
+  EXPECT_NEAR(out.cmd_RB.p.z(), 0.30 - c.config().force.max_approach_speed_m_s * kDt, 1e-15);
+  // Eq. (37) as the paper writes it (no approach limit): +k_p·|f_d|/b.
+  ControllerConfig paper = plain_config();
+  paper.force.max_approach_speed_m_s = 0.0;
+  HybridController p(paper, Parameters{});
+  EXPECT_NEAR(p.step(make_input(0.0, start_pose()), kDt).cmd_RB.p.z(), 0.30 - 0.08 * 5.0 / 100.0 * kDt, 1e-15);
   EXPECT_NEAR(out.cmd_RB.p.x(), 0.45, 1e-15);
   EXPECT_EQ(out.desired_force_n, -5.0);
   EXPECT_FALSE(out.in_contact);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/control/ft_filter.hpp"
 #include "core/control/variable_stiffness_admittance.hpp"
@@ -12,9 +13,17 @@
 namespace hrcscan {
 namespace {
 
+/// Eq. (37) as the paper writes it: no speed limits (the default config has them).
+ForceControlConfig paper_law() {
+  ForceControlConfig fc;
+  fc.max_approach_speed_m_s = 0.0;
+  fc.max_retract_speed_m_s = 0.0;
+  return fc;
+}
+
 TEST(VariableStiffnessAdmittance, FreeSpaceApproachSpeedIsKpFdOverBGrowingWithKiFdTOverB) {
   const ForceGains g;  // the paper's: kp 0.08, ki 0.1, kd 0.3, b 100
-  ForceControlConfig fc;
+  ForceControlConfig fc = paper_law();
   fc.desired_force_n = -5.0;
   VariableStiffnessAdmittance a(g, fc);
   const double dt = 0.02;
@@ -32,7 +41,7 @@ TEST(VariableStiffnessAdmittance, FreeSpaceApproachSpeedIsKpFdOverBGrowingWithKi
 TEST(VariableStiffnessAdmittance, AtTheDesiredForceTheLawRestsOnlyWithTheIntegralCharged) {
   // Δf = 0 ⇒ ẋ_c = (k_i∫Δf + f_d)/b: zero exactly when k_i∫Δf = −f_d (DESIGN.md).
   const ForceGains g;
-  ForceControlConfig fc;
+  ForceControlConfig fc = paper_law();
   VariableStiffnessAdmittance a(g, fc);
   const double dt = 0.02;
   // Charge the integral to −f_d / k_i = 50 N·s: 10 s of Δf = +5 N.
@@ -53,7 +62,7 @@ struct SpringCase {
 double run_spring(double k_e, double x_e, double dt, double duration, double* peak_error_after = nullptr,
                   double settle_from = 0.0) {
   const ForceGains g;  // the paper's gains
-  ForceControlConfig fc;
+  ForceControlConfig fc = paper_law();
   FtFilterConfig filt;  // the default low-pass
   VariableStiffnessAdmittance a(g, fc);
   FtFilter filter(filt);
@@ -100,7 +109,7 @@ TEST(VariableStiffnessAdmittance, StiffSpringAtTwentyMillisecondsLimitCyclesAsDe
 
 TEST(VariableStiffnessAdmittance, StiffnessFollowsEq35) {
   const ForceGains g;
-  ForceControlConfig fc;
+  ForceControlConfig fc = paper_law();
   VariableStiffnessAdmittance a(g, fc);
   const double dt = 0.02;
   a.step(0.0, dt);
@@ -112,11 +121,85 @@ TEST(VariableStiffnessAdmittance, StiffnessFollowsEq35) {
 
 TEST(VariableStiffnessAdmittance, OptionalAntiWindupClampsTheIntegral) {
   const ForceGains g;
-  ForceControlConfig fc;
+  ForceControlConfig fc = paper_law();
   fc.integral_limit_ns = 2.0;
   VariableStiffnessAdmittance a(g, fc);
   for (int k = 0; k < 1000; ++k) a.step(0.0, 0.02);
   EXPECT_DOUBLE_EQ(a.integral(), 2.0);
+}
+
+TEST(VariableStiffnessAdmittance, ApproachSpeedIsLimitedAndTheIntegralDoesNotWindUpWhileLimited) {
+  ForceGains g;  // the formerly shipped tuned gains: an unlimited approach of 0.36 m/s at once
+  g.kp = 3.857;
+  g.ki = 13.29;
+  g.kd = 0.0;
+  g.damping_ns_per_m = 54.26;
+  ForceControlConfig fc;  // the default: 0.02 m/s towards the surface, 0.05 m/s away
+  ASSERT_DOUBLE_EQ(fc.max_approach_speed_m_s, 0.02);
+  VariableStiffnessAdmittance a(g, fc);
+  for (int k = 0; k < 500; ++k) {  // 10 s of free space
+    ASSERT_DOUBLE_EQ(a.step(0.0, 0.02), 0.02);
+    ASSERT_TRUE(a.limited());
+  }
+  EXPECT_DOUBLE_EQ(a.integral(), 0.0);  // Δf = +5 N was never charged while held at the limit
+  EXPECT_NEAR(a.displacement(), 0.2, 1e-12);
+  // Pressing far too hard: retreat no faster than the retract limit, integral not discharged.
+  const double v = a.step(-40.0, 0.02);
+  EXPECT_DOUBLE_EQ(v, -0.05);
+  EXPECT_DOUBLE_EQ(a.integral(), 0.0);
+  // Inside the limits the law is Eq. (37) exactly, and integrates.
+  g.damping_ns_per_m = 500.0;
+  VariableStiffnessAdmittance b(g, fc);
+  b.step(-5.0, 0.02);  // in contact, Δf = 0, ∫ = 0: ẋ_c = f_d / b (retreating slowly)
+  EXPECT_TRUE(b.in_contact());
+  EXPECT_NEAR(b.velocity(), -5.0 / g.damping_ns_per_m, 1e-15);
+  EXPECT_FALSE(b.limited());
+  b.step(-5.1, 0.02);
+  EXPECT_NEAR(b.integral(), -0.1 * 0.02, 1e-15);
+  b.step(-5.1, 0.02);
+  EXPECT_NEAR(b.integral(), -0.2 * 0.02, 1e-15);
+}
+
+// From 0.2 m above a 1-D spring behind a command delay (the robot plays x_c one
+// latency later), the probe touches at no more than the limit and the first
+// force peak stays ≤ 1.5·|f_d| — soft and stiff springs, short and long latencies —
+// when, at first touch, the queued approach is discarded (the Session's brake:
+// the robot stops where it is) and contact is detected on the unfiltered force.
+TEST(VariableStiffnessAdmittance, LongApproachTouchesAtTheLimitWithoutAFirstPeak) {
+  ForceGains g;
+  g.kp = 1.0;
+  g.ki = 4.0;
+  g.kd = 0.0;
+  g.damping_ns_per_m = 600.0;
+  g.reference_stiffness_n_per_m = 1000.0;  // b scheduled on k_e (here the true one)
+  const ForceControlConfig fc;
+  for (const double k_e : {300.0, 3000.0}) {
+    for (const int delay_ticks : {1, 3, 6}) {
+      VariableStiffnessAdmittance a(g, fc);
+      a.schedule(k_e);
+      FtFilter filter(FtFilterConfig{});
+      std::vector<double> x_c(delay_ticks + 1, 0.0);  // x_c history: the robot is delay_ticks behind
+      const double x_e = 0.2, dt = 0.02;
+      double x = 0.0, x_prev = 0.0, touch_speed = -1.0, peak = 0.0;
+      for (int k = 0; k < 2000; ++k) {
+        const double f = x > x_e ? -k_e * (x - x_e) : 0.0;
+        if (touch_speed < 0 && x > x_e) touch_speed = (x - x_prev) / dt;
+        if (x > x_e) peak = std::max(peak, -f);
+        Wrench w;
+        w.force.z() = f;
+        const double v = a.step(filter.step(w, dt).force.z(), dt, f);
+        if (a.touched()) std::fill(x_c.begin(), x_c.end(), x);  // brake: the queue is discarded
+        std::rotate(x_c.rbegin(), x_c.rbegin() + 1, x_c.rend());
+        x_c[0] = x_c[1] + v * dt;
+        x_prev = x;
+        x = x_c[delay_ticks];
+      }
+      EXPECT_GT(touch_speed, 0.0) << k_e << " " << delay_ticks;
+      EXPECT_LE(touch_speed, 0.02 + 1e-12) << k_e << " " << delay_ticks;
+      EXPECT_LE(peak, 1.5 * 5.0) << k_e << " " << delay_ticks;
+      EXPECT_NEAR(x > x_e ? k_e * (x - x_e) : 0.0, 5.0, 0.01) << k_e << " " << delay_ticks;
+    }
+  }
 }
 
 }  // namespace

@@ -1,0 +1,54 @@
+#pragma once
+// How an Elite EC plays its transparent-transmission (TT) buffer, as the
+// simulated arm's joint set-point: the k-th target is due at
+//   due_k = max(arrival_k + lookahead, due_(k−1) + t)
+// and the set-point moves linearly to it during the t before due_k (from
+// where the previous point left it); with an empty buffer it holds. t is the
+// control period. This is the model of DESIGN.md "Robot timing" and of
+// tests/emulator/ec_controller_emulator (the two are tested against each other).
+// With lookahead = t it is the simulator's former one-tick interpolation.
+
+#include <cstddef>
+#include <deque>
+
+#include "core/robot/interfaces.hpp"
+
+namespace hrcscan::sim {
+
+class TtPlayback {
+ public:
+  /// \param[in] lookahead_s  TT lookahead (s), > 0
+  /// \param[in] period_s     the TT sample time t = the control period (s), > 0
+  /// \param[in] q0           the held joints at the start
+  TtPlayback(double lookahead_s, double period_s, const JointVector& q0, double t0_s = 0.0);
+
+  /// A target arriving at `arrival_s` (non-decreasing). Returns its due time.
+  double push(double arrival_s, const JointVector& q);
+  /// The set-point at `tau_s` (non-decreasing across calls) and its velocity;
+  /// points reached by then leave the buffer.
+  void setpoint(double tau_s, JointVector& q, JointVector& qd);
+  /// Stops where the set-point is at `tau_s` and empties the buffer (EC's
+  /// tt_clear_servo_joint_buf / stop).
+  void clear(double tau_s);
+
+  /// The newest target (the held joints when the buffer is empty): what the
+  /// next target continues from, e.g. to seed its IK.
+  const JointVector& last_target() const { return points_.empty() ? q_prev_ : points_.back().q; }
+  std::size_t queued() const { return points_.size(); }
+  double lookahead_s() const { return lookahead_s_; }
+
+ private:
+  struct Point {
+    double due_s;
+    JointVector q;
+  };
+  double lookahead_s_;
+  double period_s_;
+  std::deque<Point> points_;
+  JointVector q_prev_;       ///< the last point reached (or the hold)
+  double p_prev_s_;          ///< when it was reached
+  double last_due_s_;
+  JointVector q_now_;        ///< the last set-point computed
+};
+
+}  // namespace hrcscan::sim
