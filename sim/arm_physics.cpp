@@ -40,6 +40,76 @@ void disable_bullet_profiler() {
   (void)done;
 }
 
+// One joint's position servo as one constraint row: the row of Bullet's
+// btMultiBodyJointMotor (target joint velocity q̇ + kp·(q_d − q)/dt +
+// kd·(q̇_d − q̇), clamped to ±rhs_clamp, impulse within ±max_impulse), but
+// posted on the child link alone. The motor posts it between the link and
+// its parent on the same body with an all-zero parent-side Jacobian, so Bullet
+// computes a second, empty response (one articulated-body pass per row per
+// step) and adds zeros in every solver iteration; here the other side is the
+// solver's fixed body. The solved motion is bit-identical. What the motor's
+// parent side did carry is the reaction torque on the parent link, seen only
+// by Bullet's joint feedback, which this file no longer uses (see
+// sensor_wrench_SS).
+class JointServo final : public btMultiBodyConstraint {
+ public:
+  JointServo(btMultiBody* body, int link, btScalar max_impulse)
+      : btMultiBodyConstraint(body, nullptr, link, -1, 1, true, MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR) {
+    m_maxAppliedImpulse = max_impulse;
+  }
+  void setPositionTarget(btScalar q, btScalar kp) {
+    q_target_ = q;
+    kp_ = kp;
+  }
+  void setVelocityTarget(btScalar qd, btScalar kd) {
+    qd_target_ = qd;
+    kd_ = kd;
+  }
+  void setRhsClamp(btScalar clamp) { rhs_clamp_ = clamp; }
+
+  void finalizeMultiDof() override {
+    allocateJacobiansMultiDof();
+    jacobianA(0)[6 + m_bodyA->getLink(m_linkA).m_dofOffset] = 1;
+    m_numDofsFinalized = m_jacSizeBoth;
+  }
+  int getIslandIdA() const override {
+    const btMultiBodyLinkCollider* col = m_bodyA->getLink(m_linkA).m_collider;
+    return col ? col->getIslandTag() : -1;
+  }
+  int getIslandIdB() const override { return getIslandIdA(); }
+  void debugDraw(btIDebugDraw*) override {}
+
+  void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
+                            const btContactSolverInfo& info) override {
+    if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
+    btMultiBodySolverConstraint& row = rows.expandNonInitializing();
+    row.m_solverBodyIdA = data.m_fixedBodyId;
+    row.m_solverBodyIdB = data.m_fixedBodyId;
+    const btScalar q = m_bodyA->getJointPos(m_linkA);
+    const btScalar qd = m_bodyA->getJointVel(m_linkA);
+    // The motor's expression, term for term (its erp is 1), so the row is the same to the bit.
+    const btScalar position_term = erp_ * (q_target_ - q) / info.m_timeStep;
+    const btScalar velocity_error = qd_target_ - qd;
+    btScalar rhs = kp_ * position_term + qd + kd_ * velocity_error;
+    if (rhs > rhs_clamp_) rhs = rhs_clamp_;
+    if (rhs < -rhs_clamp_) rhs = -rhs_clamp_;
+    const btVector3 zero(0, 0, 0);
+    fillMultiBodyConstraint(row, data, jacobianA(0), jacobianB(0), zero, zero, zero, zero, 0, info,
+                            -m_maxAppliedImpulse, m_maxAppliedImpulse, false, 1, false, rhs);
+    row.m_orgConstraint = this;
+    row.m_orgDofIndex = 0;
+    const btMultibodyLink& link = m_bodyA->getLink(m_linkA);
+    row.m_contactNormal1.setZero();
+    row.m_contactNormal2.setZero();
+    row.m_relpos1CrossNormal = quatRotate(link.m_cachedWorldTransform.getRotation(), link.m_axes[0].m_topVec);
+    row.m_relpos2CrossNormal.setZero();
+  }
+
+ private:
+  btScalar q_target_ = 0, qd_target_ = 0, kp_ = 0, kd_ = 1, erp_ = 1;
+  btScalar rhs_clamp_ = SIMD_INFINITY;
+};
+
 btVector3 diagonal_inertia(const Mat3& I) {
   return btVector3(std::max(I(0, 0), 1e-9), std::max(I(1, 1), 1e-9), std::max(I(2, 2), 1e-9));
 }
@@ -60,8 +130,12 @@ struct ArmPhysics::Impl {
   std::unique_ptr<btMultiBody> body;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
-  std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;
-  btMultiBodyJointFeedback feedback;
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> servos;  // JointServo, or the motors (reference path)
+  btMultiBodyJointFeedback feedback;  // the reference path only
+  // Newton–Euler sensor wrench: the probe's world velocities at the end of the previous step.
+  btVector3 probe_omega_W{0, 0, 0}, probe_v_W{0, 0, 0};
+  btAlignedObjectArray<btVector3> tree_omega, tree_v;
+  Wrench wrench_SS;
   std::unique_ptr<detail::PhantomShape> skin_shape;
   std::unique_ptr<btRigidBody> skin;
   btAlignedObjectArray<btQuaternion> scratch_q;
@@ -139,14 +213,22 @@ struct ArmPhysics::Impl {
       body->getLink(i).m_collider = col.get();
       colliders.push_back(std::move(col));
     }
-    body->getLink(model.probe_index()).m_jointFeedback = &feedback;
+    if (options.bullet_joint_feedback) body->getLink(model.probe_index()).m_jointFeedback = &feedback;
+    tree_omega.resize(n + 1);
+    tree_v.resize(n + 1);
 
     for (int i = 0; i < 6; ++i) {
       const ArmBody& b = model.bodies[i];
-      auto motor = std::make_unique<btMultiBodyJointMotor>(body.get(), i, 0.0, b.effort_nm * options.dt_s);
-      motor->setRhsClamp(b.velocity_rad_s);
-      world.addMultiBodyConstraint(motor.get());
-      motors.push_back(std::move(motor));
+      if (options.bullet_joint_feedback) {
+        auto motor = std::make_unique<btMultiBodyJointMotor>(body.get(), i, 0.0, b.effort_nm * options.dt_s);
+        motor->setRhsClamp(b.velocity_rad_s);
+        servos.push_back(std::move(motor));
+      } else {
+        auto servo = std::make_unique<JointServo>(body.get(), i, b.effort_nm * options.dt_s);
+        servo->setRhsClamp(b.velocity_rad_s);
+        servos.push_back(std::move(servo));
+      }
+      world.addMultiBodyConstraint(servos.back().get());
     }
 
     if (phantom) {
@@ -160,7 +242,7 @@ struct ArmPhysics::Impl {
 
   ~Impl() {
     if (skin) world.removeRigidBody(skin.get());
-    for (auto& m : motors) world.removeMultiBodyConstraint(m.get());
+    for (auto& m : servos) world.removeMultiBodyConstraint(m.get());
     for (auto& c : colliders) world.removeCollisionObject(c.get());
     world.removeMultiBody(body.get());
   }
@@ -168,6 +250,70 @@ struct ArmPhysics::Impl {
   void update_transforms() {
     body->forwardKinematics(scratch_q, scratch_v);
     body->updateCollisionObjectWorldTransforms(scratch_q, scratch_v);
+  }
+
+  void set_servo(int i, double q, double qd) {
+    if (options.bullet_joint_feedback) {
+      auto* motor = static_cast<btMultiBodyJointMotor*>(servos[i].get());
+      motor->setPositionTarget(q, kp);
+      motor->setVelocityTarget(qd, kd);
+    } else {
+      auto* servo = static_cast<JointServo*>(servos[i].get());
+      servo->setPositionTarget(q, kp);
+      servo->setVelocityTarget(qd, kd);
+    }
+  }
+
+  /// The probe's Newton–Euler equations over the last step (DESIGN.md: the
+  /// sensor reads the wrench the tool applies to it). With F_p, M_p the
+  /// parent's force and moment (about the sensor joint P) on the probe, mass m
+  /// and inertia I about its centre of mass C, and the contact force F_c at X:
+  ///   F_p = m·(a_C − g) − F_c,
+  ///   M_p = I·α + ω × I·ω − (X − C) × F_c + (C − P) × F_p,
+  /// a_C and α the changes of the probe's velocities over the step / dt (what
+  /// the articulated-body pass and the constraint impulses did together),
+  /// the geometry and ω at the start of the step, where the forces acted.
+  void update_sensor_wrench() {
+    const int p = model.probe_index();
+    const double dt = options.dt_s;
+    body->compTreeLinkVelocities(&tree_omega[0], &tree_v[0]);
+    const btMatrix3x3& R_end = colliders[p]->getWorldTransform().getBasis();  // the link's frame after the step
+    const btVector3 omega_W = R_end * tree_omega[p + 1], v_W = R_end * tree_v[p + 1];
+    const btTransform& start = body->getLink(p).m_cachedWorldTransform;  // at the start of the step
+    const btMatrix3x3& R = start.getBasis();
+    const btVector3& C = start.getOrigin();
+    const btVector3 I = body->getLinkInertia(p);
+    const auto inertia_times = [&](const btVector3& x) {
+      const btVector3 l = x * R;  // Rᵀ·x
+      return R * btVector3(I.x() * l.x(), I.y() * l.y(), I.z() * l.z());
+    };
+    btVector3 F_c(0, 0, 0), M_c(0, 0, 0);  // contact force on the tool, and its moment about C
+    const btCollisionObject* tip = colliders[p].get();
+    for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {
+      const btPersistentManifold* man = dispatcher.getManifoldByIndexInternal(i);
+      const double sign = man->getBody0() == tip ? 1.0 : (man->getBody1() == tip ? -1.0 : 0.0);
+      if (sign == 0.0) continue;
+      for (int k = 0; k < man->getNumContacts(); ++k) {
+        const btManifoldPoint& pt = man->getContactPoint(k);
+        const btVector3 f = sign *
+                            (pt.m_normalWorldOnB * pt.m_appliedImpulse + pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
+                             pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2) /
+                            dt;
+        const btVector3& x = sign > 0 ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB();
+        F_c += f;
+        M_c += (x - C).cross(f);
+      }
+    }
+    const btVector3 a = (v_W - probe_v_W) / dt, alpha = (omega_W - probe_omega_W) / dt;
+    const btVector3 F_p = body->getLinkMass(p) * (a - world.getGravity()) - F_c;
+    const btVector3 P = C - R * bt(model.bodies[p].com);
+    const btVector3 M_p = inertia_times(alpha) + probe_omega_W.cross(inertia_times(probe_omega_W)) - M_c + (C - P).cross(F_p);
+    // The sensor reports the probe's wrench on it: the negative, in SS axes.
+    const Mat3 R_SS_probe = model.R_probe_SS().transpose();
+    wrench_SS.force = -(R_SS_probe * eig(F_p * R));
+    wrench_SS.torque = -(R_SS_probe * eig(M_p * R));
+    probe_omega_W = omega_W;
+    probe_v_W = v_W;
   }
 
   btTransform body_frame(int i) const {
@@ -197,6 +343,9 @@ void ArmPhysics::reset(const JointVector& q) {
   m.body->clearVelocities();
   m.update_transforms();
   m.integral.setZero();
+  m.probe_omega_W.setZero();
+  m.probe_v_W.setZero();
+  m.wrench_SS = Wrench();
   set_motor_targets(q, JointVector::Zero());
 }
 
@@ -217,10 +366,10 @@ void ArmPhysics::step() {
           m.integral[i] + dt / m.options.servo_integral_time_s * (m.q_target[i] - m.body->getJointPos(i)),
           -kLimit, kLimit);
     }
-    m.motors[i]->setPositionTarget(m.q_target[i] + m.integral[i], m.kp);
-    m.motors[i]->setVelocityTarget(m.qd_target[i], m.kd);
+    m.set_servo(i, m.q_target[i] + m.integral[i], m.qd_target[i]);
   }
   m.world.stepSimulation(dt, 0, dt);
+  if (!m.options.bullet_joint_feedback) m.update_sensor_wrench();
 }
 
 JointVector ArmPhysics::q() const {
@@ -237,11 +386,12 @@ JointVector ArmPhysics::qd() const {
 
 JointVector ArmPhysics::motor_torques() const {
   JointVector t;
-  for (int i = 0; i < 6; ++i) t[i] = impl_->motors[i]->getAppliedImpulse(0) / impl_->options.dt_s;
+  for (int i = 0; i < 6; ++i) t[i] = impl_->servos[i]->getAppliedImpulse(0) / impl_->options.dt_s;
   return t;
 }
 
 Wrench ArmPhysics::sensor_wrench_SS() const {
+  if (!impl_->options.bullet_joint_feedback) return impl_->wrench_SS;
   // The feedback is the wrench of the parent (flange side) on the probe; the
   // sensor reports the probe's wrench on it, i.e. the environment's on the tool.
   const Mat3 R_SS_probe = impl_->model.R_probe_SS().transpose();

@@ -33,6 +33,13 @@ struct PhysicsOptions {
   /// ∫(q_d − q)dt / T_i, so gravity and contact loads leave no steady error, as
   /// on a real robot's position loop. 0: no integral action.
   double servo_integral_time_s = 0.05;
+  /// The reference path, for cross-checks only (about 1.4x slower): Bullet's
+  /// own btMultiBodyJointMotor servos and the F/T wrench from Bullet's joint
+  /// feedback (a second articulated-body pass per step). false (default): one
+  /// constraint row per joint on the child link only (the same rows, without
+  /// Bullet's empty parent-side half) and the wrench from the probe's
+  /// Newton–Euler equations. The motion is bit-identical either way.
+  bool bullet_joint_feedback = false;
 };
 
 /// The true contact between the probe tip and the skin.
@@ -70,8 +77,11 @@ class ArmPhysics {
   /// Motor torques of the last step (N·m): applied impulse / dt.
   JointVector motor_torques() const;
   /// The wrench the environment applies to the tool at the sensor (SS axes,
-  /// torque about the sensor origin), from the fixed joint's feedback of the
-  /// last step. N, N·m.
+  /// torque about the sensor origin) during the last step, N, N·m: the
+  /// probe's Newton–Euler equations, F_sensor = F_contact + m·g − m·a_com and
+  /// the moment equation about the sensor joint, from the accelerations and
+  /// the contact impulses of that step (or, with bullet_joint_feedback, the
+  /// fixed joint's feedback).
   Wrench sensor_wrench_SS() const;
   /// The true contact of the last step.
   ContactState contact() const;
