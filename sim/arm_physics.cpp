@@ -40,21 +40,65 @@ void disable_bullet_profiler() {
   (void)done;
 }
 
+// The arm's joint-space inverse mass matrix M⁻¹(q) at the start of a step,
+// computed once per step for the six servo rows (see JointServo). M is the
+// composite of the bodies' inertias through their Jacobians,
+//   M = Σ_k m_k·J_v,kᵀ·J_v,k + J_ω,kᵀ·I_k·J_ω,k,
+// J_ω,k column j = z_j and J_v,k column j = z_j × (c_k − p_j) for the joints j
+// at or above body k, from the same link frames, masses and diagonal inertias
+// Bullet integrates. Bullet's own answer per row is one articulated-body pass.
+struct ServoResponse {
+  btMultiBody* body = nullptr;
+  bool valid = false;
+  Eigen::Matrix<double, 6, 6> M_inv = Eigen::Matrix<double, 6, 6>::Zero();
+
+  void update() {
+    Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
+    Vec3 z[6], p[6];
+    for (int j = 0; j < 6; ++j) {
+      const btMultibodyLink& link = body->getLink(j);
+      const btTransform& tr = link.m_cachedWorldTransform;
+      z[j] = eig(tr.getBasis() * link.m_axes[0].m_topVec);
+      p[j] = eig(tr.getOrigin() - tr.getBasis() * link.m_dVector);
+    }
+    for (int k = 0; k < body->getNumLinks(); ++k) {
+      const btTransform& tr = body->getLink(k).m_cachedWorldTransform;
+      const Vec3 c = eig(tr.getOrigin());
+      Mat3 R;
+      for (int r = 0; r < 3; ++r)
+        for (int q = 0; q < 3; ++q) R(r, q) = tr.getBasis()[r][q];
+      const Mat3 I_W = R * eig(body->getLinkInertia(k)).asDiagonal() * R.transpose();
+      const double m = body->getLinkMass(k);
+      const int n = std::min(k + 1, 6);  // a serial chain: joints 0..k move body k
+      Eigen::Matrix<double, 3, 6> Jv = Eigen::Matrix<double, 3, 6>::Zero(), Jw = Eigen::Matrix<double, 3, 6>::Zero();
+      for (int j = 0; j < n; ++j) {
+        Jw.col(j) = z[j];
+        Jv.col(j) = z[j].cross(c - p[j]);
+      }
+      M.noalias() += m * Jv.transpose() * Jv + Jw.transpose() * I_W * Jw;
+    }
+    M_inv = M.llt().solve(Eigen::Matrix<double, 6, 6>::Identity());
+    valid = true;
+  }
+};
+
 // One joint's position servo as one constraint row: the row of Bullet's
 // btMultiBodyJointMotor (target joint velocity q̇ + kp·(q_d − q)/dt +
-// kd·(q̇_d − q̇), clamped to ±rhs_clamp, impulse within ±max_impulse), but
-// posted on the child link alone. The motor posts it between the link and
-// its parent on the same body with an all-zero parent-side Jacobian, so Bullet
-// computes a second, empty response (one articulated-body pass per row per
-// step) and adds zeros in every solver iteration; here the other side is the
-// solver's fixed body. The solved motion is bit-identical. What the motor's
-// parent side did carry is the reaction torque on the parent link, seen only
-// by Bullet's joint feedback, which this file no longer uses (see
-// sensor_wrench_SS).
+// kd·(q̇_d − q̇), clamped to ±rhs_clamp, impulse within ±max_impulse). The
+// motor posts it between the link and its parent on the same body with an
+// all-zero parent-side Jacobian, and Bullet finds each side's response to a
+// unit impulse with an articulated-body pass (two per row per step, one of
+// them empty) and adds the empty side's zeros in every solver iteration. Here
+// the row sits on the child link against the solver's fixed body, and its
+// response is column i of M⁻¹ (ServoResponse), shared by the six rows: the
+// same row up to rounding. What the motor's parent side did carry is the
+// reaction torque on the parent link, seen only by Bullet's joint feedback,
+// which this file no longer uses (see sensor_wrench_SS).
 class JointServo final : public btMultiBodyConstraint {
  public:
-  JointServo(btMultiBody* body, int link, btScalar max_impulse)
-      : btMultiBodyConstraint(body, nullptr, link, -1, 1, true, MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR) {
+  JointServo(btMultiBody* body, int link, btScalar max_impulse, ServoResponse& response)
+      : btMultiBodyConstraint(body, nullptr, link, -1, 1, true, MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR),
+        response_(response) {
     m_maxAppliedImpulse = max_impulse;
   }
   void setPositionTarget(btScalar q, btScalar kp) {
@@ -82,30 +126,70 @@ class JointServo final : public btMultiBodyConstraint {
   void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
                             const btContactSolverInfo& info) override {
     if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
+    if (!response_.valid) response_.update();
     btMultiBodySolverConstraint& row = rows.expandNonInitializing();
-    row.m_solverBodyIdA = data.m_fixedBodyId;
-    row.m_solverBodyIdB = data.m_fixedBodyId;
     const btScalar q = m_bodyA->getJointPos(m_linkA);
     const btScalar qd = m_bodyA->getJointVel(m_linkA);
-    // The motor's expression, term for term (its erp is 1), so the row is the same to the bit.
+    // The motor's target, term for term (its erp is 1).
     const btScalar position_term = erp_ * (q_target_ - q) / info.m_timeStep;
     const btScalar velocity_error = qd_target_ - qd;
-    btScalar rhs = kp_ * position_term + qd + kd_ * velocity_error;
-    if (rhs > rhs_clamp_) rhs = rhs_clamp_;
-    if (rhs < -rhs_clamp_) rhs = -rhs_clamp_;
-    const btVector3 zero(0, 0, 0);
-    fillMultiBodyConstraint(row, data, jacobianA(0), jacobianB(0), zero, zero, zero, zero, 0, info,
-                            -m_maxAppliedImpulse, m_maxAppliedImpulse, false, 1, false, rhs);
-    row.m_orgConstraint = this;
-    row.m_orgDofIndex = 0;
-    const btMultibodyLink& link = m_bodyA->getLink(m_linkA);
+    btScalar target = kp_ * position_term + qd + kd_ * velocity_error;
+    if (target > rhs_clamp_) target = rhs_clamp_;
+    if (target < -rhs_clamp_) target = -rhs_clamp_;
+
+    // The row as btMultiBodyConstraint::fillMultiBodyConstraint makes it for
+    // a one-body row with this Jacobian (a unit entry at the joint's dof).
+    const int ndof = 6 + m_bodyA->getNumDofs();
+    const int dof = m_bodyA->getLink(m_linkA).m_dofOffset;
+    row.m_multiBodyA = m_bodyA;
+    row.m_linkA = m_linkA;
+    row.m_multiBodyB = nullptr;
+    row.m_linkB = -1;
+    row.m_solverBodyIdA = data.m_fixedBodyId;
+    row.m_solverBodyIdB = data.m_fixedBodyId;
+    row.m_deltaVelAindex = m_bodyA->getCompanionId();
+    if (row.m_deltaVelAindex < 0) {
+      row.m_deltaVelAindex = data.m_deltaVelocities.size();
+      m_bodyA->setCompanionId(row.m_deltaVelAindex);
+      data.m_deltaVelocities.resize(data.m_deltaVelocities.size() + ndof);
+    }
+    row.m_jacAindex = data.m_jacobians.size();
+    row.m_deltaVelBindex = -1;
+    row.m_jacBindex = -1;
+    data.m_jacobians.resize(data.m_jacobians.size() + ndof);
+    data.m_deltaVelocitiesUnitImpulse.resize(data.m_deltaVelocitiesUnitImpulse.size() + ndof);
+    btScalar* jac = &data.m_jacobians[row.m_jacAindex];
+    btScalar* response = &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
+    for (int i = 0; i < ndof; ++i) jac[i] = response[i] = 0;
+    jac[6 + dof] = 1;
+    for (int i = 0; i < 6; ++i) response[6 + i] = response_.M_inv(i, dof);
+    const btScalar d = response[6 + dof];
+    row.m_jacDiagABInv = d > SIMD_EPSILON ? 1 / d : 0;
+    const btScalar rel_vel = m_bodyA->getVelocityVector()[6 + dof];
+    row.m_rhs = (target - rel_vel) * row.m_jacDiagABInv;
+    row.m_rhsPenetration = 0;
+    row.m_cfm = 0;
+    row.m_lowerLimit = -m_maxAppliedImpulse;
+    row.m_upperLimit = m_maxAppliedImpulse;
+    row.m_friction = 0;
+    row.m_appliedImpulse = 0;
+    row.m_appliedPushImpulse = 0;
+    row.m_originalContactPoint = nullptr;
+    row.m_overrideNumSolverIterations = -1;
+    row.m_frictionIndex = -1;
     row.m_contactNormal1.setZero();
     row.m_contactNormal2.setZero();
+    row.m_angularComponentA.setZero();
+    row.m_angularComponentB.setZero();
+    const btMultibodyLink& link = m_bodyA->getLink(m_linkA);
     row.m_relpos1CrossNormal = quatRotate(link.m_cachedWorldTransform.getRotation(), link.m_axes[0].m_topVec);
     row.m_relpos2CrossNormal.setZero();
+    row.m_orgConstraint = this;
+    row.m_orgDofIndex = 0;
   }
 
  private:
+  ServoResponse& response_;
   btScalar q_target_ = 0, qd_target_ = 0, kp_ = 0, kd_ = 1, erp_ = 1;
   btScalar rhs_clamp_ = SIMD_INFINITY;
 };
@@ -131,6 +215,7 @@ struct ArmPhysics::Impl {
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> servos;  // JointServo, or the motors (reference path)
+  ServoResponse servo_response;  // the servo rows' M⁻¹, once per step
   btMultiBodyJointFeedback feedback;  // the reference path only
   // Newton–Euler sensor wrench: the probe's world velocities at the end of the previous step.
   btVector3 probe_omega_W{0, 0, 0}, probe_v_W{0, 0, 0};
@@ -185,6 +270,7 @@ struct ArmPhysics::Impl {
     body->setCanSleep(false);
     body->setUseGyroTerm(true);
     world.addMultiBody(body.get());
+    servo_response.body = body.get();
 
     // Every link gets a collider (a motor on a link without one is never
     // solved); only the probe's meets anything: a sphere at the tip.
@@ -224,7 +310,7 @@ struct ArmPhysics::Impl {
         motor->setRhsClamp(b.velocity_rad_s);
         servos.push_back(std::move(motor));
       } else {
-        auto servo = std::make_unique<JointServo>(body.get(), i, b.effort_nm * options.dt_s);
+        auto servo = std::make_unique<JointServo>(body.get(), i, b.effort_nm * options.dt_s, servo_response);
         servo->setRhsClamp(b.velocity_rad_s);
         servos.push_back(std::move(servo));
       }
@@ -368,6 +454,7 @@ void ArmPhysics::step() {
     }
     m.set_servo(i, m.q_target[i] + m.integral[i], m.qd_target[i]);
   }
+  m.servo_response.valid = false;  // the servos' rows recompute M⁻¹ at this step's configuration
   m.world.stepSimulation(dt, 0, dt);
   if (!m.options.bullet_joint_feedback) m.update_sensor_wrench();
 }

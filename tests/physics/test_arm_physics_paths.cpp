@@ -1,13 +1,13 @@
 // The fast physics path against the reference path (PhysicsOptions::
-// bullet_joint_feedback): the one-sided servo rows move the arm exactly as
-// Bullet's joint motors do (bit for bit), and the Newton–Euler sensor wrench
+// bullet_joint_feedback): the one-sided servo rows with their M⁻¹ response
+// move the arm as Bullet's joint motors do (to rounding: 1e-12 rad, 1e-10 rad/s,
+// 1e-10 of the effort limits), and the Newton–Euler sensor wrench
 // equals Bullet's joint feedback, statically to 1e-4 N and 1e-4 N·m, and while
 // pressing and sliding on a skin to within the feedback's own velocity bias.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <functional>
 
 #include "core/robot/kinematics.hpp"
@@ -17,7 +17,6 @@
 namespace hrcscan::sim {
 namespace {
 
-bool same_bits(const JointVector& a, const JointVector& b) { return std::memcmp(a.data(), b.data(), sizeof(double) * 6) == 0; }
 
 struct Pair {
   Pair(const ArmModel& model, const Phantom* skin) : ref(model, skin, reference()), fast(model, skin, PhysicsOptions{}) {}
@@ -31,15 +30,20 @@ struct Pair {
 
 struct Stats {
   double worst_force_n = 0.0, worst_torque_nm = 0.0;
-  long steps = 0;
-  bool same_motion = true;
+  double worst_q = 0.0, worst_qd = 0.0, worst_effort = 0.0;  // rad, rad/s, fraction of the limit
   void add(const Pair& p) {
     const Wrench a = p.ref.sensor_wrench_SS(), b = p.fast.sensor_wrench_SS();
     worst_force_n = std::max(worst_force_n, (a.force - b.force).norm());
     worst_torque_nm = std::max(worst_torque_nm, (a.torque - b.torque).norm());
-    same_motion = same_motion && same_bits(p.ref.q(), p.fast.q()) && same_bits(p.ref.qd(), p.fast.qd()) &&
-                  same_bits(p.ref.motor_torques(), p.fast.motor_torques());
-    ++steps;
+    worst_q = std::max(worst_q, (p.ref.q() - p.fast.q()).cwiseAbs().maxCoeff());
+    worst_qd = std::max(worst_qd, (p.ref.qd() - p.fast.qd()).cwiseAbs().maxCoeff());
+    const JointVector dtau = p.ref.motor_torques() - p.fast.motor_torques();
+    for (int i = 0; i < 6; ++i) worst_effort = std::max(worst_effort, std::abs(dtau[i]) / p.fast.model().bodies[i].effort_nm);
+  }
+  bool same_motion() const { return worst_q < 1e-12 && worst_qd < 1e-10 && worst_effort < 1e-10; }
+  void print(const char* what) const {
+    std::printf("%-10s |dq| %.2g rad, |dqd| %.2g rad/s, |dtau| %.2g of the limit; |dF| %.3g N, |dT| %.3g N m\n", what,
+                worst_q, worst_qd, worst_effort, worst_force_n, worst_torque_nm);
   }
 };
 
@@ -93,12 +97,11 @@ TEST(ArmPhysicsPaths, FreeSpaceSameMotionAndStaticWrench) {
       (k < 500 ? moving : still).add(p);
     }
   }
-  EXPECT_TRUE(moving.same_motion && still.same_motion);
+  EXPECT_TRUE(moving.same_motion() && still.same_motion());
   EXPECT_LT(still.worst_force_n, 1e-4) << "at rest";
   EXPECT_LT(still.worst_torque_nm, 1e-4) << "at rest";
-  RecordProperty("moving_worst_force_n", std::to_string(moving.worst_force_n));
-  std::printf("free space: moving worst |dF| %.3g N |dT| %.3g N m; at rest %.3g N %.3g N m\n", moving.worst_force_n,
-              moving.worst_torque_nm, still.worst_force_n, still.worst_torque_nm);
+  moving.print("moving");
+  still.print("at rest");
 }
 
 TEST(ArmPhysicsPaths, PressAndSlideSameMotionAndWrench) {
@@ -135,14 +138,14 @@ TEST(ArmPhysicsPaths, PressAndSlideSameMotionAndWrench) {
   });
   ASSERT_TRUE(p.fast.contact().in_contact);
   EXPECT_GT(p.fast.contact().normal_force_n, 4.0);
-  EXPECT_TRUE(press.same_motion && hold.same_motion && slide.same_motion);
+  EXPECT_TRUE(press.same_motion() && hold.same_motion() && slide.same_motion());
   EXPECT_LT(hold.worst_force_n, 1e-4) << "pressed, at rest";
   EXPECT_LT(hold.worst_torque_nm, 1e-4) << "pressed, at rest";
   EXPECT_LT(slide.worst_force_n, 1e-3);
   EXPECT_LT(slide.worst_torque_nm, 1e-3);
-  std::printf("press %.3g N %.3g N m; hold %.3g N %.3g N m; slide %.3g N %.3g N m\n", press.worst_force_n,
-              press.worst_torque_nm, hold.worst_force_n, hold.worst_torque_nm, slide.worst_force_n,
-              slide.worst_torque_nm);
+  press.print("press");
+  hold.print("hold");
+  slide.print("slide");
 }
 
 }  // namespace
