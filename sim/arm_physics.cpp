@@ -10,6 +10,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "sim/detail/phantom_collision.hpp"
@@ -53,31 +54,58 @@ struct ServoResponse {
   Eigen::Matrix<double, 6, 6> M_inv = Eigen::Matrix<double, 6, 6>::Zero();
 
   void update() {
-    Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
-    Vec3 z[6], p[6];
+    // Written out (upper triangle, then mirrored): Eigen's small fixed-size
+    // products cost ~3x more here without -march.
+    double M[6][6] = {};
+    btVector3 z[6], p[6];
     for (int j = 0; j < 6; ++j) {
       const btMultibodyLink& link = body->getLink(j);
       const btTransform& tr = link.m_cachedWorldTransform;
-      z[j] = eig(tr.getBasis() * link.m_axes[0].m_topVec);
-      p[j] = eig(tr.getOrigin() - tr.getBasis() * link.m_dVector);
+      z[j] = tr.getBasis() * link.m_axes[0].m_topVec;
+      p[j] = tr.getOrigin() - tr.getBasis() * link.m_dVector;
     }
     for (int k = 0; k < body->getNumLinks(); ++k) {
       const btTransform& tr = body->getLink(k).m_cachedWorldTransform;
-      const Vec3 c = eig(tr.getOrigin());
-      Mat3 R;
-      for (int r = 0; r < 3; ++r)
-        for (int q = 0; q < 3; ++q) R(r, q) = tr.getBasis()[r][q];
-      const Mat3 I_W = R * eig(body->getLinkInertia(k)).asDiagonal() * R.transpose();
+      const btMatrix3x3& R = tr.getBasis();
+      const btVector3& c = tr.getOrigin();
+      const btVector3& I = body->getLinkInertia(k);
       const double m = body->getLinkMass(k);
       const int n = std::min(k + 1, 6);  // a serial chain: joints 0..k move body k
-      Eigen::Matrix<double, 3, 6> Jv = Eigen::Matrix<double, 3, 6>::Zero(), Jw = Eigen::Matrix<double, 3, 6>::Zero();
+      btVector3 v[6], w[6];  // per joint: linear velocity of c per unit rate, and I_W·z_j
       for (int j = 0; j < n; ++j) {
-        Jw.col(j) = z[j];
-        Jv.col(j) = z[j].cross(c - p[j]);
+        v[j] = z[j].cross(c - p[j]);
+        const btVector3 l = z[j] * R;  // Rᵀ·z_j
+        w[j] = R * btVector3(I.x() * l.x(), I.y() * l.y(), I.z() * l.z());
       }
-      M.noalias() += m * Jv.transpose() * Jv + Jw.transpose() * I_W * Jw;
+      for (int i = 0; i < n; ++i)
+        for (int j = i; j < n; ++j) M[i][j] += m * v[i].dot(v[j]) + z[i].dot(w[j]);
     }
-    M_inv = M.llt().solve(Eigen::Matrix<double, 6, 6>::Identity());
+    // Cholesky M = L·Lᵀ, then M⁻¹ = L⁻ᵀ·L⁻¹.
+    double L[6][6] = {}, Linv[6][6] = {};
+    for (int j = 0; j < 6; ++j) {
+      double d = M[j][j];
+      for (int q = 0; q < j; ++q) d -= L[j][q] * L[j][q];
+      L[j][j] = std::sqrt(d);
+      for (int i = j + 1; i < 6; ++i) {
+        double x = M[j][i];
+        for (int q = 0; q < j; ++q) x -= L[i][q] * L[j][q];
+        L[i][j] = x / L[j][j];
+      }
+    }
+    for (int j = 0; j < 6; ++j) {
+      Linv[j][j] = 1.0 / L[j][j];
+      for (int i = j + 1; i < 6; ++i) {
+        double x = 0.0;
+        for (int q = j; q < i; ++q) x -= L[i][q] * Linv[q][j];
+        Linv[i][j] = x / L[i][i];
+      }
+    }
+    for (int i = 0; i < 6; ++i)
+      for (int j = i; j < 6; ++j) {
+        double x = 0.0;
+        for (int q = j; q < 6; ++q) x += Linv[q][i] * Linv[q][j];
+        M_inv(i, j) = M_inv(j, i) = x;
+      }
     valid = true;
   }
 };
