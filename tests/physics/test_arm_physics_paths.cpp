@@ -1,9 +1,12 @@
 // The fast physics path against the reference path (PhysicsOptions::
 // bullet_joint_feedback): the one-sided servo rows with their M⁻¹ response
 // move the arm as Bullet's joint motors do (to rounding: 1e-12 rad, 1e-10 rad/s,
-// 1e-10 of the effort limits), and the Newton–Euler sensor wrench
-// equals Bullet's joint feedback, statically to 1e-4 N and 1e-4 N·m, and while
-// pressing and sliding on a skin to within the feedback's own velocity bias.
+// 1e-10 of the effort limits), and the Newton–Euler sensor wrench equals
+// Bullet's joint feedback at rest (pressed or not) and sliding at constant
+// speed to 1e-4 N and 1e-4 N·m. Under velocity changes the two part by what
+// grows with the joint speeds (Bullet's constraint pass adds the velocity-
+// product terms a second time, DESIGN.md's ~0.34·m·ω²·r bias): < 0.01 N
+// with the World's 50 Hz velocity steps while stroking.
 
 #include <gtest/gtest.h>
 
@@ -31,8 +34,12 @@ struct Pair {
 struct Stats {
   double worst_force_n = 0.0, worst_torque_nm = 0.0;
   double worst_q = 0.0, worst_qd = 0.0, worst_effort = 0.0;  // rad, rad/s, fraction of the limit
+  double sum_sq_force = 0.0;
+  long n = 0;
   void add(const Pair& p) {
     const Wrench a = p.ref.sensor_wrench_SS(), b = p.fast.sensor_wrench_SS();
+    sum_sq_force += (a.force - b.force).squaredNorm();
+    ++n;
     worst_force_n = std::max(worst_force_n, (a.force - b.force).norm());
     worst_torque_nm = std::max(worst_torque_nm, (a.torque - b.torque).norm());
     worst_q = std::max(worst_q, (p.ref.q() - p.fast.q()).cwiseAbs().maxCoeff());
@@ -42,8 +49,9 @@ struct Stats {
   }
   bool same_motion() const { return worst_q < 1e-12 && worst_qd < 1e-10 && worst_effort < 1e-10; }
   void print(const char* what) const {
-    std::printf("%-10s |dq| %.2g rad, |dqd| %.2g rad/s, |dtau| %.2g of the limit; |dF| %.3g N, |dT| %.3g N m\n", what,
-                worst_q, worst_qd, worst_effort, worst_force_n, worst_torque_nm);
+    std::printf("%-10s |dq| %.2g rad, |dqd| %.2g rad/s, |dtau| %.2g of the limit; |dF| %.3g N (RMS %.3g), |dT| %.3g N m\n",
+                what, worst_q, worst_qd, worst_effort, worst_force_n, std::sqrt(sum_sq_force / std::max(1L, n)),
+                worst_torque_nm);
   }
 };
 
@@ -146,6 +154,52 @@ TEST(ArmPhysicsPaths, PressAndSlideSameMotionAndWrench) {
   press.print("press");
   hold.print("hold");
   slide.print("slide");
+}
+
+TEST(ArmPhysicsPaths, ScanLikeCommandsSameMotionAndWrench) {
+  // As the World drives the arm: a new joint target every 20 ms, reached by
+  // linear interpolation with its feed-forward velocity (a velocity step each
+  // tick), pressing 6 mm into the skin and stroking 4 cm back and forth.
+  Rig rig;
+  PhantomSpec s;
+  s.name = "flat";
+  s.position_RB = rig.home.p - Vec3(0, 0, 0.01);
+  s.half_length_u_m = 0.3;
+  s.half_length_v_m = 0.3;
+  s.stiffness_n_per_m = 1000.0;
+  s.damping_ns_per_m = 30.0;
+  s.friction_mu = 0.6;
+  const Phantom skin(s, 0);
+  Pair p(rig.model, &skin);
+  const double tick = 0.02;
+  const int steps = static_cast<int>(std::lround(tick / p.fast.dt()));
+  Eigen::VectorXd out(6);
+  JointVector from = rig.model.home_q;
+  Stats scan;
+  for (int k = 1; k <= 300; ++k) {  // 6 s
+    const double t = k * tick;
+    Pose x = rig.home;
+    x.p.z() = s.position_RB.z() - 0.006 * std::min(1.0, t / 1.0);
+    x.p.x() += 0.04 * std::sin(2.0 * 3.14159265358979323846 * 0.25 * t);
+    ASSERT_TRUE(rig.chain.ik(x, rig.q, out));
+    rig.q = out;
+    JointVector to;
+    for (int i = 0; i < 6; ++i) to[i] = out[i];
+    const JointVector qd = (to - from) / tick;
+    for (int j = 1; j <= steps; ++j) {
+      const JointVector qt = from + (static_cast<double>(j) / steps) * (to - from);
+      p.ref.set_motor_targets(qt, j < steps ? qd : JointVector::Zero());
+      p.fast.set_motor_targets(qt, j < steps ? qd : JointVector::Zero());
+      p.ref.step();
+      p.fast.step();
+      if (t > 1.5) scan.add(p);
+    }
+    from = to;
+  }
+  ASSERT_TRUE(p.fast.contact().in_contact);
+  EXPECT_TRUE(scan.same_motion());
+  EXPECT_LT(scan.worst_force_n, 0.01);
+  scan.print("scan-like");
 }
 
 }  // namespace
