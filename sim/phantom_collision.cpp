@@ -109,6 +109,11 @@ PhantomShape::PhantomShape(const Phantom& phantom) : phantom_(phantom) {
 }
 
 void PhantomShape::getAabb(const btTransform& t, btVector3& aabb_min, btVector3& aabb_max) const {
+  if (cached_ && t == cached_t_) {
+    aabb_min = cached_min_;
+    aabb_max = cached_max_;
+    return;
+  }
   // The skin's box in PH, a 0.15 m slab below it (deep presses stay in contact),
   // then the eight corners carried into the world.
   Vec3 lo = phantom_.bounds_min_PH(), hi = phantom_.bounds_max_PH();
@@ -123,6 +128,10 @@ void PhantomShape::getAabb(const btTransform& t, btVector3& aabb_min, btVector3&
   }
   aabb_min = bt(wmin);
   aabb_max = bt(wmax);
+  cached_ = true;
+  cached_t_ = t;
+  cached_min_ = aabb_min;
+  cached_max_ = aabb_max;
 }
 
 void register_phantom_collision(btCollisionDispatcher& dispatcher) {

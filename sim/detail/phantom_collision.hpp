@@ -11,7 +11,9 @@
 namespace hrcscan::sim::detail {
 
 /// A static concave shape standing for the analytic skin; its AABB bounds the
-/// skin (and a slab below it, for deep presses). Triangle queries report nothing.
+/// skin (and a slab below it, for deep presses); the box of the last transform
+/// asked for is kept (the skin is static: Bullet asks every step). Triangle
+/// queries report nothing.
 class PhantomShape final : public btConcaveShape {
  public:
   explicit PhantomShape(const Phantom& phantom);
@@ -26,6 +28,9 @@ class PhantomShape final : public btConcaveShape {
  private:
   const Phantom& phantom_;
   btVector3 scaling_{1, 1, 1};
+  mutable bool cached_ = false;
+  mutable btTransform cached_t_;
+  mutable btVector3 cached_min_, cached_max_;
 };
 
 /// Sphere vs PhantomShape: registers itself for both argument orders.
