@@ -222,6 +222,17 @@ class JointServo final : public btMultiBodyConstraint {
   btScalar rhs_clamp_ = SIMD_INFINITY;
 };
 
+// The multibody world without the predicted ("interpolation") link
+// transforms that btMultiBodyDynamicsWorld computes every step (a position
+// step and a forward-kinematics pass): only continuous collision detection of
+// rigid bodies and their AABB sweeps read interpolation transforms; link
+// colliders are neither, and the skin does not move.
+class ArmWorld final : public btMultiBodyDynamicsWorld {
+ public:
+  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+  void predictUnconstraintMotion(btScalar dt) override { btDiscreteDynamicsWorld::predictUnconstraintMotion(dt); }
+};
+
 btVector3 diagonal_inertia(const Mat3& I) {
   return btVector3(std::max(I(0, 0), 1e-9), std::max(I(1, 1), 1e-9), std::max(I(2, 2), 1e-9));
 }
@@ -237,7 +248,7 @@ struct ArmPhysics::Impl {
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
-  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  ArmWorld world{&dispatcher, &broadphase, &solver, &config};
 
   std::unique_ptr<btMultiBody> body;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
