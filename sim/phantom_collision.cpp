@@ -10,6 +10,7 @@
 
 #include <BulletCollision/CollisionDispatch/btActivatingCollisionAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btCollisionCreateFunc.h>
+#include <BulletCollision/CollisionShapes/btCompoundShape.h>
 
 #include <algorithm>
 
@@ -19,12 +20,27 @@ namespace {
 btVector3 bt(const Vec3& v) { return btVector3(v.x(), v.y(), v.z()); }
 Vec3 eig(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
 
+bool is_skin(const btCollisionObjectWrapper* w) {
+  return w->getCollisionShape()->getShapeType() == CUSTOM_CONCAVE_SHAPE_TYPE;
+}
+
+// The tip is a sphere, or a compound whose first child is the sphere (the
+// probe link's collider: the sphere sits off the link's centre of mass).
+// Bullet's compound algorithm would call this algorithm for the child with
+// the child's world transform, the child always first; for a compound tip the
+// same is done here directly (the same manifold order, transform product and
+// contact point), without the compound's per-step child bookkeeping.
 class SpherePhantomAlgorithm final : public btActivatingCollisionAlgorithm {
  public:
   SpherePhantomAlgorithm(const btCollisionAlgorithmConstructionInfo& ci, const btCollisionObjectWrapper* w0,
                          const btCollisionObjectWrapper* w1)
       : btActivatingCollisionAlgorithm(ci, w0, w1) {
-    manifold_ = m_dispatcher->getNewManifold(w0->getCollisionObject(), w1->getCollisionObject());
+    const bool compound_tip = !is_skin(w0) ? w0->getCollisionShape()->getShapeType() == COMPOUND_SHAPE_PROXYTYPE
+                                          : w1->getCollisionShape()->getShapeType() == COMPOUND_SHAPE_PROXYTYPE;
+    if (compound_tip && is_skin(w0))
+      manifold_ = m_dispatcher->getNewManifold(w1->getCollisionObject(), w0->getCollisionObject());
+    else
+      manifold_ = m_dispatcher->getNewManifold(w0->getCollisionObject(), w1->getCollisionObject());
   }
   ~SpherePhantomAlgorithm() override {
     if (manifold_) m_dispatcher->releaseManifold(manifold_);
@@ -32,10 +48,20 @@ class SpherePhantomAlgorithm final : public btActivatingCollisionAlgorithm {
 
   void processCollision(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1,
                         const btDispatcherInfo&, btManifoldResult* result) override {
-    const bool sphere_first = w0->getCollisionShape()->getShapeType() == SPHERE_SHAPE_PROXYTYPE;
-    const btCollisionObjectWrapper* sphere_w = sphere_first ? w0 : w1;
-    const btCollisionObjectWrapper* skin_w = sphere_first ? w1 : w0;
-    const auto* sphere = static_cast<const btSphereShape*>(sphere_w->getCollisionShape());
+    const btCollisionObjectWrapper* tip_w = is_skin(w0) ? w1 : w0;
+    const btCollisionObjectWrapper* skin_w = is_skin(w0) ? w0 : w1;
+    const btSphereShape* sphere = nullptr;
+    btVector3 centre;
+    bool sphere_first = true;  // as the compound algorithm calls its child
+    if (tip_w->getCollisionShape()->getShapeType() == COMPOUND_SHAPE_PROXYTYPE) {
+      const auto* compound = static_cast<const btCompoundShape*>(tip_w->getCollisionShape());
+      sphere = static_cast<const btSphereShape*>(compound->getChildShape(0));
+      centre = tip_w->getWorldTransform() * compound->getChildTransform(0).getOrigin();
+    } else {
+      sphere = static_cast<const btSphereShape*>(tip_w->getCollisionShape());
+      centre = tip_w->getWorldTransform().getOrigin();
+      sphere_first = tip_w == w0;
+    }
     const auto* shape = static_cast<const PhantomShape*>(skin_w->getCollisionShape());
     const Phantom& phantom = shape->phantom();
 
@@ -52,7 +78,7 @@ class SpherePhantomAlgorithm final : public btActivatingCollisionAlgorithm {
     manifold_->clearManifold();
 
     // The skin's collision object sits at the RB origin; the phantom holds its own pose.
-    const Vec3 c_RB = eig(sphere_w->getWorldTransform().getOrigin());
+    const Vec3 c_RB = eig(centre);
     const double r = sphere->getRadius();
     const SurfaceProjection pr = phantom.project_PH(phantom.to_PH(c_RB));
     const double depth = pr.signed_distance_m - r;  // < 0: penetrating
@@ -139,6 +165,8 @@ void register_phantom_collision(btCollisionDispatcher& dispatcher) {
   static SpherePhantomAlgorithm::CreateFunc create;
   dispatcher.registerCollisionCreateFunc(SPHERE_SHAPE_PROXYTYPE, CUSTOM_CONCAVE_SHAPE_TYPE, &create);
   dispatcher.registerCollisionCreateFunc(CUSTOM_CONCAVE_SHAPE_TYPE, SPHERE_SHAPE_PROXYTYPE, &create);
+  dispatcher.registerCollisionCreateFunc(COMPOUND_SHAPE_PROXYTYPE, CUSTOM_CONCAVE_SHAPE_TYPE, &create);
+  dispatcher.registerCollisionCreateFunc(CUSTOM_CONCAVE_SHAPE_TYPE, COMPOUND_SHAPE_PROXYTYPE, &create);
 }
 
 }  // namespace hrcscan::sim::detail
