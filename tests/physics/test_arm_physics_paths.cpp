@@ -6,12 +6,15 @@
 // speed to 1e-4 N and 1e-4 N·m. Under velocity changes the two part by what
 // grows with the joint speeds (Bullet's constraint pass adds the velocity-
 // product terms a second time, DESIGN.md's ~0.34·m·ω²·r bias): < 0.01 N
-// with the World's 50 Hz velocity steps while stroking.
+// with the World's 50 Hz velocity steps while stroking; turning the probe at
+// ~2 rad/s the feedback is off m·(g − a) by half the inertial force, the
+// Newton–Euler wrench by < 5 % of it.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
+#include <vector>
 
 #include "core/robot/kinematics.hpp"
 #include "sim/arm_physics.hpp"
@@ -200,6 +203,44 @@ TEST(ArmPhysicsPaths, ScanLikeCommandsSameMotionAndWrench) {
   EXPECT_TRUE(scan.same_motion());
   EXPECT_LT(scan.worst_force_n, 0.01);
   scan.print("scan-like");
+}
+
+TEST(ArmPhysicsPaths, TurningProbeReadsMassTimesGravityMinusAcceleration) {
+  // Free space, the tool turning ±0.3 rad at 1 Hz about its own X axis (up to
+  // ~1.9 rad/s, as the orientation loop's 2°-per-tick turns): the force the
+  // sensor carries is m·(g − a) of the load's centre of mass (a from second
+  // differences of its positions). Bullet's feedback counts the velocity-
+  // product terms twice; the Newton–Euler wrench does not.
+  Rig rig;
+  Pair p(rig.model, nullptr);
+  const double dt = p.fast.dt(), w = 2.0 * 3.14159265358979323846 * 1.0;
+  const double m = rig.model.load_mass_kg();
+  std::vector<Vec3> com, fast, ref;
+  follow(p, rig.chain, rig.q, [&](double t) {
+    Pose x = rig.home;
+    const Vec3 axis = rig.home.q * Vec3::UnitX();
+    x.q = (Quat(Eigen::AngleAxisd(0.3 * std::sin(w * t), axis)) * rig.home.q).normalized();
+    return x;
+  }, 3.0, [&](double) {
+    const Pose probe = p.fast.probe_pose_RB();
+    com.push_back(probe.p + probe.q * rig.model.bodies.back().com);
+    const Mat3 R_RB_SS = probe.q.toRotationMatrix() * rig.model.R_probe_SS();
+    fast.push_back(R_RB_SS * p.fast.sensor_wrench_SS().force);
+    ref.push_back(R_RB_SS * p.ref.sensor_wrench_SS().force);
+  });
+  double err_fast = 0.0, err_ref = 0.0, peak_inertia = 0.0;
+  for (std::size_t k = 1000; k + 1 < com.size(); ++k) {
+    const Vec3 a = (com[k + 1] - 2.0 * com[k] + com[k - 1]) / (dt * dt);
+    const Vec3 expected = m * (Vec3(0, 0, -9.81) - a);
+    err_fast = std::max(err_fast, (fast[k] - expected).norm());
+    err_ref = std::max(err_ref, (ref[k] - expected).norm());
+    peak_inertia = std::max(peak_inertia, m * a.norm());
+  }
+  std::printf("turning: peak m*a %.3g N; worst |reading - m(g - a)|: Newton-Euler %.3g N, Bullet feedback %.3g N\n",
+              peak_inertia, err_fast, err_ref);
+  EXPECT_GT(peak_inertia, 0.1);
+  EXPECT_LT(err_fast, 0.05 * peak_inertia);
+  EXPECT_LE(err_fast, err_ref);
 }
 
 }  // namespace
