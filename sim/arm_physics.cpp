@@ -42,43 +42,48 @@ void disable_bullet_profiler() {
 }
 
 // The arm's joint-space inverse mass matrix M⁻¹(q) at the start of a step,
-// computed once per step for the six servo rows (see JointServo). M is the
-// composite of the bodies' inertias through their Jacobians,
-//   M = Σ_k m_k·J_v,kᵀ·J_v,k + J_ω,kᵀ·I_k·J_ω,k,
-// J_ω,k column j = z_j and J_v,k column j = z_j × (c_k − p_j) for the joints j
-// at or above body k, from the same link frames, masses and diagonal inertias
-// Bullet integrates. Bullet's own answer per row is one articulated-body pass.
+// computed once per step for the six servo rows (see JointServo), from the
+// same link frames, masses and diagonal inertias Bullet integrates. M by the
+// composite-rigid-body algorithm (Featherstone, Rigid Body Dynamics
+// Algorithms, §6.2) in world coordinates about the origin O: going up from the
+// probe, the composite of the bodies below joint j has mass m, first moment h
+// and inertia I_O about O; joint j's unit motion is the twist s_j = (z_j,
+// p_j × z_j), its composite's momentum (L_O, P) = (I_O·z_j + h × v_j,
+// m·v_j − h × z_j) with v_j = p_j × z_j, and M_ij = z_i·L_O + v_i·P for i ≤ j.
+// Bullet's own answer per row is one articulated-body pass.
 struct ServoResponse {
   btMultiBody* body = nullptr;
   bool valid = false;
   Eigen::Matrix<double, 6, 6> M_inv = Eigen::Matrix<double, 6, 6>::Zero();
 
   void update() {
-    // Written out (upper triangle, then mirrored): Eigen's small fixed-size
-    // products cost ~3x more here without -march.
-    double M[6][6] = {};
-    btVector3 z[6], p[6];
+    double M[6][6] = {};  // upper triangle
+    btVector3 z[6], v[6];
     for (int j = 0; j < 6; ++j) {
       const btMultibodyLink& link = body->getLink(j);
       const btTransform& tr = link.m_cachedWorldTransform;
       z[j] = tr.getBasis() * link.m_axes[0].m_topVec;
-      p[j] = tr.getOrigin() - tr.getBasis() * link.m_dVector;
+      v[j] = (tr.getOrigin() - tr.getBasis() * link.m_dVector).cross(z[j]);
     }
-    for (int k = 0; k < body->getNumLinks(); ++k) {
+    double m = 0.0;
+    btVector3 h(0, 0, 0);
+    btMatrix3x3 I_O(0, 0, 0, 0, 0, 0, 0, 0, 0);
+    for (int k = body->getNumLinks() - 1; k >= 0; --k) {
       const btTransform& tr = body->getLink(k).m_cachedWorldTransform;
       const btMatrix3x3& R = tr.getBasis();
       const btVector3& c = tr.getOrigin();
-      const btVector3& I = body->getLinkInertia(k);
-      const double m = body->getLinkMass(k);
-      const int n = std::min(k + 1, 6);  // a serial chain: joints 0..k move body k
-      btVector3 v[6], w[6];  // per joint: linear velocity of c per unit rate, and I_W·z_j
-      for (int j = 0; j < n; ++j) {
-        v[j] = z[j].cross(c - p[j]);
-        const btVector3 l = z[j] * R;  // Rᵀ·z_j
-        w[j] = R * btVector3(I.x() * l.x(), I.y() * l.y(), I.z() * l.z());
-      }
-      for (int i = 0; i < n; ++i)
-        for (int j = i; j < n; ++j) M[i][j] += m * v[i].dot(v[j]) + z[i].dot(w[j]);
+      const double mk = body->getLinkMass(k);
+      const btMatrix3x3 I_c = R.scaled(body->getLinkInertia(k)).timesTranspose(R);  // R·diag(I)·Rᵀ
+      const double cc = c.dot(c);
+      I_O += I_c + btMatrix3x3(mk * (cc - c.x() * c.x()), -mk * c.x() * c.y(), -mk * c.x() * c.z(),
+                               -mk * c.y() * c.x(), mk * (cc - c.y() * c.y()), -mk * c.y() * c.z(),
+                               -mk * c.z() * c.x(), -mk * c.z() * c.y(), mk * (cc - c.z() * c.z()));
+      h += mk * c;
+      m += mk;
+      if (k >= 6) continue;  // the probe's fixed joint: no column
+      const btVector3 L = I_O * z[k] + h.cross(v[k]);
+      const btVector3 P = m * v[k] - h.cross(z[k]);
+      for (int i = 0; i <= k; ++i) M[i][k] = z[i].dot(L) + v[i].dot(P);
     }
     // Cholesky M = L·Lᵀ, then M⁻¹ = L⁻ᵀ·L⁻¹.
     double L[6][6] = {}, Linv[6][6] = {};
