@@ -1,6 +1,6 @@
 // The simulator's speed: one simulated second of the belly scan (arm, phantom,
 // F/T sensor, operator, controller), reported as the real-time factor
-// (`real_time_factor` = simulated seconds per wall second; target >= 50 on one
+// (`real_time_factor` = simulated seconds per CPU second; target >= 100 on one
 // core), and the resident memory over a 10-minute simulated scan (flat: no
 // per-tick growth).
 
