@@ -1,11 +1,12 @@
 #pragma once
 // The arm and the phantom in Bullet (double precision): a btMultiBody built
-// from an ArmModel, its joints position-servoed by joint motors within the
-// URDF's velocity and effort limits (the robot's inner position loop), the
-// probe tip touching the phantom's analytic skin through a compliant contact
-// (F_n = k·penetration + c·penetration rate, Coulomb friction μ), and the F/T
-// sensor's wrench read from the physics: the joint feedback of the fixed joint
-// between flange and probe, not a copy of the contact force.
+// from an ArmModel, its joints position-servoed by joint-motor constraint rows
+// within the URDF's velocity and effort limits (the robot's inner position
+// loop), the probe tip touching the phantom's analytic skin through a
+// compliant contact (F_n = k·penetration + c·penetration rate, Coulomb
+// friction μ), and the F/T sensor's wrench from the physics: the Newton–Euler
+// equations of the probe body below the fixed sensor joint (its accelerations
+// and the contact impulses of the step), not a copy of the contact force.
 //
 // Bullet stays behind this header (pimpl). Not thread-safe; one per thread.
 
@@ -33,12 +34,14 @@ struct PhysicsOptions {
   /// ∫(q_d − q)dt / T_i, so gravity and contact loads leave no steady error, as
   /// on a real robot's position loop. 0: no integral action.
   double servo_integral_time_s = 0.05;
-  /// The reference path, for cross-checks only (about 1.4x slower): Bullet's
+  /// The reference path, for cross-checks only (about 1.8x slower): Bullet's
   /// own btMultiBodyJointMotor servos and the F/T wrench from Bullet's joint
-  /// feedback (a second articulated-body pass per step). false (default): one
-  /// constraint row per joint on the child link only (the same rows, without
-  /// Bullet's empty parent-side half) and the wrench from the probe's
-  /// Newton–Euler equations. The motion is bit-identical either way.
+  /// feedback (a second articulated-body pass per step; it counts the
+  /// velocity-product terms twice, off by ~half the probe's inertial force
+  /// when the tool turns at ~2 rad/s). false (default): the same servo rows on
+  /// the child link only, their response from one M⁻¹ per step, and the
+  /// wrench from the probe's Newton–Euler equations. The motion agrees to
+  /// rounding (tests/physics/test_arm_physics_paths.cpp).
   bool bullet_joint_feedback = false;
 };
 
