@@ -10,6 +10,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "sim/detail/phantom_collision.hpp"
@@ -40,6 +41,203 @@ void disable_bullet_profiler() {
   (void)done;
 }
 
+// The arm's joint-space inverse mass matrix M⁻¹(q) at the start of a step,
+// computed once per step for the six servo rows (see JointServo), from the
+// same link frames, masses and diagonal inertias Bullet integrates. M by the
+// composite-rigid-body algorithm (Featherstone, Rigid Body Dynamics
+// Algorithms, §6.2) in world coordinates about the origin O: going up from the
+// probe, the composite of the bodies below joint j has mass m, first moment h
+// and inertia I_O about O; joint j's unit motion is the twist s_j = (z_j,
+// p_j × z_j), its composite's momentum (L_O, P) = (I_O·z_j + h × v_j,
+// m·v_j − h × z_j) with v_j = p_j × z_j, and M_ij = z_i·L_O + v_i·P for i ≤ j.
+// Bullet's own answer per row is one articulated-body pass.
+struct ServoResponse {
+  btMultiBody* body = nullptr;
+  bool valid = false;
+  Eigen::Matrix<double, 6, 6> M_inv = Eigen::Matrix<double, 6, 6>::Zero();
+
+  void update() {
+    double M[6][6] = {};  // upper triangle
+    btVector3 z[6], v[6];
+    for (int j = 0; j < 6; ++j) {
+      const btMultibodyLink& link = body->getLink(j);
+      const btTransform& tr = link.m_cachedWorldTransform;
+      z[j] = tr.getBasis() * link.m_axes[0].m_topVec;
+      v[j] = (tr.getOrigin() - tr.getBasis() * link.m_dVector).cross(z[j]);
+    }
+    double m = 0.0;
+    btVector3 h(0, 0, 0);
+    btMatrix3x3 I_O(0, 0, 0, 0, 0, 0, 0, 0, 0);
+    for (int k = body->getNumLinks() - 1; k >= 0; --k) {
+      const btTransform& tr = body->getLink(k).m_cachedWorldTransform;
+      const btMatrix3x3& R = tr.getBasis();
+      const btVector3& c = tr.getOrigin();
+      const double mk = body->getLinkMass(k);
+      const btMatrix3x3 I_c = R.scaled(body->getLinkInertia(k)).timesTranspose(R);  // R·diag(I)·Rᵀ
+      const double cc = c.dot(c);
+      I_O += I_c + btMatrix3x3(mk * (cc - c.x() * c.x()), -mk * c.x() * c.y(), -mk * c.x() * c.z(),
+                               -mk * c.y() * c.x(), mk * (cc - c.y() * c.y()), -mk * c.y() * c.z(),
+                               -mk * c.z() * c.x(), -mk * c.z() * c.y(), mk * (cc - c.z() * c.z()));
+      h += mk * c;
+      m += mk;
+      if (k >= 6) continue;  // the probe's fixed joint: no column
+      const btVector3 L = I_O * z[k] + h.cross(v[k]);
+      const btVector3 P = m * v[k] - h.cross(z[k]);
+      for (int i = 0; i <= k; ++i) M[i][k] = z[i].dot(L) + v[i].dot(P);
+    }
+    // Cholesky M = L·Lᵀ, then M⁻¹ = L⁻ᵀ·L⁻¹.
+    double L[6][6] = {}, Linv[6][6] = {};
+    for (int j = 0; j < 6; ++j) {
+      double d = M[j][j];
+      for (int q = 0; q < j; ++q) d -= L[j][q] * L[j][q];
+      L[j][j] = std::sqrt(d);
+      for (int i = j + 1; i < 6; ++i) {
+        double x = M[j][i];
+        for (int q = 0; q < j; ++q) x -= L[i][q] * L[j][q];
+        L[i][j] = x / L[j][j];
+      }
+    }
+    for (int j = 0; j < 6; ++j) {
+      Linv[j][j] = 1.0 / L[j][j];
+      for (int i = j + 1; i < 6; ++i) {
+        double x = 0.0;
+        for (int q = j; q < i; ++q) x -= L[i][q] * Linv[q][j];
+        Linv[i][j] = x / L[i][i];
+      }
+    }
+    for (int i = 0; i < 6; ++i)
+      for (int j = i; j < 6; ++j) {
+        double x = 0.0;
+        for (int q = j; q < 6; ++q) x += Linv[q][i] * Linv[q][j];
+        M_inv(i, j) = M_inv(j, i) = x;
+      }
+    valid = true;
+  }
+};
+
+// One joint's position servo as one constraint row: the row of Bullet's
+// btMultiBodyJointMotor (target joint velocity q̇ + kp·(q_d − q)/dt +
+// kd·(q̇_d − q̇), clamped to ±rhs_clamp, impulse within ±max_impulse). The
+// motor posts it between the link and its parent on the same body with an
+// all-zero parent-side Jacobian, and Bullet finds each side's response to a
+// unit impulse with an articulated-body pass (two per row per step, one of
+// them empty) and adds the empty side's zeros in every solver iteration. Here
+// the row sits on the child link against the solver's fixed body, and its
+// response is column i of M⁻¹ (ServoResponse), shared by the six rows: the
+// same row up to rounding. What the motor's parent side did carry is the
+// reaction torque on the parent link, seen only by Bullet's joint feedback,
+// which this file no longer uses (see sensor_wrench_SS).
+class JointServo final : public btMultiBodyConstraint {
+ public:
+  JointServo(btMultiBody* body, int link, btScalar max_impulse, ServoResponse& response)
+      : btMultiBodyConstraint(body, nullptr, link, -1, 1, true, MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR),
+        response_(response) {
+    m_maxAppliedImpulse = max_impulse;
+  }
+  void setPositionTarget(btScalar q, btScalar kp) {
+    q_target_ = q;
+    kp_ = kp;
+  }
+  void setVelocityTarget(btScalar qd, btScalar kd) {
+    qd_target_ = qd;
+    kd_ = kd;
+  }
+  void setRhsClamp(btScalar clamp) { rhs_clamp_ = clamp; }
+
+  void finalizeMultiDof() override {
+    allocateJacobiansMultiDof();
+    jacobianA(0)[6 + m_bodyA->getLink(m_linkA).m_dofOffset] = 1;
+    m_numDofsFinalized = m_jacSizeBoth;
+  }
+  int getIslandIdA() const override {
+    const btMultiBodyLinkCollider* col = m_bodyA->getLink(m_linkA).m_collider;
+    return col ? col->getIslandTag() : -1;
+  }
+  int getIslandIdB() const override { return getIslandIdA(); }
+  void debugDraw(btIDebugDraw*) override {}
+
+  void createConstraintRows(btMultiBodyConstraintArray& rows, btMultiBodyJacobianData& data,
+                            const btContactSolverInfo& info) override {
+    if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
+    if (!response_.valid) response_.update();
+    btMultiBodySolverConstraint& row = rows.expandNonInitializing();
+    const btScalar q = m_bodyA->getJointPos(m_linkA);
+    const btScalar qd = m_bodyA->getJointVel(m_linkA);
+    // The motor's target, term for term (its erp is 1).
+    const btScalar position_term = erp_ * (q_target_ - q) / info.m_timeStep;
+    const btScalar velocity_error = qd_target_ - qd;
+    btScalar target = kp_ * position_term + qd + kd_ * velocity_error;
+    if (target > rhs_clamp_) target = rhs_clamp_;
+    if (target < -rhs_clamp_) target = -rhs_clamp_;
+
+    // The row as btMultiBodyConstraint::fillMultiBodyConstraint makes it for
+    // a one-body row with this Jacobian (a unit entry at the joint's dof).
+    const int ndof = 6 + m_bodyA->getNumDofs();
+    const int dof = m_bodyA->getLink(m_linkA).m_dofOffset;
+    row.m_multiBodyA = m_bodyA;
+    row.m_linkA = m_linkA;
+    row.m_multiBodyB = nullptr;
+    row.m_linkB = -1;
+    row.m_solverBodyIdA = data.m_fixedBodyId;
+    row.m_solverBodyIdB = data.m_fixedBodyId;
+    row.m_deltaVelAindex = m_bodyA->getCompanionId();
+    if (row.m_deltaVelAindex < 0) {
+      row.m_deltaVelAindex = data.m_deltaVelocities.size();
+      m_bodyA->setCompanionId(row.m_deltaVelAindex);
+      data.m_deltaVelocities.resize(data.m_deltaVelocities.size() + ndof);
+    }
+    row.m_jacAindex = data.m_jacobians.size();
+    row.m_deltaVelBindex = -1;
+    row.m_jacBindex = -1;
+    data.m_jacobians.resize(data.m_jacobians.size() + ndof);
+    data.m_deltaVelocitiesUnitImpulse.resize(data.m_deltaVelocitiesUnitImpulse.size() + ndof);
+    btScalar* jac = &data.m_jacobians[row.m_jacAindex];
+    btScalar* response = &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
+    for (int i = 0; i < ndof; ++i) jac[i] = response[i] = 0;
+    jac[6 + dof] = 1;
+    for (int i = 0; i < 6; ++i) response[6 + i] = response_.M_inv(i, dof);
+    const btScalar d = response[6 + dof];
+    row.m_jacDiagABInv = d > SIMD_EPSILON ? 1 / d : 0;
+    const btScalar rel_vel = m_bodyA->getVelocityVector()[6 + dof];
+    row.m_rhs = (target - rel_vel) * row.m_jacDiagABInv;
+    row.m_rhsPenetration = 0;
+    row.m_cfm = 0;
+    row.m_lowerLimit = -m_maxAppliedImpulse;
+    row.m_upperLimit = m_maxAppliedImpulse;
+    row.m_friction = 0;
+    row.m_appliedImpulse = 0;
+    row.m_appliedPushImpulse = 0;
+    row.m_originalContactPoint = nullptr;
+    row.m_overrideNumSolverIterations = -1;
+    row.m_frictionIndex = -1;
+    row.m_contactNormal1.setZero();
+    row.m_contactNormal2.setZero();
+    row.m_angularComponentA.setZero();
+    row.m_angularComponentB.setZero();
+    const btMultibodyLink& link = m_bodyA->getLink(m_linkA);
+    row.m_relpos1CrossNormal = quatRotate(link.m_cachedWorldTransform.getRotation(), link.m_axes[0].m_topVec);
+    row.m_relpos2CrossNormal.setZero();
+    row.m_orgConstraint = this;
+    row.m_orgDofIndex = 0;
+  }
+
+ private:
+  ServoResponse& response_;
+  btScalar q_target_ = 0, qd_target_ = 0, kp_ = 0, kd_ = 1, erp_ = 1;
+  btScalar rhs_clamp_ = SIMD_INFINITY;
+};
+
+// The multibody world without the predicted ("interpolation") link
+// transforms that btMultiBodyDynamicsWorld computes every step (a position
+// step and a forward-kinematics pass): only continuous collision detection of
+// rigid bodies and their AABB sweeps read interpolation transforms; link
+// colliders are neither, and the skin does not move.
+class ArmWorld final : public btMultiBodyDynamicsWorld {
+ public:
+  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+  void predictUnconstraintMotion(btScalar dt) override { btDiscreteDynamicsWorld::predictUnconstraintMotion(dt); }
+};
+
 btVector3 diagonal_inertia(const Mat3& I) {
   return btVector3(std::max(I(0, 0), 1e-9), std::max(I(1, 1), 1e-9), std::max(I(2, 2), 1e-9));
 }
@@ -55,13 +253,18 @@ struct ArmPhysics::Impl {
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btMultiBodyConstraintSolver solver;
-  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  ArmWorld world{&dispatcher, &broadphase, &solver, &config};
 
   std::unique_ptr<btMultiBody> body;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
-  std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors;
-  btMultiBodyJointFeedback feedback;
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> servos;  // JointServo, or the motors (reference path)
+  ServoResponse servo_response;  // the servo rows' M⁻¹, once per step
+  btMultiBodyJointFeedback feedback;  // the reference path only
+  // Newton–Euler sensor wrench: the probe's world velocities at the end of the previous step.
+  btVector3 probe_omega_W{0, 0, 0}, probe_v_W{0, 0, 0};
+  btAlignedObjectArray<btVector3> tree_omega, tree_v;
+  Wrench wrench_SS;
   std::unique_ptr<detail::PhantomShape> skin_shape;
   std::unique_ptr<btRigidBody> skin;
   btAlignedObjectArray<btQuaternion> scratch_q;
@@ -111,6 +314,7 @@ struct ArmPhysics::Impl {
     body->setCanSleep(false);
     body->setUseGyroTerm(true);
     world.addMultiBody(body.get());
+    servo_response.body = body.get();
 
     // Every link gets a collider (a motor on a link without one is never
     // solved); only the probe's meets anything: a sphere at the tip.
@@ -139,14 +343,22 @@ struct ArmPhysics::Impl {
       body->getLink(i).m_collider = col.get();
       colliders.push_back(std::move(col));
     }
-    body->getLink(model.probe_index()).m_jointFeedback = &feedback;
+    if (options.bullet_joint_feedback) body->getLink(model.probe_index()).m_jointFeedback = &feedback;
+    tree_omega.resize(n + 1);
+    tree_v.resize(n + 1);
 
     for (int i = 0; i < 6; ++i) {
       const ArmBody& b = model.bodies[i];
-      auto motor = std::make_unique<btMultiBodyJointMotor>(body.get(), i, 0.0, b.effort_nm * options.dt_s);
-      motor->setRhsClamp(b.velocity_rad_s);
-      world.addMultiBodyConstraint(motor.get());
-      motors.push_back(std::move(motor));
+      if (options.bullet_joint_feedback) {
+        auto motor = std::make_unique<btMultiBodyJointMotor>(body.get(), i, 0.0, b.effort_nm * options.dt_s);
+        motor->setRhsClamp(b.velocity_rad_s);
+        servos.push_back(std::move(motor));
+      } else {
+        auto servo = std::make_unique<JointServo>(body.get(), i, b.effort_nm * options.dt_s, servo_response);
+        servo->setRhsClamp(b.velocity_rad_s);
+        servos.push_back(std::move(servo));
+      }
+      world.addMultiBodyConstraint(servos.back().get());
     }
 
     if (phantom) {
@@ -160,7 +372,7 @@ struct ArmPhysics::Impl {
 
   ~Impl() {
     if (skin) world.removeRigidBody(skin.get());
-    for (auto& m : motors) world.removeMultiBodyConstraint(m.get());
+    for (auto& m : servos) world.removeMultiBodyConstraint(m.get());
     for (auto& c : colliders) world.removeCollisionObject(c.get());
     world.removeMultiBody(body.get());
   }
@@ -168,6 +380,70 @@ struct ArmPhysics::Impl {
   void update_transforms() {
     body->forwardKinematics(scratch_q, scratch_v);
     body->updateCollisionObjectWorldTransforms(scratch_q, scratch_v);
+  }
+
+  void set_servo(int i, double q, double qd) {
+    if (options.bullet_joint_feedback) {
+      auto* motor = static_cast<btMultiBodyJointMotor*>(servos[i].get());
+      motor->setPositionTarget(q, kp);
+      motor->setVelocityTarget(qd, kd);
+    } else {
+      auto* servo = static_cast<JointServo*>(servos[i].get());
+      servo->setPositionTarget(q, kp);
+      servo->setVelocityTarget(qd, kd);
+    }
+  }
+
+  /// The probe's Newton–Euler equations over the last step (DESIGN.md: the
+  /// sensor reads the wrench the tool applies to it). With F_p, M_p the
+  /// parent's force and moment (about the sensor joint P) on the probe, mass m
+  /// and inertia I about its centre of mass C, and the contact force F_c at X:
+  ///   F_p = m·(a_C − g) − F_c,
+  ///   M_p = I·α + ω × I·ω − (X − C) × F_c + (C − P) × F_p,
+  /// a_C and α the changes of the probe's velocities over the step / dt (what
+  /// the articulated-body pass and the constraint impulses did together),
+  /// the geometry and ω at the start of the step, where the forces acted.
+  void update_sensor_wrench() {
+    const int p = model.probe_index();
+    const double dt = options.dt_s;
+    body->compTreeLinkVelocities(&tree_omega[0], &tree_v[0]);
+    const btMatrix3x3& R_end = colliders[p]->getWorldTransform().getBasis();  // the link's frame after the step
+    const btVector3 omega_W = R_end * tree_omega[p + 1], v_W = R_end * tree_v[p + 1];
+    const btTransform& start = body->getLink(p).m_cachedWorldTransform;  // at the start of the step
+    const btMatrix3x3& R = start.getBasis();
+    const btVector3& C = start.getOrigin();
+    const btVector3 I = body->getLinkInertia(p);
+    const auto inertia_times = [&](const btVector3& x) {
+      const btVector3 l = x * R;  // Rᵀ·x
+      return R * btVector3(I.x() * l.x(), I.y() * l.y(), I.z() * l.z());
+    };
+    btVector3 F_c(0, 0, 0), M_c(0, 0, 0);  // contact force on the tool, and its moment about C
+    const btCollisionObject* tip = colliders[p].get();
+    for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {
+      const btPersistentManifold* man = dispatcher.getManifoldByIndexInternal(i);
+      const double sign = man->getBody0() == tip ? 1.0 : (man->getBody1() == tip ? -1.0 : 0.0);
+      if (sign == 0.0) continue;
+      for (int k = 0; k < man->getNumContacts(); ++k) {
+        const btManifoldPoint& pt = man->getContactPoint(k);
+        const btVector3 f = sign *
+                            (pt.m_normalWorldOnB * pt.m_appliedImpulse + pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
+                             pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2) /
+                            dt;
+        const btVector3& x = sign > 0 ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB();
+        F_c += f;
+        M_c += (x - C).cross(f);
+      }
+    }
+    const btVector3 a = (v_W - probe_v_W) / dt, alpha = (omega_W - probe_omega_W) / dt;
+    const btVector3 F_p = body->getLinkMass(p) * (a - world.getGravity()) - F_c;
+    const btVector3 P = C - R * bt(model.bodies[p].com);
+    const btVector3 M_p = inertia_times(alpha) + probe_omega_W.cross(inertia_times(probe_omega_W)) - M_c + (C - P).cross(F_p);
+    // The sensor reports the probe's wrench on it: the negative, in SS axes.
+    const Mat3 R_SS_probe = model.R_probe_SS().transpose();
+    wrench_SS.force = -(R_SS_probe * eig(F_p * R));
+    wrench_SS.torque = -(R_SS_probe * eig(M_p * R));
+    probe_omega_W = omega_W;
+    probe_v_W = v_W;
   }
 
   btTransform body_frame(int i) const {
@@ -197,6 +473,9 @@ void ArmPhysics::reset(const JointVector& q) {
   m.body->clearVelocities();
   m.update_transforms();
   m.integral.setZero();
+  m.probe_omega_W.setZero();
+  m.probe_v_W.setZero();
+  m.wrench_SS = Wrench();
   set_motor_targets(q, JointVector::Zero());
 }
 
@@ -217,10 +496,11 @@ void ArmPhysics::step() {
           m.integral[i] + dt / m.options.servo_integral_time_s * (m.q_target[i] - m.body->getJointPos(i)),
           -kLimit, kLimit);
     }
-    m.motors[i]->setPositionTarget(m.q_target[i] + m.integral[i], m.kp);
-    m.motors[i]->setVelocityTarget(m.qd_target[i], m.kd);
+    m.set_servo(i, m.q_target[i] + m.integral[i], m.qd_target[i]);
   }
+  m.servo_response.valid = false;  // the servos' rows recompute M⁻¹ at this step's configuration
   m.world.stepSimulation(dt, 0, dt);
+  if (!m.options.bullet_joint_feedback) m.update_sensor_wrench();
 }
 
 JointVector ArmPhysics::q() const {
@@ -237,11 +517,12 @@ JointVector ArmPhysics::qd() const {
 
 JointVector ArmPhysics::motor_torques() const {
   JointVector t;
-  for (int i = 0; i < 6; ++i) t[i] = impl_->motors[i]->getAppliedImpulse(0) / impl_->options.dt_s;
+  for (int i = 0; i < 6; ++i) t[i] = impl_->servos[i]->getAppliedImpulse(0) / impl_->options.dt_s;
   return t;
 }
 
 Wrench ArmPhysics::sensor_wrench_SS() const {
+  if (!impl_->options.bullet_joint_feedback) return impl_->wrench_SS;
   // The feedback is the wrench of the parent (flange side) on the probe; the
   // sensor reports the probe's wrench on it, i.e. the environment's on the tool.
   const Mat3 R_SS_probe = impl_->model.R_probe_SS().transpose();
