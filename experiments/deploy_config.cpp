@@ -38,12 +38,30 @@ void read_robot(const YamlReader& r, const std::filesystem::path& base, drivers:
   r.reject_unknown({"address", "command_port", "monitor_port", "connect_timeout_s", "reply_timeout_s",
                     "servo_timeout_s", "lookahead_s", "smoothness", "monitor_stale_s", "state_poll_period_s",
                     "urdf", "base_link", "tip_link", "tool_offset_m", "tool_quat_wxyz", "pose_source", "tcp_check_m",
-                    "tcp_check_deg", "max_joint_speed_fraction"});
+                    "tcp_check_deg", "max_joint_speed_fraction", "stream_reply_timeout_s", "hold_reply_timeout_s",
+                    "tt_response", "max_tracking_error_deg"});
   o.address = address(r, "address", o.address);
   o.command_port = port(r, "command_port", o.command_port);
   o.monitor_port = port(r, "monitor_port", o.monitor_port);
   o.connect_timeout_s = r.number_or("connect_timeout_s", o.connect_timeout_s, 0.01, 60.0);
   o.reply_timeout_s = r.number_or("reply_timeout_s", o.reply_timeout_s, 0.001, 10.0);
+  o.stream_reply_timeout_s = r.number_or("stream_reply_timeout_s", o.stream_reply_timeout_s, 0.005, 1.0);
+  o.hold_reply_timeout_s = r.number_or("hold_reply_timeout_s", o.hold_reply_timeout_s, 0.005, 1.0);
+  o.tt_response = r.boolean_or("tt_response", o.tt_response);
+  if (r.has("max_tracking_error_deg")) {
+    // One number for every joint, or six (joint 1 first); degrees, > 0 and at most 45.
+    const YAML::Node n = r.node()["max_tracking_error_deg"];
+    const std::vector<double> deg =
+        n.IsSequence() ? r.numbers("max_tracking_error_deg", 6, 6)
+                       : std::vector<double>(6, r.number("max_tracking_error_deg", 0.0, 45.0));
+    for (std::size_t i = 0; i < 6; ++i) {
+      if (!(deg[i] > 0.0 && deg[i] <= 45.0)) {
+        r.fail("max_tracking_error_deg", "expected degrees in (0, 45] per joint, got " + std::to_string(deg[i]) +
+                                             " for joint " + std::to_string(i + 1));
+      }
+      o.max_tracking_error_rad[static_cast<Eigen::Index>(i)] = deg[i] * kDeg;
+    }
+  }
   o.servo_timeout_s = r.number_or("servo_timeout_s", o.servo_timeout_s, 0.01, 60.0);
   o.lookahead_s = r.number_or("lookahead_s", o.lookahead_s, 0.01, 1.0);
   if (std::fabs(o.lookahead_s * 1000.0 - std::round(o.lookahead_s * 1000.0)) > 1e-6) {
@@ -71,7 +89,7 @@ void read_robot(const YamlReader& r, const std::filesystem::path& base, drivers:
 
 void read_ft(const YamlReader& r, drivers::NetFtOptions& o) {
   r.reject_unknown({"address", "port", "local_address", "counts_per_force", "counts_per_torque", "stale_s",
-                    "bias_on_start", "start_timeout_s"});
+                    "bias_on_start", "start_timeout_s", "config_port", "config_timeout_s", "free_space_limit_n"});
   o.address = address(r, "address", o.address);
   o.port = port(r, "port", o.port);
   o.local_address = address(r, "local_address", o.local_address);
@@ -80,6 +98,8 @@ void read_ft(const YamlReader& r, drivers::NetFtOptions& o) {
   o.stale_s = r.number_or("stale_s", o.stale_s, 0.002, 1.0);
   o.bias_on_start = r.boolean_or("bias_on_start", o.bias_on_start);
   o.start_timeout_s = r.number_or("start_timeout_s", o.start_timeout_s, 0.01, 60.0);
+  o.config_port = static_cast<std::uint16_t>(r.integer_or("config_port", o.config_port, 0, 65535));
+  o.config_timeout_s = r.number_or("config_timeout_s", o.config_timeout_s, 0.01, 10.0);
 }
 
 void read_haptic(const YamlReader& r, drivers::HapticUdpOptions& o) {
@@ -146,7 +166,10 @@ DeployConfig read(const YamlReader& doc, const std::filesystem::path& base, cons
   } else {
     c.robot.urdf = resolve(base, "../robots/elite_ec66.urdf");
   }
-  if (auto f = doc.optional_child("ft")) read_ft(*f, c.ft);
+  if (auto f = doc.optional_child("ft")) {
+    read_ft(*f, c.ft);
+    c.free_space_limit_n = f->number_or("free_space_limit_n", c.free_space_limit_n, 0.01, 100.0);
+  }
   if (auto h = doc.optional_child("haptic")) read_haptic(*h, c.haptic);
   c.robot.period_s = c.period_s;
   return c;

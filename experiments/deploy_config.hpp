@@ -26,6 +26,9 @@ struct DeployConfig {
   drivers::EliteRobotOptions robot;
   drivers::NetFtOptions ft;
   drivers::HapticUdpOptions haptic;
+  /// Deploy's start-up F/T check (ft.free_space_limit_n): in free space, with the
+  /// calibrated load, |compensated force| must be below this (N).
+  double free_space_limit_n = 1.0;
 };
 
 /// Reads deploy.yaml; `extra_params` (e.g. --params) are merged after the

@@ -35,6 +35,7 @@ void DeployDevices::connect(const Status& status) {
   try {
     if (status) status("starting the Net F/T at " + ft_where_);
     ft_.start();
+    if (status && !ft_.config_note().empty()) status("F/T sensor: " + ft_.config_note());
     step = "robot";
     if (status) status("connecting to the Elite controller at " + robot_where_);
     robot_.connect();

@@ -2,9 +2,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# hrcscan_add_test(NAME name LABEL label SOURCES a.cpp b.cpp LIBS lib...)
+# hrcscan_add_test(NAME name LABEL label SOURCES a.cpp b.cpp LIBS lib...); LABEL may be a list ("emulator;faults")
 function(hrcscan_add_test)
-  cmake_parse_arguments(ARG "" "NAME;LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME;TIMEOUT" "SOURCES;LIBS;LABEL" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main hrcscan_warnings)
   target_compile_definitions(${ARG_NAME} PRIVATE HRCSCAN_DATA_DIR="${HRCSCAN_DATA_DIR}"
@@ -12,8 +12,17 @@ function(hrcscan_add_test)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
-  gtest_discover_tests(${ARG_NAME} PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT}
+  # gtest_discover_tests flattens a list property: the first label here, all of them
+  # (LABEL "emulator;faults") set by a script ctest includes after the discovered tests.
+  list(GET ARG_LABEL 0 first_label)
+  gtest_discover_tests(${ARG_NAME} TEST_LIST ${ARG_NAME}_TESTS PROPERTIES LABELS ${first_label} TIMEOUT ${ARG_TIMEOUT}
     DISCOVERY_TIMEOUT 60)
+  list(LENGTH ARG_LABEL n_labels)
+  if(n_labels GREATER 1)
+    set(script "${CMAKE_CURRENT_BINARY_DIR}/${ARG_NAME}_labels.cmake")
+    file(WRITE "${script}" "foreach(t IN LISTS ${ARG_NAME}_TESTS)\n  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${ARG_LABEL}\")\nendforeach()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${script}")
+  endif()
 endfunction()
 
 set(HRCSCAN_TEST_DIRS "unit;physics;identification;emulator;experiments;integration;bench"

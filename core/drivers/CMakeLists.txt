@@ -9,6 +9,7 @@ add_library(hrcscan_drivers STATIC
   haptic_packet.cpp
   haptic_udp.cpp
   json_object_framer.cpp
+  netft_config_page.cpp
   netft_sensor.cpp
   posix_socket.cpp
   wall_clock.cpp)
@@ -21,7 +22,7 @@ target_link_libraries(hrcscan_drivers
 install(TARGETS hrcscan_drivers EXPORT hrcscanTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES
   byte_order.hpp elite_monitor_frame.hpp elite_monitor_stream.hpp elite_robot.hpp elite_rpc_client.hpp
-  haptic_packet.hpp haptic_udp.hpp json_object_framer.hpp netft_sensor.hpp posix_socket.hpp wall_clock.hpp
+  haptic_packet.hpp haptic_udp.hpp json_object_framer.hpp netft_config_page.hpp netft_sensor.hpp posix_socket.hpp wall_clock.hpp
   HAPTIC_PACKET.md
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hrcscan/core/drivers)
 

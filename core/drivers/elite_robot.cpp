@@ -14,6 +14,27 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
+/// The monitor's frame period (Elite SDK: a frame every 8 ms).
+constexpr double kMonitorFrameS = 0.008;
+
+/// Why a monitor frame does not allow streaming (nullptr: it does). The whitelist:
+/// running (3), servo on, remote mode (2), motors synchronised, no e-stop, no collision.
+const char* stream_state_problem(const EliteMonitorFrame& f, char* text, std::size_t size) {
+  if (f.has_estop && f.estop) return "the robot reports an emergency stop";
+  if (f.collision) return "the robot reports a collision";
+  if (f.robot_state != 3) {
+    std::snprintf(text, size, "the robot reports state %d (%s) while streaming; expected 3 (running)", f.robot_state,
+                  elite_robot_state_name(f.robot_state));
+    return text;
+  }
+  if (f.servo_ready != 1) return "the robot's servo is off";
+  if (f.robot_mode != 2) {
+    std::snprintf(text, size, "the robot left remote mode (mode %d)", f.robot_mode);
+    return text;
+  }
+  if (f.motor_synced != 1) return "the robot's motors lost encoder synchronisation (can_motor_run 0)";
+  return nullptr;
+}
 
 SerialChain load_chain(const EliteRobotOptions& o) {
   SerialChain chain = SerialChain::from_urdf_file(o.urdf, o.base_link, o.tip_link);
@@ -72,6 +93,16 @@ EliteRobot::EliteRobot(EliteRobotOptions options)
   }
   error_.reserve(256);
   scratch_.reserve(256);
+  // The timeline holds the points due within the lookahead plus the comparison window
+  // either side; the pending puts, the targets of stream_reply_timeout_s (both with room).
+  const double t = std::max(options_.period_s, 0.002);
+  const auto timeline = static_cast<std::size_t>((options_.lookahead_s + 4.0 * (t + kMonitorFrameS)) / t) + 16;
+  timeline_.due_s.assign(2 * timeline, 0.0);
+  timeline_.q.assign(2 * timeline, JointVector::Zero());
+  const auto puts = static_cast<std::size_t>(std::max(options_.stream_reply_timeout_s, 0.0) / t) + 16;
+  puts_.id.assign(2 * puts, -1);
+  puts_.sent_s.assign(2 * puts, 0.0);
+  puts_.target.assign(2 * puts, 0);
 }
 
 EliteRobot::~EliteRobot() { close(); }
@@ -92,6 +123,8 @@ void EliteRobot::connect() {
   failed_ = false;
   held_ = false;
   error_.clear();
+  cleared_alarm_.clear();
+  hold_report_.clear();
   rpc_.connect(o.address, o.command_port, o.connect_timeout_s);
   const double rt = o.reply_timeout_s;
   const nlohmann::json none = nlohmann::json::object();
@@ -102,7 +135,7 @@ void EliteRobot::connect() {
     throw DriverError("getRobotMode: the robot is in " + std::string(mode >= 0 && mode <= 2 ? names[mode] : "unknown") +
                       " mode (" + std::to_string(mode) + "); switch the pendant to remote mode (2)");
   }
-  rpc_.call("clearAlarm", none, rt);
+  check_alarm_at_start();
   if (!rpc_bool(rpc_.call("getMotorStatus", none, rt), "getMotorStatus")) {
     rpc_.call("syncMotorStatus", none, rt);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.servo_timeout_s);
@@ -156,22 +189,61 @@ void EliteRobot::connect() {
   }
   monitor_.start(o.address, o.monitor_port, o.connect_timeout_s);
   rpc_.call("transparent_transmission_init",
-            {{"lookahead", lookahead_ms}, {"t", t_ms}, {"smoothness", o.smoothness}, {"response_enable", 0}}, rt);
+            {{"lookahead", lookahead_ms}, {"t", t_ms}, {"smoothness", o.smoothness},
+             {"response_enable", o.tt_response ? 1 : 0}},
+            rt);
   streaming_ = true;
 
+  // A frame that passes the streaming whitelist (the first ones may predate the init).
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.connect_timeout_s);
   MonitorSnapshot snap;
   std::string error;
+  char text[160];
   for (;;) {
     if (!monitor_.snapshot(snap, error)) throw DriverError("monitor port: " + error);
-    if (snap.frames > 0) break;
+    const char* problem = snap.frames > 0 ? stream_state_problem(snap.frame, text, sizeof(text)) : "no frame";
+    if (problem == nullptr) break;
     if (std::chrono::steady_clock::now() > deadline) {
-      throw DriverError("monitor port: no frame within " + std::to_string(o.connect_timeout_s) + " s");
+      throw DriverError("after transparent_transmission_init: " + std::string(problem) + " (waited " +
+                        std::to_string(o.connect_timeout_s) + " s)");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
+  // The arm holds where it is until the first target is due.
+  timeline_.head = 0;
+  timeline_.size = 1;
+  timeline_.due_s[0] = -1e300;
+  for (int i = 0; i < 6; ++i) timeline_.q[0][i] = snap.frame.joints_deg[static_cast<std::size_t>(i)] * kDeg;
+  timeline_.last_due_s = -1e300;
+  puts_.head = puts_.size = 0;
   last_poll_s_ = monitor_.now_s();
   pending_poll_id_ = -1;
+}
+
+void EliteRobot::check_alarm_at_start() {
+  const double rt = options_.reply_timeout_s;
+  const nlohmann::json none = nlohmann::json::object();
+  const long state = rpc_int(rpc_.call("getRobotState", none, rt), "getRobotState");
+  const std::string name = elite_robot_state_name(static_cast<std::int32_t>(state));
+  if (state == 2) {
+    throw DriverError("getRobotState: the robot is in emergency stop (state 2): release the e-stop and recover "
+                      "on the pendant; deploy does not clear it");
+  }
+  if (state != 4 && state != 5) return;
+  const std::string what = state == 5 ? "collision" : "alarm (error state)";
+  if (!options_.clear_alarm) {
+    throw DriverError("getRobotState: the robot has a latched " + what + " (state " + std::to_string(state) +
+                      ", " + name + "); nothing clears it without the operator: find its cause, then clear it on "
+                      "the pendant or start deploy with --clear-alarm");
+  }
+  cleared_alarm_ = "the latched " + what + " (state " + std::to_string(state) + ", " + name + ")";
+  rpc_.call("clearAlarm", none, rt);
+  const long after = rpc_int(rpc_.call("getRobotState", none, rt), "getRobotState");
+  if (after != 0) {
+    throw DriverError("clearAlarm: the robot still reports state " + std::to_string(after) + " (" +
+                      elite_robot_state_name(static_cast<std::int32_t>(after)) + ") after clearing " +
+                      cleared_alarm_);
+  }
 }
 
 bool EliteRobot::fail(const std::string& why) {
@@ -183,21 +255,52 @@ bool EliteRobot::fail(const std::string& why) {
 }
 
 bool EliteRobot::drain_replies() {
+  char text[200];
   for (;;) {
     const auto status = rpc_.read_reply(0.0, reply_, scratch_);
     if (status == EliteRpcClient::ReadStatus::kTimeout) break;
     if (status != EliteRpcClient::ReadStatus::kReply) return fail(scratch_);
-    if (!reply_.ok) return fail("controller error reply: " + reply_.error);
+    // A TT target's reply: replies come in request order, so one to a later target
+    // means the earlier ones went unanswered.
+    std::size_t k = 0;
+    while (k < puts_.size && puts_.id[(puts_.head + k) % puts_.id.size()] != reply_.id) ++k;
+    if (k < puts_.size) {
+      if (k > 0) {
+        std::snprintf(text, sizeof(text), "no reply to tt_put_servo_joint_to_buf (target #%ld), a later one was answered",
+                      puts_.target[puts_.head]);
+        return fail(text);
+      }
+      const long target = puts_.target[puts_.head];
+      puts_.head = (puts_.head + 1) % puts_.id.size();
+      --puts_.size;
+      if (!reply_.ok) {
+        std::snprintf(text, sizeof(text), "controller error reply to tt_put_servo_joint_to_buf (target #%ld rejected): ",
+                      target);
+        return fail(text + reply_.error);
+      }
+      continue;
+    }
     if (reply_.id == pending_poll_id_) {
       pending_poll_id_ = -1;
+      if (!reply_.ok) return fail("controller error reply to get_transparent_transmission_state: " + reply_.error);
       bool on = false;
       if (reply_.result.is_boolean()) on = reply_.result.get<bool>();
       else if (reply_.result.is_number()) on = reply_.result.get<double>() != 0.0;
       else return fail("malformed reply to get_transparent_transmission_state: " + reply_.result.dump());
       if (!on) return fail("the controller left transparent-transmission mode");
+      continue;
     }
+    // Not ours to await: an error without a request we know of is still the controller's
+    // complaint; an ok reply to an earlier (timed-out) request is stale and skipped.
+    if (!reply_.ok) return fail("controller error reply: " + reply_.error);
   }
-  if (pending_poll_id_ >= 0 && monitor_.now_s() - pending_since_s_ > options_.reply_timeout_s) {
+  const double now = monitor_.now_s();
+  if (puts_.size > 0 && now - puts_.sent_s[puts_.head] > options_.stream_reply_timeout_s) {
+    std::snprintf(text, sizeof(text), "no reply to tt_put_servo_joint_to_buf (target #%ld) within %.0f ms",
+                  puts_.target[puts_.head], options_.stream_reply_timeout_s * 1e3);
+    return fail(text);
+  }
+  if (pending_poll_id_ >= 0 && now - pending_since_s_ > options_.reply_timeout_s) {
     return fail("no reply to get_transparent_transmission_state within " + std::to_string(options_.reply_timeout_s) + " s");
   }
   return true;
@@ -207,11 +310,18 @@ bool EliteRobot::check_monitor(MonitorSnapshot& snap) {
   if (!monitor_.snapshot(snap, scratch_)) return fail(scratch_);
   const double now = monitor_.now_s();
   if (snap.frames == 0) return fail("no monitor frame received yet");
+  char text[200];
   if (now - snap.fresh_rx_s > options_.monitor_stale_s) {
-    char text[200];
     if (snap.partial_bytes > 0) {
       std::snprintf(text, sizeof(text), "truncated monitor frame: %zu of %zu bytes, then nothing for %.1f ms",
                     snap.partial_bytes, snap.expected_bytes, (now - snap.rx_s) * 1e3);
+    } else if (now - snap.rx_s <= options_.monitor_stale_s) {
+      // Frames keep coming, but the controller's clock in them stands still: its state is not live.
+      std::snprintf(text, sizeof(text),
+                    "frozen monitor timestamp: frames keep coming but their timestamp has stayed at %llu ms for "
+                    "%.1f ms (limit %.1f ms)",
+                    static_cast<unsigned long long>(snap.frame.timestamp_ms), (now - snap.fresh_rx_s) * 1e3,
+                    options_.monitor_stale_s * 1e3);
     } else {
       std::snprintf(text, sizeof(text), "stale monitor frame: no new frame for %.1f ms (limit %.1f ms)",
                     (now - snap.fresh_rx_s) * 1e3, options_.monitor_stale_s * 1e3);
@@ -219,22 +329,60 @@ bool EliteRobot::check_monitor(MonitorSnapshot& snap) {
     return fail(text);
   }
   const EliteMonitorFrame& f = snap.frame;
+  if (streaming_ && !held_) {
+    if (const char* problem = stream_state_problem(f, text, sizeof(text))) return fail(problem);
+    return true;
+  }
+  // Not streaming (before connect() finished, or held): only what forbids any use.
   if (f.has_estop && f.estop) return fail("the robot reports an emergency stop");
   if (f.collision) return fail("the robot reports a collision");
-  if (f.robot_state == 2 || f.robot_state == 4 || f.robot_state == 5) {
-    return fail(std::string("the robot reports state ") + elite_robot_state_name(f.robot_state));
+  return true;
+}
+
+bool EliteRobot::check_tracking(double t_frame_s) {
+  // Where the TT model puts the arm at the frame's time, give or take one control period
+  // plus one monitor frame (the frame's age, the transport, the tick's scheduling): the
+  // targets due in [t − w, t + w], the last one due before, and the first one due after.
+  // Between them the arm interpolates, so the measured joints must lie in their per-joint
+  // range, to within max_tracking_error_rad. Holding still, the range is one point.
+  const double w = options_.period_s + kMonitorFrameS;
+  auto& tl = timeline_;
+  const std::size_t cap = tl.due_s.size();
+  while (tl.size >= 2 && tl.due_s[(tl.head + 1) % cap] <= t_frame_s - w) {
+    tl.head = (tl.head + 1) % cap;
+    --tl.size;
   }
-  if (f.servo_ready != 1) return fail("the robot's servo is off");
-  if (f.robot_mode != 2) return fail("the robot left remote mode (mode " + std::to_string(f.robot_mode) + ")");
+  JointVector lo = tl.q[tl.head], hi = tl.q[tl.head];
+  for (std::size_t k = 1; k < tl.size; ++k) {
+    const std::size_t i = (tl.head + k) % cap;
+    lo = lo.cwiseMin(tl.q[i]);
+    hi = hi.cwiseMax(tl.q[i]);
+    if (tl.due_s[i] > t_frame_s + w) break;  // the first one due after the window: included, then stop
+  }
+  for (int j = 0; j < 6; ++j) {
+    const double q = q_measured_[j];
+    const double off = q > hi[j] ? q - hi[j] : (q < lo[j] ? lo[j] - q : 0.0);
+    if (off > options_.max_tracking_error_rad[j]) {
+      char text[240];
+      std::snprintf(text, sizeof(text),
+                    "joint %d does not follow its command: measured %.3f deg, commanded %.3f..%.3f deg by now "
+                    "(%.3f deg off, limit %.3f deg)",
+                    j + 1, q / kDeg, lo[j] / kDeg, hi[j] / kDeg, off / kDeg, options_.max_tracking_error_rad[j] / kDeg);
+      return fail(text);
+    }
+  }
   return true;
 }
 
 bool EliteRobot::read_state(RobotState& state) {
   if (failed_) return false;
   if (!rpc_.connected()) return fail("not connected");
-  if (!drain_replies()) return false;
+  // The monitor first: when the robot stops itself (an e-stop, a collision) its frame names
+  // why, while the error replies to the targets it then refuses would not.
   if (!check_monitor(snap_)) return false;
+  if (!drain_replies()) return false;
   for (int i = 0; i < 6; ++i) q_measured_[i] = snap_.frame.joints_deg[static_cast<std::size_t>(i)] * kDeg;
+  if (streaming_ && !held_ && !check_tracking(snap_.rx_s)) return false;
   state.q = q_measured_;
   state.tcp_RB = options_.pose_from_controller ? elite_pose_to_si(snap_.frame.tcp_mm_rad.data())
                                                : tcp_from_joints(q_measured_);
@@ -260,16 +408,37 @@ bool EliteRobot::send_target(const Pose& tcp_RB) {
       return fail(text);
     }
   }
+  if (options_.tt_response && puts_.size == puts_.id.size()) return fail("too many TT targets left unanswered");
   const long id = rpc_.next_id();
   const int n = std::snprintf(line_, sizeof(line_),
                               "{\"jsonrpc\":\"2.0\",\"method\":\"tt_put_servo_joint_to_buf\",\"params\":{\"targetPos\":"
                               "[%.9f,%.9f,%.9f,%.9f,%.9f,%.9f]},\"id\":%ld}\n",
                               q_solution_[0] / kDeg, q_solution_[1] / kDeg, q_solution_[2] / kDeg,
                               q_solution_[3] / kDeg, q_solution_[4] / kDeg, q_solution_[5] / kDeg, id);
+  const double now = monitor_.now_s();
   if (!rpc_.send_line(line_, static_cast<std::size_t>(n), scratch_)) return fail(scratch_);
   q_seed_ = q_solution_;
   ++targets_sent_;
-  const double now = monitor_.now_s();
+  if (options_.tt_response) {
+    const std::size_t i = (puts_.head + puts_.size) % puts_.id.size();
+    puts_.id[i] = id;
+    puts_.sent_s[i] = now;
+    puts_.target[i] = targets_sent_;
+    ++puts_.size;
+  }
+  // The TT model: due at max(arrival + lookahead, previous due + t).
+  auto& tl = timeline_;
+  const std::size_t cap = tl.due_s.size();
+  if (tl.size == cap) {  // not read for a long while: forget the oldest point
+    tl.head = (tl.head + 1) % cap;
+    --tl.size;
+  }
+  const double due = std::max(now + options_.lookahead_s, tl.last_due_s + options_.period_s);
+  const std::size_t at = (tl.head + tl.size) % cap;
+  tl.due_s[at] = due;
+  for (int i = 0; i < 6; ++i) tl.q[at][i] = q_solution_[i];
+  ++tl.size;
+  tl.last_due_s = due;
   if (pending_poll_id_ < 0 && now - last_poll_s_ >= options_.state_poll_period_s) {
     pending_poll_id_ = rpc_.next_id();
     const int m = std::snprintf(line_, sizeof(line_),
@@ -283,19 +452,72 @@ bool EliteRobot::send_target(const Pose& tcp_RB) {
   return true;
 }
 
+void EliteRobot::send_hold_request(const char* method, const char* params, long& id, std::string& outcome) {
+  std::string error;
+  if (rpc_.connected() && rpc_.send_request(method, params, id, error)) return;
+  // The command connection is gone (or never was): one fresh connection for the hold.
+  try {
+    rpc_.close();
+    rpc_.connect(options_.address, options_.command_port, options_.hold_reply_timeout_s);
+    if (rpc_.send_request(method, params, id, error)) return;
+  } catch (const DriverError& e) {
+    error = e.what();
+  }
+  id = -1;
+  outcome = "not sent (" + error + ")";
+}
+
 void EliteRobot::hold() {
   if (held_ || !streaming_) return;
   held_ = true;
   streaming_ = false;
-  if (!rpc_.connected()) return;
-  rpc_.discard_input();
-  try {
-    rpc_.call("tt_clear_servo_joint_buf", {{"clear", 0}}, options_.reply_timeout_s);
-    rpc_.call("stop", nlohmann::json::object(), options_.reply_timeout_s);
-  } catch (const DriverError&) {
-    // Best effort: the connection may be what failed. The controller stops on its own
-    // once the TT buffer runs dry.
+  // The clear and the stop go out independently, back to back: a failed clear (an error
+  // reply, no reply, a stale reply in the way) never keeps stop from being sent. Then both
+  // replies are awaited by id within one short timeout; nothing here throws.
+  // What has already arrived first: a dropped connection shows here (and is reconnected).
+  std::string error;
+  for (int k = 0; k < 64 && rpc_.connected(); ++k) {
+    const auto status = rpc_.read_reply(0.0, reply_, error);
+    if (status == EliteRpcClient::ReadStatus::kTimeout) break;
+    if (status == EliteRpcClient::ReadStatus::kMalformed) rpc_.discard_input();
   }
+  rpc_.discard_input();
+  long clear_id = -1, stop_id = -1;
+  std::string clear_outcome, stop_outcome;
+  bool resent = false;
+  send_hold_request("tt_clear_servo_joint_buf", "{\"clear\":0}", clear_id, clear_outcome);
+  send_hold_request("stop", "{}", stop_id, stop_outcome);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.hold_reply_timeout_s);
+  while ((clear_id >= 0 && clear_outcome.empty()) || (stop_id >= 0 && stop_outcome.empty())) {
+    const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    const auto status = rpc_.read_reply(std::max(left, 0.0), reply_, error);
+    if (status == EliteRpcClient::ReadStatus::kMalformed) {
+      rpc_.discard_input();
+      continue;
+    }
+    if (status == EliteRpcClient::ReadStatus::kClosed && !resent && stop_outcome.empty()) {
+      // The connection died under the requests: once more on a fresh one.
+      resent = true;
+      clear_outcome.clear();
+      send_hold_request("tt_clear_servo_joint_buf", "{\"clear\":0}", clear_id, clear_outcome);
+      send_hold_request("stop", "{}", stop_id, stop_outcome);
+      continue;
+    }
+    if (status != EliteRpcClient::ReadStatus::kReply) break;  // timeout or connection gone
+    std::string* outcome = reply_.id == clear_id ? &clear_outcome : reply_.id == stop_id ? &stop_outcome : nullptr;
+    if (outcome) *outcome = reply_.ok ? "ok" : "error reply: " + reply_.error;
+    // Any other id: a stale reply to an earlier request, skipped.
+  }
+  const auto unanswered = [&](std::string& outcome) {
+    if (outcome.empty()) {
+      char text[64];
+      std::snprintf(text, sizeof(text), "sent, no reply within %.0f ms", options_.hold_reply_timeout_s * 1e3);
+      outcome = text;
+    }
+  };
+  unanswered(clear_outcome);
+  unanswered(stop_outcome);
+  hold_report_ = "tt_clear_servo_joint_buf: " + clear_outcome + "; stop: " + stop_outcome;
 }
 
 void EliteRobot::close() {

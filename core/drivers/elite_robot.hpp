@@ -3,20 +3,44 @@
 // JSON-RPC commands on port 8055, the 8 ms state frames of port 8056, and
 // transparent-transmission (TT) streaming of joint targets.
 //
-// Start-up (connect()): getRobotMode must be 2 (remote); clearAlarm;
+// Start-up (connect()): getRobotMode must be 2 (remote); getRobotState: an
+// e-stop (2) refuses, a latched alarm (4) or collision (5) refuses and names
+// it unless the operator asked for `clear_alarm` (deploy's --clear-alarm), then
+// clearAlarm and the state must read 0; nothing clears an alarm by itself.
 // getMotorStatus, and syncMotorStatus if the encoders are not synchronised;
 // getServoStatus, and set_servo_status {"status":1} then poll getServoStatus;
 // getRobotState must be 0 (stop); get_joint_pos and get_tcp_pose (checked
 // against our URDF's forward kinematics); transparent_transmission_init
-// {lookahead, t, smoothness, response_enable: 0}; the first monitor frame.
+// {lookahead, t, smoothness, response_enable: 1}; then a monitor frame that
+// passes the streaming whitelist below.
 //
 // Streaming: send_target() turns the Cartesian TCP target into joints by IK
 // on the URDF chain and sends tt_put_servo_joint_to_buf {"targetPos": [deg]}
-// without awaiting a reply; every state_poll_period_s it asks
-// get_transparent_transmission_state, and collects that reply on later ticks.
-// Any error reply, malformed JSON, dropped connection, stale or truncated
-// monitor frame, or a robot state other than remote/servo-on/no-alarm stops
-// the stream: every later call returns false with the reason in last_error().
+// without awaiting a reply; its reply (response_enable 1) is matched by id on
+// later ticks: an error reply is a rejected target and stops, no reply within
+// stream_reply_timeout_s stops. (With tt_response = false the controller sends
+// none, as Elite documents for response_enable 0, and a rejected target is seen
+// only by the tracking reflex below.) Every state_poll_period_s it asks
+// get_transparent_transmission_state and collects that reply on later ticks.
+//
+// Reflexes, checked on every read_state() while streaming — each stops the
+// stream, every later call returns false with the reason in last_error():
+// - the monitor frame must show running (robotState 3), servo on, remote mode
+//   (2), motors synchronised, no e-stop and no collision flag: a whitelist;
+// - the monitor timestamp must advance (a frozen controller is stale);
+// - |commanded − measured| per joint within max_tracking_error_rad, where
+//   "commanded" is what the TT model says the arm plays at the frame's time
+//   (see TargetTimeline below), not the newest target;
+// - any error reply, malformed JSON, dropped connection, stale or truncated
+//   monitor frame.
+// The robot-state codes (0 stop, 1 pause, 2 e-stop, 3 running, 4 error/alarm,
+// 5 collision) and that TT streaming reads as running are from Elite's public
+// SDK / JSON-RPC documentation; unverified on a real controller here.
+//
+// hold(): tt_clear_servo_joint_buf and stop are sent independently (a failed
+// clear never keeps stop from being sent; a dropped command connection is
+// reconnected once for them), their replies matched by id within
+// hold_reply_timeout_s; hold_report() says what each got.
 //
 // Units on the wire: joints in degrees; get_tcp_pose with unit_type 1 and the
 // monitor's machinePose give x,y,z in mm and rx,ry,rz in rad, where
@@ -26,6 +50,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -41,7 +66,9 @@ struct EliteRobotOptions {
   std::uint16_t command_port = 8055;
   std::uint16_t monitor_port = 8056;
   double connect_timeout_s = 2.0;
-  double reply_timeout_s = 0.5;    ///< every command reply, and the TT state poll while streaming
+  double reply_timeout_s = 0.5;    ///< every start-up command reply, and the TT state poll while streaming
+  double stream_reply_timeout_s = 0.1;  ///< each TT target's reply while streaming (tt_response)
+  double hold_reply_timeout_s = 0.1;    ///< hold(): the replies to tt_clear_servo_joint_buf and stop
   double servo_timeout_s = 5.0;    ///< set_servo_status until getServoStatus reports on
   double period_s = 0.02;          ///< the control period = TT sample time t (whole ms, 2–100)
   double lookahead_s = 0.1;        ///< TT lookahead (whole ms, 10–1000)
@@ -49,6 +76,12 @@ struct EliteRobotOptions {
   /// No monitor frame with an advancing timestamp for this long: stale (the frames come every 8 ms).
   double monitor_stale_s = 0.04;
   double state_poll_period_s = 0.2;  ///< get_transparent_transmission_state while streaming
+  /// TT response_enable: true (1) = every target is answered, so a rejected one is seen at the next tick.
+  bool tt_response = true;
+  /// Per joint, the largest |commanded − measured| (rad) allowed while streaming (default 1 deg).
+  JointVector max_tracking_error_rad = JointVector::Constant(3.14159265358979323846 / 180.0);
+  /// The operator's explicit decision (deploy --clear-alarm) to clear a latched alarm or collision at start.
+  bool clear_alarm = false;
   std::filesystem::path urdf;        ///< the arm's URDF (data/robots/elite_ec66.urdf)
   std::string base_link;             ///< "" = the URDF root
   std::string tip_link;              ///< "" = the single leaf (the tcp link of our URDF)
@@ -94,11 +127,18 @@ class EliteRobot final : public RobotInterface {
   const SerialChain& chain() const { return chain_; }
   long targets_sent() const { return targets_sent_; }
   const EliteRobotOptions& options() const { return options_; }
+  /// What connect() cleared at the operator's request ("" if nothing): for the log.
+  const std::string& cleared_alarm() const { return cleared_alarm_; }
+  /// What the last hold() achieved, e.g. "tt_clear_servo_joint_buf: ok; stop: ok" ("" if none).
+  const std::string& hold_report() const { return hold_report_; }
 
  private:
   bool fail(const std::string& why);
   bool drain_replies();
   bool check_monitor(MonitorSnapshot& snap);
+  bool check_tracking(double t_frame_s);
+  void check_alarm_at_start();
+  void send_hold_request(const char* method, const char* params, long& id, std::string& outcome);
   Pose tcp_from_joints(const Eigen::VectorXd& q_rad) const;
 
   EliteRobotOptions options_;
@@ -110,6 +150,27 @@ class EliteRobot final : public RobotInterface {
   bool failed_ = false;
   std::string error_;
   long targets_sent_ = 0;
+
+  std::string cleared_alarm_;
+  std::string hold_report_;
+
+  /// The TT model (the emulator's, ec_controller_emulator.hpp, and Elite's documented one):
+  /// target k is due at P_k = max(sent_k + lookahead, P_(k−1) + t) and reached by
+  /// interpolation during the t before it. A ring of (P_k, q_k), oldest first; the hold
+  /// pose at start is the first entry (due at −∞).
+  struct TargetTimeline {
+    std::vector<double> due_s;
+    std::vector<JointVector> q;
+    std::size_t head = 0, size = 0;
+    double last_due_s = -1e300;
+  } timeline_;
+  /// Replies owed for TT targets (tt_response): id and send time, oldest first.
+  struct PendingPuts {
+    std::vector<long> id;
+    std::vector<double> sent_s;
+    std::vector<long> target;
+    std::size_t head = 0, size = 0;
+  } puts_;
 
   long pending_poll_id_ = -1;
   double pending_since_s_ = 0.0;

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 namespace hrcscan::drivers {
 
@@ -88,14 +89,39 @@ EliteRpcClient::ReadStatus EliteRpcClient::read_reply(double timeout_s, RpcReply
     const ssize_t n = ::recv(socket_.fd(), buffer_, sizeof(buffer_), MSG_DONTWAIT);
     if (n == 0) {
       error = "command connection dropped by the controller";
+      socket_.close();  // connected() now says so
       return ReadStatus::kClosed;
     }
     if (n < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) continue;
       error = errno == ECONNRESET ? "command connection reset by the controller" : errno_message("recv");
+      socket_.close();
       return ReadStatus::kClosed;
     }
     framer_.append(buffer_, static_cast<std::size_t>(n));
+  }
+}
+
+bool EliteRpcClient::send_request(const char* method, const char* params_json, long& id, std::string& error) {
+  id = next_id();
+  char line[256];
+  const int n = std::snprintf(line, sizeof(line), "{\"jsonrpc\":\"2.0\",\"method\":\"%s\",\"params\":%s,\"id\":%ld}\n",
+                              method, params_json, id);
+  if (n <= 0 || static_cast<std::size_t>(n) >= sizeof(line)) {
+    error = std::string(method) + ": request too long";
+    return false;
+  }
+  return send_line(line, static_cast<std::size_t>(n), error);
+}
+
+EliteRpcClient::ReadStatus EliteRpcClient::await_reply(long id, double timeout_s, RpcReply& reply, std::string& error) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (;;) {
+    const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    const ReadStatus status = read_reply(std::max(left, 0.0), reply, error);
+    if (status != ReadStatus::kReply) return status;
+    if (reply.id == id) return status;
+    // A late reply to an earlier request: skip it and keep waiting for ours.
   }
 }
 
@@ -106,16 +132,10 @@ nlohmann::json EliteRpcClient::call(const std::string& method, const nlohmann::j
   const std::string line = request.dump() + "\n";
   std::string error;
   if (!send_line(line.data(), line.size(), error)) throw DriverError(method + ": " + error);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  for (;;) {
-    const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
-    RpcReply reply;
-    const ReadStatus status = read_reply(std::max(left, 0.0), reply, error);
-    if (status != ReadStatus::kReply) throw DriverError(method + ": " + error);
-    if (!reply.ok) throw DriverError(method + ": controller error: " + reply.error);
-    if (reply.id == id) return reply.result;
-    // A late reply to an earlier request: skip it and keep waiting for ours.
-  }
+  RpcReply reply;
+  if (await_reply(id, timeout_s, reply, error) != ReadStatus::kReply) throw DriverError(method + ": " + error);
+  if (!reply.ok) throw DriverError(method + ": controller error: " + reply.error);
+  return reply.result;
 }
 
 bool rpc_bool(const nlohmann::json& result, const std::string& method) {

@@ -36,15 +36,25 @@ class EliteRpcClient {
 
   /// Sends a request and waits up to `timeout_s` for its reply. Returns the
   /// decoded result; throws DriverError naming the method on an error reply,
-  /// a timeout, a dropped connection or malformed JSON. For set-up, not the loop.
+  /// a timeout, a dropped connection or malformed JSON. A reply to another id
+  /// (a stale one, even an error) is skipped. For set-up, not the loop.
   nlohmann::json call(const std::string& method, const nlohmann::json& params, double timeout_s);
 
   /// Sends one pre-formatted request line (ending in '\n') without waiting for
   /// a reply. Returns false with `error` on failure. Does not allocate.
   bool send_line(const char* line, std::size_t size, std::string& error);
 
-  /// Reads one reply, waiting at most `timeout_s` (0: only what has arrived).
+  /// Reads one reply, waiting at most `timeout_s` (0: only what has arrived). A dropped
+  /// connection (kClosed) is closed here: connected() is false from then on.
   ReadStatus read_reply(double timeout_s, RpcReply& reply, std::string& error);
+
+  /// Sends `method` with `params_json` (a JSON object's text) without waiting;
+  /// `id` is the request's id. Returns false with `error` on a send failure.
+  bool send_request(const char* method, const char* params_json, long& id, std::string& error);
+  /// Waits up to `timeout_s` for the reply to request `id`; replies to other ids
+  /// (stale: their requests timed out earlier) are skipped, error replies among
+  /// them too. kReply: `reply` is ours (ok or an error reply).
+  ReadStatus await_reply(long id, double timeout_s, RpcReply& reply, std::string& error);
 
   /// The next request id (ids increase from 1).
   long next_id() { return next_id_++; }

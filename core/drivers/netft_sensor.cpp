@@ -2,10 +2,13 @@
 
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 
 #include "core/drivers/byte_order.hpp"
+#include "core/drivers/netft_config_page.hpp"
 
 namespace hrcscan::drivers {
 
@@ -24,8 +27,49 @@ NetFtSensor::NetFtSensor(NetFtOptions options) : options_(std::move(options)) {
 
 NetFtSensor::~NetFtSensor() { stop(); }
 
+void NetFtSensor::check_configuration() {
+  config_note_.clear();
+  if (options_.config_port == 0) return;
+  const std::string where =
+      "http://" + options_.address + ":" + std::to_string(options_.config_port) + "/netftapi2.xml";
+  NetFtConfiguration c;
+  std::string error;
+  switch (fetch_netft_configuration(options_.address, options_.config_port, options_.config_timeout_s, c, error)) {
+    case ConfigPageResult::kNoAnswer:
+      config_note_ = "configuration page " + where + " did not answer (" + error + "): counts per unit not checked";
+      return;
+    case ConfigPageResult::kMalformed:
+      throw DriverError("Net F/T: malformed configuration page " + where + ": " + error);
+    case ConfigPageResult::kOk: break;
+  }
+  if (!c.force_unit.empty() && c.force_unit != "N") {
+    throw DriverError("Net F/T: the sensor's configuration page " + where + " gives forces in '" + c.force_unit +
+                      "' (scfgfu); hrcscan needs N: select a configuration in N and N·m on the sensor");
+  }
+  if (!c.torque_unit.empty() && c.torque_unit != "Nm" && c.torque_unit != "N-m") {
+    throw DriverError("Net F/T: the sensor's configuration page " + where + " gives torques in '" + c.torque_unit +
+                      "' (scfgtu); hrcscan needs Nm: select a configuration in N and N·m on the sensor");
+  }
+  const auto differs = [&](double mine, double theirs) {
+    return std::fabs(mine - theirs) > options_.config_tolerance * std::max(std::fabs(mine), std::fabs(theirs));
+  };
+  char text[320];
+  if (differs(options_.counts_per_force, c.counts_per_force) || differs(options_.counts_per_torque, c.counts_per_torque)) {
+    std::snprintf(text, sizeof(text),
+                  "Net F/T: counts per unit disagree with the sensor's configuration page %s: counts_per_force %.9g "
+                  "here vs cfgcpf %.9g there, counts_per_torque %.9g here vs cfgcpt %.9g there",
+                  where.c_str(), options_.counts_per_force, c.counts_per_force, options_.counts_per_torque,
+                  c.counts_per_torque);
+    throw DriverError(text);
+  }
+  std::snprintf(text, sizeof(text), "configuration page %s: cfgcpf %.9g, cfgcpt %.9g agree with deploy.yaml",
+                where.c_str(), c.counts_per_force, c.counts_per_torque);
+  config_note_ = text;
+}
+
 void NetFtSensor::start() {
   stop();
+  check_configuration();
   socket_ = udp_bind(options_.local_address, 0);
   const sockaddr_in sensor = ipv4_endpoint(options_.address, options_.port);
   // A connected UDP socket only receives from the sensor's address and port.
@@ -37,6 +81,7 @@ void NetFtSensor::start() {
     sum_ = Wrench{};
     count_ = 0;
     last_rx_s_ = -1.0;
+    ft_advance_rx_s_ = -1.0;
     have_sequence_ = false;
     seen_mask_ = 0;
     stats_ = NetFtStats{};
@@ -88,6 +133,13 @@ void NetFtSensor::stop() {
   socket_.close();
 }
 
+void NetFtSensor::thread_fail(const std::string& why) {
+  if (!thread_failed_) {
+    thread_failed_ = true;
+    thread_error_ = why;
+  }
+}
+
 void NetFtSensor::run() {
   std::uint8_t packet[1500];
   while (!stop_) {
@@ -117,36 +169,65 @@ void NetFtSensor::run() {
     for (std::size_t off = 0; off < size; off += rdt::kRecordBytes) {
       const std::uint8_t* r = packet + off;
       const std::uint32_t seq = load_be<std::uint32_t>(r);
+      const std::uint32_t ft_seq = load_be<std::uint32_t>(r + 4);
       const std::uint32_t status = load_be<std::uint32_t>(r + 8);
+      char text[200];
       if (have_sequence_) {
         const auto step = static_cast<std::int32_t>(seq - last_sequence_);  // wraps like the counter
         if (step <= 0) {
-          // Late or repeated: discarded. A late record that was counted as dropped no longer is.
           const auto back = static_cast<std::uint32_t>(-static_cast<std::int64_t>(step));
-          if (back < 64 && !((seen_mask_ >> back) & 1u)) {
+          if (back >= 64) {
+            // Not a late record: the stream started over.
+            std::snprintf(text, sizeof(text),
+                          "F/T sequence restarted: rdt_sequence went from %u back to %u (the sensor rebooted, or "
+                          "another client restarted its stream)",
+                          last_sequence_, seq);
+            thread_fail(text);
+            continue;
+          }
+          // Late or repeated: discarded. A late record that was counted as dropped no longer is.
+          if (!((seen_mask_ >> back) & 1u)) {
             seen_mask_ |= std::uint64_t{1} << back;
             --stats_.dropped;
           }
           ++stats_.out_of_order;
           continue;
         }
+        const auto ft_step = static_cast<std::int32_t>(ft_seq - last_ft_sequence_);
+        if (ft_step < 0) {
+          std::snprintf(text, sizeof(text),
+                        "F/T sequence restarted: ft_sequence went from %u back to %u while rdt_sequence advanced "
+                        "(the sensor rebooted)",
+                        last_ft_sequence_, ft_seq);
+          thread_fail(text);
+          continue;
+        }
+        if (ft_step > 0) ft_advance_rx_s_ = t;
         stats_.dropped += step - 1;
         seen_mask_ = step >= 64 ? 0 : seen_mask_ << step;
+      } else {
+        ft_advance_rx_s_ = t;
       }
       seen_mask_ |= 1u;
       have_sequence_ = true;
       last_sequence_ = seq;
+      last_ft_sequence_ = ft_seq;
       stats_.last_status = status;
-      if ((status & rdt::kStatusErrorBit) && !thread_failed_) {
-        char text[96];
-        std::snprintf(text, sizeof(text), "the sensor reports an error (status 0x%08x)", status);
-        thread_failed_ = true;
-        thread_error_ = text;
+      if (status != 0) {
+        std::snprintf(text, sizeof(text), "the sensor reports an error (status 0x%08x%s)", status,
+                      (status & rdt::kStatusErrorBit) ? ", error bit 31" : "");
+        thread_fail(text);
       }
       Wrench w_SS;
       for (int i = 0; i < 3; ++i) {
         w_SS.force[i] = load_be_i32(r + 12 + 4 * i) / options_.counts_per_force;
         w_SS.torque[i] = load_be_i32(r + 24 + 4 * i) / options_.counts_per_torque;
+      }
+      if (count_ == 0) {
+        force_min_SS_ = force_max_SS_ = w_SS.force;
+      } else {
+        force_min_SS_ = force_min_SS_.cwiseMin(w_SS.force);
+        force_max_SS_ = force_max_SS_.cwiseMax(w_SS.force);
       }
       sum_.force += w_SS.force;
       sum_.torque += w_SS.torque;
@@ -178,11 +259,22 @@ bool NetFtSensor::read(FtSample& sample) {
                   (now - last_rx_s_) * 1e3, options_.stale_s * 1e3);
     return fail(text);
   }
+  if (now - ft_advance_rx_s_ > options_.stale_s) {
+    char text[200];
+    std::snprintf(text, sizeof(text),
+                  "frozen F/T data: ft_sequence has stayed at %u for %.1f ms while RDT records keep coming "
+                  "(limit %.1f ms)",
+                  last_ft_sequence_, (now - ft_advance_rx_s_) * 1e3, options_.stale_s * 1e3);
+    return fail(text);
+  }
   if (count_ > 0) {
     sample.wrench_SS.force = sum_.force / static_cast<double>(count_);
     sample.wrench_SS.torque = sum_.torque / static_cast<double>(count_);
+    sample.force_min_SS = force_min_SS_;
+    sample.force_max_SS = force_max_SS_;
   } else {
     sample.wrench_SS = last_record_;
+    sample.force_min_SS = sample.force_max_SS = last_record_.force;
   }
   sample.stamp_s = last_rx_s_;
   last_read_count_ = count_;

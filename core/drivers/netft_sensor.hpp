@@ -13,10 +13,20 @@
 //
 // A receiver thread accumulates the ~1 kHz records; read() returns their mean
 // since the previous read (the tick's mean) stamped with the newest record's
-// arrival. rdt_sequence gaps are counted as dropped records; records that go
-// backwards are counted as out of order and discarded (one that fills a gap
-// of the last 64 is then no longer counted as dropped). read() fails once no record has
-// come for stale_s, or a record's status has the error bit (bit 31) set.
+// arrival, and the per-axis min and max of the raw force over those records.
+// rdt_sequence gaps are counted as dropped records; records that go backwards
+// by less than 64 are counted as out of order and discarded (one that fills a
+// gap of the last 64 is then no longer counted as dropped). read() fails:
+// - once no record has come for stale_s;
+// - once ft_sequence (the sensor's own sample counter, which ATI's manual says
+//   advances at the internal rate whatever the RDT rate) has not advanced for
+//   stale_s while records keep coming: the data froze behind a live stream;
+// - on a sequence restart: rdt_sequence back by 64 or more, or ft_sequence
+//   backwards (the sensor rebooted, or another client restarted the stream);
+// - on a record whose status word is not 0. ATI documents 0 as healthy and bit
+//   31 as the summary error bit; any bit stops here (unverified on a sensor).
+// start() first reads the sensor's configuration page (netft_config_page.hpp)
+// where it answers, and refuses counts per unit that disagree with it.
 
 #include <atomic>
 #include <chrono>
@@ -58,6 +68,11 @@ struct NetFtOptions {
   double stale_s = 0.01;                    ///< no record for this long: stale (10 records at 1 kHz)
   bool bias_on_start = false;               ///< send the software bias command after starting
   double start_timeout_s = 1.0;             ///< for the first record
+  /// The configuration page (HTTP, netftapi2.xml) on the sensor's address: 0 = not read.
+  std::uint16_t config_port = 80;
+  double config_timeout_s = 0.5;            ///< for its reply
+  /// Relative disagreement of cfgcpf / cfgcpt with counts_per_force / _torque that refuses to start.
+  double config_tolerance = 1e-6;
   std::chrono::steady_clock::time_point epoch = std::chrono::steady_clock::now();
 };
 
@@ -80,13 +95,17 @@ class NetFtSensor final : public ForceTorqueSensor {
   const std::string& last_error() const override { return error_; }
 
   NetFtStats stats() const;
+  /// What start() learnt of the configuration page: "" (not asked), or one line for the log.
+  const std::string& config_note() const { return config_note_; }
   /// Records averaged by the last successful read(), and the newest rdt_sequence among them.
   long last_read_count() const { return last_read_count_; }
   std::uint32_t last_read_sequence() const { return last_read_sequence_; }
 
  private:
   void run();
+  void check_configuration();
   bool fail(const std::string& why);
+  void thread_fail(const std::string& why);  // mutex held
   double now_s() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - options_.epoch).count();
   }
@@ -99,17 +118,21 @@ class NetFtSensor final : public ForceTorqueSensor {
   mutable std::mutex mutex_;
   Wrench sum_;
   long count_ = 0;
+  Vec3 force_min_SS_, force_max_SS_;  ///< over the records in sum_
   Wrench last_record_;
   double last_rx_s_ = -1.0;
   bool have_sequence_ = false;
   std::uint32_t last_sequence_ = 0;
   std::uint64_t seen_mask_ = 0;  ///< bit i: record last_sequence_ - i arrived
+  std::uint32_t last_ft_sequence_ = 0;
+  double ft_advance_rx_s_ = -1.0;   ///< when ft_sequence last advanced
   NetFtStats stats_;
   bool thread_failed_ = false;
   std::string thread_error_;
 
   bool failed_ = false;
   std::string error_;
+  std::string config_note_;
   long last_read_count_ = 0;
   std::uint32_t last_read_sequence_ = 0;
 };

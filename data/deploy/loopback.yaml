@@ -19,7 +19,13 @@ robot:                              # Elite EC63 / EC66 / EC612
   command_port: 8055                # JSON-RPC
   monitor_port: 8056                # 8 ms state frames
   connect_timeout_s: 2.0
-  reply_timeout_s: 0.5              # every command reply; the TT state poll while streaming
+  reply_timeout_s: 0.5              # every start-up command reply; the TT state poll while streaming
+  stream_reply_timeout_s: 0.1       # each TT target's reply while streaming (tt_response): none in time stops
+  hold_reply_timeout_s: 0.1         # protective stop: the replies to the buffer clear and to `stop`
+                                    #   (both are always sent, independently)
+  tt_response: true                 # TT response_enable 1: every target answered, a rejected one
+                                    #   stops at the next tick; false (0): the controller never answers
+                                    #   and only max_tracking_error_deg sees a rejected target
   servo_timeout_s: 5.0              # set_servo_status until getServoStatus reports on
   lookahead_s: 0.1                  # TT lookahead (whole ms, 0.01-1.0)
   smoothness: 0.1                   # TT smoothness gain (0-1)
@@ -34,6 +40,13 @@ robot:                              # Elite EC63 / EC66 / EC612
   tcp_check_m: 0.002                # start-up: the controller's TCP vs our FK (0: no check);
   tcp_check_deg: 1.0                #   set the controller's tool to match tip_link + tool offset
   max_joint_speed_fraction: 1.0     # an IK step faster than this fraction of the URDF limits stops
+  max_tracking_error_deg: 1.0       # per joint (one number, or six), (0, 45]: |commanded - measured| while
+                                    #   streaming, "commanded" being what the TT lookahead model says the arm
+                                    #   plays at the monitor frame's time (+-one period + one frame)
+# Also stops while streaming, not configurable: any monitor frame not showing running (3), servo
+# on, remote mode, motors synchronised, no e-stop, no collision; a monitor timestamp that does
+# not advance for monitor_stale_s. At start, a latched alarm or collision refuses to start
+# (`hrcscan deploy --clear-alarm` is the operator's explicit decision to clear it; logged).
 
 ft:                                 # ATI Net F/T (RDT over UDP)
   address: 127.0.0.1                # sensor IPv4
@@ -46,6 +59,14 @@ ft:                                 # ATI Net F/T (RDT over UDP)
   bias_on_start: false              # software bias (zero) at start; leave false when
                                     # `hrcscan calibrate` estimated the bias
   start_timeout_s: 1.0
+  config_port: 80                   # the sensor's configuration page (HTTP, netftapi2.xml): its cfgcpf /
+                                    #   cfgcpt must equal counts_per_force / _torque; 0: not read.
+                                    #   No answer: a note, not checked; a malformed page stops
+  config_timeout_s: 0.5
+  free_space_limit_n: 1.0           # deploy start-up, probe in free space: |raw - (bias + load gravity)|
+                                    #   must be below this (N), else a wrong scale or load stops
+# Also stops, not configurable: ft_sequence not advancing for stale_s, a sequence restart (the
+# sensor rebooted), any nonzero status word.
 
 haptic:                             # the haptic UDP packet (core/drivers/HAPTIC_PACKET.md)
   bind_address: 127.0.0.1           # listen here

@@ -21,6 +21,7 @@
 #include "experiments/cli/verb.hpp"
 #include "experiments/deploy_config.hpp"
 #include "experiments/deploy_devices.hpp"
+#include "experiments/ft_free_space_check.hpp"
 
 namespace hrcscan::cli {
 
@@ -37,12 +38,16 @@ class DeployVerb final : public Verb {
     app.add_option("--duration", duration_s_, "run for this long (s; overrides the file's duration_s; 0: until Ctrl-C)")
         ->check(CLI::NonNegativeNumber);
     app.add_flag("--quiet", quiet_, "no live status line");
+    app.add_flag("--clear-alarm", clear_alarm_,
+                 "clear a latched alarm or collision of the robot at start (the operator's decision, logged); "
+                 "without it deploy refuses to start and names the alarm");
   }
 
   int run() override {
     DeployConfig cfg = load_deploy_config(config_, params_);
     if (!log_.empty()) cfg.log_path = log_;
     if (duration_s_ >= 0.0) cfg.duration_s = duration_s_;
+    cfg.robot.clear_alarm = clear_alarm_;
 
     DeployDevices devices(cfg);  // reads the URDF: InputError on a bad file
     HybridController controller(cfg.controller, cfg.params);
@@ -55,6 +60,10 @@ class DeployVerb final : public Verb {
       haptic->wait_for_first();
       step = "";  // the devices name themselves
       devices.connect([this](const std::string& text) { status(text); });
+      if (!devices.robot().cleared_alarm().empty()) {  // always logged, --quiet or not
+        std::cerr << "hrcscan deploy: --clear-alarm: the operator cleared " << devices.robot().cleared_alarm() << "\n";
+      }
+      check_free_space_force(devices, cfg);
     } catch (const drivers::DriverError& e) {
       std::cerr << "hrcscan deploy: " << step << e.what() << "\n";
       return 1;
@@ -97,6 +106,7 @@ class DeployVerb final : public Verb {
     }
     devices.close();
     log.flush();
+    if (!robot.hold_report().empty()) status("robot hold: " + robot.hold_report());
     if (tty && !quiet_) std::fputc('\n', stderr);
 
     const drivers::NetFtStats fs = ft.stats();
@@ -124,6 +134,7 @@ class DeployVerb final : public Verb {
   std::string log_;
   double duration_s_ = -1.0;
   bool quiet_ = false;
+  bool clear_alarm_ = false;
 };
 
 HRCSCAN_REGISTER_VERB(DeployVerb, "deploy", "Run the controller on the Elite robot, Net F/T and haptic master")

@@ -16,6 +16,15 @@ if(TARGET hrcscan)
   add_dependencies(hrcscan_emulator_tests hrcscan)
 endif()
 
+# The fault reflexes (ctest -L faults): each fault injected into an emulator, through the
+# driver or the `hrcscan deploy` process, must stop with its reason and send `stop`.
+file(GLOB HRCSCAN_FAULT_TESTS CONFIGURE_DEPENDS faults_*.cpp)
+hrcscan_add_test(NAME hrcscan_emulator_fault_tests LABEL "emulator;faults" TIMEOUT 180
+  SOURCES ${HRCSCAN_FAULT_TESTS} LIBS hrcscan_emulators)
+if(TARGET hrcscan)
+  add_dependencies(hrcscan_emulator_fault_tests hrcscan)
+endif()
+
 # Integration: deploy against the emulators with the simulator behind them.
 if(TARGET hrcscan_sim AND TARGET hrcscan)
   hrcscan_add_test(NAME hrcscan_deploy_sim_test LABEL emulator TIMEOUT 180 SOURCES sim_deploy_test.cpp

@@ -68,6 +68,10 @@ EcControllerEmulator::EcControllerEmulator(EcEmulatorOptions options)
   monitor_port_ = drivers::local_port(monitor_listener_);
   q_prev_ = options_.q0_rad;
   q_now_ = options_.q0_rad;
+  robot_mode_ = options_.robot_mode;
+  robot_state_ = options_.robot_state;
+  estop_ = robot_state_ == 2;
+  collision_ = robot_state_ == 5;
   command_thread_ = std::thread([this] { command_loop(); });
   monitor_thread_ = std::thread([this] { monitor_loop(); });
 }
@@ -80,12 +84,70 @@ EcControllerEmulator::~EcControllerEmulator() {
 
 void EcControllerEmulator::inject(EcFault fault) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (fault == EcFault::kDropConnection) {
-    drop_now_ = true;
-    fault_time_ = Clock::now();
-    return;
+  const auto now = Clock::now();
+  update_arm(now);
+  switch (fault) {
+    case EcFault::kErrorReply:
+    case EcFault::kMalformedJson:
+    case EcFault::kTruncatedFrame:
+      armed_ = fault;
+      return;
+    case EcFault::kDropConnection: ++drop_generation_; break;
+    case EcFault::kEstop:
+      estop_ = true;
+      robot_state_ = 2;
+      tt_active_ = false;
+      halt_arm(now);
+      break;
+    case EcFault::kCollision:
+      collision_ = true;
+      robot_state_ = 5;
+      tt_active_ = false;
+      halt_arm(now);
+      break;
+    case EcFault::kAlarm:
+      robot_state_ = 4;
+      tt_active_ = false;
+      halt_arm(now);
+      break;
+    case EcFault::kPause:
+      robot_state_ = 1;
+      halt_arm(now);
+      break;
+    case EcFault::kStopped:
+      robot_state_ = 0;
+      tt_active_ = false;
+      halt_arm(now);
+      break;
+    case EcFault::kServoOff:
+      servo_on_ = false;
+      servo_requested_ = false;
+      halt_arm(now);
+      break;
+    case EcFault::kModeChange: robot_mode_ = 1; break;
+    case EcFault::kMotorUnsync: motors_synced_ = false; break;
+    case EcFault::kFrozenTimestamp: frozen_ = true; break;
+    case EcFault::kRejectTargets: reject_targets_ = true; break;
+    case EcFault::kNoReply: no_reply_ = true; break;
   }
-  armed_ = fault;
+  fault_time_ = now;
+}
+
+void EcControllerEmulator::halt_arm(Clock::time_point now) {
+  q_prev_ = q_now_;
+  p_prev_s_ = seconds(now);
+  points_.clear();
+  last_due_s_ = -1e9;
+}
+
+long EcControllerEmulator::calls(const std::string& method) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return static_cast<long>(std::count(methods_.begin(), methods_.end(), method));
+}
+
+int EcControllerEmulator::robot_state() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return robot_state_;
 }
 
 std::optional<EcControllerEmulator::Clock::time_point> EcControllerEmulator::fault_time() const {
@@ -184,6 +246,9 @@ std::string EcControllerEmulator::handle(const nlohmann::json& request, bool& re
   call_times_.push_back(now);
   params_.emplace_back(method, params);
   update_arm(now);
+  if (no_reply_) {
+    reply = false;  // carried out below, never answered
+  }
   if (armed_ == EcFault::kErrorReply) {
     armed_.reset();
     fault_time_ = now;
@@ -198,9 +263,10 @@ std::string EcControllerEmulator::handle(const nlohmann::json& request, bool& re
       std::chrono::duration<double>(now - servo_request_time_).count() >= options_.servo_on_delay_s) {
     servo_on_ = true;
   }
-  if (method == "getRobotMode") return result_reply(id, options_.robot_mode);
+  if (method == "getRobotMode") return result_reply(id, robot_mode_);
   if (method == "clearAlarm") {
     if (robot_state_ == 4 || robot_state_ == 5) robot_state_ = 0;
+    collision_ = false;
     return result_reply(id, true);
   }
   if (method == "getMotorStatus") return result_reply(id, motors_synced_);
@@ -213,7 +279,7 @@ std::string EcControllerEmulator::handle(const nlohmann::json& request, bool& re
     if (!params.contains("status") || !params["status"].is_number_integer()) {
       return error_reply(id, -32602, "set_servo_status: status missing");
     }
-    if (options_.robot_mode != 2) return error_reply(id, -32000, "not in remote mode");
+    if (robot_mode_ != 2) return error_reply(id, -32000, "not in remote mode");
     if (!motors_synced_) return error_reply(id, -32000, "motors not synchronised");
     if (params["status"].get<int>() == 1) {
       servo_requested_ = true;
@@ -249,6 +315,7 @@ std::string EcControllerEmulator::handle(const nlohmann::json& request, bool& re
       return error_reply(id, -32602, "transparent_transmission_init: parameter out of range");
     }
     if (!servo_on_) return error_reply(id, -32000, "servo is off");
+    if (robot_state_ != 0) return error_reply(id, -32000, "transparent_transmission_init: robot not stopped");
     tt_t_s_ = t * 1e-3;
     tt_lookahead_s_ = lookahead * 1e-3;
     tt_active_ = true;
@@ -259,13 +326,14 @@ std::string EcControllerEmulator::handle(const nlohmann::json& request, bool& re
     return result_reply(id, true);
   }
   if (method == "tt_put_servo_joint_to_buf") {
-    reply = tt_response_enable_;
+    reply = reply && tt_response_enable_;
+    if (reject_targets_) return error_reply(id, -32000, "tt_put_servo_joint_to_buf: target rejected");
     if (!tt_active_) {
-      reply = true;
+      reply = !no_reply_;
       return error_reply(id, -32000, "not in transparent transmission mode");
     }
     if (!params.contains("targetPos") || !params["targetPos"].is_array() || params["targetPos"].size() < 6) {
-      reply = true;
+      reply = !no_reply_;
       return error_reply(id, -32602, "tt_put_servo_joint_to_buf: targetPos needs 6 joints");
     }
     std::vector<double> deg = params["targetPos"].get<std::vector<double>>();
@@ -291,11 +359,9 @@ std::string EcControllerEmulator::handle(const nlohmann::json& request, bool& re
     return result_reply(id, true);
   }
   if (method == "stop") {
-    q_prev_ = q_now_;
-    p_prev_s_ = seconds(now);
-    points_.clear();
+    halt_arm(now);
     tt_active_ = false;
-    robot_state_ = 0;
+    if (robot_state_ == 1 || robot_state_ == 3) robot_state_ = 0;  // latched 2, 4, 5 stay
     return result_reply(id, true);
   }
   return error_reply(id, -32601, "Method not found: " + method);
@@ -306,10 +372,11 @@ void EcControllerEmulator::command_loop() {
     if (drivers::wait_readable(command_listener_.fd(), 0.01) != drivers::WaitResult::kReady) continue;
     drivers::Socket client(::accept4(command_listener_.fd(), nullptr, nullptr, SOCK_CLOEXEC));
     if (!client.valid()) continue;
+    const int generation = drop_generation_;
     std::string buffer;
     char chunk[4096];
     while (!stop_) {
-      if (drop_now_) {
+      if (drop_generation_ != generation) {
         client.shutdown();
         break;
       }
@@ -356,15 +423,15 @@ std::vector<std::uint8_t> EcControllerEmulator::make_frame(Clock::time_point now
   w.i32(servo_on_ ? 1 : 0);                                            // servoReady
   w.i32(motors_synced_ ? 1 : 0);                                       // can_motor_run
   for (int i = 0; i < 8; ++i) w.i32(0);                                // motor_speed
-  w.i32(options_.robot_mode);                                          // robotMode
+  w.i32(robot_mode_);                                                  // robotMode
   for (int i = 0; i < 3; ++i) w.f64(0.0);                              // analog_ioInput
   for (int i = 0; i < 5; ++i) w.f64(0.0);                              // analog_ioOutput
   w.u64(0);                                                            // digital_ioInput
   w.u64(0);                                                            // digital_ioOutput
-  w.u8(0);                                                             // collision
+  w.u8(collision_ ? 1 : 0);                                            // collision
   for (double v : pose) w.f64(v);                                      // machineFlangePose (approx.)
   for (double v : pose) w.f64(v);                                      // machineUserFlangePose
-  w.u8(0);                                                             // emergencyStopState
+  w.u8(estop_ ? 1 : 0);                                                // emergencyStopState
   w.f64(0.0);                                                          // tcp_speed
   for (int i = 0; i < 8; ++i) w.f64(0.0);                              // joint_speed
   w.f64(0.0);                                                          // tcpacc
@@ -380,8 +447,9 @@ void EcControllerEmulator::monitor_loop() {
     if (drivers::wait_readable(monitor_listener_.fd(), 0.01) != drivers::WaitResult::kReady) continue;
     drivers::Socket client(::accept4(monitor_listener_.fd(), nullptr, nullptr, SOCK_CLOEXEC));
     if (!client.valid()) continue;
+    const int generation = drop_generation_;
     auto next = Clock::now();
-    while (!stop_ && !drop_now_) {
+    while (!stop_ && drop_generation_ == generation) {
       std::this_thread::sleep_until(next);
       const auto now = Clock::now();
       next += period;
@@ -390,7 +458,12 @@ void EcControllerEmulator::monitor_loop() {
       bool truncate = false;
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        frame = make_frame(now);
+        if (frozen_ && !last_frame_.empty()) {
+          frame = last_frame_;
+        } else {
+          frame = make_frame(now);
+          last_frame_ = frame;
+        }
         if (armed_ == EcFault::kTruncatedFrame) {
           armed_.reset();
           fault_time_ = now;

@@ -10,9 +10,29 @@
 // buffer it holds. Monitor frames follow the SDK's field order (607 bytes,
 // plus `frame_extra_bytes` of trailing data as newer firmware would send).
 //
-// Faults (inject()): drop both connections; answer the next request with an
-// error or with malformed JSON; send the next monitor frame truncated (then
-// carry on with whole frames, desynchronising the stream).
+// TT replies: with response_enable 1 every tt_put_servo_joint_to_buf is
+// answered; with 0 none is (Elite's documented behaviour), not even a
+// rejection.
+//
+// Faults (inject()): drop both connections (once: later connections are
+// served again); answer the next request with an error or with malformed JSON;
+// send the next monitor frame truncated (then carry on with whole frames,
+// desynchronising the stream). And, at once and latched as a controller would:
+//   kEstop         robotState 2 and emergencyStopState 1; the arm halts; clearAlarm does not clear it
+//   kCollision     robotState 5 and the collision flag; the arm halts; clearAlarm clears it
+//   kAlarm         robotState 4 (error); the arm halts; clearAlarm clears it
+//   kPause         robotState 1; the arm halts (TT stays active)
+//   kStopped       robotState 0, TT inactive; the arm halts
+//   kServoOff      servoReady 0; the arm halts
+//   kModeChange    robotMode 1 (play: the pendant switched away from remote)
+//   kMotorUnsync   can_motor_run 0
+//   kFrozenTimestamp  every later monitor frame repeats the last one, timestamp included
+//   kRejectTargets every later TT target is refused and not played: an error reply
+//                  with response_enable 1, silence with 0
+//   kNoReply       requests are still carried out (stop too) but never answered
+// `stop` ends TT and returns a running or paused robot to state 0; it leaves a
+// latched e-stop, alarm or collision in place (only clearAlarm, or releasing the
+// e-stop, would).
 
 #include <array>
 #include <atomic>
@@ -40,6 +60,7 @@ struct EcEmulatorOptions {
   std::string tip_link;                    ///< "" = the single leaf
   JointVector q0_rad = JointVector::Zero();  ///< the arm's start joints
   int robot_mode = 2;                      ///< 0 teach, 1 play, 2 remote
+  int robot_state = 0;                     ///< at start: 0 stop, or a latched 4 (alarm) / 5 (collision) / 2 (e-stop)
   bool motors_synced = false;              ///< false: the driver must call syncMotorStatus
   bool servo_on = false;                   ///< false: the driver must call set_servo_status
   double servo_on_delay_s = 0.03;          ///< set_servo_status takes effect after this
@@ -49,7 +70,11 @@ struct EcEmulatorOptions {
   std::uint16_t monitor_port = 0;  ///< 0: ephemeral; 8056 for a loopback demo
 };
 
-enum class EcFault { kDropConnection, kErrorReply, kMalformedJson, kTruncatedFrame };
+enum class EcFault {
+  kDropConnection, kErrorReply, kMalformedJson, kTruncatedFrame,
+  kEstop, kCollision, kAlarm, kPause, kStopped, kServoOff, kModeChange, kMotorUnsync,
+  kFrozenTimestamp, kRejectTargets, kNoReply
+};
 
 class EcControllerEmulator {
  public:
@@ -72,6 +97,10 @@ class EcControllerEmulator {
   std::vector<std::string> methods() const;
   /// The params of the last call of `method` (null if never called).
   nlohmann::json last_params(const std::string& method) const;
+  /// How often `method` was called so far.
+  long calls(const std::string& method) const;
+  /// The controller's robotState now.
+  int robot_state() const;
   /// TT joint targets received (degrees, as on the wire).
   std::vector<std::vector<double>> tt_targets_deg() const;
   /// When each TT target arrived.
@@ -93,6 +122,7 @@ class EcControllerEmulator {
   void monitor_loop();
   std::string handle(const nlohmann::json& request, bool& reply);
   void update_arm(Clock::time_point now);  // mutex held
+  void halt_arm(Clock::time_point now);    // mutex held: hold where it is, buffer cleared
   std::vector<std::uint8_t> make_frame(Clock::time_point now);  // mutex held
   double seconds(Clock::time_point t) const { return std::chrono::duration<double>(t - start_).count(); }
 
@@ -106,7 +136,7 @@ class EcControllerEmulator {
   std::thread command_thread_;
   std::thread monitor_thread_;
   std::atomic<bool> stop_{false};
-  std::atomic<bool> drop_now_{false};
+  std::atomic<int> drop_generation_{0};  ///< incremented by each kDropConnection
 
   mutable std::mutex mutex_;
   mutable std::condition_variable target_cv_;
@@ -125,6 +155,13 @@ class EcControllerEmulator {
   bool servo_on_;
   int robot_state_ = 0;
   bool tt_active_ = false;
+  int robot_mode_ = 2;
+  bool estop_ = false;
+  bool collision_ = false;
+  bool frozen_ = false;
+  std::vector<std::uint8_t> last_frame_;
+  bool reject_targets_ = false;
+  bool no_reply_ = false;
   bool tt_response_enable_ = true;
   double tt_t_s_ = 0.01;
   double tt_lookahead_s_ = 0.4;

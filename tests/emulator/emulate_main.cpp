@@ -3,12 +3,15 @@
 // hardware (a test tool; it is not installed).
 //
 //   EC controller  127.0.0.1:8055 (JSON-RPC) and :8056 (monitor), the arm at the URDF's home
-//   Net F/T        127.0.0.1:49152, reading a spring surface 5 mm under the start TCP (500 N/m)
+//   Net F/T        127.0.0.1:49152, reading a spring surface 5 mm under the start TCP (500 N/m);
+//                  its configuration page on 127.0.0.1:80 where this process may bind it
+//                  (else none: deploy then notes that it could not check the counts per unit)
 //   haptic master  packets to 127.0.0.1:49200 at 1 kHz, stylus still, clutch released
 //
 // Ctrl-C stops.
 
 #include <csignal>
+#include <memory>
 #include <cstdio>
 #include <string>
 #include <thread>
@@ -46,7 +49,15 @@ int main() {
       w.force = tcp.q.conjugate() * Vec3(0, 0, 500.0 * std::max(0.0, surface_z - tcp.p.z()));
       return w;
     };
-    NetFtEmulator ft(fo);
+    fo.config_port = 80;
+    std::unique_ptr<NetFtEmulator> ft_ptr;
+    try {
+      ft_ptr = std::make_unique<NetFtEmulator>(fo);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "hrcscan_emulate: no Net F/T configuration page on :80 (%s)\n", e.what());
+      fo.serve_config = false;
+      ft_ptr = std::make_unique<NetFtEmulator>(fo);
+    }
     HapticEmulatorOptions ho;
     ho.port = 49200;
     HapticEmulator haptic(ho);

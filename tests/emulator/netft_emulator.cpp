@@ -3,6 +3,8 @@
 #include <sys/socket.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 
 #include "core/drivers/byte_order.hpp"
 #include "core/drivers/netft_sensor.hpp"
@@ -13,12 +15,82 @@ NetFtEmulator::NetFtEmulator(NetFtEmulatorOptions options) : options_(std::move(
   socket_ = drivers::udp_bind("127.0.0.1", options_.port);
   port_ = drivers::local_port(socket_);
   start_ = Clock::now();
+  ft_offset_ = static_cast<std::int64_t>(options_.first_ft_sequence) - static_cast<std::int64_t>(options_.first_sequence);
+  if (options_.serve_config) {
+    config_listener_ = drivers::tcp_listen("127.0.0.1", options_.config_port);
+    config_port_ = drivers::local_port(config_listener_);
+    config_thread_ = std::thread([this] { config_loop(); });
+  }
   thread_ = std::thread([this] { loop(); });
 }
 
 NetFtEmulator::~NetFtEmulator() {
   stop_ = true;
   if (thread_.joinable()) thread_.join();
+  if (config_thread_.joinable()) config_thread_.join();
+}
+
+void NetFtEmulator::freeze_data() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  frozen_ = true;
+  fault_time_ = Clock::now();
+}
+
+void NetFtEmulator::restart_sequence() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  restart_ = true;
+  fault_time_ = Clock::now();
+}
+
+void NetFtEmulator::set_status(std::uint32_t status) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  status_ = status;
+  fault_time_ = Clock::now();
+}
+
+std::optional<NetFtEmulator::Clock::time_point> NetFtEmulator::fault_time() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return fault_time_;
+}
+
+void NetFtEmulator::config_loop() {
+  const double cpf = options_.config_counts_per_force > 0.0 ? options_.config_counts_per_force : options_.counts_per_force;
+  const double cpt =
+      options_.config_counts_per_torque > 0.0 ? options_.config_counts_per_torque : options_.counts_per_torque;
+  char body[512];
+  std::snprintf(body, sizeof(body),
+                "<?xml version=\"1.0\" encoding=\"utf-8\"?>\r\n<netft>\r\n<setcfgsel>0</setcfgsel>\r\n"
+                "<cfgnam>hrcscan emulator</cfgnam>\r\n<scfgfu>N</scfgfu>\r\n<scfgtu>Nm</scfgtu>\r\n"
+                "<cfgcpf>%.9g</cfgcpf>\r\n<cfgcpt>%.9g</cfgcpt>\r\n<comrdtrate>%.0f</comrdtrate>\r\n</netft>\r\n",
+                cpf, cpt, options_.rate_hz);
+  const std::string reply = !options_.config_reply.empty()
+                                ? options_.config_reply
+                                : "HTTP/1.0 200 OK\r\nContent-Type: text/xml\r\nContent-Length: " +
+                                      std::to_string(std::strlen(body)) + "\r\n\r\n" + body;
+  while (!stop_) {
+    if (drivers::wait_readable(config_listener_.fd(), 0.01) != drivers::WaitResult::kReady) continue;
+    drivers::Socket client(::accept4(config_listener_.fd(), nullptr, nullptr, SOCK_CLOEXEC));
+    if (!client.valid()) continue;
+    // Read the request up to its blank line (or give up after 0.5 s), answer, close.
+    std::string request;
+    char chunk[1024];
+    const auto deadline = Clock::now() + std::chrono::milliseconds(500);
+    while (request.find("\r\n\r\n") == std::string::npos && Clock::now() < deadline && !stop_) {
+      if (drivers::wait_readable(client.fd(), 0.01) != drivers::WaitResult::kReady) continue;
+      const ssize_t n = ::recv(client.fd(), chunk, sizeof(chunk), MSG_DONTWAIT);
+      if (n <= 0) break;
+      request.append(chunk, static_cast<std::size_t>(n));
+    }
+    std::string error;
+    if (request.rfind("GET /netftapi2.xml ", 0) == 0) {
+      drivers::send_all(client.fd(), reply.data(), reply.size(), 0.5, error);
+    } else {
+      const std::string missing = "HTTP/1.0 404 Not Found\r\nContent-Length: 0\r\n\r\n";
+      drivers::send_all(client.fd(), missing.data(), missing.size(), 0.5, error);
+    }
+    ++config_requests_;
+    client.shutdown();
+  }
 }
 
 void NetFtEmulator::silence_for(double seconds) {
@@ -60,13 +132,19 @@ void NetFtEmulator::send_wrench(std::uint32_t sequence, const Wrench& w) {
     bias_ = w;
     bias_pending_ = false;
   }
+  // ft_sequence: the internal rate equals the RDT rate here. Frozen: the same sample again and again.
+  if (!frozen_) {
+    frozen_ft_ = static_cast<std::uint32_t>(static_cast<std::int64_t>(sequence) + ft_offset_);
+    frozen_wrench_ = w;
+  }
+  const Wrench& out = frozen_ ? frozen_wrench_ : w;
   std::uint8_t record[drivers::rdt::kRecordBytes];
   drivers::store_be<std::uint32_t>(record, sequence);
-  drivers::store_be<std::uint32_t>(record + 4, sequence);  // ft_sequence: the internal rate equals the RDT rate
-  drivers::store_be<std::uint32_t>(record + 8, 0);         // status: healthy
+  drivers::store_be<std::uint32_t>(record + 4, frozen_ft_);
+  drivers::store_be<std::uint32_t>(record + 8, status_);  // 0: healthy
   for (int i = 0; i < 3; ++i) {
-    const double f = (w.force[i] - bias_.force[i]) * options_.counts_per_force;
-    const double m = (w.torque[i] - bias_.torque[i]) * options_.counts_per_torque;
+    const double f = (out.force[i] - bias_.force[i]) * options_.counts_per_force;
+    const double m = (out.torque[i] - bias_.torque[i]) * options_.counts_per_torque;
     drivers::store_be_i32(record + 12 + 4 * i, static_cast<std::int32_t>(std::lround(f)));
     drivers::store_be_i32(record + 24 + 4 * i, static_cast<std::int32_t>(std::lround(m)));
   }
@@ -121,6 +199,12 @@ void NetFtEmulator::loop() {
     if (next <= now) next = now + period;
     std::lock_guard<std::mutex> lock(mutex_);
     const double now_s = std::chrono::duration<double>(now - start_).count();
+    if (restart_) {
+      // A reboot: both counters start over (rdt_sequence at 1, ft_sequence at 0).
+      restart_ = false;
+      ft_offset_ = -1;
+      sequence = 1;
+    }
     for (int k = 0; k < due; ++k, ++sequence) {
       if (now_s < silence_until_s_) continue;
       if (drop_ > 0) {

@@ -14,13 +14,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/io/tick_log.hpp"
-#include "core/robot/kinematics.hpp"
-#include "tests/emulator/deploy_process.hpp"
-#include "tests/emulator/ec_controller_emulator.hpp"
-#include "tests/emulator/emulator_test_support.hpp"
-#include "tests/emulator/haptic_emulator.hpp"
-#include "tests/emulator/netft_emulator.hpp"
+#include "tests/emulator/deploy_rig.hpp"
 
 namespace hrcscan::emulator {
 namespace {
@@ -28,112 +22,6 @@ namespace {
 using namespace testing;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-/// A UDP port that was free a moment ago (the deploy process binds it).
-std::uint16_t free_udp_port() {
-  drivers::Socket probe = drivers::udp_bind("127.0.0.1", 0);
-  return drivers::local_port(probe);
-}
-
-/// The three emulators, a spring surface 5 mm under the TCP, and a deploy.yaml for them.
-class DeployRig {
- public:
-  explicit DeployRig(const std::string& name) : chain_(SerialChain::from_urdf_file(ec66_urdf())) {
-    dir_ = fresh_test_dir("hrcscan_deploy", name);
-    ec_ = std::make_unique<EcControllerEmulator>(ec66_home_emulator());
-    NetFtEmulatorOptions fo;
-    fo.wrench = [this](double) { return surface_wrench(); };
-    ft_ = std::make_unique<NetFtEmulator>(fo);
-  }
-  ~DeployRig() {
-    haptic_.reset();
-    ft_.reset();
-    ec_.reset();
-    fs::remove_all(dir_);
-  }
-
-  /// Writes deploy.yaml and starts the haptic sender (it needs the port).
-  fs::path write_config(double haptic_stale_s = 0.05) {
-    HapticEmulatorOptions ho;
-    ho.port = haptic_port_;
-    ho.sample = [](double) { return HapticSample{}; };  // clutch released: no teleoperation motion
-    haptic_ = std::make_unique<HapticEmulator>(ho);
-    const fs::path path = dir_ / "deploy.yaml";
-    std::ofstream out(path);
-    out << "period_s: 0.02\nduration_s: 20\nlog: " << (dir_ / "log.csv").string() << "\n"
-        << "controller: " << HRCSCAN_DATA_DIR << "/config/controller.yaml\n"
-        << "robot:\n  address: 127.0.0.1\n  command_port: " << ec_->command_port()
-        << "\n  monitor_port: " << ec_->monitor_port() << "\n  urdf: " << ec66_urdf()
-        << "\n  lookahead_s: 0.04\n  monitor_stale_s: 0.04\n"
-        << "ft:\n  address: 127.0.0.1\n  port: " << ft_->port() << "\n  local_address: 127.0.0.1\n  stale_s: 0.02\n"
-        << "haptic:\n  bind_address: 127.0.0.1\n  port: " << haptic_port_ << "\n  stale_s: " << haptic_stale_s
-        << "\n  start_timeout_s: 5\n";
-    return path;
-  }
-
-  /// Waits until the deploy has streamed `n` TT targets.
-  bool wait_streaming(DeployProcess& p, std::size_t n) {
-    const auto deadline = Clock::now() + std::chrono::seconds(15);
-    while (Clock::now() < deadline) {
-      if (ec_->tt_targets_deg().size() >= n) return true;
-      if (!p.running()) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return false;
-  }
-
-  EcControllerEmulator& ec() { return *ec_; }
-  NetFtEmulator& ft() { return *ft_; }
-  HapticEmulator& haptic() { return *haptic_; }
-  const fs::path& dir() const { return dir_; }
-
- private:
-  Wrench surface_wrench() {
-    // The environment pushes the tool up (+Z in RB) once the tip is below the surface: in SS
-    // (tool Z down) that reads as negative Fz.
-    const Pose tcp = chain_.fk(Eigen::VectorXd(ec_->joints_rad()));
-    const double depth = std::max(0.0, 0.345 - tcp.p.z());
-    Wrench w;
-    w.force = tcp.q.conjugate() * Vec3(0, 0, 500.0 * depth);
-    return w;
-  }
-
-  SerialChain chain_;
-  fs::path dir_;
-  std::unique_ptr<EcControllerEmulator> ec_;
-  std::unique_ptr<NetFtEmulator> ft_;
-  std::unique_ptr<HapticEmulator> haptic_;
-  std::uint16_t haptic_port_ = free_udp_port();
-};
-
-struct LogSummary {
-  std::size_t rows = 0;
-  std::size_t ok_rows = 0;
-  std::string last_safety;
-};
-
-LogSummary summarize_log(const fs::path& path) {
-  LogSummary s;
-  const std::vector<ControllerInput> inputs = read_tick_log_inputs(path);  // readable: throws if not
-  s.rows = inputs.size();
-  std::ifstream in(path);
-  std::string header, line;
-  std::getline(in, header);
-  std::vector<std::string> names;
-  std::stringstream hs(header);
-  for (std::string cell; std::getline(hs, cell, ',');) names.push_back(cell);
-  const auto col = static_cast<std::size_t>(std::find(names.begin(), names.end(), "safety") - names.begin());
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ls(line);
-    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
-    if (col < cells.size()) {
-      s.last_safety = cells[col];
-      if (s.last_safety == "ok") ++s.ok_rows;
-    }
-  }
-  return s;
-}
 
 /// Runs deploy, injects a fault once streaming, and checks the safe stop.
 void expect_safe_stop(const std::string& name, const std::function<void(DeployRig&)>& inject,
@@ -156,11 +44,16 @@ void expect_safe_stop(const std::string& name, const std::function<void(DeployRi
   const auto times = rig.ec().tt_target_times();
   const auto after = std::count_if(times.begin(), times.end(), [&](auto t) { return t > *t_fault; });
   EXPECT_LE(after, 1) << err;
+  // The arm was told to stop after the fault (hold() sends stop whatever became of the clear).
+  const auto stopped = rig.ec().last_call_time("stop");
+  ASSERT_TRUE(stopped.has_value()) << err;
+  EXPECT_GT(*stopped, *t_fault) << err;
   // The log is complete and readable up to the stop: ok rows, then the stop row.
   const LogSummary log = summarize_log(rig.dir() / "log.csv");
   EXPECT_GE(log.rows, 25u);
   EXPECT_EQ(log.ok_rows + 1, log.rows);
   EXPECT_EQ(log.last_safety, "driver_fault");
+  EXPECT_EQ(static_cast<long>(log.rows), reported_ticks(err)) << err;
   std::printf("%s: exit %d, %zu log rows, %ld targets after the fault; %s", name.c_str(), code, log.rows,
               static_cast<long>(after), err.find("stopped") == std::string::npos ? "\n" : err.substr(err.rfind("hrcscan deploy: stopped")).c_str());
 }

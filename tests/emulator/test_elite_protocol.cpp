@@ -122,13 +122,14 @@ TEST(EliteRobot, StartUpSequenceAndUnits) {
   EliteRobot robot(robot_options(emu));
   ASSERT_NO_THROW(robot.connect());
   const std::vector<std::string> calls = emu.methods();
-  const std::vector<std::string> expected = {"getRobotMode", "clearAlarm", "getMotorStatus", "syncMotorStatus",
+  // No clearAlarm: a latched alarm is the operator's to clear (faults_elite.cpp).
+  const std::vector<std::string> expected = {"getRobotMode", "getRobotState", "getMotorStatus", "syncMotorStatus",
                                              "getMotorStatus", "getServoStatus", "set_servo_status"};
   ASSERT_GE(calls.size(), expected.size());
   EXPECT_TRUE(std::equal(expected.begin(), expected.end(), calls.begin()));
   const auto pos = [&](const std::string& m) { return std::find(calls.begin(), calls.end(), m) - calls.begin(); };
-  EXPECT_LT(pos("set_servo_status"), pos("getRobotState"));
   EXPECT_LT(pos("getRobotState"), pos("get_joint_pos"));
+  EXPECT_EQ(std::count(calls.begin(), calls.end(), "clearAlarm"), 0);
   EXPECT_LT(pos("get_tcp_pose"), pos("transparent_transmission_init"));
   EXPECT_EQ(calls.back(), "transparent_transmission_init");
   // The servo comes on after a delay: the driver polled getServoStatus until it did.
@@ -137,7 +138,7 @@ TEST(EliteRobot, StartUpSequenceAndUnits) {
   EXPECT_EQ(init["t"], 20);
   EXPECT_EQ(init["lookahead"], 60);
   EXPECT_DOUBLE_EQ(init["smoothness"].get<double>(), 0.1);
-  EXPECT_EQ(init["response_enable"], 0);
+  EXPECT_EQ(init["response_enable"], 1);
   EXPECT_EQ(emu.last_params("get_tcp_pose")["unit_type"], 1);
 
   RobotState state;

@@ -26,6 +26,7 @@ NetFtOptions sensor_options(const NetFtEmulator& emu, double cpf, double cpt) {
   o.counts_per_force = cpf;
   o.counts_per_torque = cpt;
   o.stale_s = 0.05;  // generous for the round trips; the fault test sets its own
+  o.config_port = emu.config_port();
   return o;
 }
 
@@ -84,6 +85,36 @@ TEST(NetFtSensor, ReadReturnsTheMeanOfTheTicksRecords) {
   });
   EXPECT_GE(checked, 8);
   EXPECT_EQ(sensor.stats().dropped, 0);
+}
+
+TEST(NetFtSensor, ReadGivesThePerAxisExtremesOfTheTicksRecords) {
+  // Fz ramps down by 1 mN per record, Fx up: over records i-n+1 .. i the extremes are the
+  // first and the last record's, and the mean lies between them.
+  NetFtEmulatorOptions eo;
+  eo.wrench = [](double t) { return Wrench{Vec3(2.0 * t, 0.25, -1.0 * t), Vec3::Zero()}; };
+  NetFtEmulator emu(eo);
+  NetFtSensor sensor(sensor_options(emu, 1e6, 1e6));
+  sensor.start();
+  int checked = 0;
+  run_loop(10, [&](int) {
+    FtSample s;
+    if (!sensor.read(s)) return false;
+    const long n = sensor.last_read_count();
+    if (n < 2) return true;
+    const double last_t = static_cast<double>(sensor.last_read_sequence() - 1) / 1000.0;
+    const double first_t = last_t - static_cast<double>(n - 1) / 1000.0;
+    EXPECT_NEAR(s.force_max_SS.x(), 2.0 * last_t, 1e-6);
+    EXPECT_NEAR(s.force_min_SS.x(), 2.0 * first_t, 1e-6);
+    EXPECT_NEAR(s.force_min_SS.z(), -last_t, 1e-6);
+    EXPECT_NEAR(s.force_max_SS.z(), -first_t, 1e-6);
+    EXPECT_NEAR(s.force_min_SS.y(), 0.25, 1e-6);
+    EXPECT_NEAR(s.force_max_SS.y(), 0.25, 1e-6);
+    EXPECT_LE(s.force_min_SS.z(), s.wrench_SS.force.z());
+    EXPECT_GE(s.force_max_SS.z(), s.wrench_SS.force.z());
+    ++checked;
+    return true;
+  });
+  EXPECT_GE(checked, 8);
 }
 
 TEST(NetFtSensor, SoftwareBiasZeroesTheReadings) {

@@ -1,0 +1,156 @@
+#pragma once
+// `hrcscan deploy` against the three emulators on 127.0.0.1 (DeployRig): the F/T
+// emulator reads a spring surface 5 mm under the emulated arm's start TCP, plus
+// the load's gravity if the rig is given one; and the tick log read back.
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/io/tick_log.hpp"
+#include "core/robot/kinematics.hpp"
+#include "tests/emulator/deploy_process.hpp"
+#include "tests/emulator/ec_controller_emulator.hpp"
+#include "tests/emulator/emulator_test_support.hpp"
+#include "tests/emulator/haptic_emulator.hpp"
+#include "tests/emulator/netft_emulator.hpp"
+
+namespace hrcscan::emulator::testing {
+
+/// A UDP port that was free a moment ago (the deploy process binds it).
+inline std::uint16_t free_udp_port() {
+  drivers::Socket probe = drivers::udp_bind("127.0.0.1", 0);
+  return drivers::local_port(probe);
+}
+
+struct DeployRigOptions {
+  EcEmulatorOptions ec = ec66_home_emulator();
+  NetFtEmulatorOptions ft;      ///< its `wrench` is the rig's surface (and load)
+  double load_gravity_n = 0.0;  ///< a probe of this weight hangs on the sensor (the F/T reads its gravity)
+};
+
+/// The three emulators, a spring surface 5 mm under the TCP, and a deploy.yaml for them.
+class DeployRig {
+ public:
+  explicit DeployRig(const std::string& name, DeployRigOptions options = {})
+      : chain_(SerialChain::from_urdf_file(ec66_urdf())), load_gravity_n_(options.load_gravity_n) {
+    dir_ = fresh_test_dir("hrcscan_deploy", name);
+    ec_ = std::make_unique<EcControllerEmulator>(options.ec);
+    options.ft.wrench = [this](double) { return surface_wrench(); };
+    ft_ = std::make_unique<NetFtEmulator>(options.ft);
+  }
+  ~DeployRig() {
+    haptic_.reset();
+    ft_.reset();
+    ec_.reset();
+    std::filesystem::remove_all(dir_);
+  }
+
+  /// Writes deploy.yaml (`robot_extra` / `ft_extra` / `top_extra`: more lines for those
+  /// sections, each "  key: value\n" / "key: value\n") and starts the haptic sender.
+  std::filesystem::path write_config(double haptic_stale_s = 0.05, const std::string& robot_extra = "",
+                                     const std::string& ft_extra = "", const std::string& top_extra = "") {
+    HapticEmulatorOptions ho;
+    ho.port = haptic_port_;
+    ho.sample = [](double) { return HapticSample{}; };  // clutch released: no teleoperation motion
+    haptic_.reset();
+    haptic_ = std::make_unique<HapticEmulator>(ho);
+    const std::filesystem::path path = dir_ / "deploy.yaml";
+    std::ofstream out(path);
+    out << "period_s: 0.02\nduration_s: 20\nlog: " << (dir_ / "log.csv").string() << "\n"
+        << "controller: " << HRCSCAN_DATA_DIR << "/config/controller.yaml\n"
+        << top_extra
+        << "robot:\n  address: 127.0.0.1\n  command_port: " << ec_->command_port()
+        << "\n  monitor_port: " << ec_->monitor_port() << "\n  urdf: " << ec66_urdf()
+        << "\n  lookahead_s: 0.04\n  monitor_stale_s: 0.04\n"
+        << robot_extra
+        << "ft:\n  address: 127.0.0.1\n  port: " << ft_->port() << "\n  local_address: 127.0.0.1\n  stale_s: 0.02\n"
+        << (ft_extra.find("config_port:") == std::string::npos
+                ? "  config_port: " + std::to_string(ft_->config_port()) + "\n"
+                : std::string())
+        << ft_extra
+        << "haptic:\n  bind_address: 127.0.0.1\n  port: " << haptic_port_ << "\n  stale_s: " << haptic_stale_s
+        << "\n  start_timeout_s: 5\n";
+    return path;
+  }
+
+  /// Waits until the deploy has streamed `n` TT targets in all.
+  bool wait_streaming(DeployProcess& p, std::size_t n) {
+    const auto deadline = Clock::now() + std::chrono::seconds(15);
+    while (Clock::now() < deadline) {
+      if (ec_->tt_targets_deg().size() >= n) return true;
+      if (!p.running()) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+
+  EcControllerEmulator& ec() { return *ec_; }
+  NetFtEmulator& ft() { return *ft_; }
+  HapticEmulator& haptic() { return *haptic_; }
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  Wrench surface_wrench() {
+    // The environment pushes the tool up (+Z in RB) once the tip is below the surface: in SS
+    // (tool Z down) that reads as negative Fz. The load's weight pulls the sensor along −Z in RB.
+    const Pose tcp = chain_.fk(Eigen::VectorXd(ec_->joints_rad()));
+    const double depth = std::max(0.0, 0.345 - tcp.p.z());
+    Wrench w;
+    w.force = tcp.q.conjugate() * Vec3(0, 0, 500.0 * depth - load_gravity_n_);
+    return w;
+  }
+
+  SerialChain chain_;
+  double load_gravity_n_ = 0.0;
+  std::filesystem::path dir_;
+  std::unique_ptr<EcControllerEmulator> ec_;
+  std::unique_ptr<NetFtEmulator> ft_;
+  std::unique_ptr<HapticEmulator> haptic_;
+  std::uint16_t haptic_port_ = free_udp_port();
+};
+
+struct LogSummary {
+  std::size_t rows = 0;
+  std::size_t ok_rows = 0;
+  std::string last_safety;
+};
+
+inline LogSummary summarize_log(const std::filesystem::path& path) {
+  LogSummary s;
+  const std::vector<ControllerInput> inputs = read_tick_log_inputs(path);  // readable: throws if not
+  s.rows = inputs.size();
+  std::ifstream in(path);
+  std::string header, line;
+  std::getline(in, header);
+  std::vector<std::string> names;
+  std::stringstream hs(header);
+  for (std::string cell; std::getline(hs, cell, ',');) names.push_back(cell);
+  const auto col = static_cast<std::size_t>(std::find(names.begin(), names.end(), "safety") - names.begin());
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
+    if (col < cells.size()) {
+      s.last_safety = cells[col];
+      if (s.last_safety == "ok") ++s.ok_rows;
+    }
+  }
+  return s;
+}
+
+/// The tick count deploy reports on stderr ("hrcscan deploy: N ticks"); -1 if absent.
+inline long reported_ticks(const std::string& err) {
+  const std::size_t at = err.find(" ticks (");
+  if (at == std::string::npos) return -1;
+  std::size_t begin = err.rfind(": ", at);
+  if (begin == std::string::npos) return -1;
+  return std::stol(err.substr(begin + 2, at - begin - 2));
+}
+
+}  // namespace hrcscan::emulator::testing
