@@ -394,7 +394,8 @@ bool EliteRobot::send_target(const Pose& tcp_RB) {
   if (failed_) return false;
   if (held_) return fail("the robot is holding after a protective stop");
   if (!streaming_) return fail("not streaming (connect() first)");
-  if (!drain_replies()) return false;
+  // Replies are read by read_state(), not here: a failure found there reaches the controller
+  // as a driver fault of that tick (and its tick-log row), one found here only after the row.
   // Target of the URDF tip: T_tip = T_tcp · T_tool⁻¹.
   Pose tip;
   tip.q = (tcp_RB.q * options_.tool_in_tip.q.conjugate()).normalized();

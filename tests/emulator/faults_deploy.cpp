@@ -33,11 +33,13 @@ struct FaultCase {
   FaultTime fault_time;
   std::string reason;
   std::string robot_extra;
+  long max_targets_after = 1;
 };
 
 void expect_deploy_reflex(const std::string& name, const std::function<void(DeployRig&)>& inject,
-                          const FaultTime& fault_time, const std::string& reason, const std::string& robot_extra = "") {
-  const FaultCase c{name, inject, fault_time, reason, robot_extra};
+                          const FaultTime& fault_time, const std::string& reason, const std::string& robot_extra = "",
+                          long max_targets_after = 1) {
+  const FaultCase c{name, inject, fault_time, reason, robot_extra, max_targets_after};
   DeployRig rig(c.name);
   const fs::path config = rig.write_config(0.05, c.robot_extra);
   DeployProcess deploy({"--config", config.string()}, rig.dir());
@@ -63,7 +65,7 @@ void expect_deploy_reflex(const std::string& name, const std::function<void(Depl
   EXPECT_TRUE(stop_received) << err;
   EXPECT_TRUE(log_complete) << "rows " << log.rows << " (" << log.ok_rows << " ok, last " << log.last_safety
                             << "), ticks " << ticks << "\n" << err;
-  EXPECT_LE(after, 1) << err;
+  EXPECT_LE(after, c.max_targets_after) << err;
   const std::size_t at = err.find("stopped: ");
   std::printf("| %-30s | reaction %5.1f ticks | stop received %-3s | log complete %-3s (%zu rows = %ld ticks) | %s",
               c.name.c_str(), reaction_ticks, stop_received ? "yes" : "no", log_complete ? "yes" : "no", log.rows,
@@ -100,8 +102,9 @@ TEST(DeployReflexes, MotorsUnsynchronised) {
                         "encoder synchronisation");
 }
 TEST(DeployReflexes, FrozenMonitorTimestamp) {
+  // Seen once monitor_stale_s (2 periods) passed: up to 3 targets after it.
   expect_deploy_reflex("frozen_timestamp", [](DeployRig& r) { r.ec().inject(EcFault::kFrozenTimestamp); }, ec_fault,
-                        "frozen monitor timestamp");
+                        "frozen monitor timestamp", "", 3);
 }
 TEST(DeployReflexes, RejectedTargetAnswered) {
   expect_deploy_reflex("rejected_target", [](DeployRig& r) { r.ec().inject(EcFault::kRejectTargets); }, ec_fault,
@@ -115,8 +118,9 @@ TEST(DeployReflexes, RejectedTargetWithoutResponses) {
                         "  tt_response: false\n  max_tracking_error_deg: 0.05\n");
 }
 TEST(DeployReflexes, NoReply) {
+  // Seen once stream_reply_timeout_s (5 periods) passed: up to 7 targets after it.
   expect_deploy_reflex("no_reply", [](DeployRig& r) { r.ec().inject(EcFault::kNoReply); }, ec_fault,
-                        "no reply to tt_put_servo_joint_to_buf");
+                        "no reply to tt_put_servo_joint_to_buf", "", 7);
 }
 TEST(DeployReflexes, FtDataFrozen) {
   expect_deploy_reflex("ft_frozen", [](DeployRig& r) { r.ft().freeze_data(); }, ft_fault, "frozen F/T data");
