@@ -16,6 +16,7 @@
 #include <functional>
 
 #include "core/drivers/elite_robot.hpp"
+#include "core/drivers/elite_rpc_client.hpp"
 #include "tests/emulator/ec_controller_emulator.hpp"
 #include "tests/emulator/emulator_test_support.hpp"
 
@@ -171,6 +172,30 @@ TEST(EliteReflexes, HoldSendsStopWhenTheClearFails) {
       << robot.hold_report();
   EXPECT_NE(robot.hold_report().find("stop: ok"), std::string::npos) << robot.hold_report();
   EXPECT_FALSE(emu.tt_active());
+}
+
+TEST(EliteRpc, StaleRepliesAreSkippedNotFatal) {
+  EcControllerEmulator emu(ec66_home_emulator());
+  drivers::EliteRpcClient rpc;
+  rpc.connect("127.0.0.1", emu.command_port(), 1.0);
+  // A request whose reply nobody awaited (it timed out earlier), and one answered with an
+  // error: both replies arrive before the next call's, which must still get its own.
+  long id = -1;
+  std::string error;
+  ASSERT_TRUE(rpc.send_request("getServoStatus", "{}", id, error)) << error;
+  emu.inject(EcFault::kErrorReply);
+  ASSERT_TRUE(rpc.send_request("getMotorStatus", "{}", id, error)) << error;
+  long mode = -1;
+  ASSERT_NO_THROW(mode = drivers::rpc_int(rpc.call("getRobotMode", nlohmann::json::object(), 1.0), "getRobotMode"));
+  EXPECT_EQ(mode, 2);
+  // await_reply by id skips the others too.
+  long a = -1, b = -1;
+  ASSERT_TRUE(rpc.send_request("getRobotMode", "{}", a, error));
+  ASSERT_TRUE(rpc.send_request("getRobotState", "{}", b, error));
+  drivers::RpcReply reply;
+  ASSERT_EQ(rpc.await_reply(b, 1.0, reply, error), drivers::EliteRpcClient::ReadStatus::kReply) << error;
+  EXPECT_EQ(reply.id, b);
+  EXPECT_EQ(drivers::rpc_int(reply.result, "getRobotState"), 0);
 }
 
 TEST(EliteStartUp, RefusesALatchedCollisionAndNamesIt) {

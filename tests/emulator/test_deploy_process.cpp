@@ -54,6 +54,10 @@ void expect_safe_stop(const std::string& name, const std::function<void(DeployRi
   EXPECT_EQ(log.ok_rows + 1, log.rows);
   EXPECT_EQ(log.last_safety, "driver_fault");
   EXPECT_EQ(static_cast<long>(log.rows), reported_ticks(err)) << err;
+  std::printf("| %-30s | reaction %5.1f ticks | stop received yes | log complete %s (%zu rows = %ld ticks) |\n",
+              name.c_str(), seconds_between(*t_fault, *stopped) / kPeriod,
+              static_cast<long>(log.rows) == reported_ticks(err) && log.ok_rows + 1 == log.rows ? "yes" : "no",
+              log.rows, reported_ticks(err));
   std::printf("%s: exit %d, %zu log rows, %ld targets after the fault; %s", name.c_str(), code, log.rows,
               static_cast<long>(after), err.find("stopped") == std::string::npos ? "\n" : err.substr(err.rfind("hrcscan deploy: stopped")).c_str());
 }

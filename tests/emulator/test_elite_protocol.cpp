@@ -233,6 +233,11 @@ std::pair<double, std::string> fault_latency(EcFault fault) {
   RobotState s;
   EXPECT_FALSE(robot.read_state(s));
   EXPECT_FALSE(robot.send_target(target));
+  // The hold that follows (the Session's) reaches the controller with stop, whatever failed.
+  robot.hold();
+  const auto stopped = emu.last_call_time("stop");
+  EXPECT_TRUE(stopped.has_value() && *stopped > *injected) << robot.hold_report();
+  EXPECT_NE(robot.hold_report().find("stop: ok"), std::string::npos) << robot.hold_report();
   return {seconds_between(*injected, failed_at), robot.last_error()};
 }
 
