@@ -254,7 +254,7 @@ bool EliteRobot::fail(const std::string& why) {
   return false;
 }
 
-bool EliteRobot::drain_replies() {
+bool EliteRobot::drain_replies(double timeout_margin_s) {
   char text[200];
   for (;;) {
     const auto status = rpc_.read_reply(0.0, reply_, scratch_);
@@ -295,12 +295,12 @@ bool EliteRobot::drain_replies() {
     if (!reply_.ok) return fail("controller error reply: " + reply_.error);
   }
   const double now = monitor_.now_s();
-  if (puts_.size > 0 && now - puts_.sent_s[puts_.head] > options_.stream_reply_timeout_s) {
+  if (puts_.size > 0 && now - puts_.sent_s[puts_.head] > options_.stream_reply_timeout_s + timeout_margin_s) {
     std::snprintf(text, sizeof(text), "no reply to tt_put_servo_joint_to_buf (target #%ld) within %.0f ms",
                   puts_.target[puts_.head], options_.stream_reply_timeout_s * 1e3);
     return fail(text);
   }
-  if (pending_poll_id_ >= 0 && now - pending_since_s_ > options_.reply_timeout_s) {
+  if (pending_poll_id_ >= 0 && now - pending_since_s_ > options_.reply_timeout_s + timeout_margin_s) {
     return fail("no reply to get_transparent_transmission_state within " + std::to_string(options_.reply_timeout_s) + " s");
   }
   return true;
@@ -394,8 +394,10 @@ bool EliteRobot::send_target(const Pose& tcp_RB) {
   if (failed_) return false;
   if (held_) return fail("the robot is holding after a protective stop");
   if (!streaming_) return fail("not streaming (connect() first)");
-  // Replies are read by read_state(), not here: a failure found there reaches the controller
-  // as a driver fault of that tick (and its tick-log row), one found here only after the row.
+  // Replies are read here too (a caller may stream several targets between reads), but
+  // the reply timeouts are judged here one period late: read_state() should find them
+  // first, so that the failure reaches the controller in its tick (and the tick log's row).
+  if (!drain_replies(options_.period_s)) return false;
   // Target of the URDF tip: T_tip = T_tcp · T_tool⁻¹.
   Pose tip;
   tip.q = (tcp_RB.q * options_.tool_in_tip.q.conjugate()).normalized();

@@ -134,7 +134,8 @@ class EliteRobot final : public RobotInterface {
 
  private:
   bool fail(const std::string& why);
-  bool drain_replies();
+  /// Reads what has arrived; a reply owed for longer than its timeout + `timeout_margin_s` fails.
+  bool drain_replies(double timeout_margin_s = 0.0);
   bool check_monitor(MonitorSnapshot& snap);
   bool check_tracking(double t_frame_s);
   void check_alarm_at_start();
