@@ -30,7 +30,11 @@
 // - the monitor timestamp must advance (a frozen controller is stale);
 // - |commanded − measured| per joint within max_tracking_error_rad, where
 //   "commanded" is what the TT model says the arm plays at the frame's time
-//   (see TargetTimeline below), not the newest target;
+//   (see TargetTimeline below), not the newest target. Chosen over a bound by
+//   the joint speed limits over the lookahead: at the EC66's 2.6 rad/s and a
+//   0.1 s lookahead that bound is ~15°, blind to a stalled or refused joint,
+//   while the due-now range is one point when holding still and about one
+//   control period of motion wide when moving (± one period + one frame);
 // - any error reply, malformed JSON, dropped connection, stale or truncated
 //   monitor frame.
 // The robot-state codes (0 stop, 1 pause, 2 e-stop, 3 running, 4 error/alarm,
