@@ -22,13 +22,22 @@ RobotTiming load_robot_timing(const std::filesystem::path& path) {
   return read_robot_timing(doc.child("timing"));
 }
 
-RobotTiming load_deploy_timing(const std::filesystem::path& deploy_yaml) {
-  const YamlReader doc = YamlReader::load(deploy_yaml);
+RobotTiming read_deploy_timing(const YamlReader& doc, const std::filesystem::path& base_dir) {
   RobotTiming t;
   if (auto robot = doc.optional_child("robot"))
     t.lookahead_s = robot->number_or("lookahead_s", t.lookahead_s, kMinLookaheadS, kMaxLookaheadS);
+  if (doc.has("timing_file")) {
+    if (doc.has("timing")) doc.fail("timing_file", "give a timing section or a timing_file, not both");
+    std::filesystem::path file(doc.string("timing_file"));
+    if (file.is_relative()) file = base_dir / file;
+    return read_robot_timing(YamlReader::load(file).child("timing"), t);
+  }
   if (auto timing = doc.optional_child("timing")) t = read_robot_timing(*timing, t);
   return t;
+}
+
+RobotTiming load_deploy_timing(const std::filesystem::path& deploy_yaml) {
+  return read_deploy_timing(YamlReader::load(deploy_yaml), deploy_yaml.parent_path());
 }
 
 std::string robot_timing_yaml(const RobotTiming& t) {

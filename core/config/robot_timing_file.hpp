@@ -24,8 +24,12 @@ namespace hrcscan {
 RobotTiming read_robot_timing(const YamlReader& timing, RobotTiming defaults = {});
 /// A timing file: a document with a top-level `timing:` mapping.
 RobotTiming load_robot_timing(const std::filesystem::path& path);
-/// The timing of a deploy file: its robot.lookahead_s, and a `timing:` section if it has one.
+/// The timing of a deploy file: its robot.lookahead_s, laid under a `timing:` section or
+/// the `timing:` of the file its `timing_file:` key names (relative to the deploy file;
+/// e.g. the output of `hrcscan identify-latency`), if it has one — not both.
 RobotTiming load_deploy_timing(const std::filesystem::path& deploy_yaml);
+/// The same from a parsed deploy document; a relative `timing_file` is taken from `base_dir`.
+RobotTiming read_deploy_timing(const YamlReader& deploy, const std::filesystem::path& base_dir);
 /// YAML text of a timing file (`timing:` and its five keys).
 std::string robot_timing_yaml(const RobotTiming& timing);
 

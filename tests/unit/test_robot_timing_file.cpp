@@ -1,0 +1,133 @@
+// The timing block (core/config/robot_timing_file.hpp): it round-trips, absent
+// keys keep their defaults, and every bad value is an InputError naming the
+// file and the key.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <unistd.h>
+
+#include "core/config/robot_timing_file.hpp"
+#include "core/io/input_error.hpp"
+
+namespace hrcscan {
+namespace {
+
+namespace fs = std::filesystem;
+
+RobotTiming parse(const std::string& yaml, const std::string& name = "t.yaml") {
+  return read_robot_timing(YamlReader::parse(yaml, name).child("timing"));
+}
+
+std::string error_of(const std::string& yaml) {
+  try {
+    parse(yaml);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// A fresh directory for one test's files.
+fs::path test_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("hrcscan_timing_" + std::to_string(getpid()) + "_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(RobotTimingFile, RoundTrips) {
+  RobotTiming t;
+  t.lookahead_s = 0.0637;
+  t.monitor_period_s = 0.004;
+  t.monitor_age_s = 0.0015;
+  t.ft_period_s = 0.000143;
+  t.jitter_s = 0.003;
+  const RobotTiming u = parse(robot_timing_yaml(t));
+  EXPECT_EQ(u.lookahead_s, t.lookahead_s);
+  EXPECT_EQ(u.monitor_period_s, t.monitor_period_s);
+  EXPECT_EQ(u.monitor_age_s, t.monitor_age_s);
+  EXPECT_EQ(u.ft_period_s, t.ft_period_s);
+  EXPECT_EQ(u.jitter_s, t.jitter_s);
+  EXPECT_DOUBLE_EQ(u.command_latency_s(), 0.0637 + 0.0015);
+
+  const fs::path dir = test_dir("roundtrip");
+  std::ofstream(dir / "timing.yaml") << "# a comment\n" << robot_timing_yaml(t);
+  EXPECT_EQ(load_robot_timing(dir / "timing.yaml").lookahead_s, 0.0637);
+  fs::remove_all(dir);
+}
+
+TEST(RobotTimingFile, AbsentKeysKeepTheDefaults) {
+  const RobotTiming d;
+  EXPECT_EQ(d.lookahead_s, 0.1);
+  EXPECT_EQ(d.monitor_period_s, 0.008);
+  EXPECT_EQ(d.monitor_age_s, 0.0);
+  EXPECT_EQ(d.ft_period_s, 0.001);
+  EXPECT_EQ(d.jitter_s, 0.0);
+  const RobotTiming t = parse("timing: {jitter_s: 0.002}\n");
+  EXPECT_EQ(t.jitter_s, 0.002);
+  EXPECT_EQ(t.lookahead_s, d.lookahead_s);
+  EXPECT_EQ(t.monitor_period_s, d.monitor_period_s);
+  EXPECT_EQ(t.ft_period_s, d.ft_period_s);
+  // Over given defaults (a deploy file's lookahead), not the compiled-in ones.
+  RobotTiming base;
+  base.lookahead_s = 0.25;
+  EXPECT_EQ(read_robot_timing(YamlReader::parse("timing: {}\n", "t.yaml").child("timing"), base).lookahead_s, 0.25);
+}
+
+TEST(RobotTimingFile, EachBadValueNamesFileAndKey) {
+  for (const char* key : {"lookahead_s", "monitor_period_s", "monitor_age_s", "ft_period_s", "jitter_s"}) {
+    for (const char* value : {"-0.01", ".nan", "abc", ".inf"}) {
+      const std::string err = error_of(std::string("timing: {") + key + ": " + value + "}\n");
+      EXPECT_NE(err.find(std::string("t.yaml: key timing.") + key + ":"), std::string::npos)
+          << key << " = " << value << ": " << err;
+    }
+  }
+  EXPECT_NE(error_of("timing: {lookahead_s: 0.005}\n").find("key timing.lookahead_s: expected a number in [0.01, 1]"),
+            std::string::npos)
+      << error_of("timing: {lookahead_s: 0.005}\n");
+  EXPECT_NE(error_of("timing: {lookahead_s: 1.5}\n").find("key timing.lookahead_s"), std::string::npos);
+  EXPECT_EQ(error_of("timing: {lookahead_s: 0.01}\n"), "");
+  EXPECT_EQ(error_of("timing: {lookahead_s: 1.0}\n"), "");
+  EXPECT_NE(error_of("timing: {lookahead: 0.1}\n").find("t.yaml: key timing.lookahead: unknown key"),
+            std::string::npos)
+      << error_of("timing: {lookahead: 0.1}\n");
+  EXPECT_NE(error_of("nottiming: {}\n").find("t.yaml: key timing"), std::string::npos) << error_of("nottiming: {}\n");
+}
+
+TEST(RobotTimingFile, DeployTimingLaysTheSectionOrTheFileOverTheRobotsLookahead) {
+  const fs::path dir = test_dir("deploy");
+  std::ofstream(dir / "a.yaml") << "robot: {lookahead_s: 0.04}\n";
+  EXPECT_EQ(load_deploy_timing(dir / "a.yaml").lookahead_s, 0.04);
+  std::ofstream(dir / "b.yaml") << "robot: {lookahead_s: 0.04}\ntiming: {jitter_s: 0.004}\n";
+  EXPECT_EQ(load_deploy_timing(dir / "b.yaml").lookahead_s, 0.04);
+  EXPECT_DOUBLE_EQ(load_deploy_timing(dir / "b.yaml").command_latency_s(), 0.042);
+  RobotTiming measured;
+  measured.lookahead_s = 0.0712;
+  std::ofstream(dir / "timing.yaml") << robot_timing_yaml(measured);
+  std::ofstream(dir / "c.yaml") << "robot: {lookahead_s: 0.04}\ntiming_file: timing.yaml\n";
+  EXPECT_EQ(load_deploy_timing(dir / "c.yaml").lookahead_s, 0.0712);
+  std::ofstream(dir / "d.yaml") << "timing_file: timing.yaml\ntiming: {jitter_s: 0}\n";
+  EXPECT_THROW(load_deploy_timing(dir / "d.yaml"), InputError);
+  std::ofstream(dir / "e.yaml") << "timing_file: missing.yaml\n";
+  try {
+    load_deploy_timing(dir / "e.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.yaml"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "f.yaml") << "timing: {monitor_age_s: -1}\n";
+  try {
+    load_deploy_timing(dir / "f.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find((dir / "f.yaml").string() + ": key timing.monitor_age_s"), std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace hrcscan
