@@ -43,6 +43,15 @@ void DeployDevices::connect(const Status& status) {
   }
 }
 
+void DeployDevices::connect_robot(const Status& status) {
+  try {
+    if (status) status("connecting to the Elite controller at " + robot_where_);
+    robot_.connect();
+  } catch (const drivers::DriverError& e) {
+    throw drivers::DriverError(std::string("robot: ") + e.what());
+  }
+}
+
 RobotState DeployDevices::read_robot_state() {
   RobotState state;
   if (!robot_.read_state(state)) throw std::runtime_error("robot: read_state: " + robot_.last_error());

@@ -33,6 +33,9 @@ class DeployDevices {
   /// be empty) hears of each step. Throws drivers::DriverError whose message
   /// names the device ("F/T sensor: …", "robot: …").
   void connect(const Status& status = {});
+  /// The Elite start-up sequence only (the F/T stays off): for verbs that only move the arm
+  /// (`identify-latency`). Throws drivers::DriverError "robot: …".
+  void connect_robot(const Status& status = {});
   /// The robot's state now (after connect()); throws std::runtime_error with the reason.
   RobotState read_robot_state();
   /// Holds and disconnects the robot, stops the F/T stream. Idempotent.
