@@ -2,6 +2,9 @@
 // What identification learns and the controller consumes (DESIGN.md,
 // "Parameters"). Plain values; the YAML form lives in core/config/parameters_file.hpp.
 
+#include <optional>
+#include <string>
+
 #include "core/control/types.hpp"
 
 namespace hrcscan {
@@ -28,6 +31,19 @@ struct FrictionParameters {
   double mu_k = 0.6;  ///< kinetic friction coefficient μ_k (the paper's phantom: 0.6)
 };
 
+/// A closed interval [min, max] (min <= max, both finite).
+struct ValidatedRange {
+  double min = 0.0;
+  double max = 0.0;
+  bool contains(double x) const { return x >= min && x <= max; }
+};
+
+/// What a gain set was validated for (e.g. by `hrcscan tune`); nullopt: not validated.
+struct GainValidation {
+  std::optional<ValidatedRange> latency_s;          ///< command latency (RobotTiming::command_latency_s)
+  std::optional<ValidatedRange> stiffness_n_per_m;  ///< surface stiffness k_e
+};
+
 /// Gains of the variable-stiffness admittance, Eqs. (35)–(37). Defaults: the paper's Section 6.
 struct ForceGains {
   double kp = 0.08;
@@ -36,10 +52,20 @@ struct ForceGains {
   double damping_ns_per_m = 100.0;  ///< b (N·s/m)
 };
 
+/// Which file each section of a Parameters came from ("": none — the compiled-in
+/// default, or set by code such as a scenario's `load: truth`). What the robot verbs
+/// check before they run, rather than comparing values with the defaults.
+struct ParameterSources {
+  std::string load, friction, gains;
+};
+
 struct Parameters {
   LoadParameters load;
   FrictionParameters friction;
   ForceGains gains;
+  /// What `gains` were validated for (the file's gains.validated); default: nothing.
+  GainValidation gains_validated;
+  ParameterSources from_file;
 };
 
 }  // namespace hrcscan

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
 
 #include "core/config/controller_config_file.hpp"
 #include "core/config/parameters_file.hpp"
@@ -109,6 +112,81 @@ TEST(ParametersFile, ErrorsNameTheKey) {
         << e.what();
   }
   EXPECT_THROW(parse_parameters("gains: {damping_ns_per_m: 0}\n", "p.yaml"), InputError);
+}
+
+std::string parameters_error(const std::string& yaml) {
+  try {
+    parse_parameters(yaml, "p.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ParametersFile, GainsStateWhatTheyWereValidatedFor) {
+  // Absent: validated for nothing, explicitly.
+  const Parameters none = parse_parameters("gains: {kp: 1, ki: 2, kd: 0, damping_ns_per_m: 50}\n", "p.yaml");
+  EXPECT_FALSE(none.gains_validated.latency_s.has_value());
+  EXPECT_FALSE(none.gains_validated.stiffness_n_per_m.has_value());
+  EXPECT_EQ(parameters_yaml(none).find("validated"), std::string::npos);
+  EXPECT_FALSE(parameters_json(none)["gains"].contains("validated"));
+
+  Parameters p;
+  p.gains_validated.latency_s = ValidatedRange{0.02, 0.12};
+  p.gains_validated.stiffness_n_per_m = ValidatedRange{300, 3000};
+  const Parameters q = parse_parameters(parameters_yaml(p), "p.yaml");
+  ASSERT_TRUE(q.gains_validated.latency_s.has_value());
+  EXPECT_EQ(q.gains_validated.latency_s->min, 0.02);
+  EXPECT_EQ(q.gains_validated.latency_s->max, 0.12);
+  ASSERT_TRUE(q.gains_validated.stiffness_n_per_m.has_value());
+  EXPECT_EQ(q.gains_validated.stiffness_n_per_m->max, 3000.0);
+  EXPECT_TRUE(q.gains_validated.latency_s->contains(0.12));
+  EXPECT_FALSE(q.gains_validated.latency_s->contains(0.121));
+  EXPECT_EQ(parameters_json(p)["gains"]["validated"]["latency_s"][1], 0.12);
+
+  // Bad ranges name the key.
+  EXPECT_NE(parameters_error("gains: {validated: {latency_s: [0.12, 0.02]}}\n")
+                .find("p.yaml: key gains.validated.latency_s: expected [min, max] with min <= max"),
+            std::string::npos);
+  EXPECT_NE(parameters_error("gains: {validated: {latency_s: [.nan, 0.1]}}\n").find("key gains.validated.latency_s"),
+            std::string::npos);
+  EXPECT_NE(parameters_error("gains: {validated: {stiffness_n_per_m: [1, .inf]}}\n")
+                .find("key gains.validated.stiffness_n_per_m"),
+            std::string::npos);
+  EXPECT_NE(parameters_error("gains: {validated: {latency_s: [-0.1, 0.1]}}\n").find("key gains.validated.latency_s"),
+            std::string::npos);
+  EXPECT_NE(parameters_error("gains: {validated: {latency_s: [0.1]}}\n").find("key gains.validated.latency_s"),
+            std::string::npos);
+  EXPECT_NE(parameters_error("gains: {validated: {latency: [0, 0.1]}}\n")
+                .find("key gains.validated.latency: unknown key"),
+            std::string::npos)
+      << parameters_error("gains: {validated: {latency: [0, 0.1]}}\n");
+}
+
+TEST(ParametersFile, ProvenanceNamesTheFileOfEachSection) {
+  const Parameters d;
+  EXPECT_TRUE(d.from_file.load.empty());
+  EXPECT_TRUE(d.from_file.friction.empty());
+  EXPECT_TRUE(d.from_file.gains.empty());
+  const Parameters f = parse_parameters("friction: {mu_k: 0.6}\n", "f.yaml");  // the default's value, from a file
+  EXPECT_EQ(f.from_file.friction, "f.yaml");
+  EXPECT_TRUE(f.from_file.load.empty());
+  EXPECT_TRUE(f.from_file.gains.empty());
+
+  // A later gains section replaces what the gains were validated for, even when it does not say.
+  const auto dir = std::filesystem::temp_directory_path() / ("hrcscan_params_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "a.yaml") << "load: {gravity_n: 1}\ngains: {kp: 1, validated: {latency_s: [0, 0.2]}}\n";
+  std::ofstream(dir / "b.yaml") << "gains: {kp: 2}\n";
+  Parameters m;
+  merge_parameters(dir / "a.yaml", m);
+  EXPECT_TRUE(m.gains_validated.latency_s.has_value());
+  EXPECT_EQ(m.from_file.load, (dir / "a.yaml").string());
+  merge_parameters(dir / "b.yaml", m);
+  EXPECT_FALSE(m.gains_validated.latency_s.has_value());
+  EXPECT_EQ(m.from_file.gains, (dir / "b.yaml").string());
+  EXPECT_EQ(m.from_file.load, (dir / "a.yaml").string());
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
