@@ -112,7 +112,9 @@ ControllerConfig read_controller(const YamlReader& doc, const std::filesystem::p
 }
 
 DeployConfig read(const YamlReader& doc, const std::filesystem::path& base, const std::vector<std::string>& extra) {
-  doc.reject_unknown({"period_s", "duration_s", "log", "controller", "params", "robot", "ft", "haptic"});
+  // `timing` / `timing_file`: the robot's timing, read by load_deploy_timing (core/config/robot_timing_file.hpp).
+  doc.reject_unknown(
+      {"period_s", "duration_s", "log", "controller", "params", "robot", "ft", "haptic", "timing", "timing_file"});
   DeployConfig c;
   c.period_s = doc.number_or("period_s", c.period_s, 0.002, 0.1);
   if (std::fabs(c.period_s * 1000.0 - std::round(c.period_s * 1000.0)) > 1e-6) {

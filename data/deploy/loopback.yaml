@@ -12,7 +12,17 @@ controller: ../config/controller.yaml   # a controller YAML; or a mapping of its
                                     #   `file:` (default ../config/controller.yaml), e.g.
                                     #   {file: ../config/controller.yaml, ft_filter: {cutoff_hz: 0.5}}
 params: []                          # parameters YAML files (load, friction, gains), merged in order;
-                                    # `--params` on the command line merges more
+                                    # `--params` on the command line merges more. deploy refuses to
+                                    # run without a load (`hrcscan calibrate`) and a friction mu_k
+                                    # (`hrcscan identify-friction`) from these files, and without gains
+                                    # whose gains.validated.latency_s covers the command latency below;
+                                    # --no-load-compensation, --no-friction-compensation and
+                                    # --allow-unvalidated-gains are explicit choices (logged). For the
+                                    # emulators: --params ../params/emulator.yaml (their truth).
+# timing_file: timing.yaml          # the robot's measured timing (`hrcscan identify-latency`), or a
+# timing: {lookahead_s: 0.1}        #   `timing:` section (not both); its lookahead_s (+ half jitter_s)
+                                    #   is the command latency the gains must be validated for.
+                                    #   Absent: robot.lookahead_s.
 
 robot:                              # Elite EC63 / EC66 / EC612
   address: 127.0.0.1                # controller IPv4

@@ -92,7 +92,8 @@ class CollectFrictionVerb final : public Verb {
 
   int run_deploy() {
     using namespace identification;
-    if (load_.empty()) throw InputError("--load", "required with a deploy YAML (the robot does not know its load)");
+    if (load_.empty()) throw InputError("--load", "required with a deploy YAML (the robot does not know its load): identify "
+                                                  "it with `hrcscan collect-calibration` and `hrcscan calibrate`");
     const LoadParameters load = read_load();
     DeployConfig cfg = load_robot_option_config(robot_);
     DeployDevices devices(cfg);

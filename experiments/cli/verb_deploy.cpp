@@ -12,6 +12,7 @@
 #include <memory>
 #include <unistd.h>
 
+#include "core/config/robot_timing_file.hpp"
 #include "core/control/hybrid_controller.hpp"
 #include "core/drivers/haptic_udp.hpp"
 #include "core/io/input_error.hpp"
@@ -21,6 +22,7 @@
 #include "experiments/cli/verb.hpp"
 #include "experiments/deploy_config.hpp"
 #include "experiments/deploy_devices.hpp"
+#include "experiments/deploy_preflight.hpp"
 
 namespace hrcscan::cli {
 
@@ -37,12 +39,26 @@ class DeployVerb final : public Verb {
     app.add_option("--duration", duration_s_, "run for this long (s; overrides the file's duration_s; 0: until Ctrl-C)")
         ->check(CLI::NonNegativeNumber);
     app.add_flag("--quiet", quiet_, "no live status line");
+    app.add_flag("--no-load-compensation", choices_.no_load_compensation,
+                 "run without a load from a parameters file: gravity and F/T bias not compensated (logged)");
+    app.add_flag("--no-friction-compensation", choices_.no_friction_compensation,
+                 "run without a friction coefficient from a parameters file: friction compensation off (logged)");
+    app.add_flag("--allow-unvalidated-gains", choices_.allow_unvalidated_gains,
+                 "run gains whose validated latency range is absent or does not cover the deploy's command "
+                 "latency (logged)");
   }
 
   int run() override {
     DeployConfig cfg = load_deploy_config(config_, params_);
     if (!log_.empty()) cfg.log_path = log_;
     if (duration_s_ >= 0.0) cfg.duration_s = duration_s_;
+    // No silent defaults on the robot: the load, μ and validated gains, or the user's explicit choice.
+    const std::vector<std::string> notes = apply_deploy_preflight(cfg, load_deploy_timing(config_), choices_, config_);
+    std::string overrides;
+    for (const auto& note : notes) {
+      std::cerr << "hrcscan deploy: " << note << "\n";
+      overrides += (overrides.empty() ? "" : "; ") + note;
+    }
 
     DeployDevices devices(cfg);  // reads the URDF: InputError on a bad file
     HybridController controller(cfg.controller, cfg.params);
@@ -103,9 +119,9 @@ class DeployVerb final : public Verb {
     const drivers::HapticUdpStats hs = haptic->stats();
     std::fprintf(stderr,
                  "hrcscan deploy: %ld ticks (%.2f s); F/T %ld records, %ld dropped, %ld out of order; "
-                 "haptic %ld packets, %ld lost\n",
+                 "haptic %ld packets, %ld lost%s%s\n",
                  result.ticks, static_cast<double>(result.ticks) * cfg.period_s, fs.records, fs.dropped,
-                 fs.out_of_order, hs.packets, hs.lost);
+                 fs.out_of_order, hs.packets, hs.lost, overrides.empty() ? "" : "; ran with ", overrides.c_str());
     if (result.stop != SafetyReason::kOk) {
       std::cerr << "hrcscan deploy: stopped: " << result.reason << "\n";
       return 1;
@@ -124,6 +140,7 @@ class DeployVerb final : public Verb {
   std::string log_;
   double duration_s_ = -1.0;
   bool quiet_ = false;
+  DeployChoices choices_;
 };
 
 HRCSCAN_REGISTER_VERB(DeployVerb, "deploy", "Run the controller on the Elite robot, Net F/T and haptic master")

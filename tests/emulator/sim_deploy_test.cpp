@@ -164,7 +164,9 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
                         << "  counts_per_torque: 1e9\n"
                         << "haptic:\n  bind_address: 127.0.0.1\n  port: " << haptic_port
                         << "\n  stale_s: 0.5\n  start_timeout_s: 5\n";
-  DeployProcess deploy({"--config", config.string(), "--quiet"}, dir);
+  // The scenario's load, μ and gains come from params.yaml; tuned.yaml's gains state no
+  // validated latency range (they predate it): allowed explicitly.
+  DeployProcess deploy({"--config", config.string(), "--quiet", "--allow-unvalidated-gains"}, dir);
   ASSERT_TRUE(deploy.started());
   const int code = deploy.wait(kScanS + 30.0);
   stop = true;

@@ -61,7 +61,7 @@ class DeployRig {
     const fs::path path = dir_ / "deploy.yaml";
     std::ofstream out(path);
     out << "period_s: 0.02\nduration_s: 20\nlog: " << (dir_ / "log.csv").string() << "\n"
-        << "controller: " << HRCSCAN_DATA_DIR << "/config/controller.yaml\n"
+        << "controller: " << HRCSCAN_DATA_DIR << "/config/controller.yaml\n" << params_line
         << "robot:\n  address: 127.0.0.1\n  command_port: " << ec_->command_port()
         << "\n  monitor_port: " << ec_->monitor_port() << "\n  urdf: " << ec66_urdf()
         << "\n  lookahead_s: 0.04\n  monitor_stale_s: 0.04\n"
@@ -104,7 +104,16 @@ class DeployRig {
   std::unique_ptr<NetFtEmulator> ft_;
   std::unique_ptr<HapticEmulator> haptic_;
   std::uint16_t haptic_port_ = free_udp_port();
+
+ public:
+  /// The deploy.yaml's `params` line: by default the emulators' own load and friction
+  /// (data/params/emulator.yaml: weightless, unbiased, frictionless). The gains are the
+  /// paper's, validated for nothing: these tests pass --allow-unvalidated-gains.
+  std::string params_line = std::string("params: [") + HRCSCAN_DATA_DIR + "/params/emulator.yaml]\n";
 };
+
+/// What the fault tests deploy with (they test the drivers, not the gains).
+const std::string kUnvalidated = "--allow-unvalidated-gains";
 
 struct LogSummary {
   std::size_t rows = 0;
@@ -141,7 +150,7 @@ void expect_safe_stop(const std::string& name, const std::function<void(DeployRi
                       const std::string& reason, double haptic_stale_s = 0.05) {
   DeployRig rig(name);
   const fs::path config = rig.write_config(haptic_stale_s);
-  DeployProcess deploy({"--config", config.string()}, rig.dir());
+  DeployProcess deploy({"--config", config.string(), kUnvalidated}, rig.dir());
   ASSERT_TRUE(deploy.started());
   ASSERT_TRUE(rig.wait_streaming(deploy, 25)) << deploy.stderr_text();
   inject(rig);
@@ -199,7 +208,7 @@ TEST(DeployProcess, HapticSilent) {
 TEST(DeployProcess, CtrlCStopsSafelyAndExitsZero) {
   DeployRig rig("sigint");
   const fs::path config = rig.write_config();
-  DeployProcess deploy({"--config", config.string()}, rig.dir());
+  DeployProcess deploy({"--config", config.string(), kUnvalidated}, rig.dir());
   ASSERT_TRUE(rig.wait_streaming(deploy, 25)) << deploy.stderr_text();
   const auto t_int = Clock::now();
   deploy.interrupt();
@@ -224,12 +233,93 @@ TEST(DeployProcess, BadConfigExitsTwoAndWritesNothing) {
   std::ofstream(config) << "period_s: 0.02\nlog: " << (rig.dir() / "log.csv").string()
                         << "\ncontroller: " << HRCSCAN_DATA_DIR << "/config/controller.yaml"
                         << "\nrobot:\n  address: robot.local\n";
-  DeployProcess deploy({"--config", config.string()}, rig.dir());
+  DeployProcess deploy({"--config", config.string(), kUnvalidated}, rig.dir());
   EXPECT_EQ(deploy.wait(15.0), 2);
   const std::string err = deploy.stderr_text();
   EXPECT_NE(err.find("robot.address"), std::string::npos) << err;
   EXPECT_NE(err.find("numeric IPv4"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(rig.dir() / "log.csv"));
+}
+
+/// Runs a deploy to completion (exit code; -1 if it did not end within `timeout_s`).
+int run_deploy(DeployRig& rig, const std::vector<std::string>& args, double timeout_s, std::string& err) {
+  DeployProcess deploy(args, rig.dir());
+  const int code = deploy.wait(timeout_s);
+  err = deploy.stderr_text();
+  std::printf("hrcscan deploy: exit %d\n%s", code, err.c_str());
+  return code;
+}
+
+// No silent defaults: without a load and a friction coefficient from a file the deploy names
+// both and the verbs that identify them, and the robot is never touched.
+TEST(DeployProcess, RefusesWithoutLoadAndFrictionNamingTheVerbs) {
+  DeployRig rig("no_params");
+  rig.params_line = "";
+  const fs::path config = rig.write_config();
+  std::string err;
+  EXPECT_EQ(run_deploy(rig, {"--config", config.string(), kUnvalidated}, 15.0, err), 2);
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_NE(err.find(config.string()), std::string::npos) << err;
+  EXPECT_NE(err.find("no load section"), std::string::npos) << err;
+  EXPECT_NE(err.find("hrcscan calibrate"), std::string::npos) << err;
+  EXPECT_NE(err.find("no friction section"), std::string::npos) << err;
+  EXPECT_NE(err.find("hrcscan identify-friction"), std::string::npos) << err;
+  EXPECT_TRUE(rig.ec().methods().empty());
+  EXPECT_FALSE(fs::exists(rig.dir() / "log.csv"));
+}
+
+// The user's explicit choice runs, and says so at the start and in the final summary.
+TEST(DeployProcess, ExplicitNoCompensationFlagsRunAndAreLogged) {
+  DeployRig rig("no_comp");
+  rig.params_line = "";
+  const fs::path config = rig.write_config();
+  std::string err;
+  EXPECT_EQ(run_deploy(rig,
+                       {"--config", config.string(), "--duration", "0.5", "--quiet", "--no-load-compensation",
+                        "--no-friction-compensation", kUnvalidated},
+                       30.0, err),
+            0);
+  EXPECT_NE(err.find("hrcscan deploy: no load compensation (--no-load-compensation)"), std::string::npos) << err;
+  EXPECT_NE(err.find("hrcscan deploy: no friction compensation (--no-friction-compensation)"), std::string::npos)
+      << err;
+  EXPECT_NE(err.find("hrcscan deploy: unvalidated gains (--allow-unvalidated-gains)"), std::string::npos) << err;
+  EXPECT_NE(err.find("; ran with no load compensation"), std::string::npos) << err;  // the summary line
+  EXPECT_TRUE(fs::exists(rig.dir() / "log.csv"));
+}
+
+// Gains carry the latency range they were validated for; the deploy's own command latency
+// (robot.lookahead_s 0.04 here, or a timing file from identify-latency) must lie in it.
+TEST(DeployProcess, GainsMustBeValidatedForTheDeploysLatency) {
+  DeployRig rig("validated");
+  const fs::path gains = rig.dir() / "gains.yaml";
+  std::ofstream(gains) << "gains: {kp: 0.08, ki: 0.1, kd: 0.3, damping_ns_per_m: 100}\n";
+  rig.params_line = std::string("params: [") + HRCSCAN_DATA_DIR + "/params/emulator.yaml, " + gains.string() + "]\n";
+  fs::path config = rig.write_config();
+  std::string err;
+  // No validated range.
+  EXPECT_EQ(run_deploy(rig, {"--config", config.string()}, 15.0, err), 2);
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_NE(err.find(gains.string() + " state no validated latency range"), std::string::npos) << err;
+  EXPECT_NE(err.find("--allow-unvalidated-gains"), std::string::npos) << err;
+  // A range that does not cover 0.04 s.
+  std::ofstream(gains) << "gains: {kp: 0.08, ki: 0.1, kd: 0.3, damping_ns_per_m: 100,\n"
+                       << "        validated: {latency_s: [0.06, 0.12], stiffness_n_per_m: [300, 3000]}}\n";
+  EXPECT_EQ(run_deploy(rig, {"--config", config.string()}, 15.0, err), 2);
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_NE(err.find(gains.string() + " were validated for a command latency of [0.06, 0.12] s"), std::string::npos)
+      << err;
+  EXPECT_NE(err.find("its command latency is 0.04 s"), std::string::npos) << err;
+  EXPECT_TRUE(rig.ec().methods().empty());
+  // The measured timing (identify-latency's output) says 0.07 s: covered, it runs.
+  std::ofstream(rig.dir() / "timing.yaml") << "timing:\n  lookahead_s: 0.07\n";
+  {
+    std::ifstream in(config);
+    std::stringstream text;
+    text << in.rdbuf() << "timing_file: timing.yaml\n";
+    std::ofstream(config) << text.str();
+  }
+  EXPECT_EQ(run_deploy(rig, {"--config", config.string(), "--duration", "0.5", "--quiet"}, 30.0, err), 0);
+  EXPECT_EQ(err.find("ran with"), std::string::npos) << err;
 }
 
 }  // namespace

@@ -1,0 +1,79 @@
+#include "experiments/deploy_preflight.hpp"
+
+#include <cstdio>
+
+#include "core/io/input_error.hpp"
+
+namespace hrcscan {
+
+namespace {
+
+std::string seconds(double s) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.4g s", s);
+  return text;
+}
+
+std::string range_text(const ValidatedRange& r, const char* unit) {
+  char text[80];
+  std::snprintf(text, sizeof(text), "[%.4g, %.4g]%s", r.min, r.max, unit);
+  return text;
+}
+
+}  // namespace
+
+std::vector<std::string> apply_deploy_preflight(DeployConfig& c, const RobotTiming& timing,
+                                                const DeployChoices& choices, const std::string& deploy_file) {
+  std::vector<std::string> notes, problems;
+
+  if (choices.no_load_compensation) {
+    c.params.load = LoadParameters{};
+    c.params.from_file.load.clear();
+    notes.push_back("no load compensation (--no-load-compensation): gravity and F/T bias are not removed");
+  } else if (c.params.from_file.load.empty()) {
+    problems.push_back("no load section in its parameters files (identify it with `hrcscan calibrate`, then "
+                       "--params load.yaml; or choose --no-load-compensation)");
+  }
+
+  if (choices.no_friction_compensation) {
+    c.controller.friction.enabled = false;
+    notes.push_back("no friction compensation (--no-friction-compensation)");
+  } else if (!c.controller.friction.enabled) {
+    notes.push_back("no friction compensation (the controller configuration's friction.enabled: false)");
+  } else if (c.params.from_file.friction.empty()) {
+    problems.push_back("no friction section in its parameters files (identify mu with `hrcscan identify-friction`, "
+                       "then --params friction.yaml; or choose --no-friction-compensation)");
+  }
+
+  const double latency = timing.command_latency_s();
+  std::string gains_problem;
+  if (c.params.from_file.gains.empty()) {
+    gains_problem = "no gains section in its parameters files (the paper's defaults state no validated latency range; "
+                    "tune gains with `hrcscan tune`)";
+  } else if (!c.params.gains_validated.latency_s) {
+    gains_problem = "the gains of " + c.params.from_file.gains +
+                    " state no validated latency range (gains.validated.latency_s), its command latency is " +
+                    seconds(latency);
+  } else if (!c.params.gains_validated.latency_s->contains(latency)) {
+    gains_problem = "the gains of " + c.params.from_file.gains + " were validated for a command latency of " +
+                    range_text(*c.params.gains_validated.latency_s, " s") + ", its command latency is " + seconds(latency) +
+                    " (the lookahead " + seconds(timing.lookahead_s) + " + half the jitter " +
+                    seconds(timing.jitter_s) + ")";
+  }
+  if (!gains_problem.empty()) {
+    if (choices.allow_unvalidated_gains) {
+      notes.push_back("unvalidated gains (--allow-unvalidated-gains): " + gains_problem);
+    } else {
+      problems.push_back(gains_problem + "; or pass --allow-unvalidated-gains");
+    }
+  }
+
+  if (!problems.empty()) {
+    std::string text = "refused to run on the robot: ";
+    for (std::size_t i = 0; i < problems.size(); ++i) text += (i ? "; " : "") + problems[i];
+    throw InputError(deploy_file, text);
+  }
+  return notes;
+}
+
+}  // namespace hrcscan
