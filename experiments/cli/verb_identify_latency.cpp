@@ -115,7 +115,8 @@ class IdentifyLatencyVerb final : public Verb {
     app.add_option("--step-deg", step_deg_, "step size (deg; reached in one control period)")->capture_default_str();
     app.add_option("--ramp-deg", ramp_deg_, "ramp amplitude (deg)")->capture_default_str();
     app.add_option("--ramp-speed-deg-s", ramp_speed_deg_s_, "ramp speed (deg/s)")->capture_default_str();
-    app.add_option("--hold", hold_s_, "hold after each move (s; default 2 x robot.lookahead_s + 0.3)");
+    app.add_option("--hold", hold_s_, "hold after each move (s; default 2 x robot.lookahead_s + 0.3)")
+        ->check(CLI::PositiveNumber);
   }
 
   int run() override {
@@ -126,7 +127,6 @@ class IdentifyLatencyVerb final : public Verb {
     po.ramp_rad = ramp_deg_ * kDeg;
     po.ramp_speed_rad_s = ramp_speed_deg_s_ * kDeg;
     po.hold_s = hold_s_ > 0.0 ? hold_s_ : 2.0 * cfg.robot.lookahead_s + 0.3;
-    if (!(hold_s_ > 0.0) && hold_s_ != -1.0) throw InputError("--hold", "expected a positive number of seconds");
     if (!(step_deg_ > 0.0 && step_deg_ <= 10.0)) throw InputError("--step-deg", "expected a step in (0, 10] deg");
     if (!(ramp_deg_ > 0.0 && ramp_deg_ <= 20.0)) throw InputError("--ramp-deg", "expected an amplitude in (0, 20] deg");
     if (!(ramp_speed_deg_s_ > 0.0)) throw InputError("--ramp-speed-deg-s", "expected a positive speed");
@@ -142,17 +142,28 @@ class IdentifyLatencyVerb final : public Verb {
     for (const int j : po.joints) {
       const double v = robot.chain().joints()[static_cast<std::size_t>(j)].velocity_rad_s;
       const double limit = 0.5 * (v > 0.0 ? v : 3.0) * cfg.robot.max_joint_speed_fraction;
-      if (po.step_rad / po.period_s > limit)
-        throw InputError("--step-deg", "a step of " + std::to_string(step_deg_) + " deg in one period (" +
-                                           std::to_string(po.period_s) + " s) turns joint " + std::to_string(j + 1) +
-                                           " faster than half its speed limit (" + std::to_string(limit * 2.0) +
-                                           " rad/s x max_joint_speed_fraction)");
+      if (po.step_rad / po.period_s > limit) {
+        char text[200];
+        std::snprintf(text, sizeof(text),
+                      "a step of %g deg in one period (%g s) turns joint %d at %.3f rad/s, more than half its speed "
+                      "limit x max_joint_speed_fraction (%.3f rad/s)",
+                      step_deg_, po.period_s, j + 1, po.step_rad / po.period_s, limit);
+        throw InputError("--step-deg", text);
+      }
       if (po.ramp_rad > 0.0 && po.ramp_speed_rad_s > limit)
         throw InputError("--ramp-speed-deg-s", "faster than half the speed limit of joint " + std::to_string(j + 1));
     }
 
     devices.connect_robot([](const std::string& text) { std::cerr << "hrcscan identify-latency: " << text << "\n"; });
     const RobotState start = devices.read_robot_state();
+    for (const int j : po.joints) {
+      const auto& joint = robot.chain().joints()[static_cast<std::size_t>(j)];
+      const double lo = start.q[j] - po.step_rad, hi = start.q[j] + std::max(po.step_rad, po.ramp_rad);
+      if (joint.upper_rad > joint.lower_rad && (lo < joint.lower_rad || hi > joint.upper_rad))
+        throw std::runtime_error("joint " + std::to_string(j + 1) + " at " + std::to_string(start.q[j]) +
+                                 " rad: the moves would leave its limits [" + std::to_string(joint.lower_rad) + ", " +
+                                 std::to_string(joint.upper_rad) + "] rad; move the arm first (nothing written)");
+    }
     const LatencyPlan plan = plan_latency_moves(start.q, po);
     std::fprintf(stderr,
                  "hrcscan identify-latency: %zu targets (%.1f s): steps of +-%.3g deg and a %.3g deg ramp at %.3g "
