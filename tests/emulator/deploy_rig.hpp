@@ -28,6 +28,9 @@ inline std::uint16_t free_udp_port() {
   return drivers::local_port(probe);
 }
 
+/// What the driver tests deploy with: they test the drivers, not the gains.
+inline const std::string kUnvalidated = "--allow-unvalidated-gains";
+
 struct DeployRigOptions {
   EcEmulatorOptions ec = ec66_home_emulator();
   NetFtEmulatorOptions ft;      ///< its `wrench` is the rig's surface (and load)
@@ -64,6 +67,7 @@ class DeployRig {
     std::ofstream out(path);
     out << "period_s: 0.02\nduration_s: 20\nlog: " << (dir_ / "log.csv").string() << "\n"
         << "controller: " << HRCSCAN_DATA_DIR << "/config/controller.yaml\n"
+        << (top_extra.find("params:") == std::string::npos ? params_line : std::string())
         << top_extra
         << "robot:\n  address: 127.0.0.1\n  command_port: " << ec_->command_port()
         << "\n  monitor_port: " << ec_->monitor_port() << "\n  urdf: " << ec66_urdf()
@@ -89,6 +93,12 @@ class DeployRig {
     }
     return false;
   }
+
+  /// The deploy.yaml's `params` line unless `top_extra` gives one: by default the
+  /// emulators' own load and friction (data/params/emulator.yaml: weightless, unbiased,
+  /// frictionless). The gains are the paper's, validated for nothing: the tests pass
+  /// kUnvalidated.
+  std::string params_line = std::string("params: [") + HRCSCAN_DATA_DIR + "/params/emulator.yaml]\n";
 
   EcControllerEmulator& ec() { return *ec_; }
   NetFtEmulator& ft() { return *ft_; }

@@ -42,7 +42,7 @@ void expect_deploy_reflex(const std::string& name, const std::function<void(Depl
   const FaultCase c{name, inject, fault_time, reason, robot_extra, max_targets_after};
   DeployRig rig(c.name);
   const fs::path config = rig.write_config(0.05, c.robot_extra);
-  DeployProcess deploy({"--config", config.string()}, rig.dir());
+  DeployProcess deploy({"--config", config.string(), kUnvalidated}, rig.dir());
   ASSERT_TRUE(deploy.started());
   ASSERT_TRUE(rig.wait_streaming(deploy, 25)) << deploy.stderr_text();
   c.inject(rig);
@@ -138,7 +138,7 @@ TEST(DeployStartUp, ALatchedCollisionRefusesUntilTheOperatorClearsIt) {
   DeployRig rig("latched");
   {
     // An earlier run ends in a collision, which the controller latches.
-    DeployProcess deploy({"--config", rig.write_config().string()}, rig.dir());
+    DeployProcess deploy({"--config", rig.write_config().string(), kUnvalidated}, rig.dir());
     ASSERT_TRUE(rig.wait_streaming(deploy, 25)) << deploy.stderr_text();
     rig.ec().inject(EcFault::kCollision);
     EXPECT_EQ(deploy.wait(15.0), 1) << deploy.stderr_text();
@@ -147,7 +147,7 @@ TEST(DeployStartUp, ALatchedCollisionRefusesUntilTheOperatorClearsIt) {
   const std::size_t targets = rig.ec().tt_targets_deg().size();
   {
     // Starting deploy again does not clear it: it refuses and names it.
-    DeployProcess deploy({"--config", rig.write_config().string()}, rig.dir());
+    DeployProcess deploy({"--config", rig.write_config().string(), kUnvalidated}, rig.dir());
     EXPECT_EQ(deploy.wait(15.0), 1) << deploy.stderr_text();
     const std::string err = deploy.stderr_text();
     EXPECT_NE(err.find("latched collision"), std::string::npos) << err;
@@ -158,7 +158,7 @@ TEST(DeployStartUp, ALatchedCollisionRefusesUntilTheOperatorClearsIt) {
   }
   {
     // The operator's explicit decision: cleared, logged (even with --quiet), and it runs.
-    DeployProcess deploy({"--config", rig.write_config().string(), "--clear-alarm", "--duration", "0.5", "--quiet"},
+    DeployProcess deploy({"--config", rig.write_config().string(), "--clear-alarm", "--duration", "0.5", "--quiet", kUnvalidated},
                          rig.dir());
     EXPECT_EQ(deploy.wait(15.0), 0) << deploy.stderr_text();
     const std::string err = deploy.stderr_text();
@@ -171,7 +171,7 @@ TEST(DeployStartUp, ALatchedCollisionRefusesUntilTheOperatorClearsIt) {
 
 TEST(DeployStartUp, CountsThatDisagreeWithTheSensorsPageRefuse) {
   DeployRig rig("cpf_page");
-  DeployProcess deploy({"--config", rig.write_config(0.05, "", "  counts_per_force: 2000000\n").string()}, rig.dir());
+  DeployProcess deploy({"--config", rig.write_config(0.05, "", "  counts_per_force: 2000000\n").string(), kUnvalidated}, rig.dir());
   EXPECT_EQ(deploy.wait(15.0), 1);
   const std::string err = deploy.stderr_text();
   EXPECT_NE(err.find("counts_per_force 2000000 here vs cfgcpf 1000000 there"), std::string::npos) << err;
@@ -182,7 +182,7 @@ TEST(DeployStartUp, AMalformedConfigurationPageIsNamed) {
   DeployRigOptions o;
   o.ft.config_reply = "HTTP/1.0 200 OK\r\n\r\n<netft><cfgcpf></cfgcpf></netft>";
   DeployRig rig("page_bad", o);
-  DeployProcess deploy({"--config", rig.write_config().string()}, rig.dir());
+  DeployProcess deploy({"--config", rig.write_config().string(), kUnvalidated}, rig.dir());
   EXPECT_EQ(deploy.wait(15.0), 1);
   const std::string err = deploy.stderr_text();
   EXPECT_NE(err.find("malformed configuration page"), std::string::npos) << err;
@@ -192,7 +192,8 @@ TEST(DeployStartUp, AMalformedConfigurationPageIsNamed) {
 std::string load_params(DeployRig& rig, double gravity_n) {
   const fs::path p = rig.dir() / "load.yaml";
   std::ofstream(p) << "load: {gravity_n: " << gravity_n
-                   << ", com_m: [0, 0, 0], force_bias_n: [0, 0, 0], torque_bias_nm: [0, 0, 0]}\n";
+                   << ", com_m: [0, 0, 0], force_bias_n: [0, 0, 0], torque_bias_nm: [0, 0, 0]}\n"
+                   << "friction: {mu_k: 0}\n";
   return "params: [" + p.string() + "]\n";
 }
 
@@ -201,7 +202,7 @@ TEST(DeployStartUp, FreeSpaceCheckPassesWithTheRightScaleAndLoad) {
   o.load_gravity_n = 5.0;
   DeployRig rig("free_ok", o);
   const fs::path config = rig.write_config(0.05, "", "", load_params(rig, 5.0));
-  DeployProcess deploy({"--config", config.string(), "--duration", "0.5"}, rig.dir());
+  DeployProcess deploy({"--config", config.string(), "--duration", "0.5", kUnvalidated}, rig.dir());
   EXPECT_EQ(deploy.wait(15.0), 0) << deploy.stderr_text();
 }
 
@@ -213,7 +214,7 @@ TEST(DeployStartUp, FreeSpaceCheckCatchesAWrongScaleTheSensorDoesNotReport) {
   DeployRig rig("free_scale", o);
   const fs::path config =
       rig.write_config(0.05, "", "  counts_per_force: 500000\n  config_port: 0\n", load_params(rig, 5.0));
-  DeployProcess deploy({"--config", config.string()}, rig.dir());
+  DeployProcess deploy({"--config", config.string(), kUnvalidated}, rig.dir());
   EXPECT_EQ(deploy.wait(15.0), 1);
   const std::string err = deploy.stderr_text();
   EXPECT_NE(err.find("start-up check: in free space the compensated force is 5.00 N (limit 1.00 N)"),
@@ -227,7 +228,7 @@ TEST(DeployStartUp, FreeSpaceCheckCatchesAWrongScaleTheSensorDoesNotReport) {
 TEST(DeployStartUp, FreeSpaceCheckCatchesAWrongLoad) {
   DeployRig rig("free_load");  // no probe on the sensor, but the parameters say 3 N
   const fs::path config = rig.write_config(0.05, "", "", load_params(rig, 3.0));
-  DeployProcess deploy({"--config", config.string()}, rig.dir());
+  DeployProcess deploy({"--config", config.string(), kUnvalidated}, rig.dir());
   EXPECT_EQ(deploy.wait(15.0), 1);
   const std::string err = deploy.stderr_text();
   EXPECT_NE(err.find("compensated force is 3.00 N"), std::string::npos) << err;
@@ -237,7 +238,7 @@ TEST(DeployStartUp, NewKeysAreValidated) {
   DeployRig rig("keys");
   const auto expect_bad = [&](const std::string& robot, const std::string& ft, const std::string& key) {
     const fs::path config = rig.write_config(0.05, robot, ft);
-    DeployProcess deploy({"--config", config.string()}, rig.dir());
+    DeployProcess deploy({"--config", config.string(), kUnvalidated}, rig.dir());
     EXPECT_EQ(deploy.wait(15.0), 2) << key;
     const std::string err = deploy.stderr_text();
     EXPECT_NE(err.find(key), std::string::npos) << err;
