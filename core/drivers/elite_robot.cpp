@@ -455,6 +455,35 @@ bool EliteRobot::send_target(const Pose& tcp_RB) {
   return true;
 }
 
+bool EliteRobot::brake() {
+  if (!streaming_ || held_ || failed_) return false;
+  const long id = rpc_.next_id();
+  const int m = std::snprintf(line_, sizeof(line_),
+                              "{\"jsonrpc\":\"2.0\",\"method\":\"tt_clear_servo_joint_buf\",\"params\":{\"clear\":0},"
+                              "\"id\":%ld}\n",
+                              id);
+  if (!rpc_.send_line(line_, static_cast<std::size_t>(m), scratch_)) return fail(scratch_);
+  // The TT set-point now (the model of the timeline's comment), where the arm stops.
+  auto& tl = timeline_;
+  const std::size_t cap = tl.due_s.size();
+  const double now = monitor_.now_s();
+  JointVector q_stop = tl.q[(tl.head + tl.size - 1) % cap];
+  for (std::size_t k = 1; k < tl.size; ++k) {
+    const std::size_t i = (tl.head + k) % cap, prev = (tl.head + k - 1) % cap;
+    if (tl.due_s[i] <= now) continue;
+    const double begin = std::max(tl.due_s[prev], tl.due_s[i] - options_.period_s);
+    const double s = now <= begin ? 0.0 : std::min(1.0, (now - begin) / (tl.due_s[i] - begin));
+    q_stop = tl.q[prev] + (tl.q[i] - tl.q[prev]) * s;
+    break;
+  }
+  tl.head = 0;
+  tl.size = 1;
+  tl.due_s[0] = -1e300;
+  tl.q[0] = q_stop;
+  tl.last_due_s = -1e300;
+  return true;
+}
+
 void EliteRobot::send_hold_request(const char* method, const char* params, long& id, std::string& outcome) {
   std::string error;
   if (rpc_.connected() && rpc_.send_request(method, params, id, error)) return;

@@ -123,6 +123,10 @@ class EliteRobot final : public RobotInterface {
   bool send_target(const Pose& tcp_RB) override;
   /// Clears the TT buffer and stops: the arm halts where it is. Best effort.
   void hold() override;
+  /// tt_clear_servo_joint_buf while streaming on (no wait: its reply is matched by id
+  /// like the others): the arm stops where its TT set-point is and plays the next
+  /// targets as usual. The tracking reference becomes that stop.
+  bool brake() override;
   const std::string& last_error() const override { return error_; }
 
   /// Closes both connections (holding first if streaming).
