@@ -100,7 +100,9 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
   }
   if (auto s = doc.optional_child("safety")) {
     s->reject_unknown({"max_force_n", "max_tilt_deg", "max_translation_per_tick_m", "max_rotation_per_tick_deg",
-                       "workspace_min_m", "workspace_max_m", "max_input_age_s", "max_raw_force_n"});
+                       "workspace_min_m", "workspace_max_m", "max_input_age_s", "max_raw_force_n",
+                       "on_stop_in_contact", "retract_speed_m_per_s", "retract_max_m", "retract_release_force_n",
+                       "retract_settle_s"});
     auto& y = c.safety;
     y.max_force_n = s->number_or("max_force_n", y.max_force_n, 0.0, 1e4);
     y.max_tilt_rad = s->number_or("max_tilt_deg", y.max_tilt_rad / kDeg, 0.0, 180.0) * kDeg;
@@ -114,6 +116,19 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
         s->fail("workspace_max_m", "each component must exceed workspace_min_m's");
     y.max_input_age_s = s->number_or("max_input_age_s", y.max_input_age_s, 0.0, 60.0);
     y.max_raw_force_n = s->number_or("max_raw_force_n", y.max_raw_force_n, 0.0, 1e5);
+    y.on_stop_in_contact = s->choice_or("on_stop_in_contact", "retract", {"retract", "hold"}) == "retract"
+                               ? StopInContact::kRetract
+                               : StopInContact::kHold;
+    // Speed: a retract slower than 1 mm/s relieves nothing in time; faster than 0.25 m/s jerks
+    // the arm away from a person. Distance: up to 50 mm, a real retract, not a new approach.
+    y.retract_speed_m_per_s = s->number_or("retract_speed_m_per_s", y.retract_speed_m_per_s, 0.001, 0.25);
+    y.retract_max_m = s->number_or("retract_max_m", y.retract_max_m, 0.0, 0.05);
+    y.retract_release_force_n = s->number_or("retract_release_force_n", y.retract_release_force_n, 0.0, 1e3);
+    if (y.retract_release_force_n >= y.max_force_n)
+      s->fail("retract_release_force_n", "must be below max_force_n");
+    y.retract_settle_s = s->number_or("retract_settle_s", y.retract_settle_s, 0.0, 10.0);
+    if (y.retract_speed_m_per_s * c.period_s > y.max_translation_per_tick_m)
+      s->fail("retract_speed_m_per_s", "one tick's retract (speed × period_s) must not exceed max_translation_per_tick_m");
   }
   return c;
 }

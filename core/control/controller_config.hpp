@@ -30,9 +30,13 @@ struct TeleoperationConfig {
 
 struct FtFilterConfig {
   FtFilterType type = FtFilterType::kLowPass;
-  /// First-order low-pass cut-off (Hz). The paper filters but gives no figure;
-  /// 2 Hz keeps the paper's gains stable at 50 Hz up to ~3000 N/m (DESIGN.md analysis;
-  /// tests/unit/test_variable_stiffness_admittance.cpp) and removes the tremor band.
+  /// First-order low-pass cut-off (Hz). The paper filters but gives no figure. 2 Hz
+  /// removes the tremor band; in the 1-D model with a perfectly tracking robot it lets
+  /// the paper's gains settle at 50 Hz on 500 and 2000 N/m springs, while 10 000 N/m
+  /// limit-cycles (tests/unit/test_variable_stiffness_admittance.cpp). With the simulated
+  /// probe's inertia in the reading the paper's gains stop at 2 Hz even on the soft
+  /// phantoms and need 0.5 Hz (the paper scenarios); the tuned gains hold 2 Hz on the
+  /// phantoms and on their 3000 N/m variants (README, "Paper vs tuned gains").
   double cutoff_hz = 2.0;
   int window = 10;  ///< moving-mean window, ticks
 };
@@ -53,6 +57,8 @@ struct XyAdmittanceConfig {
   double max_offset_m = 0.02;  ///< |e| is limited to this
 };
 
+/// Coulomb friction compensation: μ̂_k·|F_ez| added back against the direction of
+/// motion (Eq. 25 as a direction; see friction_compensation.hpp for the departure).
 struct FrictionCompensationConfig {
   bool enabled = true;
   /// Below this tool speed (m/s, in RE's XY plane) contact is static: no compensation (Sec. 3.2).
@@ -96,8 +102,16 @@ struct InertiaCompensationConfig {
   double gravity_m_s2 = 9.81;             ///< to turn G into a mass
 };
 
+/// What a protective stop does while the tool is in contact (and on every force stop).
+enum class StopInContact {
+  kRetract,  ///< relieve the contact along −tool Z, then hold
+  kHold,     ///< hold the pose measured at the stop (the probe keeps pressing with the force it had)
+};
+
 struct SafetyConfig {
-  double max_force_n = 20.0;                 ///< |F_e| above this stops
+  /// |F_e| (filtered) above this stops (force_limit); so does the unfiltered bound of the
+  /// tick's compensated force from the per-record extremes (force_limit_raw, checked first).
+  double max_force_n = 20.0;
   double max_tilt_rad = 45.0 * 3.14159265358979323846 / 180.0;  ///< tool Z from its start direction
   double max_translation_per_tick_m = 0.01;  ///< |Δp| of the target per tick
   double max_rotation_per_tick_rad = 3.0 * 3.14159265358979323846 / 180.0;
@@ -105,6 +119,25 @@ struct SafetyConfig {
   Vec3 workspace_max_RB = Vec3(1.0, 1.0, 1.2);
   double max_input_age_s = 0.1;              ///< older F/T, pose or haptic data is stale
   double max_raw_force_n = 290.0;            ///< beyond the sensor's range (ATI mini45: 290 N): invalid
+  /// On a force stop, and on any stop while in contact (|F| of the last good tick ≥
+  /// retract_release_force_n or the orientation loop's contact state): retract, then hold.
+  /// A stop on invalid/stale/non-advancing pose data always holds (a target is an absolute
+  /// pose: without a trusted measured one the motion to it is unbounded); a stop on bad F/T
+  /// data retracts blind, by retract_max_m (the force may be what broke the reading).
+  StopInContact on_stop_in_contact = StopInContact::kRetract;
+  /// Retract speed along −tool Z (m/s). 0.05: 1 mm per 20 ms tick, so relieving 25 N on a
+  /// 20 000 N/m surface (1.25 mm) takes ~2 ticks beyond the robot's latency, well inside the
+  /// 10 mm per tick step limit; slow enough not to jerk the arm away from a person.
+  double retract_speed_m_per_s = 0.05;
+  /// The retract never goes farther than this (m). 10 mm relieves 25 N on any surface
+  /// stiffer than 2500 N/m and takes 0.2 s at the default speed; on a soft phantom
+  /// (~500 N/m) a 20 N stop is left at ≤ 5 N.
+  double retract_max_m = 0.01;
+  /// The retract ends when the tick's compensated (unfiltered, tick-mean) |F| falls below this (N).
+  double retract_release_force_n = 1.0;
+  /// Once the full distance is commanded, targets keep coming until the measured pose is
+  /// within 0.5 mm of it or this long (s), so hold() does not cut off a queued retract.
+  double retract_settle_s = 0.5;
 };
 
 struct ControllerConfig {

@@ -24,12 +24,24 @@ enum class SafetyReason : std::uint8_t {
   kHapticStale,
   kTimeNotIncreasing, ///< the tick's time did not advance
   kDriverFault,       ///< a device reported a failure (set by the Session)
+  kForceLimitRaw,     ///< the tick's raw compensated force could have exceeded safety.max_force_n (unfiltered)
+};
+
+/// What the controller does after a stop (the tick log's `stop_action`).
+enum class StopAction : std::uint8_t {
+  kNone = 0,  ///< no stop: cmd_RB is the control target
+  kRetract,   ///< relieving: cmd_RB is a retract target along −tool Z, to be sent
+  kHold,      ///< holding: the Session calls hold(); cmd_RB is the pose held (NaN if none is known)
 };
 
 /// The tick log's name for a reason: "ok", "force_limit", ...
 const char* safety_reason_name(SafetyReason reason);
 /// Inverse of safety_reason_name; returns false for an unknown name.
 bool parse_safety_reason(const char* name, SafetyReason& reason);
+/// The unit of a reason's measured figure (ControllerOutput::safety_value): "N", "rad", "m", "s" or "".
+const char* safety_value_unit(SafetyReason reason);
+/// The tick log's name for an action: "none", "retract", "hold".
+const char* stop_action_name(StopAction action);
 
 struct ControllerInput {
   double t = 0.0;        ///< tick time (s)
@@ -53,6 +65,16 @@ struct ControllerOutput {
   double stiffness_kv = 0.0;     ///< k_v of Eq. (35) (0 while e = 0)
   SafetyReason safety = SafetyReason::kOk;
   bool in_contact = false;
+  /// The figure that fired the stop, in safety_value_unit(safety): the force for a force
+  /// limit (N), the tilt or turn (rad), the step or distance outside the box (m), the data's
+  /// age or the time step (s); NaN without a stop or without a figure (invalid data, driver fault).
+  double safety_value = std::numeric_limits<double>::quiet_NaN();
+  StopAction stop_action = StopAction::kNone;
+  /// Upper bound of the compensated contact force magnitude within the tick (N, unfiltered):
+  /// what the raw force limit checks (SafetySupervisor::raw_force_bound). NaN before a good tick.
+  double force_bound_n = std::numeric_limits<double>::quiet_NaN();
+  /// How far the retract has commanded the tool back along −tool Z from the stop pose (m).
+  double retract_m = 0.0;
 };
 
 }  // namespace hrcscan

@@ -1,8 +1,13 @@
 #pragma once
-// Coulomb friction compensation, Eq. (25) as read in ERRATA: while sliding,
-// μ̂_k·|F_ez| is subtracted from the tangential components, split by the
-// heading of motion (cos, sin), each component keeping its sign. In static
-// contact friction is negligible and nothing is compensated (Sec. 3.2).
+// Coulomb friction compensation, Eq. (25): while sliding, the surface's friction
+// μ̂_k·|F_ez| acts on the tool against its motion, split by the heading of
+// motion (cos φ, sin φ); it is removed from the reading by adding it back along
+// the motion. A departure from the paper's form (ERRATA's reading), which takes
+// each component's sign from F_ex/F_ey: the two agree where sgn(F_ex) = −sgn(v_x)
+// (friction dominates the tangential reading) and differ where another
+// tangential force exceeds it: F = (1, 0, −4) N moving +x with μ̂ 0.5 reads +3 N
+// of non-friction force here, −1 N by the paper's form. In static contact
+// friction is negligible and nothing is compensated (Sec. 3.2).
 
 #include "core/control/controller_config.hpp"
 #include "core/control/types.hpp"

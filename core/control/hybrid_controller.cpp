@@ -1,6 +1,27 @@
 #include "core/control/hybrid_controller.hpp"
 
+#include <cmath>
+#include <limits>
+
 namespace hrcscan {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool pose_valid(const Pose& p) {
+  return p.p.allFinite() && p.q.coeffs().allFinite() && std::abs(p.q.norm() - 1.0) < 1e-3;
+}
+
+Pose nan_pose() {
+  Pose p;
+  p.p.setConstant(kNaN);
+  p.q.coeffs().setConstant(kNaN);
+  return p;
+}
+
+bool force_stop(SafetyReason r) { return r == SafetyReason::kForceLimit || r == SafetyReason::kForceLimitRaw; }
+
+}  // namespace
 
 HybridController::HybridController(const ControllerConfig& config, const Parameters& params)
     : config_(config),
@@ -14,17 +35,44 @@ HybridController::HybridController(const ControllerConfig& config, const Paramet
       admittance_xy_(config.xy_admittance),
       orientation_(config.orientation),
       inertia_(config.inertia, params.load, config.period_s),
-      safety_(config.safety) {
+      safety_(config.safety),
+      retract_(config.safety) {
   last_.desired_force_n = config.force.desired_force_n;
 }
 
-void HybridController::trigger_stop(SafetyReason reason) noexcept {
-  safety_.latch(reason, started_ ? previous_tcp_RB_ : last_.cmd_RB);
+void HybridController::set_hold(const Pose& hold_RB) noexcept {
+  hold_RB_ = hold_RB;
+  hold_known_ = true;
+}
+
+void HybridController::trigger_stop(SafetyReason reason, TrustedInputs trusted) noexcept {
+  if (safety_.stopped()) {  // only take trust away
+    if (trusted == TrustedInputs::kNone && retract_.active()) {
+      retract_.cancel();
+      set_hold(previous_tcp_RB_);
+    } else if (trusted == TrustedInputs::kPose) {
+      retract_.make_blind();
+    }
+    return;
+  }
+  safety_.latch(SafetyVerdict{reason, kNaN});
+  const bool retract = config_.safety.on_stop_in_contact == StopInContact::kRetract && started_ &&
+                       trusted != TrustedInputs::kNone && contact_;
+  if (retract) {
+    retract_.begin(previous_tcp_RB_, trusted == TrustedInputs::kPose);
+  } else if (started_) {
+    set_hold(previous_tcp_RB_);
+  } else {
+    hold_known_ = false;  // the next valid measured pose becomes the hold pose
+  }
 }
 
 void HybridController::reset() noexcept {
   safety_.reset();
+  retract_.reset();
   started_ = false;
+  hold_known_ = false;
+  contact_ = false;
   teleop_.reset();
   filter_.reset();
   orientation_filter_.reset();
@@ -35,22 +83,85 @@ void HybridController::reset() noexcept {
   inertia_.reset();
 }
 
-ControllerOutput HybridController::hold_output() const noexcept {
-  ControllerOutput out = last_;
-  out.cmd_RB = safety_.hold_pose();
+ControllerOutput HybridController::stop(const SafetyVerdict& verdict, const ControllerInput& in, bool pose_ok,
+                                        bool ft_ok, double dt, ControllerOutput base) noexcept {
+  safety_.latch(verdict);
+  double force_n = kNaN;
+  if (pose_ok && ft_ok) force_n = load_.compensate(in.ft_SS, in.tcp_RB.q.normalized().toRotationMatrix()).force.norm();
+  const bool in_contact = contact_ || force_n >= config_.safety.retract_release_force_n;
+  const bool retract = config_.safety.on_stop_in_contact == StopInContact::kRetract && pose_ok &&
+                       (force_stop(verdict.reason) || in_contact);
+  ControllerOutput out = base;
   out.safety = safety_.reason();
+  out.safety_value = safety_.value();
+  if (retract) {
+    retract_.begin(in.tcp_RB, !ft_ok);
+    const Pose& target = retract_.step(force_n, &in.tcp_RB, dt);
+    out.retract_m = retract_.commanded_m();
+    if (retract_.active()) {
+      out.cmd_RB = target;
+      out.stop_action = StopAction::kRetract;
+      last_ = out;
+      return out;
+    }
+  }
+  // Hold the last pose known to be good (the measured one may be the bad input).
+  if (verdict.reason != SafetyReason::kTimeNotIncreasing && pose_valid(in.tcp_RB))
+    set_hold(in.tcp_RB);
+  else if (started_)
+    set_hold(previous_tcp_RB_);
+  else
+    hold_known_ = false;
+  out.cmd_RB = hold_known_ ? hold_RB_ : nan_pose();
+  out.stop_action = StopAction::kHold;
+  last_ = out;
+  return out;
+}
+
+ControllerOutput HybridController::stopped_step(const ControllerInput& in, double dt) noexcept {
+  ControllerOutput out = last_;
+  out.safety = safety_.reason();
+  out.safety_value = safety_.value();
+  const bool t_ok = std::isfinite(in.t) && in.t > previous_t_;
+  const bool pose_ok = t_ok && safety_.pose_usable(in);
+  if (t_ok) previous_t_ = in.t;
+  if (pose_ok && started_) previous_tcp_RB_ = in.tcp_RB;
+  double force_n = kNaN;
+  if (pose_ok && safety_.ft_usable(in)) {
+    const Mat3 R_RB_SS = in.tcp_RB.q.normalized().toRotationMatrix();
+    const Wrench compensated = load_.compensate(in.ft_SS, R_RB_SS);
+    force_n = compensated.force.norm();
+    out.force_bound_n = SafetySupervisor::raw_force_bound(in, load_.expected_reading_SS(R_RB_SS).force);
+    out.external_SS = filter_.step(compensated, dt);  // the filtered view goes on through the stop
+  }
+  if (retract_.active()) {
+    if (std::isnan(force_n)) retract_.make_blind();
+    const Pose& target = retract_.step(force_n, pose_ok ? &in.tcp_RB : nullptr, dt);
+    out.retract_m = retract_.commanded_m();
+    if (retract_.active()) {
+      out.cmd_RB = target;
+      out.stop_action = StopAction::kRetract;
+      last_ = out;
+      return out;
+    }
+    set_hold(pose_ok ? in.tcp_RB : target);
+  }
+  // Stopped before any good tick: the first valid measured pose is the one held.
+  if (!hold_known_ && pose_valid(in.tcp_RB)) set_hold(in.tcp_RB);
+  out.cmd_RB = hold_known_ ? hold_RB_ : nan_pose();
+  out.stop_action = StopAction::kHold;
+  out.retract_m = retract_.commanded_m();
+  last_ = out;
   return out;
 }
 
 ControllerOutput HybridController::step(const ControllerInput& in, double dt) noexcept {
-  if (safety_.stopped()) return hold_output();
+  if (safety_.stopped()) return stopped_step(in, dt);
 
   const bool first = !started_;
-  if (const SafetyReason r = safety_.check_inputs(in, previous_t_, first); r != SafetyReason::kOk) {
-    // Hold the last pose known to be good (the measured one may be the bad input).
-    const bool pose_ok = r != SafetyReason::kPoseInvalid && r != SafetyReason::kTimeNotIncreasing;
-    safety_.latch(r, pose_ok ? in.tcp_RB : (started_ ? previous_tcp_RB_ : last_.cmd_RB));
-    return hold_output();
+  if (const SafetyVerdict v = safety_.check_inputs(in, previous_t_, first); !v.ok()) {
+    const bool pose_ok = v.reason != SafetyReason::kTimeNotIncreasing && safety_.pose_usable(in);
+    return stop(v, in, pose_ok, pose_ok && safety_.ft_usable(in), dt, last_);
   }
   if (first) {
     started_ = true;
@@ -59,9 +170,23 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
     previous_tcp_RB_ = base_RB_;
     safety_.start(base_RB_);
     last_.cmd_RB = base_RB_;
+    velocity_p_RB_ = in.tcp_RB.p;
+    velocity_stamp_ = in.tcp_stamp;
+    v_RB_.setZero();
   }
 
   const Mat3 R_RB_SS = in.tcp_RB.q.normalized().toRotationMatrix();  // SS is aligned with RE
+
+  ControllerOutput out;
+  out.desired_force_n = admittance_z_.desired_force();
+  // The raw force limit, unfiltered and before anything else: the largest compensated
+  // force the tick's records can have held (bias + load gravity are constant within it).
+  out.force_bound_n = SafetySupervisor::raw_force_bound(in, load_.expected_reading_SS(R_RB_SS).force);
+  if (const SafetyVerdict v = safety_.check_raw_force(out.force_bound_n); !v.ok()) {
+    ControllerOutput base = last_;
+    base.force_bound_n = out.force_bound_n;
+    return stop(v, in, true, true, dt, base);
+  }
 
   // External force perception, Eqs. (17)–(20).
   Wrench compensated = load_.compensate(in.ft_SS, R_RB_SS);
@@ -69,10 +194,18 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   // as the (tick-mean) reading. It comes before the filter so that the friction
   // estimate and the force it is removed from belong to the same instant: after a
   // low-pass filter the force lags the velocity and every stroke reversal would
-  // subtract friction of the wrong sign.
-  const Vec3 v_RE = first ? Vec3::Zero() : Vec3(R_RB_SS.transpose() * (in.tcp_RB.p - previous_tcp_RB_.p) / dt);
+  // subtract friction of the wrong sign. The velocity divides by the time between
+  // the pose's stamps, not by the nominal period: a repeated monitor frame (stamp
+  // unchanged) keeps the last velocity instead of reading 0 and then 2v.
+  if (!first && in.tcp_stamp > velocity_stamp_) {
+    v_RB_ = (in.tcp_RB.p - velocity_p_RB_) / (in.tcp_stamp - velocity_stamp_);
+    velocity_p_RB_ = in.tcp_RB.p;
+    velocity_stamp_ = in.tcp_stamp;
+  }
+  const Vec3 v_RE = R_RB_SS.transpose() * v_RB_;
   // The load's inertia (optional, not in the paper; zero when off): the reading had −m·a.
   compensated.force += inertia_.force_SS(R_RB_SS);
+  contact_ = compensated.force.norm() >= config_.safety.retract_release_force_n || orientation_.in_contact();
   compensated.force = friction_.compensate(compensated.force, v_RE);
   // The F/T filter (Sec. 3.2: F_e is the force after filtering and compensation).
   const Wrench filtered = filter_.step(compensated, dt);
@@ -81,18 +214,12 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   // compensated force through the orientation loop's own filter.
   const Vec3 F_dir = config_.orientation.own_filter ? orientation_filter_.step(compensated, dt).force : F_e;
 
-  ControllerOutput out;
   out.external_SS.force = F_e;
   out.external_SS.torque = filtered.torque;
-  out.desired_force_n = admittance_z_.desired_force();
   previous_tcp_RB_ = in.tcp_RB;
   previous_t_ = in.t;
 
-  if (const SafetyReason r = safety_.check_force(F_e); r != SafetyReason::kOk) {
-    safety_.latch(r, in.tcp_RB);
-    last_ = out;
-    return hold_output();
-  }
+  if (const SafetyVerdict v = safety_.check_force(F_e); !v.ok()) return stop(v, in, true, true, dt, out);
 
   const Pose base = config_.target_base == TargetBase::kCurrentPose ? in.tcp_RB : base_RB_;
   const Mat3 R_RB_RE = base.q.normalized().toRotationMatrix();
@@ -106,6 +233,7 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   // which the loop gain (< 1) tolerates.
   const Mat3 R_RE_RE2 = orientation_.step(F_dir);
   out.in_contact = orientation_.in_contact();
+  contact_ = contact_ || out.in_contact;
 
   Pose target;
   if (config_.mode == ControlMode::kHybrid) {
@@ -129,11 +257,8 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
     target.q = teleop_.engaged() ? teleop_.orientation_RB() : base.q.normalized();
   }
 
-  if (const SafetyReason r = safety_.check_target(target, last_.cmd_RB); r != SafetyReason::kOk) {
-    safety_.latch(r, in.tcp_RB);
-    last_ = out;  // its cmd_RB is never sent: hold_output() sends the hold pose
-    return hold_output();
-  }
+  if (const SafetyVerdict v = safety_.check_target(target, last_.cmd_RB); !v.ok())
+    return stop(v, in, true, true, dt, out);  // the target is never sent
   out.cmd_RB = target;
   out.safety = SafetyReason::kOk;
   base_RB_ = target;

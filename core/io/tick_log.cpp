@@ -32,7 +32,8 @@ const std::vector<std::string>& tick_log_input_columns() {
 const std::vector<std::string>& tick_log_output_columns() {
   static const std::vector<std::string> cols = {"cmd_px", "cmd_py", "cmd_pz", "cmd_qw", "cmd_qx", "cmd_qy",
                                                 "cmd_qz", "fex",    "fey",    "fez",    "mex",    "mey",
-                                                "mez",    "fd",     "kv",     "safety"};
+                                                "mez",    "fd",     "kv",     "safety", "safety_value",
+                                                "stop_action", "f_bound", "retract_m"};
   return cols;
 }
 
@@ -65,6 +66,11 @@ void append_output_cells(std::string& line, const ControllerOutput& out) {
   cell(line, out.stiffness_kv);
   line += ',';
   line += safety_reason_name(out.safety);
+  cell(line, out.safety_value);
+  line += ',';
+  line += stop_action_name(out.stop_action);
+  cell(line, out.force_bound_n);
+  cell(line, out.retract_m);
 }
 
 TickLogWriter::TickLogWriter(std::ostream& out, std::vector<std::string> extra_columns, bool with_outputs)

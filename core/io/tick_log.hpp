@@ -16,7 +16,10 @@ namespace hrcscan {
 
 /// Input columns: t,px,py,pz,qw,qx,qy,qz,fx,fy,fz,tx,ty,tz,hx,hy,hz,hqw,hqx,hqy,hqz,button
 const std::vector<std::string>& tick_log_input_columns();
-/// Output columns: cmd_px,...,cmd_qz,fex,fey,fez,mex,mey,mez,fd,kv,safety
+/// Output columns: cmd_px,...,cmd_qz,fex,fey,fez,mex,mey,mez,fd,kv,safety (DESIGN.md), then
+/// safety_value (the stop's figure, NaN without), stop_action (none|retract|hold), f_bound
+/// (the tick's raw compensated force bound, N) and retract_m (m): extra columns, which
+/// readers of the DESIGN.md contract ignore.
 const std::vector<std::string>& tick_log_output_columns();
 
 /// Writes rows to a stream. Extra columns (e.g. the simulator's ground truth)

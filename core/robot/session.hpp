@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <functional>
+#include <limits>
 #include <string>
 
 #include "core/control/hybrid_controller.hpp"
@@ -31,6 +32,16 @@ struct SessionResult {
   SafetyReason stop = SafetyReason::kOk;
   std::string reason;  ///< human-readable: the safety reason and, for a driver fault, the driver's error
   bool interrupted = false;  ///< ended by the stop flag (Ctrl-C), not by duration or fault
+  double stop_t = std::numeric_limits<double>::quiet_NaN();      ///< time of the stop tick (s)
+  /// The figure that fired the stop (ControllerOutput::safety_value, in safety_value_unit(stop)).
+  double stop_value = std::numeric_limits<double>::quiet_NaN();
+  /// The reflex and its figure, e.g. "force_limit_raw 41.2 N" (just the name without a figure).
+  std::string stop_figure;
+  StopAction stop_action = StopAction::kNone;  ///< the last tick's: kHold once a retract is done
+  double retract_m = 0.0;                      ///< commanded retract from the stop pose (m)
+  double retract_end_t = std::numeric_limits<double>::quiet_NaN();  ///< the first holding tick after a retract (s)
+  /// The largest per-tick compensated raw force bound of the run (N; NaN if none was had).
+  double peak_force_bound_n = std::numeric_limits<double>::quiet_NaN();
 };
 
 class Session {
@@ -45,15 +56,22 @@ class Session {
     observer_ = std::move(fn);
   }
 
-  /// One control tick at time `t_s`. Returns false once the session must end.
+  /// One control tick at time `t_s`: reads each device not yet failed, steps the
+  /// controller, sends its target (a retract target too), or holds on a stop.
+  /// Returns false once the session must end.
   bool tick(double t_s);
-  /// Ticks until duration, a stop (if end_on_stop) or `*stop_flag` becomes true.
+  /// Ticks until duration, a stop (if end_on_stop) or `*stop_flag` becomes true. A
+  /// retract in progress (StopAction::kRetract) is always finished first: its targets
+  /// are sent until the controller holds, then hold() is called.
   SessionResult run(const std::atomic<bool>* stop_flag = nullptr);
 
   const SessionResult& result() const { return result_; }
 
  private:
   void fault(const std::string& device, const ErrorSource& source, double t_s);
+  void record_stop(const ControllerOutput& out, double t_s);
+  /// What the controller may still trust after the device failures so far.
+  TrustedInputs trusted() const;
 
   RobotInterface& robot_;
   ForceTorqueSensor& ft_;
@@ -69,6 +87,8 @@ class Session {
   HapticReading haptic_reading_;
   ControllerInput last_input_;
   bool have_input_ = false;
+  bool robot_failed_ = false, ft_failed_ = false, haptic_failed_ = false;
+  bool retracting_ = false;
   SessionResult result_;
 };
 

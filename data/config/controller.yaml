@@ -12,7 +12,8 @@ teleoperation:               # Eqs. (1)-(4), (50)
 
 ft_filter:                   # applied after gravity/bias compensation
   type: lowpass              # none | lowpass | moving_mean
-  cutoff_hz: 2.0              # first-order low-pass; 2 Hz keeps the paper gains stable to ~3000 N/m at 50 Hz
+  cutoff_hz: 2.0              # first-order low-pass. 2 Hz: the tuned gains are stable on the phantoms and
+                             # their 3000 N/m variants; the paper gains need 0.5 Hz with the probe's inertia (README)
   window: 10                 # moving_mean only, ticks
 
 force:                       # Eqs. (32)-(37)
@@ -45,12 +46,24 @@ inertia_compensation:        # not in the paper: remove the load's m·a from the
   tcp_in_SS_m: [0, 0, 0.12]  # the TCP in SS (the shipped probe: tip 0.12 m out along Z)
   gravity_m_s2: 9.81
 
-safety:
-  max_force_n: 20
+safety:                      # every stop is latched and names its reason (tick log `safety`)
+  max_force_n: 20            # |F_e| (filtered) above this stops (force_limit); so does the tick's raw
+                             #   compensated force, bounded from the F/T records' per-axis min/max,
+                             #   unfiltered and checked first (force_limit_raw)
   max_tilt_deg: 45
   max_translation_per_tick_m: 0.01
   max_rotation_per_tick_deg: 3
   workspace_min_m: [-1.0, -1.0, -0.3]
   workspace_max_m: [1.0, 1.0, 1.2]
   max_input_age_s: 0.1
-  max_raw_force_n: 290
+  max_raw_force_n: 290       # beyond the sensor's range: invalid reading
+  on_stop_in_contact: retract  # retract | hold. On a force stop or any stop in contact: back off along
+                             #   -tool Z until |F| < retract_release_force_n or retract_max_m, then hold.
+                             #   Bad pose data: always hold (no trusted pose to move from); bad F/T data:
+                             #   retract blind by retract_max_m (the force may be what broke the reading)
+  retract_speed_m_per_s: 0.05  # 1 mm per 20 ms tick: 25 N on 20 000 N/m (1.25 mm) relieved in ~2 ticks
+                             #   beyond the robot's latency; max 0.25
+  retract_max_m: 0.01        # never farther than this (10 mm: 0.2 s; relieves 25 N above 2500 N/m)
+  retract_release_force_n: 1.0  # the retract ends below this compensated |F| (tick mean, unfiltered)
+  retract_settle_s: 0.5      # after the full distance is commanded, wait this long at most for the
+                             #   robot to reach it before hold() (which clears a queued retract)

@@ -47,11 +47,31 @@ class Safety : public ::testing::Test {
 };
 
 TEST_F(Safety, ContactForceAboveLimit) {
+  config_.safety.on_stop_in_contact = StopInContact::kHold;  // retracting: tests/unit/faults
   HybridController c(config_, params_);
+  // Unfiltered, the raw bound (checked first) sees it: force_limit_raw with its figure.
   const ControllerOutput out = after_good_ticks(c, make_input(0.04, start_pose(), Vec3(0, 0, -20.5)));
+  EXPECT_EQ(out.safety, SafetyReason::kForceLimitRaw);
+  EXPECT_STREQ(safety_reason_name(out.safety), "force_limit_raw");
+  EXPECT_NEAR(out.safety_value, 20.5, 1e-12);
+  expect_latched(c, SafetyReason::kForceLimitRaw, start_pose());
+}
+
+TEST_F(Safety, CompensatedForceAboveLimit) {
+  // |F_e| after friction compensation exceeds the limit while the raw force does not:
+  // sliding +x at 50 mm/s under 19.9 N normal, μ 0.6 adds back 11.9 N of friction.
+  config_.safety.on_stop_in_contact = StopInContact::kHold;
+  config_.orientation.enabled = false;
+  params_.friction.mu_k = 0.6;
+  HybridController c(config_, params_);
+  Pose p = start_pose();
+  c.step(make_input(0.00, p), kDt);
+  p.p.x() += 0.001;
+  const ControllerOutput out = c.step(make_input(0.02, p, Vec3(0, 0, -19.9)), kDt);
   EXPECT_EQ(out.safety, SafetyReason::kForceLimit);
   EXPECT_STREQ(safety_reason_name(out.safety), "force_limit");
-  expect_latched(c, SafetyReason::kForceLimit, start_pose());
+  EXPECT_NEAR(out.safety_value, std::hypot(0.6 * 19.9, 19.9), 1e-9);
+  expect_latched(c, SafetyReason::kForceLimit, p);
 }
 
 TEST_F(Safety, TiltBeyondLimit) {

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -67,6 +68,40 @@ TEST(RealTime, StepAllocatesNothingInEveryMode) {
       EXPECT_EQ(g_allocations.load() - before, 0) << "mode " << static_cast<int>(mode) << " filter "
                                                   << static_cast<int>(filter);
     }
+  }
+}
+
+// The stop path that keeps producing targets: a force stop in contact, the retract
+// along −tool Z until the (spring) contact force is gone, then the hold.
+TEST(RealTime, RetractAfterAForceStopAllocatesNothing) {
+  for (bool blind : {false, true}) {
+    ControllerConfig cfg;
+    cfg.mode = ControlMode::kTeleoperation;  // the probe rests; the surface comes up to it
+    cfg.ft_filter.cutoff_hz = 0.5;
+    HybridController c(cfg, Parameters{});
+    ControllerInput in;
+    in.tcp_RB.p = Vec3(0.45, 0, 0.3);
+    in.tcp_RB.q = Quat(0, 1, 0, 0);
+    const double k_e = 20000.0;
+    const long before = g_allocations.load();
+    int retract_ticks = 0, hold_ticks = 0;
+    for (int k = 0; k < 400; ++k) {
+      in.t = in.tcp_stamp = in.ft_stamp = in.haptic_stamp = k * 0.02;
+      const double surface_z = 0.29 + 0.0002 * k;  // rising at 10 mm/s into the tool
+      const double fz = -k_e * std::max(0.0, surface_z - in.tcp_RB.p.z());
+      in.ft_SS.force = Vec3(0, 0, fz);
+      in.ft_force_min_SS = Vec3(0, 0, fz - 0.5);
+      in.ft_force_max_SS = Vec3(0, 0, fz + 0.5);
+      if (blind && c.stopped()) in.ft_SS.force.x() = std::nan("");  // the reading breaks: blind
+      const ControllerOutput out = c.step(in, 0.02);
+      retract_ticks += out.stop_action == StopAction::kRetract;
+      hold_ticks += out.stop_action == StopAction::kHold;
+      if (out.stop_action != StopAction::kHold) in.tcp_RB = out.cmd_RB;
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0) << "blind " << blind;
+    EXPECT_TRUE(c.stopped());
+    EXPECT_GT(retract_ticks, 0);
+    EXPECT_GT(hold_ticks, 0);
   }
 }
 
