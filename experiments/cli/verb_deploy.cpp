@@ -21,6 +21,7 @@
 #include "experiments/cli/verb.hpp"
 #include "experiments/deploy_config.hpp"
 #include "experiments/deploy_devices.hpp"
+#include "experiments/deploy_summary.hpp"
 
 namespace hrcscan::cli {
 
@@ -97,6 +98,12 @@ class DeployVerb final : public Verb {
     }
     devices.close();
     log.flush();
+    const std::filesystem::path summary_path = deploy_summary_path(cfg.log_path);
+    try {
+      write_deploy_summary(summary_path, result, cfg.period_s, cfg.log_path);
+    } catch (const std::exception& e) {
+      std::cerr << "hrcscan deploy: cannot write the summary " << summary_path << ": " << e.what() << "\n";
+    }
     if (tty && !quiet_) std::fputc('\n', stderr);
 
     const drivers::NetFtStats fs = ft.stats();

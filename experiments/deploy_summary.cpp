@@ -1,0 +1,47 @@
+#include "experiments/deploy_summary.hpp"
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "core/io/atomic_file.hpp"
+
+namespace hrcscan {
+namespace {
+
+nlohmann::ordered_json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
+}  // namespace
+
+std::string deploy_summary_json(const SessionResult& r, double period_s, const std::filesystem::path& log) {
+  nlohmann::ordered_json doc;
+  doc["ticks"] = r.ticks;
+  doc["duration_s"] = static_cast<double>(r.ticks) * period_s;
+  doc["ended"] = r.stop != SafetyReason::kOk ? "stopped" : r.interrupted ? "interrupted" : "done";
+  doc["stop_reason"] = safety_reason_name(r.stop);
+  doc["stop_reflex"] = r.stop_figure;
+  doc["stop_value"] = number_or_null(r.stop_value);
+  doc["stop_unit"] = std::isfinite(r.stop_value) ? nlohmann::ordered_json(safety_value_unit(r.stop))
+                                                 : nlohmann::ordered_json(nullptr);
+  doc["stop_t_s"] = number_or_null(r.stop_t);
+  doc["stop_detail"] = r.reason;
+  doc["stop_action"] = stop_action_name(r.stop_action);
+  doc["retract_m"] = r.retract_m;
+  doc["retract_end_t_s"] = number_or_null(r.retract_end_t);
+  doc["peak_force_bound_n"] = number_or_null(r.peak_force_bound_n);
+  doc["log"] = log.string();
+  return doc.dump(2) + "\n";
+}
+
+std::filesystem::path deploy_summary_path(const std::filesystem::path& log) {
+  return log.parent_path() / (log.stem().string() + ".summary.json");
+}
+
+void write_deploy_summary(const std::filesystem::path& path, const SessionResult& result, double period_s,
+                          const std::filesystem::path& log) {
+  write_file_atomically(path, deploy_summary_json(result, period_s, log));
+}
+
+}  // namespace hrcscan
