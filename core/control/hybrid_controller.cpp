@@ -120,6 +120,7 @@ ControllerOutput HybridController::stop(const SafetyVerdict& verdict, const Cont
 
 ControllerOutput HybridController::stopped_step(const ControllerInput& in, double dt) noexcept {
   ControllerOutput out = last_;
+  out.force_bound_n = kNaN;  // unless this tick's reading is usable
   out.safety = safety_.reason();
   out.safety_value = safety_.value();
   const bool t_ok = std::isfinite(in.t) && in.t > previous_t_;
@@ -161,7 +162,9 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   const bool first = !started_;
   if (const SafetyVerdict v = safety_.check_inputs(in, previous_t_, first); !v.ok()) {
     const bool pose_ok = v.reason != SafetyReason::kTimeNotIncreasing && safety_.pose_usable(in);
-    return stop(v, in, pose_ok, pose_ok && safety_.ft_usable(in), dt, last_);
+    ControllerOutput base = last_;
+    base.force_bound_n = kNaN;  // not computed on bad inputs
+    return stop(v, in, pose_ok, pose_ok && safety_.ft_usable(in), dt, base);
   }
   if (first) {
     started_ = true;
