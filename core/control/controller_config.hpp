@@ -57,8 +57,8 @@ struct XyAdmittanceConfig {
   double max_offset_m = 0.02;  ///< |e| is limited to this
 };
 
-/// Coulomb friction compensation: μ̂_k·|F_ez| added back against the direction of
-/// motion (Eq. 25 as a direction; see friction_compensation.hpp for the departure).
+/// Coulomb friction compensation: the friction μ̂_k·max(0, −F_ez), which acted against
+/// the motion, added back along it (Eq. 25 as a direction; friction_compensation.hpp).
 struct FrictionCompensationConfig {
   bool enabled = true;
   /// Below this tool speed (m/s, in RE's XY plane) contact is static: no compensation (Sec. 3.2).

@@ -65,7 +65,7 @@ TEST_F(Safety, CompensatedForceAboveLimit) {
   params_.friction.mu_k = 0.6;
   HybridController c(config_, params_);
   Pose p = start_pose();
-  c.step(make_input(0.00, p), kDt);
+  c.step(make_input(0.00, p, Vec3(0, 0, -19.9)), kDt);  // in contact (friction acts only there)
   p.p.x() += 0.001;
   const ControllerOutput out = c.step(make_input(0.02, p, Vec3(0, 0, -19.9)), kDt);
   EXPECT_EQ(out.safety, SafetyReason::kForceLimit);

@@ -37,6 +37,13 @@ TEST(FrictionDirection, IdenticalToEq25WhereTheReadingOpposesTheMotion) {
   }
 }
 
+TEST(FrictionDirection, OnlyAPressingNormalForceRubs) {
+  const FrictionCompensator comp(FrictionCompensationConfig{}, 0.6);
+  // F_ez > 0 pulls the tool off the surface (in free space: inertia or noise): no friction.
+  const Vec3 F(0.2, -0.1, 1.5);
+  EXPECT_EQ(comp.compensate(F, Vec3(0.05, 0, 0)), F);
+}
+
 // A tool sliding along +x at 50 mm/s reading pure Coulomb friction: the compensated
 // tangential force is zero on every tick, also when the monitor repeats a frame
 // (same pose, same stamp) and when the frames' spacing jitters.
