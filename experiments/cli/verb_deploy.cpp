@@ -24,6 +24,7 @@
 #include "experiments/deploy_devices.hpp"
 #include "experiments/ft_free_space_check.hpp"
 #include "experiments/deploy_preflight.hpp"
+#include "experiments/deploy_summary.hpp"
 
 namespace hrcscan::cli {
 
@@ -123,6 +124,12 @@ class DeployVerb final : public Verb {
     devices.close();
     log.flush();
     if (!robot.hold_report().empty()) status("robot hold: " + robot.hold_report());
+    const std::filesystem::path summary_path = deploy_summary_path(cfg.log_path);
+    try {
+      write_deploy_summary(summary_path, result, cfg.period_s, cfg.log_path);
+    } catch (const std::exception& e) {
+      std::cerr << "hrcscan deploy: cannot write the summary " << summary_path << ": " << e.what() << "\n";
+    }
     if (tty && !quiet_) std::fputc('\n', stderr);
 
     const drivers::NetFtStats fs = ft.stats();
