@@ -278,9 +278,13 @@ ScanStats run_scan(const std::filesystem::path& urdf, double dt, double seconds,
   wc.urdf = urdf;
   wc.physics_dt_s = dt;
   wc.start_height_m = 0.005;
+  // The arm one tick behind and Eq. (37) unlimited, as these gains were chosen for: a
+  // steady contact, so the comparison measures the physics step, not the controller.
+  wc.timing.lookahead_s = wc.control_period_s;
   World world(wc);
   ControllerConfig cc;
   cc.orientation.enabled = orientation;
+  cc.force.max_approach_speed_m_s = cc.force.max_retract_speed_m_s = 0.0;
   Parameters p;  // the true load and bias: this checks the simulator, not the identification
   p.load.gravity_n = world.arm().load_mass_kg() * kG;
   p.load.com_SS = world.arm().load_com_SS();

@@ -108,8 +108,18 @@ void World::step_physics() {
     const Wrench w = sensor_->sample(physics_->sensor_wrench_SS());
     ft_sum_.force += w.force;
     ft_sum_.torque += w.torque;
-    ft_min_ = ft_count_ == 0 ? w.force : Vec3(ft_min_.cwiseMin(w.force));
-    ft_max_ = ft_count_ == 0 ? w.force : Vec3(ft_max_.cwiseMax(w.force));
+    // The extremes are those of a kFtPeakWindow-record running mean: a short impact
+    // (tens of ms) shows in full, the probe's own m·a at the record rate does not — the
+    // servo set-point's velocity steps at each tick are far sharper here than an EC's
+    // smoothed TT trajectory (its `smoothness`), and would read as 10–20 N spikes.
+    ft_window_[ft_window_next_] = w.force;
+    ft_window_next_ = (ft_window_next_ + 1) % kFtPeakWindow;
+    ft_window_fill_ = std::min(ft_window_fill_ + 1, kFtPeakWindow);
+    Vec3 smooth = Vec3::Zero();
+    for (int i = 0; i < ft_window_fill_; ++i) smooth += ft_window_[static_cast<std::size_t>(i)];
+    smooth /= static_cast<double>(ft_window_fill_);
+    ft_min_ = ft_count_ == 0 ? smooth : Vec3(ft_min_.cwiseMin(smooth));
+    ft_max_ = ft_count_ == 0 ? smooth : Vec3(ft_max_.cwiseMax(smooth));
     ++ft_count_;
   }
   const ContactState c = physics_->contact();

@@ -18,6 +18,7 @@
 //   world.run_ticks(controller, 1500, &tick_log_sink);  // 30 s at 20 ms
 //   world.last_tick_truth(), world.tool_normal_angle_rad() ...   // for the metrics
 
+#include <array>
 #include <memory>
 #include <random>
 #include <string>
@@ -129,6 +130,9 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
   // Window accumulators (one clock advance).
   Wrench ft_sum_;
   Vec3 ft_min_ = Vec3::Zero(), ft_max_ = Vec3::Zero();
+  static constexpr int kFtPeakWindow = 5;  ///< records in the running mean the extremes are taken of
+  std::array<Vec3, kFtPeakWindow> ft_window_{};
+  int ft_window_next_ = 0, ft_window_fill_ = 0;
   long ft_count_ = 0;
   Wrench ft_mean_;
   Vec3 ft_mean_min_ = Vec3::Zero(), ft_mean_max_ = Vec3::Zero();

@@ -76,11 +76,15 @@ TEST(MonitorFrames, AReadSeesTheNewestFrameThatHasArrived) {
   const double P = 0.008, age = 0.003, dt = 0.001;
   MonitorFrames m(P, age, dt);
   m.reset(0.0, joints(0.0));
-  for (int k = 1; k <= 100; ++k) m.record(k * dt, joints(k * dt));  // joints = time
   double stamp = 0.0;
   JointVector q;
+  int k = 0;
   for (const double now : {0.02, 0.031, 0.05, 0.1}) {
-    ASSERT_TRUE(m.latest(now, stamp, q));
+    while ((k + 1) * dt <= now + 1e-12) {
+      ++k;
+      m.record(k * dt, joints(k * dt));  // joints = time
+    }
+    ASSERT_TRUE(m.latest(now, stamp, q)) << now;
     // frames at −age + n·P; the newest with t + age <= now
     const double frame = std::floor((now + 1e-9) / P) * P - age;
     EXPECT_NEAR(stamp, frame + age, 1e-12) << now;

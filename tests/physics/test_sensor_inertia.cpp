@@ -69,6 +69,7 @@ namespace {
 double free_space_rms_force(bool compensate, double* touched) {
   WorldConfig cfg = make_world_config("belly", "volunteer_b", ScanMode::kTeleoperation, 3);
   cfg.start_height_m = 0.15;
+  cfg.timing.lookahead_s = cfg.control_period_s;  // the arm one tick behind: delay_ticks 1
   World w(cfg);
   ControllerConfig cc;
   cc.mode = ControlMode::kTeleoperation;
