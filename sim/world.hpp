@@ -130,7 +130,7 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
   // Window accumulators (one clock advance).
   Wrench ft_sum_;
   Vec3 ft_min_ = Vec3::Zero(), ft_max_ = Vec3::Zero();
-  static constexpr int kFtPeakWindow = 5;  ///< records in the running mean the extremes are taken of
+  static constexpr int kFtPeakWindow = 20;  ///< records in the running mean the extremes are taken of
   std::array<Vec3, kFtPeakWindow> ft_window_{};
   int ft_window_next_ = 0, ft_window_fill_ = 0;
   long ft_count_ = 0;

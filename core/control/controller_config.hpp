@@ -50,7 +50,7 @@ struct StiffnessEstimationConfig {
   double forgetting = 0.95;
   /// A tick whose tool motion along its Z is below this (m) is not a sample:
   /// force and position noise would dominate it.
-  double min_step_m = 2e-5;
+  double min_step_m = 1e-4;
   /// The estimate before any sample, and the range it is held to (N/m). Starting
   /// at the stiff end makes the first contact the slow, stable one.
   double initial_n_per_m = 3000.0;
@@ -70,9 +70,15 @@ struct ForceControlConfig {
   /// and ∫Δf is not charged further while held at a limit (conditional
   /// integration). 0: the paper's law, unlimited.
   double max_approach_speed_m_s = 0.02;
-  /// Contact (for the approach) is entered when the force along f_d exceeds this (N) ...
-  double contact_on_n = 1.0;
-  /// ... and left when it falls below this (N): then the guarded approach resumes.
+  /// The approach ends when the force along f_d exceeds this (N; the default 90 % of
+  /// |f_d|): on a soft surface the guarded speed loads the spring quickly, and the
+  /// brake at this force leaves the law 0.5 N to close. At that tick ∫Δf is set to
+  /// its rest value −f_d/k_i (so the law rests at f_d instead of first retreating to
+  /// the force its proportional path alone would hold, k_p|f_d|/(k_p + 1)) and the
+  /// robot is asked to brake (ControllerOutput::brake).
+  double contact_on_n = 4.5;
+  /// Contact is lost when the force along f_d falls below this (N): the guarded
+  /// approach resumes (∫Δf frozen).
   double contact_off_n = 0.5;
   /// |ẋ_c| away from the surface is limited to this (m/s) in contact; 0: no limit.
   double max_retract_speed_m_s = 0.05;

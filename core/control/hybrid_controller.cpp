@@ -259,6 +259,8 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
       out.brake = true;
       base.p = in.tcp_RB.p;
     }
+    // ... and from where it is turned (the measured orientation lags the targets too).
+    const Mat3 R_base = out.brake ? R_RB_SS : R_RB_RE;
     const Vec3 tele_RE = teleop_.delta_RE();
     Vec3 dX_RE;
     dX_RE.x() = tele_RE.x() + (e_xy.x() - e_xy_previous_.x());
@@ -266,9 +268,9 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
     dX_RE.z() = xdot_c * dt;
     e_xy_previous_.head<2>() = e_xy;
     // Eq. (41): X_tar = X_cur + R_RB_RE · ΔX_RE
-    target.p = base.p + R_RB_RE * dX_RE;
+    target.p = base.p + R_base * dX_RE;
     // Eq. (48): R_RB_RE' = R_RB_RE · R_RE_RE'
-    target.q = Quat(R_RB_RE * R_RE_RE2).normalized();
+    target.q = Quat(R_base * R_RE_RE2).normalized();
     out.stiffness_kv = admittance_z_.stiffness();
   } else {
     // Teleoperation only: Eq. (2) for position, Eq. (4) for orientation while engaged.

@@ -37,6 +37,10 @@ double StiffnessEstimator::update(double pressing_n, double s_m, bool in_contact
   const double y = pressing_n - f_prev_;
   f_prev_ = pressing_n;
   s_prev_ = s_m;
+  // An increment whose own ratio is far outside the range is not the spring: the
+  // surface moved under the sliding probe, or its damping spoke. It is skipped.
+  const double ratio_n_per_m = y / ds;
+  if (!(ratio_n_per_m > 0.5 * config_.min_n_per_m && ratio_n_per_m < 2.0 * config_.max_n_per_m)) return estimate_;
   // Scalar RLS with forgetting λ: K = P x / (λ + x P x), θ += K (y − x θ), P = (P − K x P) / λ.
   const double lambda = config_.forgetting;
   const double gain = p_ * x / (lambda + x * p_ * x);

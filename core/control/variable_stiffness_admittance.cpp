@@ -29,9 +29,6 @@ double VariableStiffnessAdmittance::step(double f_e, double dt, double contact_f
   // Eq. (33): Δf = f_e − f_d
   const double df = f_e - f_d;
   const double ddf = primed_ ? (df - df_prev_) / dt : 0.0;
-  const double pid = gains_.kp * df + gains_.ki * integral_ + gains_.kd * ddf;
-  // Eq. (37): ẋ_c = ((k_p + 1)Δf + k_i∫Δf + k_dΔḟ + f_d) / b
-  const double law = (df + pid + f_d) / damping_;
   // The guarded approach and the speed limits (departures from Eq. 37, see
   // ForceControlConfig): contact by the force along f_d, with hysteresis.
   const double f_contact = std::isnan(contact_f_e) ? f_e : contact_f_e;
@@ -39,6 +36,11 @@ double VariableStiffnessAdmittance::step(double f_e, double dt, double contact_f
   const bool was_in_contact = in_contact_;
   in_contact_ = in_contact_ ? pressing > config_.contact_off_n : pressing > config_.contact_on_n;
   touched_ = in_contact_ && !was_in_contact && config_.max_approach_speed_m_s > 0.0;
+  // At the end of the guarded approach ∫Δf takes its rest value: k_i∫Δf = −f_d.
+  if (touched_ && gains_.ki != 0.0) integral_ = -f_d / gains_.ki;
+  const double pid = gains_.kp * df + gains_.ki * integral_ + gains_.kd * ddf;
+  // Eq. (37): ẋ_c = ((k_p + 1)Δf + k_i∫Δf + k_dΔḟ + f_d) / b
+  const double law = (df + pid + f_d) / damping_;
   const double up = config_.max_approach_speed_m_s > 0.0 ? config_.max_approach_speed_m_s : kUnlimited;
   const double down = config_.max_retract_speed_m_s > 0.0 ? config_.max_retract_speed_m_s : kUnlimited;
   bool charge = true;

@@ -33,7 +33,7 @@ const std::vector<std::string>& tick_log_output_columns() {
   static const std::vector<std::string> cols = {"cmd_px", "cmd_py", "cmd_pz", "cmd_qw", "cmd_qx", "cmd_qy",
                                                 "cmd_qz", "fex",    "fey",    "fez",    "mex",    "mey",
                                                 "mez",    "fd",     "kv",     "safety", "safety_value",
-                                                "stop_action", "f_bound", "retract_m"};
+                                                "stop_action", "f_bound", "retract_m", "ke", "brake"};
   return cols;
 }
 
@@ -71,6 +71,8 @@ void append_output_cells(std::string& line, const ControllerOutput& out) {
   line += stop_action_name(out.stop_action);
   cell(line, out.force_bound_n);
   cell(line, out.retract_m);
+  cell(line, out.stiffness_estimate_n_per_m);
+  line += out.brake ? ",1" : ",0";
 }
 
 TickLogWriter::TickLogWriter(std::ostream& out, std::vector<std::string> extra_columns, bool with_outputs)

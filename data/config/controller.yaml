@@ -23,13 +23,16 @@ force:                       # Eqs. (32)-(37)
                              #   contact ẋ_c no faster into it, ∫Δf not charged while held. A
                              #   departure from Eq. (37), whose approach (k_p|f_d| + k_i|f_d|t)/b is
                              #   unbounded. 0 = the paper's law
-  contact_on_n: 1.0          # contact for the approach: force along f_d above this ...
-  contact_off_n: 0.5         # ... and lost below this (the approach resumes)
+  contact_on_n: 4.5          # the approach ends above this force along f_d (90 % of |f_d|): the robot
+                             #   brakes (its queued approach discarded), ∫Δf takes its rest value
+                             #   −f_d/k_i, Eq. (37) closes the rest
+  contact_off_n: 0.5         # contact lost below this: the guarded approach resumes
   max_retract_speed_m_s: 0.05   # |ẋ_c| away from the surface; 0 = off
   stiffness_estimation:      # k̂_e online (RLS on Δf = k_e·Δs along the tool axis); it schedules
                              #   b = b_ref·k̂_e/k_ref when the gains name reference_stiffness_n_per_m
     forgetting: 0.95         # per accepted sample (~20 samples of memory)
-    min_step_m: 0.00002      # a tick moving less is no sample
+    min_step_m: 0.0001       # motion along the tool axis below this is no sample yet (it adds up);
+                             #   a sample whose own Δf/Δs is outside [min/2, 2·max] is skipped
     initial_n_per_m: 3000    # before any sample: the stiff end (slow, stable first contact)
     min_n_per_m: 300         # the estimate is held to this range
     max_n_per_m: 3000

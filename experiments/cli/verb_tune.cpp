@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -45,6 +46,8 @@ class TuneVerb final : public Verb {
                    "schedule b on the estimated stiffness with this reference (N/m); 0: one fixed b (default 1000)")
         ->check(CLI::Range(0.0, 1e6));
     app.add_flag("--no-boundary", no_boundary_, "skip the stability-boundary bisection");
+    app.add_option("--start", start_, "parameters YAML whose gains start the search (default: the first scenario's)")
+        ->check(CLI::ExistingFile);
     app.add_option("--global", global_, "global algorithm: crs2 | direct-l")->check(CLI::IsMember({"crs2", "direct-l"}));
     app.add_option("--local", local_, "local algorithm: cobyla | bobyqa")->check(CLI::IsMember({"cobyla", "bobyqa"}));
     app.add_option("--global-fraction", global_fraction_, "share of the budget for the global phase")
@@ -95,10 +98,16 @@ class TuneVerb final : public Verb {
     options.global = global_ == "crs2" ? identification::GlobalAlgorithm::kCrs2 : identification::GlobalAlgorithm::kDirectL;
     options.local = local_ == "cobyla" ? identification::LocalAlgorithm::kCobyla : identification::LocalAlgorithm::kBobyqa;
     // b up to 4000 N·s/m: behind 120 ms the contact loop gain k_e·(k_p + 1)/b must stay
-    // near 2 s⁻¹, i.e. b ≈ 500·(k_p + 1) N·s/m per 1000 N/m (DESIGN.md).
+    // near 2 s⁻¹, i.e. b ≈ 500·(k_p + 1) N·s/m per 1000 N/m (DESIGN.md). With b scheduled on
+    // the stiffness the box is the band of loop gains 0.25–10 s⁻¹ at the reference, and
+    // k_d small (a derivative at the 25 Hz Nyquist rate only rings through the probe's m·a).
     options.bounds.hi.damping_ns_per_m = 4000.0;
+    if (schedule_reference_ > 0.0) {
+      options.bounds.lo = ForceGains{0.0, 0.5, 0.0, 100.0};
+      options.bounds.hi = ForceGains{3.0, 20.0, 0.05, 4000.0};
+    }
     options.seed = seed_;
-    options.start = scenarios.front().params.gains;
+    options.start = start_.empty() ? scenarios.front().params.gains : load_parameters(start_).gains;
 
     options.peak_limit_n = 1.5 * std::abs(scenarios.front().controller.force.desired_force_n);
     std::cerr << "tuning on " << variants.size() << " variant(s) (" << scenarios.size() << " scenario(s) x "
@@ -109,6 +118,8 @@ class TuneVerb final : public Verb {
     experiments::ProgressBar bar(budget_, "evals");
     const auto cost = [&](ForceGains g) {
       g.reference_stiffness_n_per_m = schedule_reference_;
+      if (std::getenv("HRCSCAN_TUNE_TRACE"))
+        std::fprintf(stderr, "\neval kp %.17g ki %.17g kd %.17g b %.17g\n", g.kp, g.ki, g.kd, g.damping_ns_per_m);
       return experiments::evaluate_gains(g, variants, seeds, jobs_);
     };
     auto result = identification::tune_gains(cost, options, [&](const identification::TuningStep& s) {
@@ -182,6 +193,7 @@ class TuneVerb final : public Verb {
   std::string latency_ = "0.02,0.12", deploy_, timing_, stiff_ = "300,0,3000", heights_ = "0.005,0.2";
   double schedule_reference_ = 1000.0;
   bool no_boundary_ = false;
+  std::string start_;
   std::string global_ = "crs2", local_ = "cobyla";
   double global_fraction_ = 0.6;
   std::vector<long> validate_seeds_;

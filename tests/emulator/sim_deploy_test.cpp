@@ -6,8 +6,9 @@
 // pure simulator run of the same scenario within 10 % (or a small absolute floor).
 //
 // The world is lock-stepped to the command stream: each TT joint target the
-// EC emulator receives becomes the world's target for one control period of
-// physics; then the world's joints go out on the monitor port, its tick-mean
+// EC emulator receives becomes the world's target, played by the world as the EC
+// plays its TT buffer at the deploy file's lookahead (the shipped 0.1 s; the pure
+// run has the same timing block), and one control period of physics runs; then the world's joints go out on the monitor port, its tick-mean
 // F/T reading as Net F/T records, its operator's stylus as a haptic packet —
 // the same sequence of world calls as the pure simulator's Session, but every
 // value through the real drivers, sockets and wire formats.
@@ -16,6 +17,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -118,6 +120,7 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
     };
     publish();
     std::size_t next = 0;
+    long clears_seen = 0;
     std::vector<double> deg;
     auto last = Clock::now();
     while (!stop) {
@@ -127,6 +130,14 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
         Eigen::VectorXd q(6);
         for (int i = 0; i < 6; ++i) q[i] = deg[static_cast<std::size_t>(i)] * kDeg;
         const Pose target = chain.fk(q);
+        // The driver's brake (tt_clear_servo_joint_buf before this target) empties the
+        // world's TT buffer, as the EC's own.
+        const auto calls = ec.methods();
+        const long clears = std::count(calls.begin(), calls.end(), std::string("tt_clear_servo_joint_buf"));
+        if (clears > clears_seen) {
+          world.brake();
+          clears_seen = clears;
+        }
         if (!world.send_target(target) && sim_error.empty()) sim_error = world.last_error();
         world.sleep_until(world.now() + scenario.world.control_period_s);
         publish();
@@ -158,15 +169,15 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
                         << params_path.string() << "]\n"
                         << "robot:\n  address: 127.0.0.1\n  command_port: " << ec.command_port()
                         << "\n  monitor_port: " << ec.monitor_port() << "\n  urdf: " << ec66_urdf()
-                        << "\n  lookahead_s: 0.02\n  monitor_stale_s: 0.5\n"
+                        << "\n  lookahead_s: " << scenario.world.timing.lookahead_s << "\n  monitor_stale_s: 0.5\n"
                         << "ft:\n  address: 127.0.0.1\n  port: " << ft.port()
                         << "\n  local_address: 127.0.0.1\n  stale_s: 0.5\n  counts_per_force: 1e8\n"
                         << "  counts_per_torque: 1e9\n"
                         << "haptic:\n  bind_address: 127.0.0.1\n  port: " << haptic_port
                         << "\n  stale_s: 0.5\n  start_timeout_s: 5\n";
-  // The scenario's load, μ and gains come from params.yaml; tuned.yaml's gains state no
-  // validated latency range (they predate it): allowed explicitly.
-  DeployProcess deploy({"--config", config.string(), "--quiet", "--allow-unvalidated-gains"}, dir);
+  // The scenario's load, μ and gains come from params.yaml, tuned.yaml's validated
+  // latency range with them: deploy checks it covers the lookahead, as for a user.
+  DeployProcess deploy({"--config", config.string(), "--quiet"}, dir);
   ASSERT_TRUE(deploy.started());
   const int code = deploy.wait(kScanS + 30.0);
   stop = true;
@@ -213,7 +224,8 @@ TEST(DeployAgainstSimulator, TenSecondScanMatchesThePureSimulatorWithinTenPercen
   const std::string controller_yaml = std::string("{file: ") + HRCSCAN_DATA_DIR + "/config/controller.yaml}";
   experiments::Scenario scenario = experiments::parse_scenario(
       "name: deploy_vs_sim\nphantom: belly\noperator: volunteer_a\nmode: hybrid\nduration_s: 30\nseed: 1\n"
-      "start: {height_m: 0.004}\ncontroller: " + controller_yaml + "\nparams: " + HRCSCAN_DATA_DIR +
+      "start: {height_m: 0.004}\ntiming: {deploy: " + HRCSCAN_DATA_DIR + "/deploy/loopback.yaml}\n"
+      "controller: " + controller_yaml + "\nparams: " + HRCSCAN_DATA_DIR +
           "/params/tuned.yaml\nload: truth\n",
       "deploy_vs_sim.yaml", HRCSCAN_DATA_DIR);
   scenario.duration_s = kScanS;

@@ -23,14 +23,15 @@ TEST(StiffnessEstimator, StartsAtTheStiffEndAndIgnoresFreeSpace) {
 }
 
 TEST(StiffnessEstimator, RecoversASpringFromNoisyIncrementsWithinAFewMillimetres) {
+  const StiffnessEstimationConfig c;  // the default: samples of at least 0.1 mm
   for (const double k_e : {300.0, 600.0, 1800.0, 3000.0}) {
-    StiffnessEstimator e(StiffnessEstimationConfig{});
+    StiffnessEstimator e(c);
     std::mt19937_64 rng(7);
     std::normal_distribution<double> f_noise(0.0, 0.02), s_noise(0.0, 2e-6);
     const double s_e = 0.1;  // the surface: unknown to the estimator
     double s = s_e;
     for (int k = 0; k < 200; ++k) {
-      s += 1e-4 * std::sin(0.2 * k) + 2e-5;  // pressing in with some back-and-forth
+      s += 4e-4 * std::sin(0.2 * k) + 1e-4;  // pressing in with some back-and-forth
       const double f = k_e * (s - s_e);
       e.update(f + f_noise(rng), s + s_noise(rng), true);
     }
@@ -41,6 +42,7 @@ TEST(StiffnessEstimator, RecoversASpringFromNoisyIncrementsWithinAFewMillimetres
 
 TEST(StiffnessEstimator, FollowsAStiffnessChangeAndStaysInItsRange) {
   StiffnessEstimationConfig c;
+  c.min_step_m = 2e-5;
   StiffnessEstimator e(c);
   double s = 0.0, f = 0.0;
   for (int k = 0; k < 400; ++k) {

@@ -143,21 +143,25 @@ TEST(VariableStiffnessAdmittance, ApproachSpeedIsLimitedAndTheIntegralDoesNotWin
   }
   EXPECT_DOUBLE_EQ(a.integral(), 0.0);  // Δf = +5 N was never charged while held at the limit
   EXPECT_NEAR(a.displacement(), 0.2, 1e-12);
-  // Pressing far too hard: retreat no faster than the retract limit, integral not discharged.
+  // Pressing far too hard: the approach ends (the integral takes its rest value −f_d/k_i),
+  // retreat no faster than the retract limit, the integral not discharged while held there.
   const double v = a.step(-40.0, 0.02);
+  EXPECT_TRUE(a.touched());
   EXPECT_DOUBLE_EQ(v, -0.05);
-  EXPECT_DOUBLE_EQ(a.integral(), 0.0);
+  EXPECT_DOUBLE_EQ(a.integral(), 5.0 / g.ki);
   // Inside the limits the law is Eq. (37) exactly, and integrates.
   g.damping_ns_per_m = 500.0;
   VariableStiffnessAdmittance b(g, fc);
-  b.step(-5.0, 0.02);  // in contact, Δf = 0, ∫ = 0: ẋ_c = f_d / b (retreating slowly)
+  b.step(-5.0, 0.02);  // touches at f_d: Δf = 0, k_i∫Δf = −f_d: the law rests
   EXPECT_TRUE(b.in_contact());
-  EXPECT_NEAR(b.velocity(), -5.0 / g.damping_ns_per_m, 1e-15);
+  EXPECT_NEAR(b.velocity(), 0.0, 1e-15);
   EXPECT_FALSE(b.limited());
+  const double rest = 5.0 / g.ki;
   b.step(-5.1, 0.02);
-  EXPECT_NEAR(b.integral(), -0.1 * 0.02, 1e-15);
+  EXPECT_NEAR(b.integral(), rest - 0.1 * 0.02, 1e-15);
   b.step(-5.1, 0.02);
-  EXPECT_NEAR(b.integral(), -0.2 * 0.02, 1e-15);
+  EXPECT_NEAR(b.integral(), rest - 0.2 * 0.02, 1e-15);
+  EXPECT_NEAR(b.velocity(), ((g.kp + 1.0) * -0.1 + g.ki * (rest - 0.1 * 0.02) - 5.0) / g.damping_ns_per_m, 1e-15);
 }
 
 // From 0.2 m above a 1-D spring behind a command delay (the robot plays x_c one
@@ -166,17 +170,15 @@ TEST(VariableStiffnessAdmittance, ApproachSpeedIsLimitedAndTheIntegralDoesNotWin
 // when, at first touch, the queued approach is discarded (the Session's brake:
 // the robot stops where it is) and contact is detected on the unfiltered force.
 TEST(VariableStiffnessAdmittance, LongApproachTouchesAtTheLimitWithoutAFirstPeak) {
-  ForceGains g;
+  ForceGains g;  // one fixed set: loop gain k_e·(k_p + 1)/b of 0.4–4 s⁻¹ over the range
   g.kp = 1.0;
   g.ki = 4.0;
   g.kd = 0.0;
-  g.damping_ns_per_m = 600.0;
-  g.reference_stiffness_n_per_m = 1000.0;  // b scheduled on k_e (here the true one)
+  g.damping_ns_per_m = 1500.0;
   const ForceControlConfig fc;
   for (const double k_e : {300.0, 3000.0}) {
     for (const int delay_ticks : {1, 3, 6}) {
       VariableStiffnessAdmittance a(g, fc);
-      a.schedule(k_e);
       FtFilter filter(FtFilterConfig{});
       std::vector<double> x_c(delay_ticks + 1, 0.0);  // x_c history: the robot is delay_ticks behind
       const double x_e = 0.2, dt = 0.02;
@@ -198,6 +200,7 @@ TEST(VariableStiffnessAdmittance, LongApproachTouchesAtTheLimitWithoutAFirstPeak
       EXPECT_LE(touch_speed, 0.02 + 1e-12) << k_e << " " << delay_ticks;
       EXPECT_LE(peak, 1.5 * 5.0) << k_e << " " << delay_ticks;
       EXPECT_NEAR(x > x_e ? k_e * (x - x_e) : 0.0, 5.0, 0.01) << k_e << " " << delay_ticks;
+      EXPECT_LE(peak, 6.5) << k_e << " " << delay_ticks;  // 4.5 N at the brake, then the reaction
     }
   }
 }
