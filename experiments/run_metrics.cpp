@@ -77,9 +77,11 @@ RunSummary summarize(const RunTrace& tr) {
   s.first_contact_s = tr.t_s[first];
   for (std::size_t i = first; i < n && tr.t_s[i] < s.first_contact_s + kFirstContactWindow - kTimeEps; ++i)
     s.first_contact_peak_n = std::max(s.first_contact_peak_n, std::abs(tr.f_ez_n[i]));
-  if (tr.gap_m.size() == n) {
+  if (tr.z_m.size() == n) {
+    // The probe starts above the skin, tool Z down: its approach is its descent in RB z
+    // (the gap to the skin also changes as the operator strokes over the dome).
     for (std::size_t i = 1; i <= first; ++i)
-      s.approach_speed_m_s = std::max(s.approach_speed_m_s, (tr.gap_m[i - 1] - tr.gap_m[i]) / (tr.t_s[i] - tr.t_s[i - 1]));
+      s.approach_speed_m_s = std::max(s.approach_speed_m_s, (tr.z_m[i - 1] - tr.z_m[i]) / (tr.t_s[i] - tr.t_s[i - 1]));
   } else {
     s.approach_speed_m_s = kNaN;
   }

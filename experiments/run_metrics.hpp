@@ -11,8 +11,9 @@
 //                   the run never settles): steady_rms_error_n, within_1n/2n_fraction
 //   peak_force_n    max |f_ez| over the whole run
 //   first_contact_peak_n  max |f_ez| over the kFirstContactWindow after first contact
-//   approach_speed_m_s    the fastest the tip closed its true gap to the skin, per
-//                   tick, before first contact (needs the trace's gap; NaN without)
+//   approach_speed_m_s    the fastest descent of the measured TCP (RB z, the tool
+//                   starts pointing down), per tick, before first contact (NaN
+//                   without positions in the trace)
 //   angles          over the ticks after first contact that are in true contact
 //   contact_lost    fraction of the ticks after first contact with no true contact
 //   safety_stops    transitions of the safety state from ok to a stop
@@ -55,7 +56,7 @@ struct RunSummary {
   double scan_force_std_n = 0.0;     ///< standard deviation of f_ez over the scan window
   double mean_true_normal_force_n = 0.0;  ///< mean true normal force over the steady window
   double first_contact_peak_n = 0.0;  ///< max |f_ez| in the first kFirstContactWindow of contact
-  double approach_speed_m_s = 0.0;    ///< fastest closing speed of the true gap before contact (NaN: unknown)
+  double approach_speed_m_s = 0.0;    ///< fastest descent of the TCP before contact (m/s; NaN: unknown)
   long ticks = 0;
 };
 

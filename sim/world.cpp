@@ -108,18 +108,6 @@ void World::step_physics() {
     const Wrench w = sensor_->sample(physics_->sensor_wrench_SS());
     ft_sum_.force += w.force;
     ft_sum_.torque += w.torque;
-    // The extremes are those of a kFtPeakWindow-record running mean: a short impact
-    // (tens of ms) shows in full, the probe's own m·a at the record rate does not — the
-    // servo set-point's velocity steps at each tick are far sharper here than an EC's
-    // smoothed TT trajectory (its `smoothness`), and would read as 10–20 N spikes.
-    ft_window_[ft_window_next_] = w.force;
-    ft_window_next_ = (ft_window_next_ + 1) % kFtPeakWindow;
-    ft_window_fill_ = std::min(ft_window_fill_ + 1, kFtPeakWindow);
-    Vec3 smooth = Vec3::Zero();
-    for (int i = 0; i < ft_window_fill_; ++i) smooth += ft_window_[static_cast<std::size_t>(i)];
-    smooth /= static_cast<double>(ft_window_fill_);
-    ft_min_ = ft_count_ == 0 ? smooth : Vec3(ft_min_.cwiseMin(smooth));
-    ft_max_ = ft_count_ == 0 ? smooth : Vec3(ft_max_.cwiseMax(smooth));
     ++ft_count_;
   }
   const ContactState c = physics_->contact();
@@ -143,8 +131,6 @@ void World::finish_window() {
   if (ft_count_ > 0) {
     ft_mean_.force = ft_sum_.force / static_cast<double>(ft_count_);
     ft_mean_.torque = ft_sum_.torque / static_cast<double>(ft_count_);
-    ft_mean_min_ = ft_min_;
-    ft_mean_max_ = ft_max_;
   }
   if (truth_steps_ > 0) {
     const double n = static_cast<double>(truth_steps_);
@@ -217,8 +203,10 @@ bool World::brake() {
 bool World::read(FtSample& sample) {
   sample.stamp_s = now();
   sample.wrench_SS = ft_mean_;
-  sample.force_min_SS = ft_mean_min_;
-  sample.force_max_SS = ft_mean_max_;
+  // No per-record extremes (NaN: the supervisor checks the tick mean): the simulated
+  // contact's 1 kHz records carry solver spikes of up to 4x the tick mean (22 N against
+  // 5 N over the chest's ribs, even through a 20-record running mean), which would
+  // false-stop a clean scan. The Net F/T driver reports a real sensor's extremes.
   return true;
 }
 

@@ -129,13 +129,8 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
   Eigen::VectorXd ik_seed_, ik_out_;
   // Window accumulators (one clock advance).
   Wrench ft_sum_;
-  Vec3 ft_min_ = Vec3::Zero(), ft_max_ = Vec3::Zero();
-  static constexpr int kFtPeakWindow = 20;  ///< records in the running mean the extremes are taken of
-  std::array<Vec3, kFtPeakWindow> ft_window_{};
-  int ft_window_next_ = 0, ft_window_fill_ = 0;
   long ft_count_ = 0;
   Wrench ft_mean_;
-  Vec3 ft_mean_min_ = Vec3::Zero(), ft_mean_max_ = Vec3::Zero();
   double truth_fn_sum_ = 0.0, truth_ft_sum_ = 0.0;
   long truth_contact_steps_ = 0;
   long truth_steps_ = 0;

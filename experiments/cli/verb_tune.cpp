@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -118,8 +117,6 @@ class TuneVerb final : public Verb {
     experiments::ProgressBar bar(budget_, "evals");
     const auto cost = [&](ForceGains g) {
       g.reference_stiffness_n_per_m = schedule_reference_;
-      if (std::getenv("HRCSCAN_TUNE_TRACE"))
-        std::fprintf(stderr, "\neval kp %.17g ki %.17g kd %.17g b %.17g\n", g.kp, g.ki, g.kd, g.damping_ns_per_m);
       return experiments::evaluate_gains(g, variants, seeds, jobs_);
     };
     auto result = identification::tune_gains(cost, options, [&](const identification::TuningStep& s) {

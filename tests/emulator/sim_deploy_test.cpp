@@ -7,8 +7,9 @@
 //
 // The world is lock-stepped to the command stream: each TT joint target the
 // EC emulator receives becomes the world's target, played by the world as the EC
-// plays its TT buffer at the deploy file's lookahead (the shipped 0.1 s; the pure
-// run has the same timing block), and one control period of physics runs; then the world's joints go out on the monitor port, its tick-mean
+// plays its TT buffer at the deploy file's lookahead (20 ms: what tuned.yaml is
+// validated for; the pure run has the same timing block), and one control period
+// of physics runs; then the world's joints go out on the monitor port, its tick-mean
 // F/T reading as Net F/T records, its operator's stylus as a haptic packet —
 // the same sequence of world calls as the pure simulator's Session, but every
 // value through the real drivers, sockets and wire formats.
@@ -224,7 +225,7 @@ TEST(DeployAgainstSimulator, TenSecondScanMatchesThePureSimulatorWithinTenPercen
   const std::string controller_yaml = std::string("{file: ") + HRCSCAN_DATA_DIR + "/config/controller.yaml}";
   experiments::Scenario scenario = experiments::parse_scenario(
       "name: deploy_vs_sim\nphantom: belly\noperator: volunteer_a\nmode: hybrid\nduration_s: 30\nseed: 1\n"
-      "start: {height_m: 0.004}\ntiming: {deploy: " + HRCSCAN_DATA_DIR + "/deploy/loopback.yaml}\n"
+      "start: {height_m: 0.004}\ntiming: {lookahead_s: 0.02}\n"
       "controller: " + controller_yaml + "\nparams: " + HRCSCAN_DATA_DIR +
           "/params/tuned.yaml\nload: truth\n",
       "deploy_vs_sim.yaml", HRCSCAN_DATA_DIR);

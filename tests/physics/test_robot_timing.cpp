@@ -131,15 +131,14 @@ TEST(WorldTiming, AStepTargetMovesTheArmAfterTheLookahead) {
   }
 }
 
-TEST(WorldTiming, TheTickReadingCarriesTheExtremesOfItsRecords) {
+TEST(WorldTiming, TheTickReadingReportsNoExtremes) {
+  // See World::read: the simulated records' solver spikes are no contact force.
   World w(quiet_config(0.1));
   w.sleep_until(0.02);
   FtSample f;
   ASSERT_TRUE(w.read(f));
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_LE(f.force_min_SS[i], f.wrench_SS.force[i] + 1e-12);
-    EXPECT_GE(f.force_max_SS[i], f.wrench_SS.force[i] - 1e-12);
-  }
+  EXPECT_TRUE(f.force_min_SS.array().isNaN().all());
+  EXPECT_TRUE(f.force_max_SS.array().isNaN().all());
 }
 
 TEST(WorldTiming, JitterIsSeededAndOnlyDelays) {
