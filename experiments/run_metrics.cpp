@@ -13,6 +13,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 constexpr double kTimeEps = 1e-9;
+constexpr std::size_t kApproachWindowTicks = 10;
 
 /// Nearest-rank percentile (q in (0, 1]) of `v` (sorted in place); NaN if empty.
 double percentile(std::vector<double>& v, double q) {
@@ -80,8 +81,11 @@ RunSummary summarize(const RunTrace& tr) {
   if (tr.z_m.size() == n) {
     // The probe starts above the skin, tool Z down: its approach is its descent in RB z
     // (the gap to the skin also changes as the operator strokes over the dome).
-    for (std::size_t i = 1; i <= first; ++i)
-      s.approach_speed_m_s = std::max(s.approach_speed_m_s, (tr.z_m[i - 1] - tr.z_m[i]) / (tr.t_s[i] - tr.t_s[i - 1]));
+    // Over kApproachWindowTicks: the measured pose comes in monitor frames that do not
+    // divide the tick, so a one-tick difference reads up to a frame's worth too fast.
+    for (std::size_t i = kApproachWindowTicks; i <= first; ++i)
+      s.approach_speed_m_s = std::max(s.approach_speed_m_s, (tr.z_m[i - kApproachWindowTicks] - tr.z_m[i]) /
+                                                                (tr.t_s[i] - tr.t_s[i - kApproachWindowTicks]));
   } else {
     s.approach_speed_m_s = kNaN;
   }

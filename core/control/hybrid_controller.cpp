@@ -187,7 +187,10 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   out.desired_force_n = admittance_z_.desired_force();
   // The raw force limit, unfiltered and before anything else: the largest compensated
   // force the tick's records can have held (bias + load gravity are constant within it).
-  out.force_bound_n = SafetySupervisor::raw_force_bound(in, load_.expected_reading_SS(R_RB_SS).force);
+  // With inertia compensation on, the load's predicted m·a is part of the offset too (the
+  // reading had −m·a): the limit is on the contact force, not on the probe's own inertia.
+  out.force_bound_n = SafetySupervisor::raw_force_bound(
+      in, Vec3(load_.expected_reading_SS(R_RB_SS).force - inertia_.force_SS(R_RB_SS)));
   if (const SafetyVerdict v = safety_.check_raw_force(out.force_bound_n); !v.ok()) {
     ControllerOutput base = last_;
     base.force_bound_n = out.force_bound_n;

@@ -13,7 +13,8 @@ run(${CMAKE_COMMAND} -S ${CONSUMER_DIR} -B ${WORK_DIR}/consumer -DCMAKE_BUILD_TY
     -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/consumer)
 run(${WORK_DIR}/consumer/hrcscan_consumer)
-if(NOT LAST_OUTPUT MATCHES "approach speed 0.004 m/s")
+# The default controller approaches at force.max_approach_speed_m_s (0.02 m/s).
+if(NOT LAST_OUTPUT MATCHES "approach speed 0.020 m/s")
   message(FATAL_ERROR "unexpected consumer output: ${LAST_OUTPUT}")
 endif()
 message(STATUS "consumer: ${LAST_OUTPUT}")
