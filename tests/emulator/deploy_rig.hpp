@@ -28,6 +28,10 @@ inline std::uint16_t free_udp_port() {
   return drivers::local_port(probe);
 }
 
+/// Targets a stop may still stream: the retract of a stop in contact (at most 10 mm at
+/// 0.05 m/s, then up to 0.5 s until the arm is there), 36 ticks, plus the tick in flight.
+inline constexpr long kRetractTargets = 37;
+
 /// What the driver tests deploy with: they test the drivers, not the gains.
 inline const std::string kUnvalidated = "--allow-unvalidated-gains";
 

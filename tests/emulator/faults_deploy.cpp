@@ -59,7 +59,9 @@ void expect_deploy_reflex(const std::string& name, const std::function<void(Depl
   const bool stop_received = t_stop.has_value() && *t_stop > *t_fault;
   const LogSummary log = summarize_log(rig.dir() / "log.csv");
   const long ticks = reported_ticks(err);
-  const bool log_complete = static_cast<long>(log.rows) == ticks && log.ok_rows + 1 == log.rows &&
+  // Ok rows, then the stop's rows (one, or the retract's while the probe was in contact).
+  const bool log_complete = static_cast<long>(log.rows) == ticks && log.ok_rows < log.rows &&
+                            static_cast<long>(log.rows - log.ok_rows) <= 1 + c.max_targets_after &&
                             log.last_safety == "driver_fault";
   const double reaction_ticks = stop_received ? seconds_between(*t_fault, *t_stop) / kPeriod : -1.0;
   EXPECT_TRUE(stop_received) << err;
@@ -123,15 +125,16 @@ TEST(DeployReflexes, NoReply) {
                         "no reply to tt_put_servo_joint_to_buf", "", 7);
 }
 TEST(DeployReflexes, FtDataFrozen) {
-  expect_deploy_reflex("ft_frozen", [](DeployRig& r) { r.ft().freeze_data(); }, ft_fault, "frozen F/T data");
+  expect_deploy_reflex("ft_frozen", [](DeployRig& r) { r.ft().freeze_data(); }, ft_fault, "frozen F/T data", "",
+                       kRetractTargets);
 }
 TEST(DeployReflexes, FtSequenceRestart) {
   expect_deploy_reflex("ft_restart", [](DeployRig& r) { r.ft().restart_sequence(); }, ft_fault,
-                        "F/T sequence restarted");
+                       "F/T sequence restarted", "", kRetractTargets);
 }
 TEST(DeployReflexes, FtErrorStatus) {
   expect_deploy_reflex("ft_status", [](DeployRig& r) { r.ft().set_status(0x80000000u); }, ft_fault,
-                        "the sensor reports an error (status 0x80000000");
+                       "the sensor reports an error (status 0x80000000", "", kRetractTargets);
 }
 
 TEST(DeployStartUp, ALatchedCollisionRefusesUntilTheOperatorClearsIt) {
@@ -139,7 +142,9 @@ TEST(DeployStartUp, ALatchedCollisionRefusesUntilTheOperatorClearsIt) {
   {
     // An earlier run ends in a collision, which the controller latches.
     DeployProcess deploy({"--config", rig.write_config().string(), kUnvalidated}, rig.dir());
-    ASSERT_TRUE(rig.wait_streaming(deploy, 25)) << deploy.stderr_text();
+    // A few targets: the guarded approach (0.02 m/s) stays clear of the rig's surface, so
+    // the later run's free-space check passes.
+    ASSERT_TRUE(rig.wait_streaming(deploy, 5)) << deploy.stderr_text();
     rig.ec().inject(EcFault::kCollision);
     EXPECT_EQ(deploy.wait(15.0), 1) << deploy.stderr_text();
   }

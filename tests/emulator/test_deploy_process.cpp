@@ -38,12 +38,13 @@ void expect_safe_stop(const std::string& name, const std::function<void(DeployRi
   EXPECT_EQ(code, 1) << err;
   EXPECT_NE(err.find("stopped: "), std::string::npos) << err;
   EXPECT_NE(err.find(reason), std::string::npos) << err;
-  // At most the tick in flight streamed a target after the fault.
+  // At most the tick in flight streamed a target after the fault, and the retract of a
+  // stop in contact (the F/T or haptic device failed; the pose is still trusted).
   const auto t_fault = fault_time(rig);
   ASSERT_TRUE(t_fault.has_value());
   const auto times = rig.ec().tt_target_times();
   const auto after = std::count_if(times.begin(), times.end(), [&](auto t) { return t > *t_fault; });
-  EXPECT_LE(after, 1) << err;
+  EXPECT_LE(after, kRetractTargets) << err;
   // The arm was told to stop after the fault (hold() sends stop whatever became of the clear).
   const auto stopped = rig.ec().last_call_time("stop");
   ASSERT_TRUE(stopped.has_value()) << err;
@@ -51,7 +52,8 @@ void expect_safe_stop(const std::string& name, const std::function<void(DeployRi
   // The log is complete and readable up to the stop: ok rows, then the stop row.
   const LogSummary log = summarize_log(rig.dir() / "log.csv");
   EXPECT_GE(log.rows, 25u);
-  EXPECT_EQ(log.ok_rows + 1, log.rows);
+  EXPECT_LT(log.ok_rows, log.rows);
+  EXPECT_LE(static_cast<long>(log.rows - log.ok_rows), 1 + kRetractTargets);
   EXPECT_EQ(log.last_safety, "driver_fault");
   EXPECT_EQ(static_cast<long>(log.rows), reported_ticks(err)) << err;
   std::printf("| %-30s | reaction %5.1f ticks | stop received yes | log complete %s (%zu rows = %ld ticks) |\n",
