@@ -34,7 +34,7 @@ NetFtOptions sensor_options(const NetFtEmulator& emu) {
 
 /// Streams, runs `fault` at tick 5, reads every 20 ms until the driver fails; returns
 /// the control periods from the fault to the failing read.
-int ticks_to_report(NetFtEmulator& emu, NetFtSensor& sensor, const std::function<void()>& fault) {
+int ticks_to_report(NetFtEmulator& /*emu*/, NetFtSensor& sensor, const std::function<void()>& fault) {
   int ticks = 0;
   run_loop(60, [&](int k) {
     if (k == 5) fault();
