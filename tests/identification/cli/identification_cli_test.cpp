@@ -196,3 +196,39 @@ TEST_F(IdentificationCli, CollectInTheSimulatorThenIdentify) {
 
 }  // namespace
 }  // namespace hrcscan::identification
+
+namespace hrcscan::identification {
+namespace {
+
+// hrcscan tune over conditions: bad ranges are one line and exit 2, nothing written; a
+// small run writes gains that record the latency and stiffness range they were tuned for.
+class TuneCli : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = testing::scratch_dir("TuneCli"); }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(TuneCli, RejectsAReversedLatencyRangeAndRecordsWhatItTunedFor) {
+  const std::string scen = std::string(HRCSCAN_DATA_DIR) + "/scenarios/tune_belly.yaml";
+  const fs::path out = dir_ / "gains.yaml";
+  CliRun bad = hrcscan("tune --scenarios \"" + scen + "\" --latency 0.12,0.02 --budget 8 --out \"" + out.string() + "\"",
+                       dir_);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--latency"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(out));
+  CliRun ok = hrcscan("tune --scenarios \"" + scen + "\" --latency 0.02,0.04 --stiff 0 --heights 0.005 --seeds 1 "
+                      "--budget 8 --duration 5 --no-boundary --validate-seeds 1001 --out \"" + out.string() + "\"",
+                      dir_);
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  const Parameters p = load_parameters(out);
+  ASSERT_TRUE(p.gains_validated.latency_s.has_value());
+  EXPECT_DOUBLE_EQ(p.gains_validated.latency_s->min, 0.02);
+  EXPECT_DOUBLE_EQ(p.gains_validated.latency_s->max, 0.04);
+  ASSERT_TRUE(p.gains_validated.stiffness_n_per_m.has_value());
+  EXPECT_DOUBLE_EQ(p.gains_validated.stiffness_n_per_m->min, 600.0);  // the belly's own k_0
+  EXPECT_NE(ok.out.find("@40 ms"), std::string::npos) << ok.out;  // the table's latency columns
+}
+
+}  // namespace
+}  // namespace hrcscan::identification
