@@ -53,7 +53,7 @@ struct PlanOptions {
 LatencyPlan plan_latency_moves(const JointVector& q0, const PlanOptions& o) {
   LatencyPlan plan;
   const auto ticks = [&](double s) { return std::max(1, static_cast<int>(std::ceil(s / o.period_s - 1e-9))); };
-  const auto hold = [&](const JointVector& q, int n) {
+  const auto hold = [&](JointVector q, int n) {  // by value: q may be an element of plan.targets
     for (int i = 0; i < n; ++i) plan.targets.push_back(q);
   };
   hold(q0, ticks(o.settle_s));
