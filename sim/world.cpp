@@ -98,8 +98,9 @@ World::~World() = default;
 
 void World::step_physics() {
   // The set-point at the end of this step, as the EC plays its TT buffer.
-  tt_->setpoint(static_cast<double>(steps_ + 1) * config_.physics_dt_s, q_d_, qd_d_);
-  physics_->set_motor_targets(q_d_, qd_d_);
+  JointVector q_d, qd_d;
+  tt_->setpoint(static_cast<double>(steps_ + 1) * config_.physics_dt_s, q_d, qd_d);
+  physics_->set_motor_targets(q_d, qd_d);
   physics_->step();
   ++steps_;
   monitor_->record(now(), physics_->q());
@@ -196,7 +197,7 @@ bool World::send_target(const Pose& tcp_RB) {
 void World::hold() { tt_->clear(now()); }
 
 bool World::brake() {
-  tt_->clear(now());
+  hold();  // the simulator's hold is the TT clear already: the arm goes on taking targets
   return true;
 }
 

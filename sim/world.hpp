@@ -18,7 +18,6 @@
 //   world.run_ticks(controller, 1500, &tick_log_sink);  // 30 s at 20 ms
 //   world.last_tick_truth(), world.tool_normal_angle_rad() ...   // for the metrics
 
-#include <array>
 #include <memory>
 #include <random>
 #include <string>
@@ -125,7 +124,6 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
   std::unique_ptr<TtPlayback> tt_;
   std::unique_ptr<MonitorFrames> monitor_;
   std::mt19937_64 jitter_rng_;
-  JointVector q_d_ = JointVector::Zero(), qd_d_ = JointVector::Zero();
   Eigen::VectorXd ik_seed_, ik_out_;
   // Window accumulators (one clock advance).
   Wrench ft_sum_;
