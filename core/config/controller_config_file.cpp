@@ -69,9 +69,9 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
     c.force.contact_off_n = f->number_or("contact_off_n", c.force.contact_off_n, 0.0, c.force.contact_on_n);
     if (auto e = f->optional_child("stiffness_estimation")) {
       auto& k = c.force.stiffness_estimation;
-      e->reject_unknown({"forgetting", "min_step_m", "initial_n_per_m", "min_n_per_m", "max_n_per_m"});
+      e->reject_unknown({"forgetting", "fit_from_n", "initial_n_per_m", "min_n_per_m", "max_n_per_m"});
       k.forgetting = e->number_or("forgetting", k.forgetting, 0.5, 1.0);
-      k.min_step_m = e->number_or("min_step_m", k.min_step_m, 0.0, 0.01);
+      k.fit_from_n = e->number_or("fit_from_n", k.fit_from_n, 0.0, c.force.contact_on_n);
       k.min_n_per_m = e->number_or("min_n_per_m", k.min_n_per_m, 1.0, 1e7);
       k.max_n_per_m = e->number_or("max_n_per_m", k.max_n_per_m, k.min_n_per_m, 1e7);
       k.initial_n_per_m = e->number_or("initial_n_per_m", k.initial_n_per_m, k.min_n_per_m, k.max_n_per_m);

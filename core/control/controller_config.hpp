@@ -41,21 +41,24 @@ struct FtFilterConfig {
   int window = 10;  ///< moving-mean window, ticks
 };
 
-/// The online estimate of the surface stiffness k_e that schedules b (not in the
-/// paper: its "variable stiffness" taken one step further). Used when the gains
-/// name a reference stiffness (ForceGains::reference_stiffness_n_per_m > 0).
+/// The surface stiffness k_e measured on the guarded approach (StiffnessEstimator),
+/// scheduling b (not in the paper: its "variable stiffness" taken one step
+/// further). Used when the gains name a reference stiffness
+/// (ForceGains::reference_stiffness_n_per_m > 0).
 struct StiffnessEstimationConfig {
-  /// Forgetting factor of the recursive least squares, per accepted sample:
-  /// the estimate remembers roughly 1/(1 − λ) samples of motion.
-  double forgetting = 0.95;
-  /// A tick whose tool motion along its Z is below this (m) is not a sample:
-  /// force and position noise would dominate it.
-  double min_step_m = 1e-4;
-  /// The estimate before any sample, and the range it is held to (N/m). Starting
-  /// at the stiff end makes the first contact the slow, stable one.
-  double initial_n_per_m = 3000.0;
-  double min_n_per_m = 300.0;
-  double max_n_per_m = 3000.0;
+  /// Forgetting factor of the recursive fit, per approach tick: the estimate
+  /// leans on the last ~1/(1 − λ) ticks before the touch, nearest f_d.
+  double forgetting = 0.9;
+  /// Approach ticks whose force along f_d is below this (N) are not fitted: the
+  /// tick the probe touches is part free space, and the contact damping's c·v
+  /// steps in at the touch (0.8 N on the phantoms at 0.02 m/s).
+  double fit_from_n = 1.0;
+  /// The estimate before any touch (a scan that starts in contact), and the range
+  /// it is held to (N/m). Starting at the stiff end makes the unmeasured contact
+  /// the slow, stable one; a touch stiffer than one tick can resolve reads as max.
+  double initial_n_per_m = 20000.0;
+  double min_n_per_m = 100.0;
+  double max_n_per_m = 20000.0;
 };
 
 struct ForceControlConfig {
@@ -181,6 +184,11 @@ struct SafetyConfig {
 struct ControllerConfig {
   ControlMode mode = ControlMode::kHybrid;
   double period_s = 0.02;  ///< the paper's 20 ms control cycle
+  /// The robot's command latency (s; RobotTiming::command_latency_s): not a key of
+  /// controller.yaml but the timing the controller is paired with — the deploy file's
+  /// or the scenario's. It scales gains that name a reference latency
+  /// (ForceGains::reference_latency_s); 0: not known, the gains are used as they are.
+  double command_latency_s = 0.0;
   TargetBase target_base = TargetBase::kPreviousTarget;
   TeleoperationConfig teleoperation;
   FtFilterConfig ft_filter;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/control/latency_schedule.hpp"
+
 namespace hrcscan {
 namespace {
 
@@ -31,11 +33,10 @@ HybridController::HybridController(const ControllerConfig& config, const Paramet
       filter_(config.ft_filter),
       orientation_filter_(config.orientation.filter),
       friction_(config.friction, params.friction.mu_k),
-      admittance_z_(params.gains, config.force),
+      admittance_z_(gains_for_latency(params.gains, config.command_latency_s, config.period_s), config.force),
       admittance_xy_(config.xy_admittance),
       orientation_(config.orientation),
       inertia_(config.inertia, params.load, config.period_s),
-      stiffness_(config.force.stiffness_estimation),
       safety_(config.safety),
       retract_(config.safety) {
   last_.desired_force_n = config.force.desired_force_n;
@@ -82,7 +83,6 @@ void HybridController::reset() noexcept {
   orientation_.reset();
   e_xy_previous_.setZero();
   inertia_.reset();
-  stiffness_.reset();
 }
 
 ControllerOutput HybridController::stop(const SafetyVerdict& verdict, const ControllerInput& in, bool pose_ok,
@@ -248,13 +248,8 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   if (config_.mode == ControlMode::kHybrid) {
     // Eq. (40): ΔX_RE = (R_RE_TB·S·ΔX_TB + e)·λ' + ẋ_c·Δt·λ   (e enters as its change this tick)
     const Eigen::Vector2d e_xy = admittance_xy_.step(F_e.head<2>(), dt);
-    // The surface stiffness along the tool axis from the measured motion and the
-    // compensated (unfiltered) force, scheduling b (ForceGains::reference_stiffness_n_per_m).
-    const double pressing = admittance_z_.desired_force() < 0.0 ? -compensated.force.z() : compensated.force.z();
-    const double s_tool = (R_RB_SS.col(2)).dot(in.tcp_RB.p);
-    admittance_z_.schedule(stiffness_.update(pressing, s_tool, admittance_z_.in_contact()));
-    out.stiffness_estimate_n_per_m = stiffness_.estimate();
     const double xdot_c = admittance_z_.step(F_e.z(), dt, compensated.force.z());
+    out.stiffness_estimate_n_per_m = admittance_z_.stiffness_estimate();
     if (admittance_z_.touched()) {
       // First touch from the guarded approach: the robot discards its queued
       // approach (Session → RobotInterface::brake) and this target continues from

@@ -18,7 +18,6 @@
 #include "core/control/orientation_adjustment.hpp"
 #include "core/control/parameters.hpp"
 #include "core/control/safety_supervisor.hpp"
-#include "core/control/stiffness_estimator.hpp"
 #include "core/control/stop_retract.hpp"
 #include "core/control/teleoperation.hpp"
 #include "core/control/variable_stiffness_admittance.hpp"
@@ -76,7 +75,6 @@ class HybridController {
   ClassicalAdmittance2 admittance_xy_;
   OrientationAdjuster orientation_;
   InertiaCompensator inertia_;
-  StiffnessEstimator stiffness_;
   SafetySupervisor safety_;
   StopRetract retract_;
 

@@ -11,14 +11,18 @@ constexpr double kUnlimited = std::numeric_limits<double>::infinity();
 
 VariableStiffnessAdmittance::VariableStiffnessAdmittance(const ForceGains& gains,
                                                          const ForceControlConfig& config) noexcept
-    : gains_(gains), damping_(gains.damping_ns_per_m), config_(config) {}
+    : gains_(gains), damping_(gains.damping_ns_per_m), config_(config), stiffness_(config.stiffness_estimation) {
+  schedule();
+}
 
-void VariableStiffnessAdmittance::schedule(double k_hat) noexcept {
-  if (gains_.reference_stiffness_n_per_m > 0.0 && k_hat > 0.0 && std::isfinite(k_hat))
-    damping_ = gains_.damping_ns_per_m * k_hat / gains_.reference_stiffness_n_per_m;
+void VariableStiffnessAdmittance::schedule() noexcept {
+  if (gains_.reference_stiffness_n_per_m > 0.0)
+    damping_ = gains_.damping_ns_per_m * stiffness_.estimate() / gains_.reference_stiffness_n_per_m;
 }
 
 void VariableStiffnessAdmittance::reset() noexcept {
+  stiffness_.reset();
+  schedule();
   primed_ = false;
   integral_ = df_prev_ = velocity_ = e_ = kv_ = 0.0;
   limited_ = in_contact_ = touched_ = false;
@@ -34,8 +38,16 @@ double VariableStiffnessAdmittance::step(double f_e, double dt, double contact_f
   const double f_contact = std::isnan(contact_f_e) ? f_e : contact_f_e;
   const double pressing = f_d < 0.0 ? -f_contact : f_contact;
   const bool was_in_contact = in_contact_;
+  // The approach's force against the displacement commanded so far measures k_e.
+  if (!was_in_contact) stiffness_.approach_sample(pressing, e_);
   in_contact_ = in_contact_ ? pressing > config_.contact_off_n : pressing > config_.contact_on_n;
   touched_ = in_contact_ && !was_in_contact && config_.max_approach_speed_m_s > 0.0;
+  if (was_in_contact && !in_contact_) stiffness_.restart();
+  // b follows the surface from the touch on (ForceGains::reference_stiffness_n_per_m).
+  if (touched_) {
+    stiffness_.touch();
+    schedule();
+  }
   // At the end of the guarded approach ∫Δf takes its rest value: k_i∫Δf = −f_d.
   if (touched_ && gains_.ki != 0.0) integral_ = -f_d / gains_.ki;
   const double pid = gains_.kp * df + gains_.ki * integral_ + gains_.kd * ddf;

@@ -12,6 +12,7 @@
 
 #include "core/control/controller_config.hpp"
 #include "core/control/parameters.hpp"
+#include "core/control/stiffness_estimator.hpp"
 
 namespace hrcscan {
 
@@ -42,18 +43,24 @@ class VariableStiffnessAdmittance {
   double stiffness() const noexcept { return kv_; }
   double desired_force() const noexcept { return config_.desired_force_n; }
 
-  /// Schedules b on the estimated surface stiffness (N/m): b·k̂_e/reference when
-  /// the gains name a reference stiffness, else b stays fixed.
-  void schedule(double stiffness_estimate_n_per_m) noexcept;
-  /// The b in use (N·s/m).
+  /// The b in use (N·s/m): b·k̂_e/reference when the gains name a reference
+  /// stiffness — k̂_e measured on the last guarded approach (StiffnessEstimator)
+  /// and applied from its touch on, the loop gain k_e·(k_p + 1)/b thus the
+  /// reference's on every surface — else the gains' b.
   double damping() const noexcept { return damping_; }
+  /// The surface stiffness measured on the last approach (N/m).
+  double stiffness_estimate() const noexcept { return stiffness_.estimate(); }
+  const StiffnessEstimator& stiffness_estimator() const noexcept { return stiffness_; }
 
   void reset() noexcept;
 
  private:
+  void schedule() noexcept;
+
   ForceGains gains_;
   double damping_;
   ForceControlConfig config_;
+  StiffnessEstimator stiffness_;
   bool primed_ = false;
   double integral_ = 0.0;
   double df_prev_ = 0.0;

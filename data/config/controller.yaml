@@ -28,14 +28,15 @@ force:                       # Eqs. (32)-(37)
                              #   −f_d/k_i, Eq. (37) closes the rest
   contact_off_n: 0.5         # contact lost below this: the guarded approach resumes
   max_retract_speed_m_s: 0.05   # |ẋ_c| away from the surface; 0 = off
-  stiffness_estimation:      # k̂_e online (RLS on Δf = k_e·Δs along the tool axis); it schedules
-                             #   b = b_ref·k̂_e/k_ref when the gains name reference_stiffness_n_per_m
-    forgetting: 0.95         # per accepted sample (~20 samples of memory)
-    min_step_m: 0.0001       # motion along the tool axis below this is no sample yet (it adds up);
-                             #   a sample whose own Δf/Δs is outside [min/2, 2·max] is skipped
-    initial_n_per_m: 3000    # before any sample: the stiff end (slow, stable first contact)
-    min_n_per_m: 300         # the estimate is held to this range
-    max_n_per_m: 3000
+  stiffness_estimation:      # k_e measured on the guarded approach: a recursive least squares line
+                             #   through force along f_d against the commanded displacement, fitted
+                             #   at the touch and kept in contact; it schedules b = b_ref·k̂_e/k_ref
+                             #   when the gains name reference_stiffness_n_per_m
+    forgetting: 0.9          # per approach tick (~10 ticks before the touch weigh)
+    fit_from_n: 1.0          # approach ticks below this force are not fitted (the touch's own tick)
+    initial_n_per_m: 20000   # before any touch (a scan started in contact): the stiff, slow end
+    min_n_per_m: 100         # the estimate is held to this range; a touch too stiff for one tick
+    max_n_per_m: 20000       #   to resolve reads as max
 
 xy_admittance:               # Eq. (40): m ë + b ė + k e = F'_e on RE x/y
   mass_kg: 0
