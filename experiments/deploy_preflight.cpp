@@ -46,6 +46,7 @@ std::vector<std::string> apply_deploy_preflight(DeployConfig& c, const RobotTimi
   }
 
   const double latency = timing.command_latency_s();
+  c.controller.command_latency_s = latency;  // gains that name a reference latency are scaled to it
   std::string gains_problem;
   if (c.params.from_file.gains.empty()) {
     gains_problem = "no gains section in its parameters files (the paper's defaults state no validated latency range; "

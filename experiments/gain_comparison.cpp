@@ -92,11 +92,14 @@ std::string gain_comparison_table(const std::vector<NamedGains>& gains, const st
   }
   for (std::size_t g = 0; g < gains.size(); ++g) {
     const ForceGains& gg = gains[g].gains;
+    std::string schedule;
+    if (gg.reference_stiffness_n_per_m > 0.0)
+      schedule += " at " + std::to_string(std::lround(gg.reference_stiffness_n_per_m)) + " N/m";
+    if (gg.reference_latency_s > 0.0)
+      schedule += " and " + std::to_string(std::lround(gg.reference_latency_s * 1000)) + " ms";
+    if (!schedule.empty()) schedule += ", scheduled";
     std::snprintf(buf, sizeof buf, "%s (kp %.4g, ki %.4g, kd %.4g, b %.4g N·s/m%s): targets met", gains[g].name.c_str(),
-                  gg.kp, gg.ki, gg.kd, gg.damping_ns_per_m,
-                  gg.reference_stiffness_n_per_m > 0.0
-                      ? (" at " + std::to_string(std::lround(gg.reference_stiffness_n_per_m)) + " N/m, scheduled").c_str()
-                      : "");
+                  gg.kp, gg.ki, gg.kd, gg.damping_ns_per_m, schedule.c_str());
     out += buf;
     for (std::size_t l = 0; l < L; ++l) {
       std::snprintf(buf, sizeof buf, "%s %d of %zu @%ld ms", l ? "," : "", ok[g * L + l], rows.size(),

@@ -69,7 +69,9 @@ RunOutcome run_scenario(const Scenario& scenario, std::ostream* log, const Force
     load.force_bias_SS = scenario.world.ft.force_bias_n;
     load.torque_bias_SS = scenario.world.ft.torque_bias_nm;
   }
-  HybridController controller(scenario.controller, outcome.params);
+  ControllerConfig controller_config = scenario.controller;
+  controller_config.command_latency_s = scenario.world.timing.command_latency_s();  // the robot it runs on
+  HybridController controller(controller_config, outcome.params);
   const long ticks = std::lround(scenario.duration_s / scenario.world.control_period_s);
   outcome.trace.reserve(static_cast<std::size_t>(ticks));
   TruthSink sink(world, outcome.trace, log);

@@ -60,6 +60,7 @@ void merge(const YamlReader& doc, Parameters& p) {
     p.gains.damping_ns_per_m = g->number_or("damping_ns_per_m", p.gains.damping_ns_per_m, 1e-6, 1e7);
     p.gains.reference_stiffness_n_per_m =
         g->number_or("reference_stiffness_n_per_m", 0.0, 0.0, 1e7);  // each gains section names its own schedule
+    p.gains.reference_latency_s = g->number_or("reference_latency_s", 0.0, 0.0, 1.0);
   }
 }
 
@@ -117,6 +118,8 @@ std::string parameters_yaml(const Parameters& p, bool load, bool friction, bool 
       << "  damping_ns_per_m: " << format_double(p.gains.damping_ns_per_m) << "\n";
   if (gains && p.gains.reference_stiffness_n_per_m > 0.0)
     o << "  reference_stiffness_n_per_m: " << format_double(p.gains.reference_stiffness_n_per_m) << "\n";
+  if (gains && p.gains.reference_latency_s > 0.0)
+    o << "  reference_latency_s: " << format_double(p.gains.reference_latency_s) << "\n";
   if (gains && (p.gains_validated.latency_s || p.gains_validated.stiffness_n_per_m))
     o << "  validated: " << validated_yaml(p.gains_validated) << "\n";
   return o.str();
@@ -141,6 +144,7 @@ nlohmann::json parameters_json(const Parameters& p, bool load, bool friction, bo
                   {"damping_ns_per_m", p.gains.damping_ns_per_m}};
     if (p.gains.reference_stiffness_n_per_m > 0.0)
       j["gains"]["reference_stiffness_n_per_m"] = p.gains.reference_stiffness_n_per_m;
+    if (p.gains.reference_latency_s > 0.0) j["gains"]["reference_latency_s"] = p.gains.reference_latency_s;
     const GainValidation& v = p.gains_validated;
     if (v.latency_s || v.stiffness_n_per_m) {
       nlohmann::json val = nlohmann::json::object();

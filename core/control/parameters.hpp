@@ -54,6 +54,10 @@ struct ForceGains {
   /// b(k̂_e) = b·k̂_e / reference — the contact loop gain k_e·(k_p + 1)/b then stays
   /// that of the reference surface on every surface (not in the paper). 0: b fixed.
   double reference_stiffness_n_per_m = 0.0;
+  /// > 0: the gains are those for this command latency (s) and are scaled to the
+  /// robot's (ControllerConfig::command_latency_s) by latency_schedule.hpp —
+  /// b and k_d by α, k_i by 1/α, α = (L + T)/(reference + T) (not in the paper). 0: as they are.
+  double reference_latency_s = 0.0;
 };
 
 /// Which file each section of a Parameters came from ("": none — the compiled-in

@@ -41,6 +41,11 @@ class TuneVerb final : public Verb {
         ->check(CLI::ExistingFile);
     app.add_option("--stiff", stiff_, "phantom stiffnesses, N/m, comma-separated; 0 = the phantom's own (default 300,0,3000)");
     app.add_option("--heights", heights_, "start heights above the skin, m, comma-separated (default 0.005,0.2)");
+    app.add_option("--latency-reference", latency_reference_,
+                   "schedule the gains on the robot's command latency, tuned at this one (s; "
+                   "core/control/latency_schedule.hpp); default: the upper end of --latency when it is a range; "
+                   "0: no latency schedule")
+        ->check(CLI::Range(0.0, 1.0));
     app.add_option("--schedule-reference", schedule_reference_,
                    "schedule b on the estimated stiffness with this reference (N/m); 0: one fixed b (default 1000)")
         ->check(CLI::Range(0.0, 1e6));
@@ -90,6 +95,7 @@ class TuneVerb final : public Verb {
       k_hi = std::max(k_hi, v.stiffness_n_per_m);
     }
     const double l_lo = conditions.lookahead_s.front(), l_hi = conditions.lookahead_s.back();
+    const double latency_reference = latency_reference_ >= 0.0 ? latency_reference_ : (l_hi > l_lo ? l_hi : 0.0);
 
     identification::GainTuningOptions options;
     options.budget = budget_;
@@ -117,6 +123,7 @@ class TuneVerb final : public Verb {
     experiments::ProgressBar bar(budget_, "evals");
     const auto cost = [&](ForceGains g) {
       g.reference_stiffness_n_per_m = schedule_reference_;
+      g.reference_latency_s = latency_reference;
       return experiments::evaluate_gains(g, variants, seeds, jobs_);
     };
     auto result = identification::tune_gains(cost, options, [&](const identification::TuningStep& s) {
@@ -128,6 +135,7 @@ class TuneVerb final : public Verb {
     if (!result.feasible) std::cerr << "warning: no evaluated gain set met the peak-force constraint\n";
 
     result.best.reference_stiffness_n_per_m = schedule_reference_;
+    result.best.reference_latency_s = latency_reference;
 
     // The stability boundary: the largest lookahead at which the tuned gains stay
     // stable on the stiffest variants, from the short start.
@@ -189,6 +197,7 @@ class TuneVerb final : public Verb {
   double duration_ = 8.0;
   std::string latency_ = "0.02,0.12", deploy_, timing_, stiff_ = "300,0,3000", heights_ = "0.005,0.2";
   double schedule_reference_ = 1000.0;
+  double latency_reference_ = -1.0;  ///< < 0: the default (see --latency-reference)
   bool no_boundary_ = false;
   std::string start_;
   std::string global_ = "crs2", local_ = "cobyla";

@@ -1,0 +1,19 @@
+#include "core/control/latency_schedule.hpp"
+
+namespace hrcscan {
+
+double latency_scale(const ForceGains& gains, double command_latency_s, double period_s) noexcept {
+  if (!(gains.reference_latency_s > 0.0) || !(command_latency_s > 0.0)) return 1.0;
+  return (command_latency_s + period_s) / (gains.reference_latency_s + period_s);
+}
+
+ForceGains gains_for_latency(const ForceGains& gains, double command_latency_s, double period_s) noexcept {
+  const double alpha = latency_scale(gains, command_latency_s, period_s);
+  ForceGains g = gains;
+  g.damping_ns_per_m *= alpha;
+  g.ki /= alpha;
+  g.kd *= alpha;
+  return g;
+}
+
+}  // namespace hrcscan

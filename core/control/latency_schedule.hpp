@@ -1,0 +1,22 @@
+#pragma once
+// The force gains for the robot's command latency (not in the paper). Behind a
+// delay the admittance loop of Eq. (37) — an integrator k_e(k_p + 1)/b with the
+// PI zero k_i/(k_p + 1) — keeps its phase margin when it is slowed in proportion
+// to the delay it sees: with α = (L + T)/(L_ref + T), L the command latency, T one
+// control period (the controller's own sample delay),
+//   b' = α·b,   k_i' = k_i/α,   k_d' = α·k_d,   k_p' = k_p,
+// which is Eq. (37)'s loop with time scaled by α (L'(s) = L(α s)): the gains tuned
+// at L_ref behave at L as they did at L_ref, α times slower. Gains without a
+// reference latency are returned as they are.
+
+#include "core/control/parameters.hpp"
+
+namespace hrcscan {
+
+/// α of the header; 1 when the gains name no reference latency.
+double latency_scale(const ForceGains& gains, double command_latency_s, double period_s) noexcept;
+
+/// The gains for a robot whose command latency is `command_latency_s`.
+ForceGains gains_for_latency(const ForceGains& gains, double command_latency_s, double period_s) noexcept;
+
+}  // namespace hrcscan

@@ -1,0 +1,91 @@
+// The force gains scaled to the robot's command latency (latency_schedule.hpp):
+// the formulas, and the property they are for — behind a delay, the scheduled
+// loop's step response is the reference's, time-scaled by α.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <vector>
+
+#include "core/control/latency_schedule.hpp"
+#include "core/control/variable_stiffness_admittance.hpp"
+
+namespace hrcscan {
+namespace {
+
+constexpr double kDt = 0.02;
+
+ForceGains reference_gains() {
+  ForceGains g;
+  g.kp = 2.0;
+  g.ki = 3.0;
+  g.kd = 0.01;
+  g.damping_ns_per_m = 450.0;
+  g.reference_latency_s = 0.12;
+  return g;
+}
+
+TEST(LatencySchedule, ScalesBAndKdByAlphaAndKiByItsInverse) {
+  const ForceGains g = reference_gains();
+  const double alpha = (0.02 + kDt) / (0.12 + kDt);
+  EXPECT_DOUBLE_EQ(latency_scale(g, 0.02, kDt), alpha);
+  const ForceGains s = gains_for_latency(g, 0.02, kDt);
+  EXPECT_DOUBLE_EQ(s.kp, g.kp);
+  EXPECT_DOUBLE_EQ(s.ki, g.ki / alpha);
+  EXPECT_DOUBLE_EQ(s.kd, g.kd * alpha);
+  EXPECT_DOUBLE_EQ(s.damping_ns_per_m, g.damping_ns_per_m * alpha);
+  // At the reference latency, without a reference, or with the latency unknown: as they are.
+  EXPECT_DOUBLE_EQ(gains_for_latency(g, 0.12, kDt).damping_ns_per_m, g.damping_ns_per_m);
+  ForceGains fixed = g;
+  fixed.reference_latency_s = 0.0;
+  EXPECT_DOUBLE_EQ(gains_for_latency(fixed, 0.02, kDt).damping_ns_per_m, g.damping_ns_per_m);
+  EXPECT_DOUBLE_EQ(latency_scale(g, 0.0, kDt), 1.0);
+}
+
+// Eq. (37)'s law alone on a 1 000 N/m spring whose position follows x_c
+// `delay` ticks late; the force along f_d from a 1 N start, per tick.
+std::vector<double> step_response(const ForceGains& g, int delay, int ticks) {
+  ForceControlConfig fc;
+  fc.max_approach_speed_m_s = fc.max_retract_speed_m_s = 0.0;
+  VariableStiffnessAdmittance a(g, fc);
+  const double k_e = 1000.0;
+  std::vector<double> x_c(delay + 1, 1.0 / k_e), f;
+  for (int k = 0; k < ticks; ++k) {
+    const double pressing = k_e * x_c[delay];
+    f.push_back(pressing);
+    const double v = a.step(-pressing, kDt);
+    std::rotate(x_c.rbegin(), x_c.rbegin() + 1, x_c.rend());
+    x_c[0] = x_c[1] + v * kDt;
+  }
+  return f;
+}
+
+double overshoot(const std::vector<double>& f) { return *std::max_element(f.begin(), f.end()) - 5.0; }
+
+double settling_ticks(const std::vector<double>& f) {
+  for (std::size_t k = f.size(); k-- > 0;)
+    if (std::abs(f[k] - 5.0) > 0.1) return static_cast<double>(k + 1);
+  return 0.0;
+}
+
+TEST(LatencySchedule, TheScheduledLoopIsTheReferenceLoopTimeScaled) {
+  const ForceGains g = reference_gains();
+  const std::vector<double> ref = step_response(g, 6, 1500);  // 120 ms: the reference
+  ASSERT_NEAR(ref.back(), 5.0, 1e-3);
+  for (const int delay : {1, 3}) {
+    const double latency = delay * kDt, alpha = latency_scale(g, latency, kDt);
+    const std::vector<double> scheduled = step_response(gains_for_latency(g, latency, kDt), delay, 1500);
+    const std::vector<double> unscheduled = step_response(g, delay, 1500);
+    EXPECT_NEAR(scheduled.back(), 5.0, 1e-3) << delay;
+    // The same shape, α times faster (31 vs 32.3 and 64 vs 64.6 ticks).
+    EXPECT_NEAR(overshoot(scheduled), overshoot(ref), 0.1) << delay;  // within 2 % of |f_d|
+    EXPECT_NEAR(settling_ticks(scheduled), alpha * settling_ticks(ref), 0.3 * alpha * settling_ticks(ref)) << delay;
+    // Unscheduled, the gains for 120 ms are slower than they need be at this latency.
+    EXPECT_GT(settling_ticks(unscheduled), 1.5 * settling_ticks(scheduled)) << delay;
+  }
+}
+
+}  // namespace
+}  // namespace hrcscan
