@@ -62,5 +62,9 @@ _hrcscan_dep_library(hrcscan_dep::ceres NAMES ceres glog gflags LINKS Eigen3::Ei
 # NLopt: the C++ flavour lives in cmake/nlopt_cxx.
 _hrcscan_dep_library(hrcscan_dep::nlopt NAMES nlopt_cxx)
 
+# OpenSSL libcrypto (libssl-dev): HMAC-SHA256 and RAND_bytes for the haptic packet v2.
+# CMake's FindOpenSSL gives OpenSSL::Crypto.
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
+
 # TBB: the config is fine.
 find_package(TBB REQUIRED)

@@ -5,6 +5,7 @@
 #include "core/config/controller_config_file.hpp"
 #include "core/config/parameters_file.hpp"
 #include "core/config/yaml_reader.hpp"
+#include "core/drivers/haptic_key_file.hpp"
 #include "core/drivers/posix_socket.hpp"
 #include "core/io/input_error.hpp"
 
@@ -102,15 +103,32 @@ void read_ft(const YamlReader& r, drivers::NetFtOptions& o) {
   o.config_timeout_s = r.number_or("config_timeout_s", o.config_timeout_s, 0.01, 10.0);
 }
 
-void read_haptic(const YamlReader& r, drivers::HapticUdpOptions& o) {
-  r.reject_unknown({"bind_address", "port", "sender_address", "stale_s", "start_timeout_s"});
+void read_haptic(const YamlReader& r, const std::filesystem::path& base, drivers::HapticUdpOptions& o) {
+  r.reject_unknown({"bind_address", "port", "sender_address", "stale_s", "start_timeout_s", "key_file"});
   o.bind_address = address(r, "bind_address", o.bind_address);
   o.port = port(r, "port", o.port);
   o.sender_address = r.has("sender_address") && !r.string("sender_address").empty()
                          ? address(r, "sender_address", "")
                          : std::string();
+  if (o.sender_address == "0.0.0.0") {
+    r.fail("sender_address", "0.0.0.0 is not a sender (it would not filter anything): name the master's IPv4 "
+                             "address, or leave the key out to accept any sender that signs with the key");
+  }
   o.stale_s = r.number_or("stale_s", o.stale_s, 0.002, 10.0);
   o.start_timeout_s = r.number_or("start_timeout_s", o.start_timeout_s, 0.01, 600.0);
+  if (r.has("key_file")) {
+    const std::filesystem::path file = resolve(base, r.string("key_file"));
+    try {
+      o.key = drivers::load_haptic_key_file(file);
+    } catch (const InputError& e) {
+      r.fail("key_file", e.what());
+    }
+  } else if (!drivers::is_loopback_ipv4(o.bind_address)) {
+    r.fail("key_file", "missing: bind_address " + o.bind_address +
+                           " is not a loopback address, and unauthenticated haptic packets (version 1) are "
+                           "accepted on loopback only; create a key with `hrcscan keygen --out KEY` and give "
+                           "its path here and to the sender");
+  }
 }
 
 ControllerConfig read_controller(const YamlReader& doc, const std::filesystem::path& base) {
@@ -172,7 +190,7 @@ DeployConfig read(const YamlReader& doc, const std::filesystem::path& base, cons
     read_ft(*f, c.ft);
     c.free_space_limit_n = f->number_or("free_space_limit_n", c.free_space_limit_n, 0.01, 100.0);
   }
-  if (auto h = doc.optional_child("haptic")) read_haptic(*h, c.haptic);
+  if (auto h = doc.optional_child("haptic")) read_haptic(*h, base, c.haptic);
   c.robot.period_s = c.period_s;
   return c;
 }

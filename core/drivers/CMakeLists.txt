@@ -1,12 +1,14 @@
 # hrcscan::drivers — real hardware on POSIX sockets: the Elite EC controller
 # (JSON-RPC 8055 + monitor 8056), the ATI Net F/T (RDT over UDP), the haptic
-# UDP packet, and the wall clock. Part of core: never Bullet, Ceres or NLopt.
+# UDP packet (HMAC-SHA256 through OpenSSL's libcrypto, linked here only), and the wall clock. Part of core: never Bullet, Ceres or NLopt.
 add_library(hrcscan_drivers STATIC
   elite_monitor_frame.cpp
   elite_monitor_stream.cpp
   elite_robot.cpp
   elite_rpc_client.cpp
+  haptic_key_file.cpp
   haptic_packet.cpp
+  haptic_send_thread.cpp
   haptic_udp.cpp
   json_object_framer.cpp
   netft_config_page.cpp
@@ -17,12 +19,12 @@ add_library(hrcscan::drivers ALIAS hrcscan_drivers)
 set_target_properties(hrcscan_drivers PROPERTIES EXPORT_NAME drivers)
 target_link_libraries(hrcscan_drivers
   PUBLIC hrcscan_core nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE $<BUILD_INTERFACE:hrcscan_warnings>)
+  PRIVATE OpenSSL::Crypto $<BUILD_INTERFACE:hrcscan_warnings>)
 
 install(TARGETS hrcscan_drivers EXPORT hrcscanTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES
   byte_order.hpp elite_monitor_frame.hpp elite_monitor_stream.hpp elite_robot.hpp elite_rpc_client.hpp
-  haptic_packet.hpp haptic_udp.hpp json_object_framer.hpp netft_config_page.hpp netft_sensor.hpp posix_socket.hpp wall_clock.hpp
+  haptic_key_file.hpp haptic_packet.hpp haptic_send_thread.hpp haptic_udp.hpp json_object_framer.hpp netft_config_page.hpp netft_sensor.hpp posix_socket.hpp wall_clock.hpp
   HAPTIC_PACKET.md
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hrcscan/core/drivers)
 

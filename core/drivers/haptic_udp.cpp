@@ -6,11 +6,29 @@
 #include <cerrno>
 #include <cstdio>
 
+#include "core/drivers/haptic_key_file.hpp"
+
 namespace hrcscan::drivers {
+
+bool is_loopback_ipv4(const std::string& address) {
+  try {
+    return (ntohl(ipv4_endpoint(address, 0).sin_addr.s_addr) >> 24) == 127;
+  } catch (const DriverError&) {
+    return false;
+  }
+}
 
 HapticUdpDevice::HapticUdpDevice(HapticUdpOptions options) : options_(std::move(options)) {
   if (!options_.sender_address.empty()) {
     sender_filter_ = ipv4_endpoint(options_.sender_address, 0).sin_addr.s_addr;
+    if (sender_filter_ == 0) {
+      throw DriverError("haptic sender_address 0.0.0.0 is not a sender: leave it empty to accept any "
+                        "authenticated sender, or name one host");
+    }
+  }
+  if (!options_.key && !is_loopback_ipv4(options_.bind_address)) {
+    throw DriverError("haptic receiver on " + options_.bind_address +
+                      " without a key: unauthenticated packets are accepted on a loopback address only");
   }
   socket_ = udp_bind(options_.bind_address, options_.port);
   port_ = local_port(socket_);
@@ -36,25 +54,35 @@ void HapticUdpDevice::run() {
     if (n < 0) continue;
     if (sender_filter_ != 0 && from.sin_addr.s_addr != sender_filter_) continue;
     const double t = now_s();
-    const bool ok = decode_haptic_packet(data, static_cast<std::size_t>(n), packet, why);
+    std::uint64_t lost = 0;
+    const HapticVerdict verdict =
+        decode_haptic_datagram(data, static_cast<std::size_t>(n), options_.key ? &*options_.key : nullptr, rx_state_,
+                               packet, lost, &why);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!ok) {
-      ++stats_.malformed;
-      stats_.last_malformed = why;
-      continue;
+    switch (verdict) {
+      case HapticVerdict::kAccepted:
+        stats_.lost += static_cast<long>(lost);
+        break;
+      case HapticVerdict::kNewSession:
+      case HapticVerdict::kRestart:
+        ++stats_.restarts;
+        break;
+      case HapticVerdict::kMalformed:
+      case HapticVerdict::kNoKey:
+        ++stats_.malformed;
+        stats_.last_malformed = why;
+        break;
+      case HapticVerdict::kUnauthenticated: ++stats_.unauthenticated; break;
+      case HapticVerdict::kTruncated: ++stats_.truncated; break;
+      case HapticVerdict::kBadMac: ++stats_.bad_mac; break;
+      case HapticVerdict::kReplayed: ++stats_.replayed; break;
+      case HapticVerdict::kOutOfOrder: ++stats_.out_of_order; break;
+      case HapticVerdict::kSessionRefused: ++stats_.session_refused; break;
     }
-    if (stats_.packets > 0) {
-      const std::uint64_t last = latest_.sequence;
-      if (packet.sequence <= last) {
-        if (last - packet.sequence > kRestartJump) {
-          ++stats_.restarts;
-        } else {
-          ++stats_.out_of_order;
-          continue;
-        }
-      } else {
-        stats_.lost += static_cast<long>(packet.sequence - last - 1);
-      }
+    if (verdict != HapticVerdict::kAccepted && verdict != HapticVerdict::kNewSession &&
+        verdict != HapticVerdict::kRestart) {
+      stats_.last_rejected = why;
+      continue;
     }
     latest_ = packet;
     last_rx_s_ = t;
@@ -70,8 +98,15 @@ void HapticUdpDevice::wait_for_first() {
       if (stats_.packets > 0) return;
     }
     if (std::chrono::steady_clock::now() > deadline) {
-      throw DriverError("no haptic packet on " + options_.bind_address + ":" + std::to_string(port_) +
-                        " within " + std::to_string(options_.start_timeout_s) + " s");
+      const HapticUdpStats s = stats();
+      std::string why;
+      if (s.rejected() > 0) {
+        why = "; " + std::to_string(s.rejected()) + " rejected, the last: " + s.last_rejected;
+      } else if (s.malformed > 0) {
+        why = "; " + std::to_string(s.malformed) + " malformed, the last: " + s.last_malformed;
+      }
+      throw DriverError("no haptic packet accepted on " + options_.bind_address + ":" + std::to_string(port_) +
+                        " within " + std::to_string(options_.start_timeout_s) + " s" + why);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
@@ -106,7 +141,9 @@ HapticUdpStats HapticUdpDevice::stats() const {
   return stats_;
 }
 
-HapticUdpSender::HapticUdpSender(const std::string& address, std::uint16_t port) {
+HapticUdpSender::HapticUdpSender(const std::string& address, std::uint16_t port, std::optional<HapticKey> key)
+    : key_(key) {
+  if (key_) session_id_ = random_haptic_session_id();
   const sockaddr_in dest = ipv4_endpoint(address, port);
   socket_ = Socket(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0));
   if (!socket_.valid()) throw DriverError(errno_message("socket"));
@@ -121,10 +158,17 @@ bool HapticUdpSender::send(const HapticSample& sample, double time_s, std::uint3
   packet.time_s = time_s;
   packet.sample = sample;
   packet.buttons = buttons;
-  std::uint8_t data[haptic_packet::kBytes];
-  encode_haptic_packet(packet, data);
-  const ssize_t n = ::send(socket_.fd(), data, sizeof(data), MSG_NOSIGNAL);
-  if (n != static_cast<ssize_t>(sizeof(data))) {
+  packet.session_id = session_id_;
+  std::uint8_t data[haptic_packet::kV2Bytes];
+  std::size_t size = haptic_packet::kBytes;
+  if (key_) {
+    encode_haptic_packet_v2(packet, *key_, data);
+    size = haptic_packet::kV2Bytes;
+  } else {
+    encode_haptic_packet(packet, data);
+  }
+  const ssize_t n = ::send(socket_.fd(), data, size, MSG_NOSIGNAL);
+  if (n != static_cast<ssize_t>(size)) {
     // ECONNREFUSED only reports that nobody listened to an earlier packet: not fatal for a sender.
     if (n < 0 && errno == ECONNREFUSED) {
       ++sequence_;

@@ -2,16 +2,18 @@
 // The haptic UDP packet (haptic_packet.hpp) on the wire: a receiver that is
 // hrcscan's HapticDevice, and a sender for bridges and tests.
 //
-// The receiver binds exactly the configured address and port, keeps the
-// newest valid packet, counts sequence gaps (packets lost), discards packets
-// whose sequence goes backwards (out of order) unless it jumps back by more
-// than kRestartJump (the sender restarted), and counts malformed datagrams
-// (ignored). read() fails once no packet has come for stale_s.
+// The receiver binds exactly the configured address and port and applies
+// decode_haptic_datagram (haptic_packet.hpp) to each datagram: with a key only
+// authenticated version 2 packets of one session, strictly increasing, are
+// taken; without one (allowed on a loopback bind only) version 1. It keeps the
+// newest accepted packet, counts sequence gaps (lost) and every dropped
+// datagram by its reason. read() fails once no packet has come for stale_s.
 
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -24,17 +26,32 @@ namespace hrcscan::drivers {
 struct HapticUdpStats {
   long packets = 0;        ///< packets accepted
   long lost = 0;           ///< sequence numbers skipped
-  long out_of_order = 0;   ///< packets discarded because their sequence went backwards or repeated
-  long malformed = 0;      ///< datagrams that failed to decode
-  long restarts = 0;       ///< the sender's sequence started over
+  long out_of_order = 0;   ///< dropped: the sequence went backwards (v1: or repeated)
+  long malformed = 0;      ///< dropped: failed to decode (or v2 at a receiver without a key)
+  long restarts = 0;       ///< the sender started over (v2: a new session id adopted)
+  long unauthenticated = 0;  ///< dropped: version 1 at a receiver with a key
+  long truncated = 0;      ///< dropped: a v2 datagram shorter than 128 bytes (MAC cut)
+  long bad_mac = 0;        ///< dropped: the MAC does not verify (forged, altered, other key)
+  long replayed = 0;       ///< dropped: v2, the last accepted sequence again
+  long session_refused = 0;  ///< dropped: v2, a new session while the clutch is held, or a replaced one
   std::string last_malformed;  ///< why the last malformed datagram was rejected
+  std::string last_rejected;   ///< why the last dropped datagram (any reason) was rejected
+
+  /// Every datagram dropped by an authentication or sequence rule.
+  long rejected() const { return out_of_order + unauthenticated + truncated + bad_mac + replayed + session_refused; }
 };
+
+/// True for 127.0.0.0/8 (a numeric IPv4 address; false for anything else).
+bool is_loopback_ipv4(const std::string& address);
 
 struct HapticUdpOptions {
   std::string bind_address = "127.0.0.1";  ///< the local address to listen on
   std::uint16_t port = 49200;              ///< 0: an ephemeral port (tests)
-  /// Only datagrams from this IPv4 address are read ("" = from any sender).
+  /// Only datagrams from this IPv4 address are read ("" = from any sender; "0.0.0.0" is refused).
   std::string sender_address;
+  /// The shared key: only authenticated version 2 packets are accepted. Without one the
+  /// receiver takes unauthenticated version 1, and only on a loopback bind_address.
+  std::optional<HapticKey> key;
   double stale_s = 0.05;          ///< no packet for this long: the device is silent
   double start_timeout_s = 5.0;   ///< wait_for_first()
   std::chrono::steady_clock::time_point epoch = std::chrono::steady_clock::now();
@@ -42,9 +59,8 @@ struct HapticUdpOptions {
 
 class HapticUdpDevice final : public HapticDevice {
  public:
-  static constexpr std::uint64_t kRestartJump = 1000;
-
-  /// Binds and starts the receiver. Throws DriverError.
+  /// Binds and starts the receiver. Throws DriverError (also for no key on a
+  /// non-loopback bind, or a 0.0.0.0 sender filter).
   explicit HapticUdpDevice(HapticUdpOptions options);
   ~HapticUdpDevice() override;
   HapticUdpDevice(const HapticUdpDevice&) = delete;
@@ -73,6 +89,7 @@ class HapticUdpDevice final : public HapticDevice {
   std::atomic<bool> stop_{false};
 
   mutable std::mutex mutex_;
+  HapticReceiverState rx_state_;  ///< the receiver thread's own
   HapticPacket latest_;
   double last_rx_s_ = -1.0;
   HapticUdpStats stats_;
@@ -81,18 +98,26 @@ class HapticUdpDevice final : public HapticDevice {
   std::string error_;
 };
 
-/// Sends haptic packets to one destination, numbering them.
+/// Sends haptic packets to one destination, numbering them: version 2, signed,
+/// under a random session id when given a key; version 1 without one.
 class HapticUdpSender {
  public:
-  /// Connects a UDP socket to address:port. Throws DriverError.
-  HapticUdpSender(const std::string& address, std::uint16_t port);
+  /// Connects a UDP socket to address:port. Throws DriverError (std::runtime_error
+  /// if the random source fails).
+  HapticUdpSender(const std::string& address, std::uint16_t port, std::optional<HapticKey> key = std::nullopt);
   /// Sends one packet with the next sequence number. Returns false with `error`.
   bool send(const HapticSample& sample, double time_s, std::uint32_t buttons, std::string& error);
   std::uint64_t next_sequence() const { return sequence_; }
   void set_next_sequence(std::uint64_t sequence) { sequence_ = sequence; }
+  std::uint64_t session_id() const { return session_id_; }
+  /// A new session (what a restarted sender does); the sequence goes on unless set.
+  void set_session_id(std::uint64_t session_id) { session_id_ = session_id; }
+  bool authenticated() const { return key_.has_value(); }
 
  private:
   Socket socket_;
+  std::optional<HapticKey> key_;
+  std::uint64_t session_id_ = 0;
   std::uint64_t sequence_ = 0;
 };
 

@@ -79,8 +79,15 @@ ft:                                 # ATI Net F/T (RDT over UDP)
 # sensor rebooted), any nonzero status word.
 
 haptic:                             # the haptic UDP packet (core/drivers/HAPTIC_PACKET.md)
-  bind_address: 127.0.0.1           # listen here
+  bind_address: 127.0.0.1           # listen here. Not a loopback address (a master on another PC):
+                                    #   key_file is required
   port: 49200
-  sender_address: ""                # "": accept from any sender; else only this IPv4
+  # key_file: haptic.key            # `hrcscan keygen --out haptic.key` (mode 0600; relative to this
+                                    #   file): only signed version 2 packets are then accepted. This
+                                    #   loopback example has none, so it takes unsigned version 1 (the
+                                    #   emulator demo); version 1 is refused on any other bind_address
+  sender_address: ""                # "": accept from any sender; else only this IPv4 (a filter, not
+                                    #   authentication: source addresses are easily spoofed; 0.0.0.0
+                                    #   is refused)
   stale_s: 0.05                     # no packet for this long: stop
   start_timeout_s: 10               # wait this long for the first packet

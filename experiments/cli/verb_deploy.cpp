@@ -73,7 +73,9 @@ class DeployVerb final : public Verb {
     const char* step = "haptic device: ";
     try {
       haptic = std::make_unique<drivers::HapticUdpDevice>(cfg.haptic);
-      status("waiting for haptic packets on " + cfg.haptic.bind_address + ":" + std::to_string(haptic->port()));
+      status("waiting for haptic packets on " + cfg.haptic.bind_address + ":" + std::to_string(haptic->port()) +
+             (cfg.haptic.key ? " (version 2, signed with haptic.key_file; release the clutch to start)"
+                             : " (version 1, unsigned: loopback only)"));
       haptic->wait_for_first();
       step = "";  // the devices name themselves
       devices.connect([this](const std::string& text) { status(text); });
@@ -136,9 +138,12 @@ class DeployVerb final : public Verb {
     const drivers::HapticUdpStats hs = haptic->stats();
     std::fprintf(stderr,
                  "hrcscan deploy: %ld ticks (%.2f s); F/T %ld records, %ld dropped, %ld out of order; "
-                 "haptic %ld packets, %ld lost%s%s\n",
+                 "haptic %ld packets, %ld lost, %ld rejected (%ld bad MAC, %ld replayed, %ld out of order, "
+                 "%ld truncated, %ld unsigned, %ld new session refused), %ld malformed, %ld restarts%s%s\n",
                  result.ticks, static_cast<double>(result.ticks) * cfg.period_s, fs.records, fs.dropped,
-                 fs.out_of_order, hs.packets, hs.lost, overrides.empty() ? "" : "; ran with ", overrides.c_str());
+                 fs.out_of_order, hs.packets, hs.lost, hs.rejected(), hs.bad_mac, hs.replayed, hs.out_of_order,
+                 hs.truncated, hs.unauthenticated, hs.session_refused, hs.malformed, hs.restarts,
+                 overrides.empty() ? "" : "; ran with ", overrides.c_str());
     if (result.stop != SafetyReason::kOk) {
       std::cerr << "hrcscan deploy: stopped: " << result.reason << "\n";
       return 1;

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/drivers/haptic_key_file.hpp"
 #include "core/io/tick_log.hpp"
 #include "core/robot/kinematics.hpp"
 #include "tests/emulator/deploy_process.hpp"
@@ -64,13 +65,14 @@ class DeployRig {
                                      const std::string& ft_extra = "", const std::string& top_extra = "") {
     HapticEmulatorOptions ho;
     ho.port = haptic_port_;
-    ho.sample = [](double) { return HapticSample{}; };  // clutch released: no teleoperation motion
+    ho.sample = haptic_sample ? haptic_sample : [](double) { return HapticSample{}; };  // default: clutch released
+    if (!haptic_key_file.empty()) ho.key = drivers::load_haptic_key_file(haptic_key_file);
     haptic_.reset();
     haptic_ = std::make_unique<HapticEmulator>(ho);
     const std::filesystem::path path = dir_ / "deploy.yaml";
     std::ofstream out(path);
     out << "period_s: 0.02\nduration_s: 20\nlog: " << (dir_ / "log.csv").string() << "\n"
-        << "controller: " << HRCSCAN_DATA_DIR << "/config/controller.yaml\n"
+        << controller_line
         << (top_extra.find("params:") == std::string::npos ? params_line : std::string())
         << top_extra
         << "robot:\n  address: 127.0.0.1\n  command_port: " << ec_->command_port()
@@ -83,7 +85,8 @@ class DeployRig {
                 : std::string())
         << ft_extra
         << "haptic:\n  bind_address: 127.0.0.1\n  port: " << haptic_port_ << "\n  stale_s: " << haptic_stale_s
-        << "\n  start_timeout_s: 5\n";
+        << "\n  start_timeout_s: 5\n"
+        << (haptic_key_file.empty() ? std::string() : "  key_file: " + haptic_key_file.string() + "\n");
     return path;
   }
 
@@ -103,6 +106,16 @@ class DeployRig {
   /// frictionless). The gains are the paper's, validated for nothing: the tests pass
   /// kUnvalidated.
   std::string params_line = std::string("params: [") + HRCSCAN_DATA_DIR + "/params/emulator.yaml]\n";
+
+  /// The deploy.yaml's `controller` line (e.g. a mapping that sets `mode`).
+  std::string controller_line = std::string("controller: ") + HRCSCAN_DATA_DIR + "/config/controller.yaml\n";
+  /// Set before write_config: the haptic sender signs with this key (version 2) and the
+  /// deploy.yaml names it as haptic.key_file.
+  std::filesystem::path haptic_key_file;
+  /// Set before write_config: what the haptic sender streams (default: clutch released, at rest).
+  std::function<HapticSample(double)> haptic_sample;
+  /// The port the deploy's haptic receiver binds (where an attacker would send too).
+  std::uint16_t haptic_port() const { return haptic_port_; }
 
   EcControllerEmulator& ec() { return *ec_; }
   NetFtEmulator& ft() { return *ft_; }

@@ -5,7 +5,7 @@
 namespace hrcscan::emulator {
 
 HapticEmulator::HapticEmulator(HapticEmulatorOptions options)
-    : options_(std::move(options)), sender_("127.0.0.1", options_.port), start_(Clock::now()) {
+    : options_(std::move(options)), sender_("127.0.0.1", options_.port, options_.key), start_(Clock::now()) {
   if (options_.rate_hz > 0.0) thread_ = std::thread([this] { loop(); });
 }
 

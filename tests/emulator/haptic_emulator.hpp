@@ -1,6 +1,6 @@
 #pragma once
 // A haptic master for tests: sends hrcscan haptic UDP packets to 127.0.0.1
-// at `rate_hz` from a sample callback of time. Faults: go silent (for a
+// at `rate_hz` from a sample callback of time (signed, version 2, with a key). Faults: go silent (for a
 // while or for good), skip sequence numbers.
 
 #include <atomic>
@@ -19,6 +19,7 @@ struct HapticEmulatorOptions {
   std::uint16_t port = 0;  ///< the receiver's port on 127.0.0.1
   double rate_hz = 1000.0;  ///< <= 0: nothing is sent except by send_now() (a simulator paces it)
   std::function<HapticSample(double t)> sample = [](double) { return HapticSample{}; };
+  std::optional<drivers::HapticKey> key;  ///< set: signed version 2 packets; unset: version 1
 };
 
 class HapticEmulator {
