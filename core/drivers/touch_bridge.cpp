@@ -2,7 +2,13 @@
 // as hrcscan haptic UDP packets (HAPTIC_PACKET.md) at the servo-loop rate,
 // 1 kHz by default. Built only where OpenHaptics' HD/hd.h is found.
 //
-//   hrcscan_touch_bridge --address 127.0.0.1 --port 49200 [--device "Default Device"] [--rate 1000]
+//   hrcscan_touch_bridge --address 127.0.0.1 --port 49200 [--key-file KEY] [--device "Default Device"] [--rate 1000]
+//
+// With --key-file (required for a non-loopback --address) it sends version 2,
+// signed, under a random session id; without, version 1. The servo callback
+// only reads the device and copies the sample into HapticSendThread's ring;
+// that thread signs and sends. Each frame checks hdCheckCalibration: a device
+// that is not calibrated sends nothing and the bridge exits 1 naming it.
 //
 // HD_CURRENT_TRANSFORM is the stylus pose in the device base frame (TB),
 // column-major, position in millimetres; it is sent as p_TB in metres and
@@ -17,10 +23,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <thread>
 
+#include "core/drivers/haptic_key_file.hpp"
+#include "core/drivers/haptic_send_thread.hpp"
 #include "core/drivers/haptic_udp.hpp"
+#include "core/io/input_error.hpp"
 
 namespace {
 
@@ -28,16 +38,30 @@ std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
 
 struct BridgeState {
-  hrcscan::drivers::HapticUdpSender* sender = nullptr;
+  hrcscan::drivers::HapticSendThread* sending = nullptr;
   std::chrono::steady_clock::time_point epoch;
-  std::atomic<long> sent{0};
-  std::atomic<long> send_errors{0};
   std::atomic<bool> device_error{false};
+  std::atomic<unsigned> calibration{HD_CALIBRATION_OK};  ///< the first status that was not OK
 };
 
+const char* calibration_text(unsigned status) {
+  switch (status) {
+    case HD_CALIBRATION_NEEDS_UPDATE:
+      return "needs an update (HD_CALIBRATION_NEEDS_UPDATE): put the stylus in the inkwell, or run the "
+             "device's diagnostic / calibration tool";
+    case HD_CALIBRATION_NEEDS_MANUAL_INPUT:
+      return "needs manual input (HD_CALIBRATION_NEEDS_MANUAL_INPUT): calibrate it with the device's "
+             "calibration tool";
+    default: return "reports an unknown calibration status";
+  }
+}
+
+// The servo loop: read the device, check its calibration, copy the sample into the
+// send thread's ring. No socket, no lock, no allocation here.
 HDCallbackCode HDCALLBACK servo_callback(void* user) {
   auto* state = static_cast<BridgeState*>(user);
   hdBeginFrame(hdGetCurrentDevice());
+  const HDenum calibration = hdCheckCalibration();
   HDdouble m[16];
   HDint buttons = 0;
   hdGetDoublev(HD_CURRENT_TRANSFORM, m);
@@ -45,6 +69,10 @@ HDCallbackCode HDCALLBACK servo_callback(void* user) {
   hdEndFrame(hdGetCurrentDevice());
   if (HD_DEVICE_ERROR(hdGetError())) {
     state->device_error = true;
+    return HD_CALLBACK_DONE;
+  }
+  if (calibration != HD_CALIBRATION_OK) {  // an uncalibrated pose is not sent
+    state->calibration = static_cast<unsigned>(calibration);
     return HD_CALLBACK_DONE;
   }
   hrcscan::HapticSample sample;
@@ -56,12 +84,7 @@ HDCallbackCode HDCALLBACK servo_callback(void* user) {
   sample.q_TB_TT = hrcscan::Quat(R).normalized();
   sample.button = (buttons & HD_DEVICE_BUTTON_1) != 0;
   const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - state->epoch).count();
-  std::string error;
-  if (state->sender->send(sample, t, static_cast<std::uint32_t>(buttons), error)) {
-    ++state->sent;
-  } else {
-    ++state->send_errors;
-  }
+  state->sending->post(sample, t, static_cast<std::uint32_t>(buttons));
   return HD_CALLBACK_CONTINUE;
 }
 
@@ -77,8 +100,9 @@ bool parse_int(const char* text, int lo, int hi, int& out) {
 
 void usage() {
   std::fprintf(stderr,
-               "usage: hrcscan_touch_bridge --address A.B.C.D --port N [--device NAME] [--rate HZ]\n"
-               "streams a Touch / Touch X as hrcscan haptic UDP packets (core/drivers/HAPTIC_PACKET.md)\n");
+               "usage: hrcscan_touch_bridge --address A.B.C.D --port N [--key-file KEY] [--device NAME] [--rate HZ]\n"
+               "streams a Touch / Touch X as hrcscan haptic UDP packets (core/drivers/HAPTIC_PACKET.md);\n"
+               "--key-file (from `hrcscan keygen`) signs them (version 2): required unless --address is loopback\n");
 }
 
 }  // namespace
@@ -87,6 +111,7 @@ int main(int argc, char** argv) {
   std::string address = "127.0.0.1";
   int port = 49200;
   std::string device;
+  std::string key_file;
   int rate = 1000;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -98,6 +123,8 @@ int main(int argc, char** argv) {
         usage();
         return 2;
       }
+    } else if (arg == "--key-file" && has_value) {
+      key_file = argv[++i];
     } else if (arg == "--device" && has_value) {
       device = argv[++i];
     } else if (arg == "--rate" && has_value) {
@@ -110,10 +137,24 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  std::optional<hrcscan::drivers::HapticKey> key;
+  if (!key_file.empty()) {
+    try {
+      key = hrcscan::drivers::load_haptic_key_file(key_file);
+    } catch (const hrcscan::InputError& e) {
+      std::fprintf(stderr, "hrcscan_touch_bridge: %s\n", e.what());
+      return 2;
+    }
+  } else if (!hrcscan::drivers::is_loopback_ipv4(address) && address.find_first_not_of("0123456789.") == std::string::npos) {
+    std::fprintf(stderr, "hrcscan_touch_bridge: --address %s is not a loopback address: pass --key-file "
+                         "(hrcscan keygen) so that the packets are signed\n", address.c_str());
+    return 2;
+  }
   try {
-    hrcscan::drivers::HapticUdpSender sender(address, static_cast<std::uint16_t>(port));
+    hrcscan::drivers::HapticUdpSender sender(address, static_cast<std::uint16_t>(port), key);
+    hrcscan::drivers::HapticSendThread sending(sender);
     BridgeState state;
-    state.sender = &sender;
+    state.sending = &sending;
     state.epoch = std::chrono::steady_clock::now();
 
     // Ctrl-C from here on stops through the shutdown below (hdDisableDevice).
@@ -138,22 +179,29 @@ int main(int argc, char** argv) {
       hdDisableDevice(hd);
       return 1;
     }
-    std::fprintf(stderr, "hrcscan_touch_bridge: streaming to %s:%d at %d Hz (Ctrl-C stops)\n", address.c_str(), port,
-                 rate);
-    // React to Ctrl-C or a device error within 50 ms; report once a second.
+    std::fprintf(stderr, "hrcscan_touch_bridge: streaming to %s:%d at %d Hz, %s (Ctrl-C stops)\n", address.c_str(),
+                 port, rate, key ? "version 2, signed" : "version 1, unsigned");
+    // React to Ctrl-C, a device error or a lost calibration within 50 ms; report once a second.
     long last = 0;
     int ticks = 0;
-    while (!g_stop && !state.device_error) {
+    while (!g_stop && !state.device_error && state.calibration == HD_CALIBRATION_OK) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       if (++ticks % 20 != 0) continue;
-      const long sent = state.sent.load();
-      std::fprintf(stderr, "\rsent %ld packets (%ld/s), %ld send errors   ", sent, sent - last, state.send_errors.load());
+      const long sent = sending.sent();
+      std::fprintf(stderr, "\rsent %ld packets (%ld/s), %ld send errors, %ld dropped (sender behind)   ", sent,
+                   sent - last, sending.send_errors(), sending.dropped());
       last = sent;
     }
     hdStopScheduler();
     hdUnschedule(handle);
     hdDisableDevice(hd);
-    std::fprintf(stderr, "\n");
+    sending.stop();  // the producer has stopped: send what is queued
+    if (ticks >= 20) std::fprintf(stderr, "\n");
+    if (state.calibration != HD_CALIBRATION_OK) {
+      std::fprintf(stderr, "hrcscan_touch_bridge: the haptic device is not calibrated: it %s; nothing sent from then on\n",
+                   calibration_text(state.calibration));
+      return 1;
+    }
     if (state.device_error) {
       std::fprintf(stderr, "hrcscan_touch_bridge: the haptic device reported an error\n");
       return 1;

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -20,11 +21,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "core/drivers/haptic_key_file.hpp"
 #include "core/drivers/haptic_udp.hpp"
 #include "core/drivers/posix_socket.hpp"
 #include "tests/emulator/deploy_process.hpp"
@@ -281,6 +284,84 @@ TEST(TouchBridge, BadAddressExitsOne) {
   const std::string err = bridge.stderr_text();
   EXPECT_EQ(count_lines(err), 1) << err;
   EXPECT_NE(err.find("'localhost' is not a numeric IPv4 address"), std::string::npos) << err;
+}
+
+TEST(TouchBridge, SignsWithAKeyFileAndTheKeyedReceiverAcceptsOneSession) {
+  const Clock::time_point epoch = Clock::now();
+  const fs::path dir = fs::temp_directory_path() / ("hrcscan_touch_bridge_key_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const drivers::HapticKey key = drivers::random_haptic_key();
+  drivers::write_haptic_key_file(dir / "haptic.key", key, false);
+  drivers::HapticUdpOptions o = receiver_options(epoch);
+  o.key = key;
+  drivers::HapticUdpDevice rx(o);
+  std::vector<std::string> args = stream_args(rx.port());
+  args.insert(args.end(), {"--key-file", (dir / "haptic.key").string()});
+  BridgeProcess bridge(args, {epoch_env(epoch)}, "signed");
+  ASSERT_TRUE(bridge.started());
+  ASSERT_NO_THROW(rx.wait_for_first()) << bridge.stderr_text();
+  ASSERT_TRUE(bridge.wait_for_stderr("version 2, signed", 30.0)) << bridge.stderr_text();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  HapticReading r;
+  ASSERT_TRUE(rx.read(r)) << rx.last_error();
+  EXPECT_LT((r.sample.p_TB - script_p(script_time_of(r.sample.p_TB))).norm(), 1e-9);
+  const drivers::HapticUdpStats stats = rx.stats();
+  EXPECT_GT(stats.packets, 100);
+  // The script's clutch may be held when the bridge starts: the receiver adopts the session at
+  // the first released packet and drops the held ones before it (and only those).
+  EXPECT_EQ(stats.rejected(), stats.session_refused) << stats.last_rejected;
+  EXPECT_LE(stats.session_refused, 110) << "more than one 100-ms held window refused";
+  EXPECT_EQ(stats.malformed, 0) << stats.last_malformed;
+  EXPECT_EQ(stats.restarts, 0);
+  bridge.signal(SIGINT);
+  EXPECT_EQ(bridge.wait(15.0), 0) << bridge.stderr_text();
+  fs::remove_all(dir);
+}
+
+TEST(TouchBridge, KeyProblemsAndAnUnsignedRemoteReceiverExitTwo) {
+  const fs::path dir = fs::temp_directory_path() / ("hrcscan_touch_bridge_badkey_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "open.key") << std::string(64, 'a') << "\n";
+  ::chmod((dir / "open.key").c_str(), 0644);
+  const std::string port = std::to_string(free_udp_port());
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--address", "127.0.0.1", "--port", port, "--key-file", (dir / "open.key").string()}, "mode 0644"},
+      {{"--address", "127.0.0.1", "--port", port, "--key-file", (dir / "none.key").string()},
+       "none.key: cannot read the haptic key file"},
+      {{"--address", "192.168.77.1", "--port", port}, "is not a loopback address: pass --key-file"},
+  };
+  int k = 0;
+  for (const auto& [args, expect] : cases) {
+    SCOPED_TRACE(expect);
+    BridgeProcess bridge(args, {}, "badkey" + std::to_string(k++));
+    ASSERT_TRUE(bridge.started());
+    EXPECT_EQ(bridge.wait(15.0), 2) << bridge.stderr_text();
+    const std::string err = bridge.stderr_text();
+    EXPECT_EQ(count_lines(err), 1) << err;
+    EXPECT_NE(err.find(expect), std::string::npos) << err;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(TouchBridge, AnUncalibratedDeviceSendsNothingAndExitsOneNamingIt) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"update", "HD_CALIBRATION_NEEDS_UPDATE"}, {"manual", "HD_CALIBRATION_NEEDS_MANUAL_INPUT"}};
+  for (const auto& [mode, name] : cases) {
+    SCOPED_TRACE(mode);
+    const Clock::time_point epoch = Clock::now();
+    drivers::HapticUdpDevice rx(receiver_options(epoch));
+    BridgeProcess bridge(stream_args(rx.port()), {epoch_env(epoch), "HRCSCAN_FAKE_HD_CALIBRATION=" + mode},
+                         "uncalibrated_" + mode);
+    ASSERT_TRUE(bridge.started());
+    EXPECT_EQ(bridge.wait(30.0), 1) << bridge.stderr_text();
+    const std::string err = bridge.stderr_text();
+    EXPECT_NE(err.find("the haptic device is not calibrated"), std::string::npos) << err;
+    EXPECT_NE(err.find(name), std::string::npos) << err;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    EXPECT_EQ(rx.stats().packets, 0) << "an uncalibrated device's pose was sent";
+  }
 }
 
 }  // namespace

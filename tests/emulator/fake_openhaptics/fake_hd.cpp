@@ -73,6 +73,7 @@ struct FakeDevice {
   HHD current = HD_INVALID_HANDLE;
   Clock::time_point epoch;
   long error_after = -1;
+  HDenum calibration = HD_CALIBRATION_OK;
   long frames_completed = 0;
   bool in_frame = false;
   HDdouble frame_transform[16] = {};
@@ -168,6 +169,11 @@ HHD hdInitDevice(HDstring pConfigName) {
     char* end = nullptr;
     const long n = std::strtol(value.c_str(), &end, 10);
     if (end != value.c_str() && *end == '\0' && n >= 0) d.error_after = n;
+  }
+  d.calibration = HD_CALIBRATION_OK;
+  if (env_set("HRCSCAN_FAKE_HD_CALIBRATION", value)) {
+    if (value == "update") d.calibration = HD_CALIBRATION_NEEDS_UPDATE;
+    if (value == "manual") d.calibration = HD_CALIBRATION_NEEDS_MANUAL_INPUT;
   }
   d.epoch = Clock::now();
   if (env_set("HRCSCAN_FAKE_HD_EPOCH_NS", value)) {
@@ -351,6 +357,13 @@ void hdGetIntegerv(HDenum pname, HDint* params) {
   } else {
     *params = d.frame_buttons;
   }
+}
+
+HDenum hdCheckCalibration(void) {
+  FakeDevice& d = dev();
+  std::lock_guard<std::mutex> lock(d.state_mutex);
+  if (!d.in_frame) push_error(HD_INVALID_OPERATION, d.current);
+  return d.calibration;
 }
 
 }  // extern "C"

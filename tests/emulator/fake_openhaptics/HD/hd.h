@@ -28,6 +28,10 @@
  *   HRCSCAN_FAKE_HD_ERROR_AFTER=N     the first N frames are clean; from frame N+1 on,
  *                                     hdEndFrame reports HD_DEVICE_FAULT (an amplifier /
  *                                     stylus fault that persists).
+ *   HRCSCAN_FAKE_HD_CALIBRATION=S     hdCheckCalibration's answer: "ok" (default), "update"
+ *                                     (HD_CALIBRATION_NEEDS_UPDATE) or "manual"
+ *                                     (HD_CALIBRATION_NEEDS_MANUAL_INPUT); it must be called
+ *                                     inside a frame (else HD_INVALID_OPERATION).
  *   HRCSCAN_FAKE_HD_EPOCH_NS=T        the script's t = 0 is CLOCK_MONOTONIC (steady_clock)
  *                                     time T ns, so another process can evaluate the
  *                                     script; default: the hdInitDevice call.
@@ -71,6 +75,9 @@ typedef unsigned long HDSchedulerHandle;
 #define HD_CURRENT_TRANSFORM 0x2052
 #define HD_DEVICE_BUTTON_1 (1 << 0)
 #define HD_MAX_SCHEDULER_PRIORITY 0xffff
+#define HD_CALIBRATION_OK 0x5000
+#define HD_CALIBRATION_NEEDS_UPDATE 0x5001
+#define HD_CALIBRATION_NEEDS_MANUAL_INPUT 0x5002
 
 /* Beyond touch_bridge.cpp's subset: what the fake reports, and its test checks. */
 #define HD_INVALID_HANDLE 0xFFFFFFFF
@@ -100,6 +107,7 @@ void hdBeginFrame(HHD hHD);
 void hdEndFrame(HHD hHD);
 void hdGetDoublev(HDenum pname, HDdouble* params);
 void hdGetIntegerv(HDenum pname, HDint* params);
+HDenum hdCheckCalibration(void);
 
 #ifdef __cplusplus
 }
