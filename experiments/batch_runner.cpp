@@ -70,6 +70,13 @@ long aggregate_batch(const BatchSpec& spec, const std::filesystem::path& dir) {
   return rows;
 }
 
+std::vector<std::string> missing_runs(const BatchSpec& spec, const std::filesystem::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& run : spec.runs)
+    if (!std::filesystem::exists(run_dir(dir, run) / "summary.json")) out.push_back(run.id);
+  return out;
+}
+
 BatchReport run_batch(const BatchSpec& spec, const std::filesystem::path& dir, const BatchOptions& options) {
   BatchReport report;
   std::filesystem::create_directories(dir / "runs");

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "experiments/batch_spec.hpp"
 
@@ -38,5 +39,8 @@ BatchReport run_batch(const BatchSpec& spec, const std::filesystem::path& dir, c
 
 /// Rebuilds DIR/batch.csv from every run of `spec` whose summary.json exists. Returns the row count.
 long aggregate_batch(const BatchSpec& spec, const std::filesystem::path& dir);
+
+/// The ids of the runs of `spec` with no summary.json in DIR, in batch order.
+std::vector<std::string> missing_runs(const BatchSpec& spec, const std::filesystem::path& dir);
 
 }  // namespace hrcscan::experiments

@@ -23,6 +23,13 @@ bool meets_targets(const RunSummary& s, const std::string& name, double lookahea
 std::vector<GainComparisonRow> compare_gains(const std::vector<NamedGains>& gains, const std::vector<Scenario>& scenarios,
                                              const std::vector<std::uint64_t>& seeds, const RunConditions& conditions,
                                              int threads, const GainTargets& targets) {
+  LocalExecutor local(threads);
+  return compare_gains(gains, scenarios, seeds, conditions, local, targets);
+}
+
+std::vector<GainComparisonRow> compare_gains(const std::vector<NamedGains>& gains, const std::vector<Scenario>& scenarios,
+                                             const std::vector<std::uint64_t>& seeds, const RunConditions& conditions,
+                                             RunExecutor& executor, const GainTargets& targets) {
   const std::vector<ConditionedScenario> variants = expand_conditions(scenarios, conditions);
   const std::size_t L = std::max<std::size_t>(1, conditions.lookahead_s.size());
   std::vector<RunJob> jobs;
@@ -41,7 +48,7 @@ std::vector<GainComparisonRow> compare_gains(const std::vector<NamedGains>& gain
           jobs.push_back(std::move(job));
         }
     }
-  const std::vector<RunOutcome> runs = run_jobs(jobs, threads);
+  const std::vector<RunOutcome> runs = executor.run(jobs);
   std::size_t k = 0;
   for (auto& row : rows)
     for (std::size_t g = 0; g < gains.size(); ++g)

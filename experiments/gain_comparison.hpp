@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "experiments/parallel_runs.hpp"
+#include "experiments/run_executor.hpp"
 #include "experiments/run_conditions.hpp"
 
 namespace hrcscan::experiments {
@@ -49,6 +50,10 @@ struct GainComparisonRow {
 std::vector<GainComparisonRow> compare_gains(const std::vector<NamedGains>& gains, const std::vector<Scenario>& scenarios,
                                              const std::vector<std::uint64_t>& seeds, const RunConditions& conditions,
                                              int threads = 0, const GainTargets& targets = {});
+/// The same, its runs by `executor` (run_executor.hpp).
+std::vector<GainComparisonRow> compare_gains(const std::vector<NamedGains>& gains, const std::vector<Scenario>& scenarios,
+                                             const std::vector<std::uint64_t>& seeds, const RunConditions& conditions,
+                                             RunExecutor& executor, const GainTargets& targets = {});
 
 /// Whether a run meets the targets.
 bool meets_targets(const RunSummary& s, const std::string& scenario_name, double lookahead_s, double desired_force_n,

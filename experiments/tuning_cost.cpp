@@ -26,7 +26,7 @@ double run_cost(const RunOutcome& run, const TuningCostWeights& w) {
 
 namespace {
 std::vector<RunOutcome> run_all(const ForceGains& gains, const std::vector<ConditionedScenario>& variants,
-                                const std::vector<std::uint64_t>& seeds, int threads) {
+                                const std::vector<std::uint64_t>& seeds, RunExecutor& executor) {
   std::vector<RunJob> jobs;
   for (const auto& v : variants)
     for (const auto seed : seeds) {
@@ -34,14 +34,21 @@ std::vector<RunOutcome> run_all(const ForceGains& gains, const std::vector<Condi
       job.scenario.world.seed = seed;
       jobs.push_back(std::move(job));
     }
-  return run_jobs(jobs, threads);
+  return executor.run(jobs);
 }
 }  // namespace
 
 identification::GainEvaluation evaluate_gains(const ForceGains& gains, const std::vector<ConditionedScenario>& variants,
                                               const std::vector<std::uint64_t>& seeds, int threads,
                                               const TuningCostWeights& w) {
-  const std::vector<RunOutcome> runs = run_all(gains, variants, seeds, threads);
+  LocalExecutor local(threads);
+  return evaluate_gains(gains, variants, seeds, local, w);
+}
+
+identification::GainEvaluation evaluate_gains(const ForceGains& gains, const std::vector<ConditionedScenario>& variants,
+                                              const std::vector<std::uint64_t>& seeds, RunExecutor& executor,
+                                              const TuningCostWeights& w) {
+  const std::vector<RunOutcome> runs = run_all(gains, variants, seeds, executor);
   identification::GainEvaluation e;
   double worst = 0.0, sum = 0.0;
   for (const auto& r : runs) {
@@ -60,13 +67,20 @@ bool run_is_stable(const RunSummary& s) {
 
 double stability_boundary(const ForceGains& gains, const std::vector<ConditionedScenario>& variants,
                           const std::vector<std::uint64_t>& seeds, double lo, double hi, int steps, int threads) {
+  LocalExecutor local(threads);
+  return stability_boundary(gains, variants, seeds, lo, hi, steps, local);
+}
+
+double stability_boundary(const ForceGains& gains, const std::vector<ConditionedScenario>& variants,
+                          const std::vector<std::uint64_t>& seeds, double lo, double hi, int steps,
+                          RunExecutor& executor) {
   auto stable_at = [&](double lookahead) {
     std::vector<ConditionedScenario> at = variants;
     for (auto& v : at) {
       v.scenario.world.timing.lookahead_s = lookahead;
       v.lookahead_s = lookahead;
     }
-    for (const auto& r : run_all(gains, at, seeds, threads))
+    for (const auto& r : run_all(gains, at, seeds, executor))
       if (!run_is_stable(r.summary)) return false;
     return true;
   };

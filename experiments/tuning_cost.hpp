@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "experiments/parallel_runs.hpp"
+#include "experiments/run_executor.hpp"
 #include "experiments/run_conditions.hpp"
 #include "identification/gain_tuning.hpp"
 
@@ -30,7 +31,11 @@ struct TuningCostWeights {
 double run_cost(const RunOutcome& run, const TuningCostWeights& w = {});
 
 /// The cost of a gain set over the variants × seeds, each run on its own World,
-/// `threads` in parallel (<= 0: all cores).
+/// by `executor` (this process's cores, or a cluster: run_executor.hpp).
+identification::GainEvaluation evaluate_gains(const ForceGains& gains, const std::vector<ConditionedScenario>& variants,
+                                              const std::vector<std::uint64_t>& seeds, RunExecutor& executor,
+                                              const TuningCostWeights& w = {});
+/// The same on this process's cores, `threads` in parallel (<= 0: all cores).
 identification::GainEvaluation evaluate_gains(const ForceGains& gains, const std::vector<ConditionedScenario>& variants,
                                               const std::vector<std::uint64_t>& seeds, int threads = 0,
                                               const TuningCostWeights& w = {});
@@ -44,5 +49,9 @@ bool run_is_stable(const RunSummary& s);
 double stability_boundary(const ForceGains& gains, const std::vector<ConditionedScenario>& variants,
                           const std::vector<std::uint64_t>& seeds, double lo = 0.01, double hi = 1.0, int steps = 7,
                           int threads = 0);
+/// The same, its runs by `executor`.
+double stability_boundary(const ForceGains& gains, const std::vector<ConditionedScenario>& variants,
+                          const std::vector<std::uint64_t>& seeds, double lo, double hi, int steps,
+                          RunExecutor& executor);
 
 }  // namespace hrcscan::experiments

@@ -32,3 +32,10 @@ foreach(dir IN LISTS HRCSCAN_TEST_DIRS)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The cluster tests run scripts against a real Slurm, not GoogleTest binaries: in every
+# build but the sanitizer one (whose hrcscan is several times slower and not what a
+# cluster runs), whatever HRCSCAN_TEST_DIRS an older cache holds.
+if(NOT HRCSCAN_SANITIZE)
+  add_subdirectory(cluster)
+endif()

@@ -18,6 +18,8 @@ class BatchVerb final : public Verb {
     app.add_option("--out", out_, "output folder: runs/<id>/summary.json, batch.csv, batch.png")->required();
     app.add_flag("--aggregate-only", options_.aggregate_only, "run nothing; rebuild batch.csv and the plot");
     app.add_flag("--no-plot", no_plot_, "skip batch.png");
+    app.add_flag("--require-complete", require_complete_,
+                 "exit 1, naming the missing runs, unless every run of the batch has finished (a job array's last job)");
   }
   int run() override {
     if (!shard_.empty()) {
@@ -40,6 +42,15 @@ class BatchVerb final : public Verb {
     std::printf("aggregate: %s/batch.csv (%ld rows)\n", out_.c_str(), r.aggregated);
     if (r.plotted) std::printf("plot: %s/batch.png\n", out_.c_str());
     else if (!no_plot_ && r.aggregated > 0) std::fprintf(stderr, "plot not drawn: %s\n", r.plot_error.c_str());
+    if (require_complete_ && r.aggregated < static_cast<long>(spec.runs.size())) {
+      const auto missing = experiments::missing_runs(spec, out_);
+      std::string names;
+      for (std::size_t i = 0; i < missing.size() && i < 5; ++i) names += (i ? ", " : "") + missing[i];
+      if (missing.size() > 5) names += ", ...";
+      std::fprintf(stderr, "incomplete: %ld of %zu runs finished in %s; missing %s: resubmit their shards\n",
+                   r.aggregated, spec.runs.size(), out_.c_str(), names.c_str());
+      return 1;
+    }
     return r.failed > 0 ? 1 : 0;
   }
 
@@ -47,6 +58,7 @@ class BatchVerb final : public Verb {
   std::string batch_, out_, shard_;
   experiments::BatchOptions options_;
   bool no_plot_ = false;
+  bool require_complete_ = false;
 };
 
 HRCSCAN_REGISTER_VERB(BatchVerb, "batch", "Run a batch: phantoms x operators x gains x seeds (resumable, shardable)")

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "core/config/parameters_file.hpp"
@@ -17,6 +18,8 @@
 #include "experiments/plot_script.hpp"
 #include "experiments/progress_bar.hpp"
 #include "experiments/run_conditions.hpp"
+#include "experiments/run_executor.hpp"
+#include "experiments/slurm_executor.hpp"
 #include "experiments/tuning_cost.hpp"
 
 namespace hrcscan::cli {
@@ -53,12 +56,36 @@ class TuneVerb final : public Verb {
         ->check(CLI::Range(0.1, 0.95));
     app.add_option("--validate-seeds", validate_seeds_, "seeds for the final table (default: 1001..1003, unused)")
         ->delimiter(',');
-    app.add_option("-j,--jobs", jobs_, "parallel runs (default: all cores)");
+    app.add_option("-j,--jobs", jobs_, "parallel runs (default: all cores; --executor local)");
+    app.add_option("--executor", executor_,
+                   "who runs each step's runs: local (this machine's cores) | slurm (one job array per step, "
+                   "experiments/slurm_executor.hpp)")
+        ->check(CLI::IsMember({"local", "slurm"}));
+    app.add_option("--shared", slurm_.shared_dir,
+                   "slurm: an existing folder every node sees; the tasks' files go only below it");
+    app.add_option("--slurm-partition", slurm_.partition, "slurm: sbatch --partition of the tasks");
+    app.add_option("--slurm-time", slurm_.time_limit, "slurm: sbatch --time of a task (e.g. 00:10:00)");
+    app.add_option("--slurm-mem", slurm_.memory, "slurm: sbatch --mem of a task (e.g. 1G)");
+    app.add_option("--slurm-runs-per-task", slurm_.runs_per_task, "slurm: runs per array task (default 1)")
+        ->check(CLI::Range(1, 100000));
+    app.add_option("--slurm-task-timeout", slurm_.task_timeout_s,
+                   "slurm: s a task may run without its results before it is cancelled and resubmitted (default 600)")
+        ->check(CLI::Range(1.0, 1e6));
+    app.add_option("--slurm-lost-grace", slurm_.lost_grace_s,
+                   "slurm: s a task may be out of the queue without its results before it is resubmitted (default 10)")
+        ->check(CLI::Range(0.0, 1e6));
+    app.add_option("--slurm-controller-timeout", slurm_.controller_timeout_s,
+                   "slurm: s sbatch/squeue may fail before the controller counts as unreachable (default 60)")
+        ->check(CLI::Range(0.0, 1e6));
+    app.add_option("--slurm-attempts", slurm_.max_attempts, "slurm: submissions per task before giving up (default 3)")
+        ->check(CLI::Range(1, 100));
     app.add_option("--seed", seed_, "NLopt's random seed");
     app.add_flag("--json", json_, "print the gains as JSON on stdout (instead of YAML)");
   }
 
   int run() override {
+    if (executor_ == "local" && !slurm_.shared_dir.empty())
+      throw InputError("--shared", "is for --executor slurm");
     std::vector<experiments::Scenario> scenarios;
     for (const auto& p : scenarios_) scenarios.push_back(experiments::load_scenario(p));
     std::vector<std::uint64_t> seeds;
@@ -114,10 +141,20 @@ class TuneVerb final : public Verb {
               << " start height x " << conditions.lookahead_s.size() << " latency) x " << seeds.size()
               << " seed(s), budget " << budget_ << " evaluations, first-contact peak <= " << options.peak_limit_n
               << " N\n";
+    // Who runs the runs; checked before any of them (the shared folder, the controller).
+    std::unique_ptr<experiments::RunExecutor> executor;
+    experiments::SlurmExecutor* slurm = nullptr;
+    if (executor_ == "slurm") {
+      auto s = std::make_unique<experiments::SlurmExecutor>(slurm_);
+      slurm = s.get();
+      executor = std::move(s);
+    } else {
+      executor = std::make_unique<experiments::LocalExecutor>(jobs_);
+    }
     experiments::ProgressBar bar(budget_, "evals");
     const auto cost = [&](ForceGains g) {
       g.reference_stiffness_n_per_m = schedule_reference_;
-      return experiments::evaluate_gains(g, variants, seeds, jobs_);
+      return experiments::evaluate_gains(g, variants, seeds, *executor);
     };
     auto result = identification::tune_gains(cost, options, [&](const identification::TuningStep& s) {
       char note[96];
@@ -139,7 +176,7 @@ class TuneVerb final : public Verb {
             v.scenario.world.start_height_m == conditions.start_height_m.front())
           stiffest.push_back(v);
       std::cerr << "stability boundary: bisecting the lookahead on " << stiffest.size() << " stiffest variant(s)...\n";
-      boundary = experiments::stability_boundary(result.best, stiffest, {seeds.front()}, l_lo, 1.0, 6, jobs_);
+      boundary = experiments::stability_boundary(result.best, stiffest, {seeds.front()}, l_lo, 1.0, 6, *executor);
       std::cerr << "stability boundary: stable up to a lookahead of " << boundary << " s at " << k_hi << " N/m\n";
     }
 
@@ -176,8 +213,16 @@ class TuneVerb final : public Verb {
     std::vector<std::uint64_t> vseeds(validate_seeds_.begin(), validate_seeds_.end());
     if (vseeds.empty()) vseeds = {1001, 1002, 1003};
     const std::vector<experiments::NamedGains> sets = {{"paper", ForceGains{}}, {"tuned", result.best}};
-    const auto rows = experiments::compare_gains(sets, scenarios, vseeds, conditions, jobs_);
+    const auto rows = experiments::compare_gains(sets, scenarios, vseeds, conditions, *executor);
     std::cout << "\n" << experiments::gain_comparison_table(sets, rows) << std::flush;
+    if (slurm != nullptr) {
+      const auto& st = slurm->stats();
+      std::fprintf(stderr,
+                   "slurm: %ld steps, %ld array tasks (%ld resubmitted); %.1f s in steps, %.1f s of it simulating "
+                   "(summed over tasks): %.2f s per step\n",
+                   st.steps, st.tasks, st.resubmitted, st.wall_s, st.run_s,
+                   st.steps > 0 ? st.wall_s / static_cast<double>(st.steps) : 0.0);
+    }
     return 0;
   }
 
@@ -195,6 +240,8 @@ class TuneVerb final : public Verb {
   double global_fraction_ = 0.6;
   std::vector<long> validate_seeds_;
   int jobs_ = 0;
+  std::string executor_ = "local";
+  experiments::SlurmOptions slurm_;
   std::uint64_t seed_ = 1;
   bool json_ = false;
 };

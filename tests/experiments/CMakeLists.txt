@@ -8,3 +8,4 @@ hrcscan_add_test(NAME test_gain_tuning LABEL experiments SOURCES test_gain_tunin
 hrcscan_add_test(NAME test_batch LABEL experiments SOURCES test_batch.cpp LIBS hrcscan_experiments)
 hrcscan_add_test(NAME test_run_output LABEL experiments SOURCES test_run_output.cpp LIBS hrcscan_experiments)
 hrcscan_add_test(NAME test_tuned_gains LABEL experiments SOURCES test_tuned_gains.cpp LIBS hrcscan_experiments)
+hrcscan_add_test(NAME test_run_executor LABEL experiments SOURCES test_run_executor.cpp LIBS hrcscan_experiments)

@@ -1,0 +1,72 @@
+#include "experiments/run_recipe.hpp"
+
+#include <stdexcept>
+
+#include "core/io/input_error.hpp"
+
+namespace hrcscan::experiments {
+namespace {
+
+nlohmann::json gains_json(const ForceGains& g) {
+  return {{"kp", g.kp}, {"ki", g.ki}, {"kd", g.kd}, {"damping_ns_per_m", g.damping_ns_per_m},
+          {"reference_stiffness_n_per_m", g.reference_stiffness_n_per_m}};
+}
+
+double number(const nlohmann::json& j, const char* key) {
+  if (!j.contains(key) || !j[key].is_number()) throw InputError(std::string("run recipe: key ") + key, "expected a number");
+  return j[key].get<double>();
+}
+
+}  // namespace
+
+nlohmann::json run_recipe(const RunJob& job) {
+  const Scenario& s = job.scenario;
+  if (s.source.empty()) throw std::invalid_argument("run recipe: scenario '" + s.name + "' has no file to load again");
+  const RobotTiming& t = s.world.timing;
+  nlohmann::json j = {
+      {"scenario", std::filesystem::absolute(s.source).string()},
+      {"name", s.name},
+      {"seed", s.world.seed},
+      {"timing",
+       {{"lookahead_s", t.lookahead_s}, {"monitor_period_s", t.monitor_period_s}, {"monitor_age_s", t.monitor_age_s},
+        {"ft_period_s", t.ft_period_s}, {"jitter_s", t.jitter_s}}},
+      {"stiffness_scale", s.world.stiffness_scale},
+      {"stiffness_override_n_per_m", s.world.stiffness_override_n_per_m},
+      {"start_height_m", s.world.start_height_m},
+      {"duration_s", s.duration_s},
+  };
+  if (job.override_gains) j["gains"] = gains_json(job.gains);
+  return j;
+}
+
+RunJob job_from_recipe(const nlohmann::json& j) {
+  if (!j.is_object() || !j.contains("scenario") || !j["scenario"].is_string())
+    throw InputError("run recipe: key scenario", "expected the scenario file");
+  RunJob job;
+  job.scenario = load_scenario(j["scenario"].get<std::string>());
+  Scenario& s = job.scenario;
+  if (j.contains("name") && j["name"] != s.name)
+    throw InputError("run recipe: key name", "the scenario file is now named '" + s.name + "', not " + j["name"].dump());
+  if (!j.contains("seed") || !j["seed"].is_number_unsigned()) throw InputError("run recipe: key seed", "expected a seed");
+  s.world.seed = j["seed"].get<std::uint64_t>();
+  if (!j.contains("timing") || !j["timing"].is_object()) throw InputError("run recipe: key timing", "expected a mapping");
+  const auto& t = j["timing"];
+  s.world.timing.lookahead_s = number(t, "lookahead_s");
+  s.world.timing.monitor_period_s = number(t, "monitor_period_s");
+  s.world.timing.monitor_age_s = number(t, "monitor_age_s");
+  s.world.timing.ft_period_s = number(t, "ft_period_s");
+  s.world.timing.jitter_s = number(t, "jitter_s");
+  s.world.stiffness_scale = number(j, "stiffness_scale");
+  s.world.stiffness_override_n_per_m = number(j, "stiffness_override_n_per_m");
+  s.world.start_height_m = number(j, "start_height_m");
+  s.duration_s = number(j, "duration_s");
+  if (j.contains("gains")) {
+    const auto& g = j["gains"];
+    job.override_gains = true;
+    job.gains = ForceGains{number(g, "kp"), number(g, "ki"), number(g, "kd"), number(g, "damping_ns_per_m"),
+                           number(g, "reference_stiffness_n_per_m")};
+  }
+  return job;
+}
+
+}  // namespace hrcscan::experiments
