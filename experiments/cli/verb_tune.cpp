@@ -86,6 +86,16 @@ class TuneVerb final : public Verb {
   int run() override {
     if (executor_ == "local" && !slurm_.shared_dir.empty())
       throw InputError("--shared", "is for --executor slurm");
+    // Who runs the runs; checked before anything is run or printed (the shared folder, the controller).
+    std::unique_ptr<experiments::RunExecutor> executor;
+    experiments::SlurmExecutor* slurm = nullptr;
+    if (executor_ == "slurm") {
+      auto s = std::make_unique<experiments::SlurmExecutor>(slurm_);
+      slurm = s.get();
+      executor = std::move(s);
+    } else {
+      executor = std::make_unique<experiments::LocalExecutor>(jobs_);
+    }
     std::vector<experiments::Scenario> scenarios;
     for (const auto& p : scenarios_) scenarios.push_back(experiments::load_scenario(p));
     std::vector<std::uint64_t> seeds;
@@ -141,16 +151,6 @@ class TuneVerb final : public Verb {
               << " start height x " << conditions.lookahead_s.size() << " latency) x " << seeds.size()
               << " seed(s), budget " << budget_ << " evaluations, first-contact peak <= " << options.peak_limit_n
               << " N\n";
-    // Who runs the runs; checked before any of them (the shared folder, the controller).
-    std::unique_ptr<experiments::RunExecutor> executor;
-    experiments::SlurmExecutor* slurm = nullptr;
-    if (executor_ == "slurm") {
-      auto s = std::make_unique<experiments::SlurmExecutor>(slurm_);
-      slurm = s.get();
-      executor = std::move(s);
-    } else {
-      executor = std::make_unique<experiments::LocalExecutor>(jobs_);
-    }
     experiments::ProgressBar bar(budget_, "evals");
     const auto cost = [&](ForceGains g) {
       g.reference_stiffness_n_per_m = schedule_reference_;

@@ -26,7 +26,7 @@ RES=(--partition "$P" --time 00:10:00 --mem 1G --cpus 1)
 # The reference: one machine, -j 2.
 t0=$(date +%s.%N)
 "$HRCSCAN" batch "$BATCH" -j 2 --no-plot --out "$W/ref" > "$W/ref.log" 2>&1
-t_ref=$(echo "$(date +%s.%N) - $t0" | bc)
+t_ref=$(awk -v a="$(date +%s.%N)" -v b="$t0" 'BEGIN {printf "%.1f", a - b}')
 
 # 1. As the README says: shards 4, the aggregation after them.
 t0=$(date +%s.%N)
@@ -36,7 +36,7 @@ array=$(echo "$line" | sed -n 's/^array job \([0-9]*\):.*/\1/p')
 agg=$(echo "$line" | sed -n 's/.*aggregation job \([0-9]*\) after.*/\1/p')
 [ -n "$array" ] && [ -n "$agg" ] || fail "no job ids in '$line'"
 wait_job "$agg" 120
-t_slurm=$(echo "$(date +%s.%N) - $t0" | bc)
+t_slurm=$(awk -v a="$(date +%s.%N)" -v b="$t0" 'BEGIN {printf "%.1f", a - b}')
 [ "$(job_state "$agg")" = "COMPLETED 0:0" ] || { cat "$W/out/slurm/"*; fail "aggregation job: $(job_state "$agg")"; }
 python3 "$SRC/tests/cluster/compare_batch_csv.py" "$W/ref/batch.csv" "$W/out/batch.csv"
 [ -f "$W/out/batch.png" ] || echo "note: no batch.png (matplotlib missing?)"
@@ -107,4 +107,10 @@ expect_one_line_error 1 "Slurm controller unreachable" env SLURM_CONF="$W/dead.c
 [ ! -e "$W/bad3" ] || fail "an unreachable controller created $W/bad3"
 expect_one_line_error 2 "sbatch refuses the job" "$SCRIPT" --partition nosuch "$BATCH" "$W/bad4"
 [ ! -e "$W/bad4" ] || fail "a refused partition created $W/bad4"
+# The scheduler's own cost: an array of empty jobs, submit to the last one gone.
+t0=$(date +%s.%N)
+id="$(sbatch --parsable --partition "$P" --array=1-8 --output=/dev/null --wrap true)"
+wait_job "${id%%;*}" 60
+t_empty=$(awk -v a="$(date +%s.%N)" -v b="$t0" 'BEGIN {printf "%.1f", a - b}')
+echo "figure: 8 empty array tasks on $(nproc) CPUs: ${t_empty} s, i.e. $(awk -v t="$t_empty" -v c="$(nproc)" 'BEGIN {printf "%.2f", t * c / 8}') s of scheduling per job"
 echo "all slurm batch checks passed"

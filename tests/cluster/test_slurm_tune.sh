@@ -22,7 +22,7 @@ TUNE=(--scenarios "$SRC/data/scenarios/tune_belly.yaml" --latency 0.02,0.02 --st
 
 t0=$(date +%s.%N)
 "$HRCSCAN" tune "${TUNE[@]}" -j 2 --out "$W/local.yaml" > "$W/local.out" 2> "$W/local.err"
-t_local=$(echo "$(date +%s.%N) - $t0" | bc)
+t_local=$(awk -v a="$(date +%s.%N)" -v b="$t0" 'BEGIN {printf "%.1f", a - b}')
 
 # The optimiser as a job; from the checkout, so the spooled script finds it by $SLURM_SUBMIT_DIR.
 t0=$(date +%s.%N)
@@ -48,7 +48,7 @@ master=$!
 killer=$!
 rc=0
 wait "$master" || rc=$?
-t_slurm=$(echo "$(date +%s.%N) - $t0" | bc)
+t_slurm=$(awk -v a="$(date +%s.%N)" -v b="$t0" 'BEGIN {printf "%.1f", a - b}')
 kill "$killer" 2>/dev/null || true
 [ "$rc" -eq 0 ] || { tail -5 "$W/master.err"; fail "the slurm tune exited $rc"; }
 grep "resubmitting" "$W/master.err" || { cat "$W/killer.log"; fail "no lost task was resubmitted"; }

@@ -107,7 +107,9 @@ TEST(RunRecipe, ScenarioWithoutAFileCannotBeSentAndABadRecipeNamesItsKey) {
   RunJob job;
   job.scenario.name = "inline";
   EXPECT_THROW(run_recipe(job), std::invalid_argument);
-  nlohmann::json r = run_recipe(RunJob{load_scenario(kData + "/scenarios/tune_belly.yaml")});
+  RunJob plain;
+  plain.scenario = load_scenario(kData + "/scenarios/tune_belly.yaml");
+  nlohmann::json r = run_recipe(plain);
   r.erase("start_height_m");
   try {
     job_from_recipe(r);
