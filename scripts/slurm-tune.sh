@@ -61,5 +61,6 @@ else
 fi
 HRCSCAN="${HRCSCAN:-$ROOT/build/bin/hrcscan}"
 [ -x "$HRCSCAN" ] || usage "no hrcscan at '$HRCSCAN': set HRCSCAN_ROOT to the checkout (or submit from it)"
-echo "hrcscan tune on Slurm: tasks' files below $SHARED (job ${SLURM_JOB_ID:-none} on $(hostname))" >&2
+# In a job, say where it runs (its log); elsewhere an error stays hrcscan's one line.
+if [ -n "${SLURM_JOB_ID:-}" ]; then echo "hrcscan tune on Slurm: job $SLURM_JOB_ID on $(hostname), tasks' files below $SHARED" >&2; fi
 exec "$HRCSCAN" tune --executor slurm --shared "$SHARED" "${SLURM_ARGS[@]}" "$@"

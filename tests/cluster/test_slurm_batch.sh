@@ -42,6 +42,8 @@ python3 "$SRC/tests/cluster/compare_batch_csv.py" "$W/ref/batch.csv" "$W/out/bat
 [ -f "$W/out/batch.png" ] || echo "note: no batch.png (matplotlib missing?)"
 pass "slurm batch identical to -j 2"
 echo "figure: example batch (16 runs): local 1-node Slurm, 4 shards x 1 CPU, submit to aggregated: ${t_slurm} s; hrcscan batch -j 2: ${t_ref} s"
+for f in "$W/out/slurm/"batch-*.out; do echo "figure:   $(basename "$f"): $(grep -h '^throughput' "$f")"; done
+echo "figure:   aggregation job (batch.csv + plot) ran $(scontrol show job "$agg" -o | tr ' ' '\n' | sed -n 's/^RunTime=//p')"
 
 # 2. Cancel shard 1 of 2 mid-run, then resubmit it.
 line="$("$SCRIPT" "${RES[@]}" --shards 2 "$BATCH" "$W/kill")"

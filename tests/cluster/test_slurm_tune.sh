@@ -26,9 +26,9 @@ t_local=$(awk -v a="$(date +%s.%N)" -v b="$t0" 'BEGIN {printf "%.1f", a - b}')
 
 # The optimiser as a job; from the checkout, so the spooled script finds it by $SLURM_SUBMIT_DIR.
 t0=$(date +%s.%N)
-(cd "$SRC" && sbatch --wait --quiet --partition "$P" --output="$W/master.out" --error="$W/master.err" \
+(cd "$SRC" && sbatch --wait --parsable --partition "$P" --output="$W/master.out" --error="$W/master.err" \
    scripts/slurm-tune.sh --partition "$P" --time 00:05:00 --mem 1G "$W/shared" -- "${TUNE[@]}" \
-   --slurm-lost-grace 1 --out "$W/slurm.yaml") &
+   --slurm-lost-grace 1 --out "$W/slurm.yaml" > "$W/master.id") &
 master=$!
 # Cancel one step's array while it is queued; if it had already finished, the next one.
 (
@@ -59,7 +59,9 @@ pass "same --seed, same gains file and table as --executor local"
 grep "^slurm:" "$W/master.err" | tail -1
 [ -z "$(ls -A "$W/shared")" ] || fail "the shared folder is not empty: $(ls -A "$W/shared")"
 pass "the shared folder is left empty"
-echo "figure: tiny tune (8 evaluations + the table, 2 runs each): --executor slurm ${t_slurm} s, local -j 2 ${t_local} s"
+run_time="$(scontrol show job "$(cut -d';' -f1 "$W/master.id")" -o | tr ' ' '\n' | sed -n 's/^RunTime=//p')"
+echo "figure: tiny tune (8 evaluations + the table, 2 runs each): --executor slurm as a job: ran $run_time" \
+  "(sbatch --wait: ${t_slurm} s); --executor local -j 2: ${t_local} s"
 
 expect_one_line_error 2 "shared folder '$W/nope' does not exist" \
   "$HRCSCAN" tune "${TUNE[@]}" --executor slurm --shared "$W/nope" --out "$W/bad1.yaml"
