@@ -6,10 +6,11 @@
 #
 # Submit (from a login node; the script submits itself):
 #   scripts/slurm-batch.sh [--partition P] [--time HH:MM:SS] [--mem 4G] [--cpus N]
-#                          [--shards M] [--tasks LIST] BATCH.yaml OUT_DIR
+#                          [--shards M] [--tasks LIST] [--no-plot] BATCH.yaml OUT_DIR
 #     --shards M    slices of the batch (default 4); each array task runs one
 #     --tasks LIST  which of them to submit (sbatch --array syntax, default 1-M):
 #                   `--shards 4 --tasks 3` resubmits shard 3 of 4 (and a new aggregation)
+#     --no-plot     the aggregation writes batch.csv only (no batch.png)
 #     --partition, --time, --mem, --cpus   passed to sbatch for every task (--cpus: runs
 #                   in parallel per task, default 1); unset: the cluster's defaults
 #   It prints the two job ids; OUT_DIR/batch.csv is complete when the aggregation job
@@ -34,7 +35,7 @@ set -euo pipefail
 usage() { echo "slurm-batch.sh: $*" >&2; exit 2; }
 cluster_error() { echo "slurm-batch.sh: $*" >&2; exit 1; }
 
-PARTITION="" TIME="" MEM="" CPUS=1 SHARDS="" TASKS="" MODE=""
+PARTITION="" TIME="" MEM="" CPUS=1 SHARDS="" TASKS="" MODE="" PLOT=()
 ARGS=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -46,6 +47,7 @@ while [ $# -gt 0 ]; do
       esac
       shift 2 ;;
     --aggregate) MODE=aggregate; shift ;;
+    --no-plot) PLOT=(--no-plot); shift ;;
     --shard-task) MODE=shard; shift ;;
     -h|--help) sed -n '2,28p' "${BASH_SOURCE[0]}"; exit 0 ;;
     -*) usage "unknown option $1" ;;
@@ -96,7 +98,7 @@ if [ -z "${SLURM_JOB_ID:-}" ] && [ -z "$MODE" ]; then
     "$SELF" --shard-task --shards "$SHARDS" "$BATCH" "$OUT")" || cluster_error "sbatch of the shards failed"
   ARRAY="${ARRAY%%;*}"
   if ! AGG="$(sbatch "${OPTS[@]}" --job-name=hrcscan-aggregate --dependency=afterany:"$ARRAY" \
-    --output="$OUT/slurm/aggregate-%j.out" "$SELF" --aggregate "$BATCH" "$OUT")"; then
+    --output="$OUT/slurm/aggregate-%j.out" "$SELF" --aggregate "${PLOT[@]}" "$BATCH" "$OUT")"; then
     scancel "$ARRAY" 2>/dev/null || true
     cluster_error "sbatch of the aggregation job failed (shards $ARRAY cancelled)"
   fi
@@ -108,7 +110,7 @@ fi
 if [ "$MODE" = aggregate ]; then
   # --- the dependent job: batch.csv (and the plot) from every shard; exit 1 if runs are missing ---
   echo "hrcscan batch $BATCH: aggregating $OUT (job ${SLURM_JOB_ID:-none})"
-  exec "$HRCSCAN" batch "$BATCH" --aggregate-only --require-complete --out "$OUT"
+  exec "$HRCSCAN" batch "$BATCH" --aggregate-only --require-complete "${PLOT[@]}" --out "$OUT"
 fi
 
 # --- one array task: shard K of M ---

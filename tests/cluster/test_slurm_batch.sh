@@ -46,7 +46,7 @@ for f in "$W/out/slurm/"batch-*.out; do echo "figure:   $(basename "$f"): $(grep
 echo "figure:   aggregation job (batch.csv + plot) ran $(scontrol show job "$agg" -o | tr ' ' '\n' | sed -n 's/^RunTime=//p')"
 
 # 2. Cancel shard 1 of 2 mid-run, then resubmit it.
-line="$("$SCRIPT" "${RES[@]}" --shards 2 "$BATCH" "$W/kill")"
+line="$("$SCRIPT" "${RES[@]}" --shards 2 --no-plot "$BATCH" "$W/kill")"
 array=$(echo "$line" | sed -n 's/^array job \([0-9]*\):.*/\1/p')
 agg=$(echo "$line" | sed -n 's/.*aggregation job \([0-9]*\) after.*/\1/p')
 # Shard 1 of 2 holds the batch's runs 1, 3, 5, ... (batch.csv is in batch order).
@@ -70,7 +70,7 @@ wait_job "$agg" 60
 grep -q "incomplete: $((16 - ${#shard1[@]} + done_before)) of 16 runs" "$W/kill/slurm/aggregate-$agg.out" \
   || { cat "$W/kill/slurm/aggregate-$agg.out"; fail "the aggregation does not name the missing runs"; }
 pass "aggregation of the incomplete batch: exit 1, names the missing runs"
-line="$("$SCRIPT" "${RES[@]}" --shards 2 --tasks 1 "$BATCH" "$W/kill")"
+line="$("$SCRIPT" "${RES[@]}" --shards 2 --tasks 1 --no-plot "$BATCH" "$W/kill")"
 echo "$line"
 array2=$(echo "$line" | sed -n 's/^array job \([0-9]*\):.*/\1/p')
 agg=$(echo "$line" | sed -n 's/.*aggregation job \([0-9]*\) after.*/\1/p')
@@ -83,15 +83,28 @@ leftover="$(find "$W/kill" -name '*.tmp.*')"
 [ -z "$leftover" ] || fail "temporary files left: $leftover"
 pass "cancelled shard resubmitted: complete, identical, no duplicated or torn row"
 
-# 3. By hand from the checkout: the spooled copy finds it through $SLURM_SUBMIT_DIR.
+# 3. By hand from the checkout: the spooled copy finds it through $SLURM_SUBMIT_DIR
+#    (a 2-run batch: what is tried is the script's path, not the batch again).
 if [ "$BUILD" = "$SRC/build" ]; then
+  cat > "$W/small.yaml" <<YAML
+name: small
+template: $SRC/data/scenarios/tune_belly.yaml
+duration_s: 30
+phantoms: [belly]
+operators: [volunteer_a]
+modes: [hybrid]
+gains:
+  paper: $SRC/data/params/paper.yaml
+seeds: [11, 12]
+YAML
+  "$HRCSCAN" batch "$W/small.yaml" -j 2 --no-plot --out "$W/small-ref" > /dev/null 2>&1
   (cd "$SRC" && env -u HRCSCAN -u HRCSCAN_ROOT sbatch --parsable --partition "$P" --array=1-2 \
-     --output="$W/raw-%A_%a.out" scripts/slurm-batch.sh "$BATCH" "$W/raw") > "$W/raw.id"
+     --output="$W/raw-%A_%a.out" scripts/slurm-batch.sh "$W/small.yaml" "$W/raw") > "$W/raw.id"
   wait_job "$(cut -d';' -f1 "$W/raw.id")" 120
   grep -q "shard 2/2" "$W"/raw-*_2.out || { cat "$W"/raw-*.out; fail "sbatch --array of the script by hand"; }
-  (cd "$SRC" && env -u HRCSCAN -u HRCSCAN_ROOT scripts/slurm-batch.sh --aggregate "$BATCH" "$W/raw") > /dev/null \
-    || fail "the raw batch is incomplete"
-  python3 "$SRC/tests/cluster/compare_batch_csv.py" "$W/ref/batch.csv" "$W/raw/batch.csv"
+  (cd "$SRC" && env -u HRCSCAN -u HRCSCAN_ROOT scripts/slurm-batch.sh --aggregate --no-plot "$W/small.yaml" "$W/raw") \
+    > /dev/null || fail "the raw batch is incomplete"
+  python3 "$SRC/tests/cluster/compare_batch_csv.py" "$W/small-ref/batch.csv" "$W/raw/batch.csv"
   pass "sbatch --array=1-2 scripts/slurm-batch.sh from the checkout"
 else
   echo "note: build folder is not $SRC/build: the by-hand sbatch from the checkout is not tried"

@@ -26,14 +26,14 @@ t_local=$(awk -v a="$(date +%s.%N)" -v b="$t0" 'BEGIN {printf "%.1f", a - b}')
 
 # The optimiser as a job; from the checkout, so the spooled script finds it by $SLURM_SUBMIT_DIR.
 t0=$(date +%s.%N)
-(cd "$SRC" && sbatch --wait --parsable --partition "$P" --output="$W/master.out" --error="$W/master.err" \
+master="$(cd "$SRC" && sbatch --parsable --partition "$P" --output="$W/master.out" --error="$W/master.err" \
    scripts/slurm-tune.sh --partition "$P" --time 00:05:00 --mem 1G "$W/shared" -- "${TUNE[@]}" \
-   --slurm-lost-grace 1 --out "$W/slurm.yaml" > "$W/master.id") &
-master=$!
+   --slurm-lost-grace 1 --out "$W/slurm.yaml")"
+master="${master%%;*}"
 # Cancel one step's array while it is queued; if it had already finished, the next one.
 (
   seen=" "
-  while kill -0 "$master" 2>/dev/null; do
+  while [ -n "$(squeue -h -j "$master" -o %i 2>/dev/null)" ]; do
     id="$(squeue -h --name=hrcscan-tune -o %F 2>/dev/null | head -1)"
     if [ -n "$id" ] && [[ "$seen" != *" $id "* ]]; then
       seen="$seen$id "
@@ -46,11 +46,12 @@ master=$!
   done
 ) &
 killer=$!
-rc=0
-wait "$master" || rc=$?
+wait_job "$master" 150
 t_slurm=$(awk -v a="$(date +%s.%N)" -v b="$t0" 'BEGIN {printf "%.1f", a - b}')
 kill "$killer" 2>/dev/null || true
-[ "$rc" -eq 0 ] || { tail -5 "$W/master.err"; fail "the slurm tune exited $rc"; }
+state="$(job_state "$master")"
+[ "$state" = "COMPLETED 0:0" ] && rc=0 || rc=1
+[ "$rc" -eq 0 ] || { tail -5 "$W/master.err"; fail "the slurm tune job ended $state"; }
 grep "resubmitting" "$W/master.err" || { cat "$W/killer.log"; fail "no lost task was resubmitted"; }
 pass "a cancelled step was resubmitted"
 diff "$W/local.yaml" "$W/slurm.yaml" || fail "the slurm executor tuned other gains than the local one"
@@ -59,9 +60,9 @@ pass "same --seed, same gains file and table as --executor local"
 grep "^slurm:" "$W/master.err" | tail -1
 [ -z "$(ls -A "$W/shared")" ] || fail "the shared folder is not empty: $(ls -A "$W/shared")"
 pass "the shared folder is left empty"
-run_time="$(scontrol show job "$(cut -d';' -f1 "$W/master.id")" -o | tr ' ' '\n' | sed -n 's/^RunTime=//p')"
-echo "figure: tiny tune (8 evaluations + the table, 2 runs each): --executor slurm as a job: ran $run_time" \
-  "(sbatch --wait: ${t_slurm} s); --executor local -j 2: ${t_local} s"
+run_time="$(scontrol show job "$master" -o | tr ' ' '\n' | sed -n 's/^RunTime=//p')"
+echo "figure: tiny tune (8 evaluations + the table, 2 runs each; the optimiser itself a job, its tasks on the other CPU): --executor slurm as a job: ran $run_time" \
+  "(submit to end: ${t_slurm} s); --executor local -j 2: ${t_local} s"
 
 expect_one_line_error 2 "shared folder '$W/nope' does not exist" \
   "$HRCSCAN" tune "${TUNE[@]}" --executor slurm --shared "$W/nope" --out "$W/bad1.yaml"
