@@ -7,9 +7,14 @@
 namespace hrcscan::experiments {
 namespace {
 
+// A new field here must travel in the recipe, or a cluster task runs other gains or
+// another timing than the job asked for: add it below, then bump these.
+static_assert(sizeof(ForceGains) == 6 * sizeof(double), "ForceGains changed: carry the new field in run_recipe");
+static_assert(sizeof(RobotTiming) == 5 * sizeof(double), "RobotTiming changed: carry the new field in run_recipe");
+
 nlohmann::json gains_json(const ForceGains& g) {
   return {{"kp", g.kp}, {"ki", g.ki}, {"kd", g.kd}, {"damping_ns_per_m", g.damping_ns_per_m},
-          {"reference_stiffness_n_per_m", g.reference_stiffness_n_per_m}};
+          {"reference_stiffness_n_per_m", g.reference_stiffness_n_per_m}, {"reference_latency_s", g.reference_latency_s}};
 }
 
 double number(const nlohmann::json& j, const char* key) {
@@ -63,8 +68,12 @@ RunJob job_from_recipe(const nlohmann::json& j) {
   if (j.contains("gains")) {
     const auto& g = j["gains"];
     job.override_gains = true;
-    job.gains = ForceGains{number(g, "kp"), number(g, "ki"), number(g, "kd"), number(g, "damping_ns_per_m"),
-                           number(g, "reference_stiffness_n_per_m")};
+    job.gains.kp = number(g, "kp");
+    job.gains.ki = number(g, "ki");
+    job.gains.kd = number(g, "kd");
+    job.gains.damping_ns_per_m = number(g, "damping_ns_per_m");
+    job.gains.reference_stiffness_n_per_m = number(g, "reference_stiffness_n_per_m");
+    job.gains.reference_latency_s = number(g, "reference_latency_s");
   }
   return job;
 }

@@ -10,6 +10,10 @@
 namespace hrcscan::experiments {
 namespace {
 
+// A new RunTrace column must be written and read below, then this bumped.
+static_assert(sizeof(RunTrace) == 11 * sizeof(std::vector<double>) + sizeof(double),
+              "RunTrace changed: write and read the new column in run_trace_file.cpp");
+
 constexpr char kMagic[8] = {'H', 'R', 'C', 'T', 'R', 'A', 'C', 'E'};
 constexpr std::uint32_t kVersion = 1;
 

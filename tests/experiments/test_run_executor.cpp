@@ -83,7 +83,7 @@ TEST(RunRecipe, RebuiltJobRunsBitIdenticalToTheConditionedOne) {
   c.duration_after_contact_s = 5.0;
   const auto variants = expand_conditions({load_scenario(kData + "/scenarios/tune_belly.yaml")}, c);
   ASSERT_EQ(variants.size(), 1u);
-  RunJob job{variants[0].scenario, true, ForceGains{0.5, 2.0, 0.0, 800.0, 1000.0}};
+  RunJob job{variants[0].scenario, true, ForceGains{0.5, 2.0, 0.0, 800.0, 1000.0, 0.06}};
   job.scenario.world.seed = 9;
   job.scenario.world.timing.jitter_s = 0.001;
 
@@ -93,6 +93,7 @@ TEST(RunRecipe, RebuiltJobRunsBitIdenticalToTheConditionedOne) {
   EXPECT_EQ(back.scenario.world.stiffness_override_n_per_m, 3000.0);
   EXPECT_EQ(back.scenario.duration_s, job.scenario.duration_s);
   EXPECT_EQ(back.gains.reference_stiffness_n_per_m, 1000.0);
+  EXPECT_EQ(back.gains.reference_latency_s, 0.06);
 
   LocalExecutor local(2);
   const auto runs = local.run({job, back});
