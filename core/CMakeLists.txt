@@ -15,7 +15,7 @@ target_include_directories(hrcscan_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/hrcscan>)
 target_link_libraries(hrcscan_core
   PUBLIC Eigen3::Eigen hrcscan_dep::yaml hrcscan_dep::kdl hrcscan_dep::urdfdom nlohmann_json::nlohmann_json
-  PRIVATE $<BUILD_INTERFACE:hrcscan_warnings>)
+  Threads::Threads PRIVATE $<BUILD_INTERFACE:hrcscan_warnings>)
 
 install(TARGETS hrcscan_core EXPORT hrcscanTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY control config io robot DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hrcscan/core

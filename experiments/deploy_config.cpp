@@ -113,6 +113,20 @@ void read_haptic(const YamlReader& r, drivers::HapticUdpOptions& o) {
   o.start_timeout_s = r.number_or("start_timeout_s", o.start_timeout_s, 0.01, 600.0);
 }
 
+void read_realtime(const YamlReader& r, DeployRealtime& o) {
+  r.reject_unknown({"enabled", "priority", "cpu", "lock_memory", "best_effort", "max_consecutive_overruns",
+                    "watchdog_periods", "log_ring_ticks"});
+  o.enabled = r.boolean_or("enabled", o.enabled);
+  o.priority = static_cast<int>(r.integer_or("priority", o.priority, 1, 98));
+  o.cpu = static_cast<int>(r.integer_or("cpu", o.cpu, -1, 1023));
+  o.lock_memory = r.boolean_or("lock_memory", o.lock_memory);
+  o.best_effort = r.boolean_or("best_effort", o.best_effort);
+  o.max_consecutive_overruns =
+      static_cast<int>(r.integer_or("max_consecutive_overruns", o.max_consecutive_overruns, 1, 1000));
+  o.watchdog_periods = static_cast<int>(r.integer_or("watchdog_periods", o.watchdog_periods, 2, 100));
+  o.log_ring_ticks = r.integer_or("log_ring_ticks", o.log_ring_ticks, 16, 1048576);
+}
+
 ControllerConfig read_controller(const YamlReader& doc, const std::filesystem::path& base) {
   const std::string default_file = "../config/controller.yaml";
   if (!doc.has("controller")) return load_controller_config(resolve(base, default_file));
@@ -134,7 +148,8 @@ ControllerConfig read_controller(const YamlReader& doc, const std::filesystem::p
 DeployConfig read(const YamlReader& doc, const std::filesystem::path& base, const std::vector<std::string>& extra) {
   // `timing` / `timing_file`: the robot's timing, read by load_deploy_timing (core/config/robot_timing_file.hpp).
   doc.reject_unknown(
-      {"period_s", "duration_s", "log", "controller", "params", "robot", "ft", "haptic", "timing", "timing_file"});
+      {"period_s", "duration_s", "log", "controller", "params", "robot", "ft", "haptic", "timing", "timing_file",
+       "realtime"});
   DeployConfig c;
   c.period_s = doc.number_or("period_s", c.period_s, 0.002, 0.1);
   if (std::fabs(c.period_s * 1000.0 - std::round(c.period_s * 1000.0)) > 1e-6) {
@@ -173,6 +188,7 @@ DeployConfig read(const YamlReader& doc, const std::filesystem::path& base, cons
     c.free_space_limit_n = f->number_or("free_space_limit_n", c.free_space_limit_n, 0.01, 100.0);
   }
   if (auto h = doc.optional_child("haptic")) read_haptic(*h, c.haptic);
+  if (auto rt = doc.optional_child("realtime")) read_realtime(*rt, c.realtime);
   c.robot.period_s = c.period_s;
   return c;
 }

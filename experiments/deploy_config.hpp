@@ -17,6 +17,20 @@
 
 namespace hrcscan {
 
+/// deploy.yaml's `realtime:` section: the loop's real-time behaviour (core/robot/session.hpp)
+/// and what `--realtime` asks of the OS (experiments/realtime_setup.hpp).
+struct DeployRealtime {
+  bool enabled = false;          ///< also `--realtime`: SCHED_FIFO, mlockall, CPU affinity
+  int priority = 80;             ///< SCHED_FIFO priority of the control thread, 1–98 (the watchdog runs one above)
+  int cpu = -1;                  ///< the CPU the control thread is pinned to; -1: not pinned
+  bool lock_memory = true;       ///< mlockall(MCL_CURRENT | MCL_FUTURE)
+  /// false: a request the OS refuses is one error line and exit 2; true: a warning and on without it.
+  bool best_effort = false;
+  int max_consecutive_overruns = 5;  ///< ticks in a row past their next deadline that stop (1–1000)
+  int watchdog_periods = 3;          ///< no tick for this many periods: the watchdog holds (2–100)
+  long log_ring_ticks = 4096;        ///< tick records between the control thread and the log writer (16–1048576)
+};
+
 struct DeployConfig {
   double period_s = 0.02;    ///< control period = the TT sample time
   double duration_s = 0.0;   ///< 0: until Ctrl-C or a stop
@@ -29,6 +43,7 @@ struct DeployConfig {
   /// Deploy's start-up F/T check (ft.free_space_limit_n): in free space, with the
   /// calibrated load, |compensated force| must be below this (N).
   double free_space_limit_n = 1.0;
+  DeployRealtime realtime;
 };
 
 /// Reads deploy.yaml; `extra_params` (e.g. --params) are merged after the

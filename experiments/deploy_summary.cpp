@@ -15,7 +15,8 @@ nlohmann::ordered_json number_or_null(double v) {
 
 }  // namespace
 
-std::string deploy_summary_json(const SessionResult& r, double period_s, const std::filesystem::path& log) {
+std::string deploy_summary_json(const SessionResult& r, double period_s, const std::filesystem::path& log,
+                                const DeployRunExtras& extras) {
   nlohmann::ordered_json doc;
   doc["ticks"] = r.ticks;
   doc["duration_s"] = static_cast<double>(r.ticks) * period_s;
@@ -32,6 +33,22 @@ std::string deploy_summary_json(const SessionResult& r, double period_s, const s
   doc["retract_end_t_s"] = number_or_null(r.retract_end_t);
   doc["peak_force_bound_n"] = number_or_null(r.peak_force_bound_n);
   doc["log"] = log.string();
+  doc["interrupted_by"] =
+      extras.interrupted_by.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(extras.interrupted_by);
+  doc["realtime"] = extras.realtime;
+  doc["ticks_skipped"] = r.skipped_ticks;
+  doc["tick_overruns"] = r.overrun_ticks;
+  const double nan = std::nan("");
+  doc["tick_lateness_p50_s"] = number_or_null(extras.log ? extras.log->lateness_p50_s : nan);
+  doc["tick_lateness_p99_s"] = number_or_null(extras.log ? extras.log->lateness_p99_s : nan);
+  doc["tick_lateness_max_s"] = number_or_null(extras.log ? extras.log->lateness_max_s : nan);
+  doc["tick_duration_max_s"] = r.max_duration_s;
+  doc["watchdog_fired"] = r.watchdog_fired;
+  doc["log_rows"] = extras.log ? nlohmann::ordered_json(extras.log->rows_written) : nlohmann::ordered_json(nullptr);
+  doc["log_rows_dropped"] =
+      extras.log ? nlohmann::ordered_json(extras.log->rows_dropped) : nlohmann::ordered_json(nullptr);
+  doc["log_error"] = extras.log && !extras.log->error.empty() ? nlohmann::ordered_json(extras.log->error)
+                                                               : nlohmann::ordered_json(nullptr);
   return doc.dump(2) + "\n";
 }
 
@@ -40,8 +57,8 @@ std::filesystem::path deploy_summary_path(const std::filesystem::path& log) {
 }
 
 void write_deploy_summary(const std::filesystem::path& path, const SessionResult& result, double period_s,
-                          const std::filesystem::path& log) {
-  write_file_atomically(path, deploy_summary_json(result, period_s, log));
+                          const std::filesystem::path& log, const DeployRunExtras& extras) {
+  write_file_atomically(path, deploy_summary_json(result, period_s, log, extras));
 }
 
 }  // namespace hrcscan

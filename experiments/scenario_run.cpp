@@ -21,6 +21,9 @@ class TruthSink final : public TickSink {
       : world_(world), trace_(trace) {
     if (log) writer_.emplace(*log, truth_columns());
   }
+  void set_timing(const TickTiming& timing) override {
+    if (writer_) writer_->set_timing(timing);
+  }
   void write(const ControllerInput& in, const ControllerOutput& out) override {
     const sim::TickTruth& truth = world_.last_tick_truth();
     const double angle = world_.tool_normal_angle_rad();

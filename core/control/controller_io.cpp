@@ -8,6 +8,7 @@ constexpr const char* kNames[] = {
     "ok",           "force_limit", "tilt_limit",    "translation_step", "rotation_step",
     "workspace",    "ft_invalid",  "ft_stale",      "pose_invalid",     "pose_stale",
     "haptic_invalid", "haptic_stale", "time_not_increasing", "driver_fault", "force_limit_raw",
+    "tick_overrun", "watchdog",    "log_failure",
 };
 constexpr std::size_t kCount = sizeof(kNames) / sizeof(kNames[0]);
 }  // namespace
@@ -23,7 +24,9 @@ const char* safety_value_unit(SafetyReason reason) {
     case SafetyReason::kFtStale:
     case SafetyReason::kPoseStale:
     case SafetyReason::kHapticStale:
-    case SafetyReason::kTimeNotIncreasing: return "s";
+    case SafetyReason::kTimeNotIncreasing:
+    case SafetyReason::kTickOverrun:
+    case SafetyReason::kWatchdog: return "s";
     default: return "";
   }
 }

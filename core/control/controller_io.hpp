@@ -25,6 +25,9 @@ enum class SafetyReason : std::uint8_t {
   kTimeNotIncreasing, ///< the tick's time did not advance
   kDriverFault,       ///< a device reported a failure (set by the Session)
   kForceLimitRaw,     ///< the tick's raw compensated force could have exceeded safety.max_force_n (unfiltered)
+  kTickOverrun,       ///< N consecutive ticks ended past their next deadline (set by the Session; wall clock only)
+  kWatchdog,          ///< the control thread did not tick for watchdog_periods; the watchdog held the robot
+  kLogFailure,        ///< the tick log could not keep up (its ring was full) or could not be written
 };
 
 /// What the controller does after a stop (the tick log's `stop_action`).

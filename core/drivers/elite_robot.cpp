@@ -375,6 +375,7 @@ bool EliteRobot::check_tracking(double t_frame_s) {
 }
 
 bool EliteRobot::read_state(RobotState& state) {
+  const std::lock_guard<std::mutex> lock(mutex_);
   if (failed_) return false;
   if (!rpc_.connected()) return fail("not connected");
   // The monitor first: when the robot stops itself (an e-stop, a collision) its frame names
@@ -391,6 +392,7 @@ bool EliteRobot::read_state(RobotState& state) {
 }
 
 bool EliteRobot::send_target(const Pose& tcp_RB) {
+  const std::lock_guard<std::mutex> lock(mutex_);
   if (failed_) return false;
   if (held_) return fail("the robot is holding after a protective stop");
   if (!streaming_) return fail("not streaming (connect() first)");
@@ -456,6 +458,7 @@ bool EliteRobot::send_target(const Pose& tcp_RB) {
 }
 
 bool EliteRobot::brake() {
+  const std::lock_guard<std::mutex> lock(mutex_);
   if (!streaming_ || held_ || failed_) return false;
   const long id = rpc_.next_id();
   const int m = std::snprintf(line_, sizeof(line_),
@@ -500,6 +503,11 @@ void EliteRobot::send_hold_request(const char* method, const char* params, long&
 }
 
 void EliteRobot::hold() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  hold_locked();
+}
+
+void EliteRobot::hold_locked() {
   if (held_ || !streaming_) return;
   held_ = true;
   streaming_ = false;
@@ -553,7 +561,8 @@ void EliteRobot::hold() {
 }
 
 void EliteRobot::close() {
-  hold();
+  const std::lock_guard<std::mutex> lock(mutex_);
+  hold_locked();
   monitor_.stop();
   rpc_.close();
 }

@@ -41,6 +41,11 @@
 // 5 collision) and that TT streaming reads as running are from Elite's public
 // SDK / JSON-RPC documentation; unverified on a real controller here.
 //
+// Threads: every call is serialised by one mutex, so hold() may come from the
+// Session's watchdog thread while the control thread is in (or between) the other
+// calls; it then waits for the call in progress, whose every wait is bounded by
+// its reply timeout (at most reply_timeout_s).
+//
 // hold(): tt_clear_servo_joint_buf and stop are sent independently (a failed
 // clear never keeps stop from being sent; a dropped command connection is
 // reconnected once for them), their replies matched by id within
@@ -53,6 +58,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -142,6 +148,7 @@ class EliteRobot final : public RobotInterface {
 
  private:
   bool fail(const std::string& why);
+  void hold_locked();
   /// Reads what has arrived; a reply owed for longer than its timeout + `timeout_margin_s` fails.
   bool drain_replies(double timeout_margin_s = 0.0);
   bool check_monitor(MonitorSnapshot& snap);
@@ -152,6 +159,7 @@ class EliteRobot final : public RobotInterface {
 
   EliteRobotOptions options_;
   SerialChain chain_;
+  std::mutex mutex_;  ///< serialises the calls (hold() may come from another thread)
   EliteRpcClient rpc_;
   EliteMonitorStream monitor_;
   bool streaming_ = false;

@@ -1,7 +1,9 @@
 #pragma once
-// The real-time Clock of a deployment: std::chrono::steady_clock, seconds
-// since construction. The drivers stamp their readings against epoch(), so
-// every stamp is on this clock.
+// The real-time Clock of a deployment: CLOCK_MONOTONIC (std::chrono::steady_clock
+// on Linux), seconds since construction. The drivers stamp their readings against
+// epoch(), so every stamp is on this clock. sleep_until() is an absolute-time
+// sleep (clock_nanosleep with TIMER_ABSTIME), so a tick's wake-up does not drift
+// with the time the previous tick took.
 
 #include <chrono>
 
@@ -14,10 +16,12 @@ class WallClock final : public Clock {
   WallClock() : epoch_(std::chrono::steady_clock::now()) {}
   explicit WallClock(std::chrono::steady_clock::time_point epoch) : epoch_(epoch) {}
 
-  /// Seconds since the epoch.
+  /// Seconds since the epoch (any thread).
   double now() override;
-  /// Sleeps until epoch + t_s (returns at once if that has passed).
+  /// Sleeps until epoch + t_s on CLOCK_MONOTONIC, absolute (returns at once if that
+  /// has passed; resumes after a signal).
   void sleep_until(double t_s) override;
+  bool wall_time() const override { return true; }
 
   std::chrono::steady_clock::time_point epoch() const { return epoch_; }
 

@@ -1,5 +1,6 @@
 #include "core/io/tick_log.hpp"
 
+#include <charconv>
 #include <cmath>
 
 #include "core/io/csv_table.hpp"
@@ -8,9 +9,17 @@
 namespace hrcscan {
 namespace {
 
+// Shortest round-trip form, as format_double, without a temporary string.
+void append_double(std::string& line, double v) {
+  char buf[64];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  if (ec == std::errc()) line.append(buf, ptr);
+  else line += "nan";
+}
+
 void cell(std::string& line, double v) {
   if (!line.empty()) line += ',';
-  line += format_double(v);
+  append_double(line, v);
 }
 
 void join_header(std::string& line, const std::vector<std::string>& cols) {
@@ -35,6 +44,41 @@ const std::vector<std::string>& tick_log_output_columns() {
                                                 "mez",    "fd",     "kv",     "safety", "safety_value",
                                                 "stop_action", "f_bound", "retract_m", "ke", "brake"};
   return cols;
+}
+
+const std::vector<std::string>& tick_log_timing_columns() {
+  static const std::vector<std::string> cols = {"tick_late_s", "tick_dur_s", "tick_skipped"};
+  return cols;
+}
+
+void append_timing_cells(std::string& line, const TickTiming& timing) {
+  cell(line, timing.lateness_s);
+  cell(line, timing.duration_s);
+  line += ',';
+  char buf[24];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, timing.skipped);
+  line.append(buf, ec == std::errc() ? ptr : buf);
+}
+
+std::string tick_log_header(const std::vector<std::string>& extra_columns, bool with_outputs) {
+  std::string header;
+  join_header(header, tick_log_input_columns());
+  if (with_outputs) join_header(header, tick_log_output_columns());
+  join_header(header, extra_columns);
+  if (with_outputs) join_header(header, tick_log_timing_columns());
+  return header;
+}
+
+void append_tick_row(std::string& line, const ControllerInput& in, const ControllerOutput& out,
+                     const TickTiming& timing, const double* extra, std::size_t n_extra, bool with_outputs) {
+  append_input_cells(line, in);
+  if (with_outputs) append_output_cells(line, out);  // cell() puts the separating comma
+  for (std::size_t i = 0; i < n_extra; ++i) {
+    line += ',';
+    append_double(line, extra[i]);
+  }
+  if (with_outputs) append_timing_cells(line, timing);
+  line += '\n';
 }
 
 void append_input_cells(std::string& line, const ControllerInput& in) {
@@ -77,23 +121,13 @@ void append_output_cells(std::string& line, const ControllerOutput& out) {
 
 TickLogWriter::TickLogWriter(std::ostream& out, std::vector<std::string> extra_columns, bool with_outputs)
     : out_(out), extra_(extra_columns.size(), 0.0), with_outputs_(with_outputs) {
-  std::string header;
-  join_header(header, tick_log_input_columns());
-  if (with_outputs_) join_header(header, tick_log_output_columns());
-  join_header(header, extra_columns);
-  out_ << header << '\n';
+  out_ << tick_log_header(extra_columns, with_outputs_) << '\n';
   line_.reserve(1024);
 }
 
 void TickLogWriter::write(const ControllerInput& in, const ControllerOutput& out) {
   line_.clear();
-  append_input_cells(line_, in);
-  if (with_outputs_) append_output_cells(line_, out);  // cell() puts the separating comma
-  for (double v : extra_) {
-    line_ += ',';
-    line_ += format_double(v);
-  }
-  line_ += '\n';
+  append_tick_row(line_, in, out, timing_, extra_.data(), extra_.size(), with_outputs_);
   out_ << line_;
 }
 

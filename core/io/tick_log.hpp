@@ -21,6 +21,17 @@ const std::vector<std::string>& tick_log_input_columns();
 /// (the tick's raw compensated force bound, N) and retract_m (m): extra columns, which
 /// readers of the DESIGN.md contract ignore.
 const std::vector<std::string>& tick_log_output_columns();
+/// Timing columns, last in a row with outputs (after any extra columns):
+/// tick_late_s (the tick's start after its deadline, s), tick_dur_s (its duration, s),
+/// tick_skipped (deadlines skipped just before it after an overrun). Measured on a
+/// wall clock (deploy); 0 on a simulated clock, so a simulated log stays bit-identical.
+const std::vector<std::string>& tick_log_timing_columns();
+
+/// The header row (no newline): inputs, outputs, `extra_columns`, timing (the last two with outputs only).
+std::string tick_log_header(const std::vector<std::string>& extra_columns, bool with_outputs = true);
+/// Appends one row in the header's order, with its newline (no allocation once `line` has capacity).
+void append_tick_row(std::string& line, const ControllerInput& in, const ControllerOutput& out,
+                     const TickTiming& timing, const double* extra, std::size_t n_extra, bool with_outputs = true);
 
 /// Writes rows to a stream. Extra columns (e.g. the simulator's ground truth)
 /// follow the standard ones; set their values through extra() before write().
@@ -28,6 +39,7 @@ class TickLogWriter final : public TickSink {
  public:
   explicit TickLogWriter(std::ostream& out, std::vector<std::string> extra_columns = {},
                          bool with_outputs = true);
+  void set_timing(const TickTiming& timing) override { timing_ = timing; }
   void write(const ControllerInput& in, const ControllerOutput& out) override;
   /// Values of the extra columns for the next row (preallocated, size = extra columns).
   std::vector<double>& extra() { return extra_; }
@@ -37,6 +49,7 @@ class TickLogWriter final : public TickSink {
   std::ostream& out_;
   std::vector<double> extra_;
   bool with_outputs_;
+  TickTiming timing_;
   std::string line_;
 };
 
@@ -48,5 +61,6 @@ std::vector<ControllerInput> read_tick_log_inputs(const std::filesystem::path& p
 /// Formats one row's input cells / output cells (comma-joined, no newline).
 void append_input_cells(std::string& line, const ControllerInput& in);
 void append_output_cells(std::string& line, const ControllerOutput& out);
+void append_timing_cells(std::string& line, const TickTiming& timing);
 
 }  // namespace hrcscan

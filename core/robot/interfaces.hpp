@@ -59,6 +59,8 @@ class RobotInterface : public virtual ErrorSource {
   /// Sends the servo target for the coming control period. Returns false on failure.
   virtual bool send_target(const Pose& tcp_RB) = 0;
   /// Stops motion and holds the current pose (a protective stop). Best effort.
+  /// Must be safe to call from another thread (the Session's watchdog) while the
+  /// control thread is inside any other call of this interface; a second call is harmless.
   virtual void hold() = 0;
   /// Discards the targets sent but not yet played (an Elite EC's TT buffer): the
   /// arm stops where it is and goes on accepting targets. The controller asks for
@@ -88,6 +90,13 @@ class Clock {
   virtual double now() = 0;
   /// Returns once `now() >= t_s`.
   virtual void sleep_until(double t_s) = 0;
+  /// True for a clock that runs on while a tick computes (deploy's WallClock): the
+  /// Session then measures each tick's lateness and duration, skips the deadlines a
+  /// late tick missed, counts overruns and may run a watchdog. False (a simulator's
+  /// clock stands still between sleep_until calls): every tick starts at its
+  /// deadline, and lateness and duration are logged as 0, so a simulated run's log
+  /// stays bit-identical for a seed. now() of a wall clock must be callable from any thread.
+  virtual bool wall_time() const { return false; }
 };
 
 }  // namespace hrcscan

@@ -2,22 +2,51 @@
 // The control loop over the four interfaces: read robot, F/T and haptic, step
 // the controller, send the target, record the tick. The same Session runs in
 // the simulator, on the real robot, and in tests.
+//
+// On a wall clock (Clock::wall_time(), deploy) the loop is real-time: tick k is
+// due at t0 + k·period and the Session sleeps to that absolute deadline; each
+// tick's start lateness and duration are measured (TickTiming, logged); the
+// tick's time `t` is its measured start, so the safety supervisor compares the
+// inputs' stamps with the actual time. A tick that ends past the next deadline
+// is an overrun: the deadlines it missed are skipped, never run back to back
+// (the next tick is the next future period boundary, and the controller is
+// stepped with dt = the whole periods since the last tick); max_consecutive_overruns
+// overruns in a row stop (kTickOverrun). A watchdog thread holds the robot when no
+// tick has started for watchdog_periods periods (kWatchdog). A sink that can no
+// longer record (TickSink::failure) stops (kLogFailure). On a simulated clock none
+// of this is measured: every tick starts at its deadline and its timing is 0.
 
 #include <atomic>
+#include <condition_variable>
 #include <functional>
 #include <limits>
+#include <mutex>
 #include <string>
+#include <thread>
 
 #include "core/control/hybrid_controller.hpp"
 #include "core/robot/interfaces.hpp"
 
 namespace hrcscan {
 
-/// Receives every tick (the tick log writer implements this).
+/// A tick's real-time figures (all 0 on a simulated clock).
+struct TickTiming {
+  double lateness_s = 0.0;  ///< the tick's measured start minus its deadline (s, >= 0 but for clock granularity)
+  double duration_s = 0.0;  ///< from the tick's start to its target sent or hold done (s)
+  long skipped = 0;         ///< deadlines skipped just before this tick (the previous tick overran them)
+};
+
+/// Receives every tick (the tick log writer implements this). Called on the control
+/// thread: write() must not block, allocate or do I/O in deploy (core/io/tick_log_thread.hpp).
 class TickSink {
  public:
   virtual ~TickSink() = default;
+  /// The timing of the tick whose write() follows (default: ignored).
+  virtual void set_timing(const TickTiming& /*timing*/) {}
   virtual void write(const ControllerInput& in, const ControllerOutput& out) = 0;
+  /// Non-null once the sink can no longer record every tick (a full ring, a write
+  /// error): what went wrong. The Session then stops with kLogFailure naming it.
+  virtual const char* failure() const { return nullptr; }
 };
 
 struct SessionOptions {
@@ -25,6 +54,15 @@ struct SessionOptions {
   double duration_s = 0.0;     ///< 0: until stopped
   /// End the run at the first protective stop (deploy does; a batch run may not).
   bool end_on_stop = true;
+  /// Wall clock only: this many ticks in a row ending past their next deadline stop the
+  /// session (kTickOverrun). 0: overruns are only counted.
+  int max_consecutive_overruns = 5;
+  /// Wall clock only: a watchdog thread holds the robot (RobotInterface::hold, from its
+  /// thread) when no tick has started for this many periods, and the session stops
+  /// (kWatchdog). 0: no watchdog.
+  int watchdog_periods = 3;
+  /// Called first on the watchdog thread (e.g. to give it a real-time priority); may be empty.
+  std::function<void()> watchdog_thread_init;
 };
 
 struct SessionResult {
@@ -42,6 +80,12 @@ struct SessionResult {
   double retract_end_t = std::numeric_limits<double>::quiet_NaN();  ///< the first holding tick after a retract (s)
   /// The largest per-tick compensated raw force bound of the run (N; NaN if none was had).
   double peak_force_bound_n = std::numeric_limits<double>::quiet_NaN();
+  // Real-time figures (wall clock only; 0 on a simulated clock).
+  long skipped_ticks = 0;   ///< deadlines skipped after overruns (never run late back to back)
+  long overrun_ticks = 0;   ///< ticks that ended past their next deadline
+  double max_lateness_s = 0.0;  ///< the latest tick start (s after its deadline)
+  double max_duration_s = 0.0;  ///< the longest tick (s)
+  bool watchdog_fired = false;  ///< the watchdog held the robot
 };
 
 class Session {
@@ -49,6 +93,9 @@ class Session {
   /// Borrows every argument; none is owned. They must outlive the Session.
   Session(RobotInterface& robot, ForceTorqueSensor& ft, HapticDevice& haptic, Clock& clock,
           HybridController& controller, SessionOptions options);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
 
   void set_sink(TickSink* sink) { sink_ = sink; }
   /// Called after each tick (e.g. a status line); may be empty.
@@ -68,8 +115,17 @@ class Session {
   const SessionResult& result() const { return result_; }
 
  private:
+  /// The tick without its record: returns false once the session must end.
+  bool step_tick(double t_s, double dt_s);
+  /// Hands the tick's record to the sink and the observer; a failed sink stops.
+  void emit(const TickTiming& timing);
   void fault(const std::string& device, const ErrorSource& source, double t_s);
+  /// A stop the Session decides (overrun, watchdog, log failure): latched in the controller.
+  void session_stop(SafetyReason reason, const std::string& detail, double t_s);
   void record_stop(const ControllerOutput& out, double t_s);
+  void watchdog_loop();
+  void start_watchdog();
+  void stop_watchdog();
   /// What the controller may still trust after the device failures so far.
   TrustedInputs trusted() const;
 
@@ -89,7 +145,20 @@ class Session {
   bool have_input_ = false;
   bool robot_failed_ = false, ft_failed_ = false, haptic_failed_ = false;
   bool retracting_ = false;
+  ControllerOutput last_output_;
   SessionResult result_;
+
+  // Watchdog (wall clock): the control thread stores each tick's start; the watchdog
+  // thread reads it. Nothing here blocks the control thread.
+  std::atomic<double> heartbeat_s_{0.0};
+  std::atomic<bool> watchdog_fired_{false};
+  std::atomic<double> watchdog_silence_s_{0.0};  ///< how long no tick had started when it fired
+  bool watchdog_seen_ = false;                    ///< the control thread has recorded the stop
+  bool log_failed_ = false;
+  std::thread watchdog_;
+  std::mutex watchdog_mutex_;  ///< the watchdog thread's sleep only (never taken in a tick)
+  std::condition_variable watchdog_cv_;
+  bool watchdog_quit_ = false;
 };
 
 }  // namespace hrcscan

@@ -84,3 +84,18 @@ haptic:                             # the haptic UDP packet (core/drivers/HAPTIC
   sender_address: ""                # "": accept from any sender; else only this IPv4
   stale_s: 0.05                     # no packet for this long: stop
   start_timeout_s: 10               # wait this long for the first packet
+
+realtime:                           # the control loop (core/robot/session.hpp); `--realtime` sets enabled
+  enabled: false                    # true (or --realtime): SCHED_FIFO, CPU affinity, locked memory
+  priority: 80                      # SCHED_FIFO priority of the control thread (1-98); the watchdog
+                                    #   runs one above it, the log writer and driver threads stay normal
+  cpu: -1                           # pin the control thread to this CPU; -1: not pinned
+  lock_memory: true                 # mlockall(MCL_CURRENT | MCL_FUTURE)
+  best_effort: false                # false: a request the OS refuses is one error line and exit 2
+                                    #   (before any device is touched); true: a warning, run without it
+  max_consecutive_overruns: 5       # ticks in a row ending past their next deadline stop (1-1000)
+                                    #   as tick_overrun; a missed deadline is always skipped, never made up
+  watchdog_periods: 3               # no tick started for this many periods (2-100): a watchdog thread
+                                    #   holds the robot (buffer clear + stop) and the run stops as watchdog
+  log_ring_ticks: 4096              # tick records between the control thread and the log writer thread
+                                    #   (16-1048576; 4096 = 82 s at 50 Hz); full: the run stops as log_failure

@@ -13,7 +13,8 @@
 
 namespace hrcscan::cli {
 
-/// SIGINT and SIGTERM raise flag() for the lifetime of the guard (then the old handlers return).
+/// SIGINT (Ctrl-C), SIGTERM and SIGHUP (a closed terminal or SSH session) raise flag()
+/// for the lifetime of the guard (then the old handlers return).
 class InterruptGuard {
  public:
   InterruptGuard();
@@ -23,10 +24,13 @@ class InterruptGuard {
 
   const std::atomic<bool>& flag() const;
   bool interrupted() const { return flag().load(); }
+  /// The first signal caught: "SIGINT", "SIGTERM", "SIGHUP" ("" if none).
+  const char* signal_name() const;
 
  private:
   struct sigaction old_int_ {};
   struct sigaction old_term_ {};
+  struct sigaction old_hup_ {};
 };
 
 /// `robot`, except that once `stop` is raised send_target() holds the robot and

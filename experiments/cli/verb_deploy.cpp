@@ -1,11 +1,19 @@
 // hrcscan deploy: the controller on the real hardware — an Elite EC arm, an
 // ATI Net F/T and a haptic master feeding the haptic UDP packet — over the
-// same Session that runs in simulation. Records the tick log, shows a live
-// status line, stops safely on Ctrl-C, and exits non-zero with the reason on
-// a fault or a protective stop.
+// same Session that runs in simulation, on a real-time loop (absolute-time
+// ticks, overruns skipped and bounded, a watchdog; `--realtime`: SCHED_FIFO,
+// mlockall, CPU affinity). The tick log and the live status line are written by
+// a thread of their own from a ring of preallocated records, never by the
+// control thread. Ctrl-C, SIGTERM and SIGHUP stop safely (exit 0); SIGPIPE is
+// ignored; a fault, a protective stop, an overrun, the watchdog or a log that
+// cannot be written stop with the reason (exit 1); bad input exits 2.
 
+#include <fcntl.h>
+
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -16,7 +24,7 @@
 #include "core/control/hybrid_controller.hpp"
 #include "core/drivers/haptic_udp.hpp"
 #include "core/io/input_error.hpp"
-#include "core/io/tick_log.hpp"
+#include "core/io/tick_log_thread.hpp"
 #include "core/robot/session.hpp"
 #include "experiments/cli/interrupt_guard.hpp"
 #include "experiments/cli/verb.hpp"
@@ -25,6 +33,7 @@
 #include "experiments/ft_free_space_check.hpp"
 #include "experiments/deploy_preflight.hpp"
 #include "experiments/deploy_summary.hpp"
+#include "experiments/realtime_setup.hpp"
 
 namespace hrcscan::cli {
 
@@ -41,6 +50,10 @@ class DeployVerb final : public Verb {
     app.add_option("--duration", duration_s_, "run for this long (s; overrides the file's duration_s; 0: until Ctrl-C)")
         ->check(CLI::NonNegativeNumber);
     app.add_flag("--quiet", quiet_, "no live status line");
+    app.add_flag("--realtime", realtime_,
+                 "run the control thread SCHED_FIFO at realtime.priority, pinned to realtime.cpu, memory locked "
+                 "(deploy.yaml `realtime:`); refused by the OS: one error line and exit 2, unless "
+                 "realtime.best_effort");
     app.add_flag("--clear-alarm", clear_alarm_,
                  "clear a latched alarm or collision of the robot at start (the operator's decision, logged); "
                  "without it deploy refuses to start and names the alarm");
@@ -54,9 +67,13 @@ class DeployVerb final : public Verb {
   }
 
   int run() override {
+    // A closed pipe on stderr (`| tee` gone, an SSH session dropped) must not kill the run:
+    // the write fails instead, and the stop, the log and the summary still happen.
+    std::signal(SIGPIPE, SIG_IGN);
     DeployConfig cfg = load_deploy_config(config_, params_);
     if (!log_.empty()) cfg.log_path = log_;
     if (duration_s_ >= 0.0) cfg.duration_s = duration_s_;
+    if (realtime_) cfg.realtime.enabled = true;
     cfg.robot.clear_alarm = clear_alarm_;
     // No silent defaults on the robot: the load, μ and validated gains, or the user's explicit choice.
     const std::vector<std::string> notes = apply_deploy_preflight(cfg, load_deploy_timing(config_), choices_, config_);
@@ -65,6 +82,17 @@ class DeployVerb final : public Verb {
       std::cerr << "hrcscan deploy: " << note << "\n";
       overrides += (overrides.empty() ? "" : "; ") + note;
     }
+
+    // Before any device is touched: the OS's refusal is bad input (exit 2).
+    try {
+      for (const auto& w : check_realtime(cfg.realtime)) std::cerr << "hrcscan deploy: " << w << "\n";
+    } catch (const RealtimeError& e) {
+      std::cerr << "hrcscan deploy: " << e.what() << "\n";
+      return 2;
+    }
+    // From here SIGINT / SIGTERM / SIGHUP raise the flag: a signal during start-up ends
+    // the run at its first tick, holding.
+    InterruptGuard guard;
 
     DeployDevices devices(cfg);  // reads the URDF: InputError on a bad file
     HybridController controller(cfg.controller, cfg.params);
@@ -90,43 +118,68 @@ class DeployVerb final : public Verb {
     drivers::WallClock& clock = devices.clock();
 
     if (cfg.log_path.has_parent_path()) std::filesystem::create_directories(cfg.log_path.parent_path());
-    std::ofstream log(cfg.log_path);
-    if (!log) {
-      std::cerr << "hrcscan deploy: cannot write the tick log " << cfg.log_path << "\n";
+    const int log_fd = ::open(cfg.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (log_fd < 0) {
+      std::cerr << "hrcscan deploy: cannot write the tick log " << cfg.log_path << ": " << std::strerror(errno) << "\n";
       return 1;
     }
-    TickLogWriter writer(log);
+    // The status line is printed by the log's writer thread, from the records it takes.
+    const bool tty = isatty(STDERR_FILENO) != 0;
+    const char* mode = cfg.controller.mode == ControlMode::kHybrid ? "hybrid" : "teleop";
+    const bool quiet = quiet_;
+    std::unique_ptr<TickLogThread> log;
+    try {
+      log = std::make_unique<TickLogThread>(
+          log_fd, cfg.log_path.string(), static_cast<std::size_t>(cfg.realtime.log_ring_ticks),
+          [tty, mode, quiet](const TickRecord& r) {
+            if (quiet || (r.index + 1) % (tty ? 5 : 50) != 0) return;
+            std::fprintf(stderr, "%st %8.2f s  Fz %7.2f N (fd %5.1f)  mode %s %s%s  safety %s  late %.2f ms%s",
+                         tty ? "\r" : "", r.in.t, r.out.external_SS.force.z(), r.out.desired_force_n, mode,
+                         r.out.in_contact ? "contact" : "free", r.in.haptic.button ? " clutch" : "",
+                         safety_reason_name(r.out.safety), r.timing.lateness_s * 1e3, tty ? "   " : "\n");
+          });
+    } catch (const std::runtime_error& e) {
+      std::cerr << "hrcscan deploy: tick log: " << e.what() << "\n";
+      return 1;
+    }
 
     SessionOptions options;
     options.period_s = cfg.period_s;
     options.duration_s = cfg.duration_s;
     options.end_on_stop = true;
-    Session session(robot, ft, *haptic, clock, controller, options);
-    session.set_sink(&writer);
-    const bool tty = isatty(STDERR_FILENO) != 0;
-    const char* mode = cfg.controller.mode == ControlMode::kHybrid ? "hybrid" : "teleop";
-    long tick = 0;
-    session.set_observer([&](const ControllerInput& in, const ControllerOutput& out) {
-      ++tick;
-      if (tick % 50 == 0) log.flush();  // the log is readable up to about a second before any crash
-      if (quiet_ || tick % (tty ? 5 : 50) != 0) return;
-      std::fprintf(stderr, "%st %8.2f s  Fz %7.2f N (fd %5.1f)  mode %s %s%s  safety %s%s", tty ? "\r" : "", in.t,
-                   out.external_SS.force.z(), out.desired_force_n, mode, out.in_contact ? "contact" : "free",
-                   in.haptic.button ? " clutch" : "", safety_reason_name(out.safety), tty ? "   " : "\n");
-    });
-
-    status("running (Ctrl-C stops safely); tick log " + cfg.log_path.string());
-    SessionResult result;
-    {
-      InterruptGuard guard;
-      result = session.run(&guard.flag());
+    options.max_consecutive_overruns = cfg.realtime.max_consecutive_overruns;
+    options.watchdog_periods = cfg.realtime.watchdog_periods;
+    if (cfg.realtime.enabled) {
+      // One above the control thread: a control thread spinning at its priority cannot starve it.
+      const int watchdog_priority = cfg.realtime.priority + 1;
+      options.watchdog_thread_init = [watchdog_priority] { set_thread_fifo(watchdog_priority); };
     }
+    Session session(robot, ft, *haptic, clock, controller, options);
+    session.set_sink(log.get());
+
+    // This (the control) thread takes its priority last: the writer and the drivers'
+    // threads, started above, stay SCHED_OTHER.
+    try {
+      for (const auto& w : enter_realtime(cfg.realtime)) std::cerr << "hrcscan deploy: " << w << "\n";
+    } catch (const RealtimeError& e) {
+      std::cerr << "hrcscan deploy: " << e.what() << "\n";
+      devices.close();
+      log->finish();
+      return 2;
+    }
+    status(std::string("running (Ctrl-C stops safely)") + (cfg.realtime.enabled ? ", real-time" : "") +
+           "; tick log " + cfg.log_path.string());
+    const SessionResult result = session.run(&guard.flag());
     devices.close();
-    log.flush();
+    const TickLogStats& log_stats = log->finish();
     if (!robot.hold_report().empty()) status("robot hold: " + robot.hold_report());
+    DeployRunExtras extras;
+    extras.interrupted_by = result.interrupted ? guard.signal_name() : "";
+    extras.realtime = cfg.realtime.enabled;
+    extras.log = &log_stats;
     const std::filesystem::path summary_path = deploy_summary_path(cfg.log_path);
     try {
-      write_deploy_summary(summary_path, result, cfg.period_s, cfg.log_path);
+      write_deploy_summary(summary_path, result, cfg.period_s, cfg.log_path, extras);
     } catch (const std::exception& e) {
       std::cerr << "hrcscan deploy: cannot write the summary " << summary_path << ": " << e.what() << "\n";
     }
@@ -139,11 +192,26 @@ class DeployVerb final : public Verb {
                  "haptic %ld packets, %ld lost%s%s\n",
                  result.ticks, static_cast<double>(result.ticks) * cfg.period_s, fs.records, fs.dropped,
                  fs.out_of_order, hs.packets, hs.lost, overrides.empty() ? "" : "; ran with ", overrides.c_str());
+    std::fprintf(stderr,
+                 "hrcscan deploy: tick lateness p50 %.3f ms, p99 %.3f ms, max %.3f ms; %ld overruns, %ld ticks "
+                 "skipped; log %ld rows written, %ld dropped\n",
+                 log_stats.lateness_p50_s * 1e3, log_stats.lateness_p99_s * 1e3, log_stats.lateness_max_s * 1e3,
+                 result.overrun_ticks, result.skipped_ticks, log_stats.rows_written, log_stats.rows_dropped);
     if (result.stop != SafetyReason::kOk) {
       std::cerr << "hrcscan deploy: stopped: " << result.reason << "\n";
       return 1;
     }
-    std::cerr << "hrcscan deploy: " << (result.interrupted ? "interrupted (Ctrl-C): stopped safely" : "done") << "\n";
+    if (!log_stats.error.empty()) {  // e.g. fsync or close failed after a clean run
+      std::cerr << "hrcscan deploy: tick log: " << log_stats.error << "\n";
+      return 1;
+    }
+    if (result.interrupted) {
+      const std::string sig = guard.signal_name();
+      std::cerr << "hrcscan deploy: interrupted (" << (sig.empty() || sig == "SIGINT" ? "Ctrl-C" : sig)
+                << "): stopped safely\n";
+    } else {
+      std::cerr << "hrcscan deploy: done\n";
+    }
     return 0;
   }
 
@@ -157,6 +225,7 @@ class DeployVerb final : public Verb {
   std::string log_;
   double duration_s_ = -1.0;
   bool quiet_ = false;
+  bool realtime_ = false;
   bool clear_alarm_ = false;
   DeployChoices choices_;
 };

@@ -55,3 +55,12 @@ if(TARGET hrcscan_identification AND TARGET hrcscan)
     LIBS hrcscan_emulators hrcscan_identification)
   add_dependencies(hrcscan_collect_emulator_test hrcscan)
 endif()
+
+# The real-time Session with the real drivers in this process (watchdog, skip), and the
+# zero-allocation proof of a whole deploy tick (its own binary: it replaces operator new).
+if(TARGET hrcscan_experiments)
+  hrcscan_add_test(NAME hrcscan_session_rt_test LABEL emulator TIMEOUT 120 SOURCES session_rt_test.cpp
+    LIBS hrcscan_emulators hrcscan_experiments)
+  hrcscan_add_test(NAME hrcscan_session_no_alloc_test LABEL emulator TIMEOUT 120 SOURCES session_no_alloc_test.cpp
+    LIBS hrcscan_emulators hrcscan_experiments)
+endif()

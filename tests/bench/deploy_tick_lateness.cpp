@@ -1,0 +1,84 @@
+// build/bin/hrcscan_tick_lateness_bench: `hrcscan deploy` (the process) against the
+// three emulators (hosted by this process), for HRCSCAN_LATENCY_BENCH_S seconds
+// (default 60), without and with --realtime; reports the tick start lateness p50,
+// p99 and max (ms) from the tick log's tick_late_s column, and the overruns and
+// skipped ticks. A figure, not a test: it depends on the machine and its load.
+//
+//   build/bin/hrcscan_tick_lateness_bench                       # 60 s each
+//   HRCSCAN_LATENCY_BENCH_S=10 build/bin/hrcscan_tick_lateness_bench
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "tests/emulator/deploy_rig.hpp"
+
+namespace hrcscan::emulator::testing {
+namespace {
+
+double bench_seconds() {
+  const char* s = std::getenv("HRCSCAN_LATENCY_BENCH_S");
+  return s ? std::atof(s) : 60.0;
+}
+
+std::vector<double> column(const std::filesystem::path& log, const std::string& name) {
+  std::ifstream in(log);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
+  const auto col = static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+  std::vector<double> v;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::string cell;
+    for (std::size_t i = 0; i <= col && std::getline(ls, cell, ','); ++i) {
+    }
+    v.push_back(std::stod(cell));
+  }
+  return v;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+void BM_DeployTickLateness(benchmark::State& state) {
+  const bool realtime = state.range(0) != 0;
+  for (auto _ : state) {
+    DeployRig rig(realtime ? "bench_rt" : "bench");
+    const auto config = rig.write_config();
+    std::vector<std::string> args = {"--config", config.string(), "--duration", std::to_string(bench_seconds()),
+                                     "--quiet", kUnvalidated};
+    if (realtime) args.push_back("--realtime");
+    DeployProcess deploy(args, rig.dir());
+    const int code = deploy.wait(bench_seconds() + 60.0);
+    if (code != 0) {
+      state.SkipWithError(("deploy exit " + std::to_string(code) + ": " + deploy.stderr_text()).c_str());
+      return;
+    }
+    const auto late = column(rig.dir() / "log.csv", "tick_late_s");
+    const auto skipped = column(rig.dir() / "log.csv", "tick_skipped");
+    const auto dur = column(rig.dir() / "log.csv", "tick_dur_s");
+    state.counters["ticks"] = static_cast<double>(late.size());
+    state.counters["late_p50_ms"] = 1e3 * quantile(late, 0.50);
+    state.counters["late_p99_ms"] = 1e3 * quantile(late, 0.99);
+    state.counters["late_max_ms"] = 1e3 * *std::max_element(late.begin(), late.end());
+    state.counters["dur_p99_ms"] = 1e3 * quantile(dur, 0.99);
+    state.counters["dur_max_ms"] = 1e3 * *std::max_element(dur.begin(), dur.end());
+    double s = 0;
+    for (double x : skipped) s += x;
+    state.counters["skipped"] = s;
+  }
+}
+BENCHMARK(BM_DeployTickLateness)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond);
+
+}  // namespace
+}  // namespace hrcscan::emulator::testing
