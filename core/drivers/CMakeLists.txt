@@ -6,6 +6,7 @@ add_library(hrcscan_drivers STATIC
   elite_monitor_stream.cpp
   elite_robot.cpp
   elite_rpc_client.cpp
+  elite_rpc_reply_scan.cpp
   haptic_packet.cpp
   haptic_udp.cpp
   json_object_framer.cpp

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/drivers/elite_rpc_reply_scan.hpp"
+
 namespace hrcscan::drivers {
 
 void EliteRpcClient::connect(const std::string& address, std::uint16_t port, double timeout_s) {
@@ -24,6 +26,7 @@ bool EliteRpcClient::send_line(const char* line, std::size_t size, std::string& 
 }
 
 bool parse_rpc_reply(const std::string& text, RpcReply& reply, std::string& error) {
+  if (scan_simple_rpc_reply(text, reply)) return true;  // the per-tick replies, without allocating
   nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded() || !j.is_object()) {
     error = "malformed JSON reply: " + text.substr(0, 120);
@@ -77,9 +80,14 @@ EliteRpcClient::ReadStatus EliteRpcClient::read_reply(double timeout_s, RpcReply
     const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
     const WaitResult w = wait_readable(socket_.fd(), left > 0.0 ? left : 0.0);
     if (w == WaitResult::kTimeout) {
-      error = framer_.buffered() > 0 ? "incomplete reply (" + std::to_string(framer_.buffered()) +
-                                           " bytes) within " + std::to_string(timeout_s) + " s"
-                                     : "no reply within " + std::to_string(timeout_s) + " s";
+      // Formatted in place: the control loop polls with a zero timeout every tick, and a
+      // caller's persistent `error` then takes the text without allocating.
+      char text[96];
+      const int m = framer_.buffered() > 0
+                        ? std::snprintf(text, sizeof text, "incomplete reply (%zu bytes) within %f s",
+                                        framer_.buffered(), timeout_s)
+                        : std::snprintf(text, sizeof text, "no reply within %f s", timeout_s);
+      error.assign(text, m > 0 ? static_cast<std::size_t>(std::min<int>(m, sizeof text - 1)) : 0);
       return ReadStatus::kTimeout;
     }
     if (w == WaitResult::kError) {
@@ -152,4 +160,5 @@ long rpc_int(const nlohmann::json& result, const std::string& method) {
   throw DriverError(method + ": expected an integer result, got " + result.dump());
 }
 
-}  // namespace hrcscan::drivers
+}  // namespace hrcscan::drivers#include "core/drivers/elite_rpc_reply_scan.hpp"
+

@@ -17,8 +17,9 @@ void append_double(std::string& line, double v) {
   else line += "nan";
 }
 
+// A separating comma, except at the start of a row (of `line`, or after the previous row's newline).
 void cell(std::string& line, double v) {
-  if (!line.empty()) line += ',';
+  if (!line.empty() && line.back() != '\n') line += ',';
   append_double(line, v);
 }
 

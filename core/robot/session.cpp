@@ -18,7 +18,23 @@ TrustedInputs Session::trusted() const {
   return TrustedInputs::kPoseAndForce;                // the haptic device only
 }
 
+void Session::latch_watchdog_stop(double t_s) {
+  if (!watchdog_fired_.load(std::memory_order_acquire) || watchdog_seen_) return;
+  watchdog_seen_ = true;
+  result_.watchdog_fired = true;
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "watchdog: no control tick started for %.1f ms (limit %d periods of %.1f ms); the watchdog held the robot",
+                watchdog_silence_s_.load() * 1e3, options_.watchdog_periods, options_.period_s * 1e3);
+  const bool first = result_.stop == SafetyReason::kOk;
+  session_stop(SafetyReason::kWatchdog, text, t_s);
+  if (first) result_.stop_value = watchdog_silence_s_.load();
+}
+
 void Session::fault(const std::string& device, const ErrorSource& source, double t_s) {
+  // A device that fails after the watchdog held the robot (a held Elite refuses targets,
+  // its frames no longer show running) fails because of the hold: the watchdog is the reason.
+  latch_watchdog_stop(t_s);
   if (result_.stop == SafetyReason::kOk) {
     result_.stop = SafetyReason::kDriverFault;
     result_.reason = device + ": " + source.last_error() + " (t = " + std::to_string(t_s) + " s)";
@@ -39,6 +55,7 @@ void Session::session_stop(SafetyReason reason, const std::string& detail, doubl
 }
 
 void Session::record_stop(const ControllerOutput& out, double t_s) {
+  latch_watchdog_stop(t_s);
   if (result_.stop != SafetyReason::kOk || out.safety == SafetyReason::kOk) return;
   result_.stop = out.safety;
   result_.reason = std::string("protective stop: ") + safety_reason_name(out.safety) + " (t = " + std::to_string(t_s) + " s)";
@@ -55,16 +72,7 @@ void Session::record_stop(const ControllerOutput& out, double t_s) {
 
 bool Session::step_tick(double t_s, double dt_s) {
   // The watchdog held the robot while this thread was away: latch its stop before stepping.
-  if (watchdog_fired_.load(std::memory_order_acquire) && !watchdog_seen_) {
-    watchdog_seen_ = true;
-    result_.watchdog_fired = true;
-    char text[160];
-    std::snprintf(text, sizeof text,
-                  "watchdog: no control tick started for %.1f ms (limit %d periods of %.1f ms); the watchdog held the robot",
-                  watchdog_silence_s_.load() * 1e3, options_.watchdog_periods, options_.period_s * 1e3);
-    session_stop(SafetyReason::kWatchdog, text, t_s);
-    result_.stop_value = watchdog_silence_s_.load();
-  }
+  latch_watchdog_stop(t_s);
   ControllerInput in = have_input_ ? last_input_ : ControllerInput{};
   if (!have_input_) in.tcp_RB.p.setConstant(std::numeric_limits<double>::quiet_NaN());  // no pose measured yet
   in.t = t_s;

@@ -122,6 +122,8 @@ class Session {
   void fault(const std::string& device, const ErrorSource& source, double t_s);
   /// A stop the Session decides (overrun, watchdog, log failure): latched in the controller.
   void session_stop(SafetyReason reason, const std::string& detail, double t_s);
+  /// Records the watchdog's stop once it has fired (first reason wins).
+  void latch_watchdog_stop(double t_s);
   void record_stop(const ControllerOutput& out, double t_s);
   void watchdog_loop();
   void start_watchdog();

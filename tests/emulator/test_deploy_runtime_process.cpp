@@ -24,8 +24,8 @@ namespace {
 using namespace testing;
 namespace fs = std::filesystem;
 
-nlohmann::json summary_of(const fs::path& dir) {
-  std::ifstream in(dir / "log.summary.json");
+nlohmann::json summary_of(const fs::path& dir, const std::string& log_stem = "log") {
+  std::ifstream in(dir / (log_stem + ".summary.json"));
   return nlohmann::json::parse(in, nullptr, false);
 }
 
@@ -126,7 +126,7 @@ TEST(DeployRuntime, ALogWriteErrorDuringTheRunStopsSafelyWithTheReason) {
   const auto stopped = rig.ec().last_call_time("stop");
   ASSERT_TRUE(stopped.has_value()) << err;
   EXPECT_FALSE(rig.ec().tt_active());
-  const nlohmann::json summary = summary_of(rig.dir());
+  const nlohmann::json summary = summary_of(rig.dir(), "fifo");
   ASSERT_FALSE(summary.is_discarded());
   EXPECT_EQ(summary["stop_reason"], "log_failure");
   EXPECT_NE(summary["log_error"].get<std::string>().find("Broken pipe"), std::string::npos);

@@ -133,7 +133,9 @@ TEST(SessionRealtime, AMissedDeadlineIsSkippedNeverBursted) {
   EXPECT_NEAR(rows[31].t, 0.68, 1e-9);
   EXPECT_NEAR(rows[31].late, 0.0, 1e-9);
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    if (i != 31) EXPECT_EQ(rows[i].skipped, 0) << i;
+    if (i != 31) {
+      EXPECT_EQ(rows[i].skipped, 0) << i;
+    }
   }
 }
 
@@ -376,10 +378,11 @@ TEST(SessionRealtime, NoWatchdogOnASimulatedClock) {
   SessionOptions opt;
   opt.duration_s = 1.0;
   struct SimClock final : Clock {
-    double t = 0.0;
-    double now() override { return t; }
-    void sleep_until(double s) override { t = s; }
-  } clock;
+    explicit SimClock(TimedWorld& w) : world(w) {}
+    TimedWorld& world;
+    double now() override { return world.t_; }
+    void sleep_until(double s) override { world.t_ = s; }
+  } clock(world);
   Session session(world, world, world, clock, controller, opt);
   std::stringstream log;
   TickLogWriter writer(log);
