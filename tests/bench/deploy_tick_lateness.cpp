@@ -54,14 +54,34 @@ void BM_DeployTickLateness(benchmark::State& state) {
   const bool realtime = state.range(0) != 0;
   for (auto _ : state) {
     DeployRig rig(realtime ? "bench_rt" : "bench");
-    const auto config = rig.write_config();
+    // The emulators share this machine with the deploy: their staleness limits are widened
+    // so that a loaded machine measures lateness instead of stopping on a late frame.
+    // So are the loop's own stops (the watchdog, consecutive overruns): this measures, it does not stop.
+    const auto config =
+        rig.write_config(0.5, "", "", "realtime: {watchdog_periods: 100, max_consecutive_overruns: 1000}\n");
+    {
+      std::ifstream in(config);
+      std::stringstream text;
+      text << in.rdbuf();
+      std::string yaml = text.str();
+      for (const auto& [from, to] : {std::pair<std::string, std::string>{"monitor_stale_s: 0.04", "monitor_stale_s: 0.2"},
+                                     {"stale_s: 0.02", "stale_s: 0.2"}}) {
+        if (const auto at = yaml.find(from); at != std::string::npos) yaml.replace(at, from.size(), to);
+      }
+      std::ofstream(config) << yaml;
+    }
     std::vector<std::string> args = {"--config", config.string(), "--duration", std::to_string(bench_seconds()),
                                      "--quiet", kUnvalidated};
     if (realtime) args.push_back("--realtime");
     DeployProcess deploy(args, rig.dir());
     const int code = deploy.wait(bench_seconds() + 60.0);
-    if (code != 0) {
-      state.SkipWithError(("deploy exit " + std::to_string(code) + ": " + deploy.stderr_text()).c_str());
+    // A run the deploy stopped early (on a loaded machine the emulators' own threads fall
+    // behind: a stale frame) still measured every tick it ran: reported, with its end.
+    const std::string err = deploy.stderr_text();
+    const auto end = err.rfind("hrcscan deploy: ");
+    state.SetLabel(code == 0 ? "ran to the end" : "exit " + std::to_string(code) + ": " + err.substr(end + 16, 90));
+    if (!std::filesystem::exists(rig.dir() / "log.csv")) {
+      state.SkipWithError(("deploy exit " + std::to_string(code) + ": " + err).c_str());
       return;
     }
     const auto late = column(rig.dir() / "log.csv", "tick_late_s");
