@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -73,10 +75,21 @@ TEST(DeployRuntime, AClosedStderrPipeDoesNotKillTheRun) {
   int fds[2];
   ASSERT_EQ(::pipe(fds), 0);
   ::close(fds[0]);
-  const std::string cmd = std::string(HRCSCAN_BINARY_DIR) + "/bin/hrcscan deploy --config " + config.string() +
-                          " --duration 1 " + kUnvalidated + " 2>&" + std::to_string(fds[1]);
-  const int status = std::system(cmd.c_str());
+  std::vector<std::string> args = {std::string(HRCSCAN_BINARY_DIR) + "/bin/hrcscan", "deploy", "--config",
+                                   config.string(), "--duration", "1", kUnvalidated};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], 2);  // stderr: the pipe with no reader
+  posix_spawn_file_actions_addclose(&actions, fds[1]);
+  pid_t pid = -1;
+  ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
   ::close(fds[1]);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
   EXPECT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   EXPECT_EQ(WEXITSTATUS(status), 0);
   EXPECT_TRUE(rig.ec().last_call_time("stop").has_value());
