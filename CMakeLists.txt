@@ -41,6 +41,21 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 # Where the shipped data lives, for tests and for the CLI's defaults.
 set(HRCSCAN_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
+# libFuzzer harnesses (scripts/fuzz configures build-fuzz/ with clang): core and the
+# harnesses only, every object instrumented for coverage, ASan and UBSan.
+option(HRCSCAN_FUZZ "Build only core and the libFuzzer harnesses of tests/fuzz (clang)" OFF)
+if(HRCSCAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HRCSCAN_FUZZ needs clang (libFuzzer): configure with CXX=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(core)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
 # Arrows point down only: experiments -> {sim, identification} -> core.
 add_subdirectory(core)
 set(HRCSCAN_PARTS "sim;identification" CACHE STRING "Optional parts to build (experiments always builds)")

@@ -148,94 +148,98 @@ void NetFtSensor::run() {
     const ssize_t n = w == WaitResult::kReady ? ::recv(socket_.fd(), packet, sizeof(packet), MSG_DONTWAIT) : -1;
     if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) continue;
     const double t = now_s();
-    std::lock_guard<std::mutex> lock(mutex_);
     if (n < 0) {
       // ECONNREFUSED: nothing listens at the sensor's address (an ICMP port unreachable).
+      std::lock_guard<std::mutex> lock(mutex_);
       if (!thread_failed_) {
         thread_failed_ = true;
         thread_error_ = errno_message("recv");
       }
       return;
     }
-    const auto size = static_cast<std::size_t>(n);
-    if (size == 0 || size % rdt::kRecordBytes != 0) {
-      ++stats_.malformed;
-      if (!thread_failed_) {
-        thread_failed_ = true;
-        thread_error_ = "malformed RDT datagram of " + std::to_string(size) + " bytes (not whole 36-byte records)";
-      }
-      continue;
+    ingest(packet, static_cast<std::size_t>(n), t);
+  }
+}
+
+void NetFtSensor::ingest(const std::uint8_t* packet, std::size_t size, double t) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (size == 0 || size % rdt::kRecordBytes != 0) {
+    ++stats_.malformed;
+    if (!thread_failed_) {
+      thread_failed_ = true;
+      thread_error_ = "malformed RDT datagram of " + std::to_string(size) + " bytes (not whole 36-byte records)";
     }
-    for (std::size_t off = 0; off < size; off += rdt::kRecordBytes) {
-      const std::uint8_t* r = packet + off;
-      const std::uint32_t seq = load_be<std::uint32_t>(r);
-      const std::uint32_t ft_seq = load_be<std::uint32_t>(r + 4);
-      const std::uint32_t status = load_be<std::uint32_t>(r + 8);
-      char text[200];
-      if (have_sequence_) {
-        const auto step = static_cast<std::int32_t>(seq - last_sequence_);  // wraps like the counter
-        if (step <= 0) {
-          const auto back = static_cast<std::uint32_t>(-static_cast<std::int64_t>(step));
-          if (back >= 64) {
-            // Not a late record: the stream started over.
-            std::snprintf(text, sizeof(text),
-                          "F/T sequence restarted: rdt_sequence went from %u back to %u (the sensor rebooted, or "
-                          "another client restarted its stream)",
-                          last_sequence_, seq);
-            thread_fail(text);
-            continue;
-          }
-          // Late or repeated: discarded. A late record that was counted as dropped no longer is.
-          if (!((seen_mask_ >> back) & 1u)) {
-            seen_mask_ |= std::uint64_t{1} << back;
-            --stats_.dropped;
-          }
-          ++stats_.out_of_order;
-          continue;
-        }
-        const auto ft_step = static_cast<std::int32_t>(ft_seq - last_ft_sequence_);
-        if (ft_step < 0) {
+    return;
+  }
+  for (std::size_t off = 0; off < size; off += rdt::kRecordBytes) {
+    const std::uint8_t* r = packet + off;
+    const std::uint32_t seq = load_be<std::uint32_t>(r);
+    const std::uint32_t ft_seq = load_be<std::uint32_t>(r + 4);
+    const std::uint32_t status = load_be<std::uint32_t>(r + 8);
+    char text[200];
+    if (have_sequence_) {
+      const auto step = static_cast<std::int32_t>(seq - last_sequence_);  // wraps like the counter
+      if (step <= 0) {
+        const auto back = static_cast<std::uint32_t>(-static_cast<std::int64_t>(step));
+        if (back >= 64) {
+          // Not a late record: the stream started over.
           std::snprintf(text, sizeof(text),
-                        "F/T sequence restarted: ft_sequence went from %u back to %u while rdt_sequence advanced "
-                        "(the sensor rebooted)",
-                        last_ft_sequence_, ft_seq);
+                        "F/T sequence restarted: rdt_sequence went from %u back to %u (the sensor rebooted, or "
+                        "another client restarted its stream)",
+                        last_sequence_, seq);
           thread_fail(text);
           continue;
         }
-        if (ft_step > 0) ft_advance_rx_s_ = t;
-        stats_.dropped += step - 1;
-        seen_mask_ = step >= 64 ? 0 : seen_mask_ << step;
-      } else {
-        ft_advance_rx_s_ = t;
+        // Late or repeated: discarded. A late record that was counted as dropped no longer is.
+        if (!((seen_mask_ >> back) & 1u)) {
+          seen_mask_ |= std::uint64_t{1} << back;
+          --stats_.dropped;
+        }
+        ++stats_.out_of_order;
+        continue;
       }
-      seen_mask_ |= 1u;
-      have_sequence_ = true;
-      last_sequence_ = seq;
-      last_ft_sequence_ = ft_seq;
-      stats_.last_status = status;
-      if (status != 0) {
-        std::snprintf(text, sizeof(text), "the sensor reports an error (status 0x%08x%s)", status,
-                      (status & rdt::kStatusErrorBit) ? ", error bit 31" : "");
+      const auto ft_step = static_cast<std::int32_t>(ft_seq - last_ft_sequence_);
+      if (ft_step < 0) {
+        std::snprintf(text, sizeof(text),
+                      "F/T sequence restarted: ft_sequence went from %u back to %u while rdt_sequence advanced "
+                      "(the sensor rebooted)",
+                      last_ft_sequence_, ft_seq);
         thread_fail(text);
+        continue;
       }
-      Wrench w_SS;
-      for (int i = 0; i < 3; ++i) {
-        w_SS.force[i] = load_be_i32(r + 12 + 4 * i) / options_.counts_per_force;
-        w_SS.torque[i] = load_be_i32(r + 24 + 4 * i) / options_.counts_per_torque;
-      }
-      if (count_ == 0) {
-        force_min_SS_ = force_max_SS_ = w_SS.force;
-      } else {
-        force_min_SS_ = force_min_SS_.cwiseMin(w_SS.force);
-        force_max_SS_ = force_max_SS_.cwiseMax(w_SS.force);
-      }
-      sum_.force += w_SS.force;
-      sum_.torque += w_SS.torque;
-      ++count_;
-      last_record_ = w_SS;
-      last_rx_s_ = t;
-      ++stats_.records;
+      if (ft_step > 0) ft_advance_rx_s_ = t;
+      stats_.dropped += step - 1;
+      seen_mask_ = step >= 64 ? 0 : seen_mask_ << step;
+    } else {
+      ft_advance_rx_s_ = t;
     }
+    seen_mask_ |= 1u;
+    have_sequence_ = true;
+    last_sequence_ = seq;
+    last_ft_sequence_ = ft_seq;
+    stats_.last_status = status;
+    if (status != 0) {
+      std::snprintf(text, sizeof(text), "the sensor reports an error (status 0x%08x%s)", status,
+                    (status & rdt::kStatusErrorBit) ? ", error bit 31" : "");
+      thread_fail(text);
+    }
+    Wrench w_SS;
+    for (int i = 0; i < 3; ++i) {
+      w_SS.force[i] = load_be_i32(r + 12 + 4 * i) / options_.counts_per_force;
+      w_SS.torque[i] = load_be_i32(r + 24 + 4 * i) / options_.counts_per_torque;
+    }
+    if (count_ == 0) {
+      force_min_SS_ = force_max_SS_ = w_SS.force;
+    } else {
+      force_min_SS_ = force_min_SS_.cwiseMin(w_SS.force);
+      force_max_SS_ = force_max_SS_.cwiseMax(w_SS.force);
+    }
+    sum_.force += w_SS.force;
+    sum_.torque += w_SS.torque;
+    ++count_;
+    last_record_ = w_SS;
+    last_rx_s_ = t;
+    ++stats_.records;
   }
 }
 

@@ -95,6 +95,11 @@ class NetFtSensor final : public ForceTorqueSensor {
   const std::string& last_error() const override { return error_; }
 
   NetFtStats stats() const;
+  /// What the receiver thread does with one datagram that arrived at `rx_s` (s since
+  /// the epoch): checks it is whole records, the sequences and status, and adds the
+  /// records to the tick's mean. Locks the mutex. Public for the protocol's fuzzer and
+  /// tests, which feed datagrams without a socket.
+  void ingest(const std::uint8_t* packet, std::size_t size, double rx_s);
   /// What start() learnt of the configuration page: "" (not asked), or one line for the log.
   const std::string& config_note() const { return config_note_; }
   /// Records averaged by the last successful read(), and the newest rdt_sequence among them.

@@ -97,8 +97,8 @@ void TickLogWriter::write(const ControllerInput& in, const ControllerOutput& out
   out_ << line_;
 }
 
-std::vector<ControllerInput> read_tick_log_inputs(const std::filesystem::path& path) {
-  const CsvTable table = CsvTable::read(path);
+namespace {
+std::vector<ControllerInput> inputs_from_table(const CsvTable& table) {
   table.require(tick_log_input_columns());
   std::vector<std::size_t> idx;
   for (const auto& c : tick_log_input_columns()) idx.push_back(table.index(c));
@@ -129,6 +129,15 @@ std::vector<ControllerInput> read_tick_log_inputs(const std::filesystem::path& p
     rows.push_back(in);
   }
   return rows;
+}
+}  // namespace
+
+std::vector<ControllerInput> read_tick_log_inputs(const std::filesystem::path& path) {
+  return inputs_from_table(CsvTable::read(path));
+}
+
+std::vector<ControllerInput> parse_tick_log_inputs(std::string_view text, const std::string& name) {
+  return inputs_from_table(CsvTable::parse(text, name));
 }
 
 }  // namespace hrcscan

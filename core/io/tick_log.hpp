@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/control/controller_io.hpp"
@@ -44,6 +45,8 @@ class TickLogWriter final : public TickSink {
 /// set to t. Throws InputError naming file, line and column for a missing
 /// column, a non-numeric cell, a button that is not 0/1, or a time that does not increase.
 std::vector<ControllerInput> read_tick_log_inputs(const std::filesystem::path& path);
+/// The same from text, as if read from a file called `name`.
+std::vector<ControllerInput> parse_tick_log_inputs(std::string_view text, const std::string& name);
 
 /// Formats one row's input cells / output cells (comma-joined, no newline).
 void append_input_cells(std::string& line, const ControllerInput& in);

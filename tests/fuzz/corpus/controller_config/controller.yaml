@@ -1,0 +1,86 @@
+# hrcscan controller configuration — the default (the paper's Section 6 where
+# the paper gives a value). Units SI; keys ending in _deg take degrees.
+# Gains (kp, ki, kd, b), load and friction come from a parameters file (--params).
+mode: hybrid                 # hybrid (the paper's HRC method) | teleoperation (Eqs. 2, 4 only)
+period_s: 0.02               # control cycle: the paper's 20 ms
+target_base: previous_target # previous_target (x_c recursion of Eq. 37) | current_pose (Eq. 41 literally)
+
+teleoperation:               # Eqs. (1)-(4), (50)
+  scale: [4, 4, 4]           # S = diag(s_x, s_y, s_z); the paper: S_x = S_y = 4
+  R_RE_TB: [[0, 0, -1], [1, 0, 0], [0, -1, 0]]
+  R_RB_TB: [[0, 0, -1], [-1, 0, 0], [0, 1, 0]]
+
+ft_filter:                   # applied after gravity/bias compensation
+  type: lowpass              # none | lowpass | moving_mean
+  cutoff_hz: 2.0              # first-order low-pass. 2 Hz: the tuned gains are stable on the phantoms and
+                             # their 3000 N/m variants; the paper gains need 0.5 Hz with the probe's inertia (README)
+  window: 10                 # moving_mean only, ticks
+
+force:                       # Eqs. (32)-(37)
+  desired_force_n: -5.0      # f_d; negative = pressing (the paper: -5 N)
+  integral_limit_ns: 0       # anti-windup |∫Δf dt| limit in N·s; 0 = off (the paper's law)
+  max_approach_speed_m_s: 0.02  # out of contact: towards the surface at this speed, ∫Δf frozen; in
+                             #   contact ẋ_c no faster into it, ∫Δf not charged while held. A
+                             #   departure from Eq. (37), whose approach (k_p|f_d| + k_i|f_d|t)/b is
+                             #   unbounded. 0 = the paper's law
+  contact_on_n: 4.5          # the approach ends above this force along f_d (90 % of |f_d|): the robot
+                             #   brakes (its queued approach discarded), ∫Δf takes its rest value
+                             #   −f_d/k_i, Eq. (37) closes the rest
+  contact_off_n: 0.5         # contact lost below this: the guarded approach resumes
+  max_retract_speed_m_s: 0.05   # |ẋ_c| away from the surface; 0 = off
+  stiffness_estimation:      # k̂_e online (RLS on Δf = k_e·Δs along the tool axis); it schedules
+                             #   b = b_ref·k̂_e/k_ref when the gains name reference_stiffness_n_per_m
+    forgetting: 0.95         # per accepted sample (~20 samples of memory)
+    min_step_m: 0.0001       # motion along the tool axis below this is no sample yet (it adds up);
+                             #   a sample whose own Δf/Δs is outside [min/2, 2·max] is skipped
+    initial_n_per_m: 3000    # before any sample: the stiff end (slow, stable first contact)
+    min_n_per_m: 300         # the estimate is held to this range
+    max_n_per_m: 3000
+
+xy_admittance:               # Eq. (40): m ë + b ė + k e = F'_e on RE x/y
+  mass_kg: 0
+  damping_ns_per_m: 200
+  stiffness_n_per_m: 500
+  max_offset_m: 0.02
+
+friction_compensation:       # Eq. (25)
+  enabled: true
+  static_speed_m_per_s: 0.002
+
+orientation:                 # Eqs. (42)-(48)
+  enabled: true
+  max_step_deg: 1.0          # θ_thresh per tick (the paper gives none)
+  gain: 0.2                  # turn gain·angle per tick (Eq. 45 is gain 1: it rings, README)
+                             # filter: {type: lowpass, cutoff_hz: 2}  # own F/T filter for the
+                             #   direction; without it the direction of F_e (the paper)
+  contact_on_n: 1.5          # enter contact above |F_e| ...
+  contact_off_n: 0.75        # ... leave below (hysteresis)
+  deadband_deg: 0
+
+inertia_compensation:        # not in the paper: remove the load's m·a from the reading,
+  enabled: false             #   a predicted from our own targets (the robot delay_ticks behind)
+  delay_ticks: 1             # the simulator's inner loop; measure it on a robot first
+  tcp_in_SS_m: [0, 0, 0.12]  # the TCP in SS (the shipped probe: tip 0.12 m out along Z)
+  gravity_m_s2: 9.81
+
+safety:                      # every stop is latched and names its reason (tick log `safety`)
+  max_force_n: 20            # |F_e| (filtered) above this stops (force_limit); so does the tick's raw
+                             #   compensated force, bounded from the F/T records' per-axis min/max,
+                             #   unfiltered and checked first (force_limit_raw)
+  max_tilt_deg: 45
+  max_translation_per_tick_m: 0.01
+  max_rotation_per_tick_deg: 3
+  workspace_min_m: [-1.0, -1.0, -0.3]
+  workspace_max_m: [1.0, 1.0, 1.2]
+  max_input_age_s: 0.1
+  max_raw_force_n: 290       # beyond the sensor's range: invalid reading
+  on_stop_in_contact: retract  # retract | hold. On a force stop or any stop in contact: back off along
+                             #   -tool Z until |F| < retract_release_force_n or retract_max_m, then hold.
+                             #   Bad pose data: always hold (no trusted pose to move from); bad F/T data:
+                             #   retract blind by retract_max_m (the force may be what broke the reading)
+  retract_speed_m_per_s: 0.05  # 1 mm per 20 ms tick: 25 N on 20 000 N/m (1.25 mm) relieved in ~2 ticks
+                             #   beyond the robot's latency; max 0.25
+  retract_max_m: 0.01        # never farther than this (10 mm: 0.2 s; relieves 25 N above 2500 N/m)
+  retract_release_force_n: 1.0  # the retract ends below this compensated |F| (tick mean, unfiltered)
+  retract_settle_s: 0.5      # after the full distance is commanded, wait this long at most for the
+                             #   robot to reach it before hold() (which clears a queued retract)
