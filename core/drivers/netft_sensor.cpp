@@ -212,6 +212,9 @@ void NetFtSensor::ingest(const std::uint8_t* packet, std::size_t size, double t)
       seen_mask_ = step >= 64 ? 0 : seen_mask_ << step;
     } else {
       ft_advance_rx_s_ = t;
+      // The records before the first one were never owed (not counted as dropped): a late
+      // one among them is out of order, and must not take a drop back that was never counted.
+      seen_mask_ = ~std::uint64_t{0};
     }
     seen_mask_ |= 1u;
     have_sequence_ = true;

@@ -128,7 +128,7 @@ class NetFtSensor final : public ForceTorqueSensor {
   double last_rx_s_ = -1.0;
   bool have_sequence_ = false;
   std::uint32_t last_sequence_ = 0;
-  std::uint64_t seen_mask_ = 0;  ///< bit i: record last_sequence_ - i arrived
+  std::uint64_t seen_mask_ = 0;  ///< bit i: record last_sequence_ - i arrived (or came before the first)
   std::uint32_t last_ft_sequence_ = 0;
   double ft_advance_rx_s_ = -1.0;   ///< when ft_sequence last advanced
   NetFtStats stats_;
