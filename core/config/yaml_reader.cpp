@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/io/input_error.hpp"
+#include "core/io/input_file.hpp"
 
 namespace hrcscan {
 namespace {
@@ -26,13 +27,9 @@ std::string scalar_text(const YAML::Node& n) {
 }  // namespace
 
 YamlReader YamlReader::load(const std::filesystem::path& path) {
-  try {
-    return YamlReader(YAML::LoadFile(path.string()), path.string(), "");
-  } catch (const YAML::BadFile&) {
-    throw InputError(path.string(), "cannot open file");
-  } catch (const YAML::Exception& e) {
-    throw InputError(path.string() + ":" + std::to_string(e.mark.line + 1), "YAML syntax error: " + e.msg);
-  }
+  // Read here, not by YAML::LoadFile: a directory opened as a stream throws
+  // std::ios_base::failure from inside yaml-cpp (found by fuzz_deploy_config).
+  return parse(read_input_file(path, "YAML file"), path.string());
 }
 
 YamlReader YamlReader::parse(const std::string& text, const std::string& name) {

@@ -2,10 +2,9 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "core/io/input_error.hpp"
+#include "core/io/input_file.hpp"
 
 namespace hrcscan {
 namespace {
@@ -31,11 +30,7 @@ std::vector<std::string> split(std::string_view line) {
 }  // namespace
 
 CsvTable CsvTable::read(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), "cannot open file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse(buffer.str(), path.string());
+  return parse(read_input_file(path, "CSV file"), path.string());
 }
 
 CsvTable CsvTable::parse(std::string_view text, std::string name) {

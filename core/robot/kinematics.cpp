@@ -36,6 +36,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "core/io/input_error.hpp"
+#include "core/io/input_file.hpp"
 
 namespace hrcscan {
 namespace {
@@ -228,12 +229,7 @@ SerialChain::~SerialChain() = default;
 
 SerialChain SerialChain::from_urdf_file(const std::filesystem::path& path, const std::string& base_link,
                                         const std::string& tip_link) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), "cannot open URDF file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path.string(), "cannot read URDF file");
-  return from_urdf_string(text.str(), path.string(), base_link, tip_link);
+  return from_urdf_string(read_input_file(path, "URDF file"), path.string(), base_link, tip_link);
 }
 
 SerialChain SerialChain::from_urdf_string(const std::string& xml, const std::string& name,
