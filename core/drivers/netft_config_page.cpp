@@ -2,6 +2,7 @@
 
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cctype>
 #include <charconv>
@@ -55,6 +56,27 @@ bool parse_netft_configuration(const std::string& xml, NetFtConfiguration& out, 
   return true;
 }
 
+ConfigPageResult parse_netft_config_reply(const std::string& reply, NetFtConfiguration& out, std::string& error) {
+  if (reply.rfind("HTTP/1.", 0) != 0 || reply.size() < 12) {
+    error = "not an HTTP reply: '" + reply.substr(0, 40) + "'";
+    return ConfigPageResult::kMalformed;
+  }
+  const std::string code = reply.substr(9, 3);
+  if (code != "200") {
+    // The status line up to its end, at most 80 characters of it.
+    const std::size_t eol = reply.find_first_of("\r\n", 9);
+    error = "HTTP status " + reply.substr(9, std::min<std::size_t>(eol == std::string::npos ? 3 : eol - 9, 80));
+    return ConfigPageResult::kMalformed;
+  }
+  const std::size_t body = reply.find("\r\n\r\n");
+  if (body == std::string::npos) {
+    error = "HTTP reply without a header end";
+    return ConfigPageResult::kMalformed;
+  }
+  if (!parse_netft_configuration(reply.substr(body + 4), out, error)) return ConfigPageResult::kMalformed;
+  return ConfigPageResult::kOk;
+}
+
 ConfigPageResult fetch_netft_configuration(const std::string& address, std::uint16_t port, double timeout_s,
                                            NetFtConfiguration& out, std::string& error) {
   constexpr std::size_t kMaxBytes = 256 * 1024;
@@ -97,22 +119,7 @@ ConfigPageResult fetch_netft_configuration(const std::string& address, std::uint
       return ConfigPageResult::kMalformed;
     }
   }
-  if (reply.rfind("HTTP/1.", 0) != 0 || reply.size() < 12) {
-    error = "not an HTTP reply: '" + reply.substr(0, 40) + "'";
-    return ConfigPageResult::kMalformed;
-  }
-  const std::string code = reply.substr(9, 3);
-  if (code != "200") {
-    error = "HTTP status " + reply.substr(9, reply.find('\r') == std::string::npos ? 3 : reply.find('\r') - 9);
-    return ConfigPageResult::kMalformed;
-  }
-  const std::size_t body = reply.find("\r\n\r\n");
-  if (body == std::string::npos) {
-    error = "HTTP reply without a header end";
-    return ConfigPageResult::kMalformed;
-  }
-  if (!parse_netft_configuration(reply.substr(body + 4), out, error)) return ConfigPageResult::kMalformed;
-  return ConfigPageResult::kOk;
+  return parse_netft_config_reply(reply, out, error);
 }
 
 }  // namespace hrcscan::drivers

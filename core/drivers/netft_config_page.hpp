@@ -31,6 +31,9 @@ enum class ConfigPageResult {
   kMalformed,  ///< an answer that is not a 200 reply with a parsable page (`error` says how)
 };
 
+/// Parses a whole HTTP reply (status line, headers, the page): kOk or kMalformed with `error`.
+ConfigPageResult parse_netft_config_reply(const std::string& reply, NetFtConfiguration& out, std::string& error);
+
 /// GET http://address:port/netftapi2.xml within `timeout_s` (HTTP/1.0, the whole body up to 256 KiB).
 ConfigPageResult fetch_netft_configuration(const std::string& address, std::uint16_t port, double timeout_s,
                                            NetFtConfiguration& out, std::string& error);
