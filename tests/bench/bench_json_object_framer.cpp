@@ -20,7 +20,9 @@ std::string one_big_object(std::size_t bytes) {
 
 std::string many_replies(std::size_t bytes) {
   std::string s;
-  for (long id = 1; s.size() < bytes; ++id) s += "{\"jsonrpc\":\"2.0\",\"result\":\"[0.1,0.2]\",\"id\":" + std::to_string(id) + "}\n";
+  for (long id = 1; s.size() < bytes; ++id) {
+    s += "{\"jsonrpc\":\"2.0\",\"result\":\"[0.1,0.2]\",\"id\":" + std::to_string(id) + "}\n";
+  }
   return s;
 }
 

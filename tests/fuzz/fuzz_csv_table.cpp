@@ -22,7 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       (void)table.index(column);
     }
   });
-  hrcscan::fuzz::expect_only_input_error([&] { (void)hrcscan::identification::parse_calibration_samples(text, "fuzz.csv"); });
-  hrcscan::fuzz::expect_only_input_error([&] { (void)hrcscan::identification::parse_friction_samples(text, "fuzz.csv"); });
+  namespace id = hrcscan::identification;
+  hrcscan::fuzz::expect_only_input_error([&] { (void)id::parse_calibration_samples(text, "fuzz.csv"); });
+  hrcscan::fuzz::expect_only_input_error([&] { (void)id::parse_friction_samples(text, "fuzz.csv"); });
   return 0;
 }
