@@ -171,6 +171,9 @@ std::array<std::array<double, 3>, 3> YamlReader::mat3_or(const std::string& key,
 void YamlReader::reject_unknown(std::initializer_list<const char*> known) const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
+    // A key that is a list or a mapping (`[a]: 1`, `? {a: 1}`) is no key name; as<string>
+    // would throw YAML::BadConversion past the CLI's InputError (found by fuzz_parameters).
+    if (!kv.first.IsScalar() && !kv.first.IsNull()) fail("?", "expected a key name, got " + scalar_text(kv.first));
     const std::string k = kv.first.as<std::string>();
     bool ok = false;
     for (const char* name : known) ok = ok || k == name;
@@ -186,6 +189,10 @@ YAML::Node yaml_overlay(const YAML::Node& base, const YAML::Node& over) {
   if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
   YAML::Node out = YAML::Clone(base);
   for (const auto& kv : over) {
+    if (!kv.first.IsScalar() && !kv.first.IsNull()) {  // no key name: kept for reject_unknown to name
+      out[YAML::Clone(kv.first)] = YAML::Clone(kv.second);
+      continue;
+    }
     const std::string key = kv.first.as<std::string>();
     out[key] = out[key] ? yaml_overlay(out[key], kv.second) : YAML::Clone(kv.second);
   }
