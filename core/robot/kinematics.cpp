@@ -77,6 +77,19 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::stri
     if (why.empty()) why = "unknown parse failure";
     throw InputError(name, "malformed URDF (" + why + ")");
   }
+  // urdfdom accepts joints that form a loop (a joint whose parent is its child, or a ring
+  // of links off the root): a link is then its own ancestor, the walks along the chain
+  // never end, and the model's child_links form a shared_ptr cycle that never frees
+  // (found by fuzz_urdf). Refuse it, after breaking the cycle.
+  for (const auto& [link_name, link] : model->links_) {
+    std::size_t steps = 0;
+    for (urdf::LinkConstSharedPtr up = link->getParent(); up; up = up->getParent()) {
+      if (up == link || ++steps > model->links_.size()) {
+        for (auto& entry : model->links_) entry.second->child_links.clear();
+        throw InputError(name, "malformed URDF (link '" + link_name + "' is its own ancestor: the joints form a loop)");
+      }
+    }
+  }
   return model;
 }
 
