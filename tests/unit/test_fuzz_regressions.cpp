@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/config/parameters_file.hpp"
 #include "core/config/yaml_reader.hpp"
 #include "core/drivers/byte_order.hpp"
 #include "core/drivers/netft_config_page.hpp"
@@ -80,6 +81,48 @@ TEST(FuzzRegression, AFileThatIsADirectoryIsAnInputErrorNamingIt) {
   // A device is not a file either (/dev/zero would never end).
   EXPECT_NE(input_error_of([] { (void)YamlReader::load("/dev/zero"); }).find("not a regular file"),
             std::string::npos);
+}
+
+// fuzz_parameters, corpus/parameters/regress-list-key.yaml: a mapping key that is not
+// a name (`[a]: 1` in a flow mapping) made reject_unknown's as<std::string>() throw
+// YAML::BadConversion past InputError ("yaml-cpp: error at line 7: bad conversion", exit 1).
+TEST(FuzzRegression, AKeyThatIsAListIsAnInputErrorNamingThePlace) {
+  const std::string crash =
+      "gains:\n  kp: 3.8\n  ki: 13.2\n  kd: 1.0\n  damping_ns_per_m: 54.2\n"
+      "  validated: {latency_s: [0.02, 0.02],!stiffness_n_per_m: [300, 3000]}\n";
+  EXPECT_NE(input_error_of([&] { (void)parse_parameters(crash, "p.yaml"); }).find("p.yaml"), std::string::npos);
+  const std::string err = input_error_of([] { (void)parse_parameters("friction: {[a]: 1, mu_k: 0.5}\n", "p.yaml"); });
+  EXPECT_NE(err.find("p.yaml: key friction.?: expected a key name, got a list"), std::string::npos) << err;
+  // The same through an overlay (a deploy file's inline controller keys on controller.yaml).
+  const std::filesystem::path deploy_dir = std::filesystem::path(HRCSCAN_DATA_DIR) / "deploy";
+  const std::string overlay = input_error_of([&] {
+    (void)parse_deploy_config("controller: {file: ../config/controller.yaml, {x: 1}: 2}\n", "d.yaml", deploy_dir);
+  });
+  EXPECT_NE(overlay.find("expected a key name, got a mapping"), std::string::npos) << overlay;
+}
+
+// fuzz_urdf, corpus/urdf/regress-joint-loop.urdf: joints that form a loop. urdfdom
+// accepted a joint whose parent is its child: its model never freed (a shared_ptr cycle,
+// LeakSanitizer), and a chain asked to start at that link (deploy's robot.base_link)
+// walked it for ever. A failed parse of the loop inside urdfdom still leaks in urdfdom
+// (tests/fuzz/lsan.supp); that input must at least be an InputError.
+TEST(FuzzRegression, AUrdfWhoseJointsFormALoopIsRefused) {
+  const std::string loop =
+      "<robot name='loop'><link name='a'/><link name='b'/><link name='c'/>"
+      "<joint name='j1' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 1'/>"
+      "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint>"
+      "<joint name='j2' type='revolute'><parent link='c'/><child link='c'/><axis xyz='0 0 1'/>"
+      "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>";
+  for (const char* base : {"", "a", "c"}) {
+    const std::string err = input_error_of([&] { (void)SerialChain::from_urdf_string(loop, "l.urdf", base, ""); });
+    EXPECT_NE(err.find("l.urdf: malformed URDF (link 'c' is its own ancestor: the joints form a loop)"),
+              std::string::npos)
+        << err;
+  }
+  const std::filesystem::path crash =
+      std::filesystem::path(HRCSCAN_SOURCE_DIR) / "tests/fuzz/corpus/urdf/regress-joint-loop.urdf";
+  const std::string err = input_error_of([&] { (void)SerialChain::from_urdf_file(crash); });
+  EXPECT_NE(err.find("malformed URDF"), std::string::npos) << err;
 }
 
 // Seen while writing fuzz_netft_config_page (not a crash): a status line with a '\r'
