@@ -91,8 +91,9 @@ TEST(FuzzRegression, AKeyThatIsAListIsAnInputErrorNamingThePlace) {
       "gains:\n  kp: 3.8\n  ki: 13.2\n  kd: 1.0\n  damping_ns_per_m: 54.2\n"
       "  validated: {latency_s: [0.02, 0.02],!stiffness_n_per_m: [300, 3000]}\n";
   EXPECT_NE(input_error_of([&] { (void)parse_parameters(crash, "p.yaml"); }).find("p.yaml"), std::string::npos);
-  const std::string err = input_error_of([] { (void)parse_parameters("friction: {[a]: 1, mu_k: 0.5}\n", "p.yaml"); });
-  EXPECT_NE(err.find("p.yaml: key friction.?: expected a key name, got a list"), std::string::npos) << err;
+  const std::string err =
+      input_error_of([] { (void)parse_parameters("gains: {kp: 0.1, validated: {[a]: 1}}\n", "p.yaml"); });
+  EXPECT_NE(err.find("p.yaml: key gains.validated.?: expected a key name, got a list"), std::string::npos) << err;
   // The same through an overlay (a deploy file's inline controller keys on controller.yaml).
   const std::filesystem::path deploy_dir = std::filesystem::path(HRCSCAN_DATA_DIR) / "deploy";
   const std::string overlay = input_error_of([&] {
