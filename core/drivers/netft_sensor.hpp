@@ -95,6 +95,11 @@ class NetFtSensor final : public ForceTorqueSensor {
   const std::string& last_error() const override { return error_; }
 
   NetFtStats stats() const;
+  /// What the receiver thread does with one datagram that arrived at `rx_s` (s since
+  /// the epoch): checks it is whole records, the sequences and status, and adds the
+  /// records to the tick's mean. Locks the mutex. Public for the protocol's fuzzer and
+  /// tests, which feed datagrams without a socket.
+  void ingest(const std::uint8_t* packet, std::size_t size, double rx_s);
   /// What start() learnt of the configuration page: "" (not asked), or one line for the log.
   const std::string& config_note() const { return config_note_; }
   /// Records averaged by the last successful read(), and the newest rdt_sequence among them.
@@ -123,7 +128,7 @@ class NetFtSensor final : public ForceTorqueSensor {
   double last_rx_s_ = -1.0;
   bool have_sequence_ = false;
   std::uint32_t last_sequence_ = 0;
-  std::uint64_t seen_mask_ = 0;  ///< bit i: record last_sequence_ - i arrived
+  std::uint64_t seen_mask_ = 0;  ///< bit i: record last_sequence_ - i arrived (or came before the first)
   std::uint32_t last_ft_sequence_ = 0;
   double ft_advance_rx_s_ = -1.0;   ///< when ft_sequence last advanced
   NetFtStats stats_;

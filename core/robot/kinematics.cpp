@@ -36,6 +36,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "core/io/input_error.hpp"
+#include "core/io/input_file.hpp"
 
 namespace hrcscan {
 namespace {
@@ -75,6 +76,19 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::stri
     std::string why = !exception_text.empty() ? exception_text : capture.text();
     if (why.empty()) why = "unknown parse failure";
     throw InputError(name, "malformed URDF (" + why + ")");
+  }
+  // urdfdom accepts joints that form a loop (a joint whose parent is its child, or a ring
+  // of links off the root): a link is then its own ancestor, the walks along the chain
+  // never end, and the model's child_links form a shared_ptr cycle that never frees
+  // (found by fuzz_urdf). Refuse it, after breaking the cycle.
+  for (const auto& [link_name, link] : model->links_) {
+    std::size_t steps = 0;
+    for (urdf::LinkConstSharedPtr up = link->getParent(); up; up = up->getParent()) {
+      if (up == link || ++steps > model->links_.size()) {
+        for (auto& entry : model->links_) entry.second->child_links.clear();
+        throw InputError(name, "malformed URDF (link '" + link_name + "' is its own ancestor: the joints form a loop)");
+      }
+    }
   }
   return model;
 }
@@ -228,12 +242,7 @@ SerialChain::~SerialChain() = default;
 
 SerialChain SerialChain::from_urdf_file(const std::filesystem::path& path, const std::string& base_link,
                                         const std::string& tip_link) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), "cannot open URDF file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path.string(), "cannot read URDF file");
-  return from_urdf_string(text.str(), path.string(), base_link, tip_link);
+  return from_urdf_string(read_input_file(path, "URDF file"), path.string(), base_link, tip_link);
 }
 
 SerialChain SerialChain::from_urdf_string(const std::string& xml, const std::string& name,
