@@ -14,6 +14,7 @@ function(hrcscan_add_fuzzer name)
 endfunction()
 
 hrcscan_add_fuzzer(haptic_packet)
+hrcscan_add_fuzzer(haptic_packet_v2)
 hrcscan_add_fuzzer(rdt_record)
 hrcscan_add_fuzzer(elite_monitor_frame)
 hrcscan_add_fuzzer(json_framer)
