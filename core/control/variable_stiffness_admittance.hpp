@@ -50,7 +50,6 @@ class VariableStiffnessAdmittance {
   double damping() const noexcept { return damping_; }
   /// The surface stiffness measured on the last approach (N/m).
   double stiffness_estimate() const noexcept { return stiffness_.estimate(); }
-  const StiffnessEstimator& stiffness_estimator() const noexcept { return stiffness_; }
 
   void reset() noexcept;
 
