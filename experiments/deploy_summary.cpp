@@ -49,6 +49,24 @@ std::string deploy_summary_json(const SessionResult& r, double period_s, const s
       extras.log ? nlohmann::ordered_json(extras.log->rows_dropped) : nlohmann::ordered_json(nullptr);
   doc["log_error"] = extras.log && !extras.log->error.empty() ? nlohmann::ordered_json(extras.log->error)
                                                                : nlohmann::ordered_json(nullptr);
+  if (extras.ft) {
+    const drivers::NetFtStats& f = *extras.ft;
+    doc["ft"] = {{"records", f.records}, {"dropped", f.dropped}, {"out_of_order", f.out_of_order},
+                 {"malformed", f.malformed}};
+  } else {
+    doc["ft"] = nullptr;
+  }
+  if (extras.haptic) {
+    const drivers::HapticUdpStats& h = *extras.haptic;
+    doc["haptic"] = {{"packets", h.packets},       {"lost", h.lost},
+                     {"rejected", h.rejected()},   {"bad_mac", h.bad_mac},
+                     {"replayed", h.replayed},     {"out_of_order", h.out_of_order},
+                     {"truncated", h.truncated},   {"unsigned", h.unauthenticated},
+                     {"session_refused", h.session_refused}, {"malformed", h.malformed},
+                     {"restarts", h.restarts}};
+  } else {
+    doc["haptic"] = nullptr;
+  }
   return doc.dump(2) + "\n";
 }
 

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <string>
 
+#include "core/drivers/haptic_udp.hpp"
+#include "core/drivers/netft_sensor.hpp"
 #include "core/io/tick_log_thread.hpp"
 #include "core/robot/session.hpp"
 
@@ -17,6 +19,8 @@ struct DeployRunExtras {
   std::string interrupted_by;  ///< "SIGINT", "SIGTERM", "SIGHUP" or ""
   bool realtime = false;       ///< SCHED_FIFO etc. in force for the run
   const TickLogStats* log = nullptr;  ///< null: no log figures
+  const drivers::NetFtStats* ft = nullptr;        ///< null: no F/T stream figures
+  const drivers::HapticUdpStats* haptic = nullptr;  ///< null: no haptic stream figures
 };
 
 /// The JSON document (one object, pretty-printed). Keys: ticks, duration_s, ended
@@ -26,7 +30,10 @@ struct DeployRunExtras {
 /// ("none" | "retract" | "hold"), retract_m, retract_end_t_s, peak_force_bound_n, log; then the
 /// real-time figures: interrupted_by (the signal, or null), realtime (bool), ticks_skipped,
 /// tick_overruns, tick_lateness_p50_s / _p99_s / _max_s (over the rows written; null without),
-/// tick_duration_max_s, watchdog_fired, log_rows, log_rows_dropped, log_error (null if none).
+/// tick_duration_max_s, watchdog_fired, log_rows, log_rows_dropped, log_error (null if none);
+/// then the streams: ft {records, dropped, out_of_order, malformed} and haptic {packets, lost,
+/// rejected, bad_mac, replayed, out_of_order, truncated, unsigned, session_refused, malformed,
+/// restarts} (each null without its figures).
 std::string deploy_summary_json(const SessionResult& result, double period_s, const std::filesystem::path& log,
                                 const DeployRunExtras& extras = {});
 

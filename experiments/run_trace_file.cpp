@@ -33,6 +33,7 @@ struct Reader {
   std::size_t at = 0;
   void take(void* dst, std::size_t n) {
     if (bytes.size() - at < n) throw InputError(path.string(), "truncated run trace");
+    if (n == 0) return;  // an empty column's data() may be null, and memcpy's pointers must not be
     std::memcpy(dst, bytes.data() + at, n);
     at += n;
   }

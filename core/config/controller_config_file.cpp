@@ -91,7 +91,8 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
     c.friction.static_speed_m_per_s = f->number_or("static_speed_m_per_s", c.friction.static_speed_m_per_s, 0.0, 1.0);
   }
   if (auto o = doc.optional_child("orientation")) {
-    o->reject_unknown({"enabled", "max_step_deg", "contact_on_n", "contact_off_n", "deadband_deg", "gain", "filter"});
+    o->reject_unknown({"enabled", "max_step_deg", "contact_on_n", "contact_off_n", "deadband_deg", "gain",
+                       "reference_latency_s", "filter"});
     c.orientation.enabled = o->boolean_or("enabled", c.orientation.enabled);
     c.orientation.max_step_rad = o->number_or("max_step_deg", c.orientation.max_step_rad / kDeg, 0.0, 90.0) * kDeg;
     c.orientation.contact_on_n = o->number_or("contact_on_n", c.orientation.contact_on_n, 0.0, 1e3);
@@ -100,6 +101,8 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
       o->fail("contact_off_n", "must not exceed contact_on_n (hysteresis)");
     c.orientation.deadband_rad = o->number_or("deadband_deg", c.orientation.deadband_rad / kDeg, 0.0, 90.0) * kDeg;
     c.orientation.gain = o->number_or("gain", c.orientation.gain, 1e-3, 1.0);
+    c.orientation.reference_latency_s =
+        o->number_or("reference_latency_s", c.orientation.reference_latency_s, 0.0, 1.0);
     if (auto f = o->optional_child("filter")) {
       c.orientation.own_filter = true;
       c.orientation.filter = read_ft_filter(*f, c.orientation.filter);

@@ -123,6 +123,13 @@ struct OrientationConfig {
   /// (README, "The orientation loop") and makes a run's angles hinge on single ticks.
   /// 0.2 (a departure from the paper): a first-order loop, time constant ~5 ticks.
   double gain = 0.2;
+  /// The command latency (s) `gain` and `max_step_rad` were chosen for (not in the
+  /// paper). Behind a longer latency L both are divided by α = (L + T)/(L_ref + T)
+  /// (latency_schedule.hpp): the loop, an integrator behind the robot's delay and the
+  /// F/T filter, keeps its phase margin. 0.2/tick is well damped at the paper's timing
+  /// (lookahead 20 ms = one period) and rings into a limit cycle at 1°/tick behind
+  /// 120 ms. Never sped up below L_ref. 0: no scheduling.
+  double reference_latency_s = 0.02;
   /// The force whose direction the tool follows. By default F_e itself (the
   /// paper: one filter for force and direction). With `own_filter`, the
   /// compensated force through this filter instead: the direction may then be

@@ -35,7 +35,7 @@ HybridController::HybridController(const ControllerConfig& config, const Paramet
       friction_(config.friction, params.friction.mu_k),
       admittance_z_(gains_for_latency(params.gains, config.command_latency_s, config.period_s), config.force),
       admittance_xy_(config.xy_admittance),
-      orientation_(config.orientation),
+      orientation_(orientation_for_latency(config.orientation, config.command_latency_s, config.period_s)),
       inertia_(config.inertia, params.load, config.period_s),
       safety_(config.safety),
       retract_(config.safety) {

@@ -16,4 +16,19 @@ ForceGains gains_for_latency(const ForceGains& gains, double command_latency_s, 
   return g;
 }
 
+double orientation_latency_scale(const OrientationConfig& config, double command_latency_s, double period_s) noexcept {
+  if (!(config.reference_latency_s > 0.0) || !(command_latency_s > 0.0)) return 1.0;
+  const double alpha = (command_latency_s + period_s) / (config.reference_latency_s + period_s);
+  return alpha > 1.0 ? alpha : 1.0;
+}
+
+OrientationConfig orientation_for_latency(const OrientationConfig& config, double command_latency_s,
+                                          double period_s) noexcept {
+  const double alpha = orientation_latency_scale(config, command_latency_s, period_s);
+  OrientationConfig c = config;
+  c.gain /= alpha;
+  c.max_step_rad /= alpha;
+  return c;
+}
+
 }  // namespace hrcscan

@@ -8,7 +8,12 @@
 // which is Eq. (37)'s loop with time scaled by α (L'(s) = L(α s)): the gains tuned
 // at L_ref behave at L as they did at L_ref, α times slower. Gains without a
 // reference latency are returned as they are.
+// The orientation loop (Eqs. 42–48 with a gain per tick) is slowed the same way:
+// gain' = gain/α, θ_thresh' = θ_thresh/α, α against OrientationConfig::reference_latency_s
+// — only slowed, never sped up (its gain is also bounded by the probe's inertia in
+// the reading, which does not shrink with the latency).
 
+#include "core/control/controller_config.hpp"
 #include "core/control/parameters.hpp"
 
 namespace hrcscan {
@@ -18,5 +23,12 @@ double latency_scale(const ForceGains& gains, double command_latency_s, double p
 
 /// The gains for a robot whose command latency is `command_latency_s`.
 ForceGains gains_for_latency(const ForceGains& gains, double command_latency_s, double period_s) noexcept;
+
+/// α for the orientation loop: max(1, (L + T)/(L_ref + T)); 1 without a reference or latency.
+double orientation_latency_scale(const OrientationConfig& config, double command_latency_s, double period_s) noexcept;
+
+/// The orientation loop for a robot whose command latency is `command_latency_s`.
+OrientationConfig orientation_for_latency(const OrientationConfig& config, double command_latency_s,
+                                          double period_s) noexcept;
 
 }  // namespace hrcscan

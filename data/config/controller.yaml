@@ -52,6 +52,9 @@ orientation:                 # Eqs. (42)-(48)
   enabled: true
   max_step_deg: 1.0          # θ_thresh per tick (the paper gives none)
   gain: 0.2                  # turn gain·angle per tick (Eq. 45 is gain 1: it rings, README)
+  reference_latency_s: 0.02  # the command latency gain and max_step are for: behind a longer
+                             #   latency L both are divided by (L + T)/(0.02 + T) (not in the
+                             #   paper; 0 = never); 0.2/tick rings at 1°/tick behind 120 ms
                              # filter: {type: lowpass, cutoff_hz: 2}  # own F/T filter for the
                              #   direction; without it the direction of F_e (the paper)
   contact_on_n: 1.5          # enter contact above |F_e| ...

@@ -175,10 +175,14 @@ class DeployVerb final : public Verb {
     devices.close();
     const TickLogStats& log_stats = log->finish();
     if (!robot.hold_report().empty()) status("robot hold: " + robot.hold_report());
+    const drivers::NetFtStats fs = ft.stats();
+    const drivers::HapticUdpStats hs = haptic->stats();
     DeployRunExtras extras;
     extras.interrupted_by = result.interrupted ? guard.signal_name() : "";
     extras.realtime = cfg.realtime.enabled;
     extras.log = &log_stats;
+    extras.ft = &fs;
+    extras.haptic = &hs;
     const std::filesystem::path summary_path = deploy_summary_path(cfg.log_path);
     try {
       write_deploy_summary(summary_path, result, cfg.period_s, cfg.log_path, extras);
@@ -187,8 +191,6 @@ class DeployVerb final : public Verb {
     }
     if (tty && !quiet_) std::fputc('\n', stderr);
 
-    const drivers::NetFtStats fs = ft.stats();
-    const drivers::HapticUdpStats hs = haptic->stats();
     std::fprintf(stderr,
                  "hrcscan deploy: %ld ticks (%.2f s); F/T %ld records, %ld dropped, %ld out of order; "
                  "haptic %ld packets, %ld lost, %ld rejected (%ld bad MAC, %ld replayed, %ld out of order, "

@@ -194,7 +194,11 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
   const fs::path log = dir / "log.csv";
   const CsvTable tick_log = CsvTable::read(log);
   const std::size_t ticks = tick_log.rows();
-  ASSERT_EQ(ticks, static_cast<std::size_t>(std::lround(kScanS / 0.02))) << err;
+  // A deadline the loaded machine missed is skipped, never bursted (tick_skipped counts it).
+  double skipped = 0.0;
+  for (std::size_t k = 0; k < ticks; ++k) skipped += tick_log.number(k, "tick_skipped");
+  ASSERT_LE(skipped, 5.0) << err;
+  ASSERT_EQ(ticks + static_cast<std::size_t>(skipped), static_cast<std::size_t>(std::lround(kScanS / 0.02))) << err;
   ASSERT_GE(truth.size(), ticks);
   const auto vec3 = [&](std::size_t k, const char* x, const char* y, const char* z) {
     return Vec3(tick_log.number(k, x), tick_log.number(k, y), tick_log.number(k, z));
@@ -202,7 +206,7 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
   experiments::RunTrace trace;
   out.stale_ticks = 0;
   for (std::size_t k = 0; k < ticks; ++k) {
-    trace.push(0.02 * static_cast<double>(k), tick_log.number(k, "fez"), tick_log.number(k, "fd"), truth[k].normal_n,
+    trace.push(tick_log.number(k, "t"), tick_log.number(k, "fez"), tick_log.number(k, "fd"), truth[k].normal_n,
                truth[k].contact, truth[k].angle_rad, tick_log.text(k, tick_log.index("safety")) == "ok");
     // A tick that read the previous step's monitor frame or a mix of two steps' F/T records.
     const bool pose_ok = (vec3(k, "px", "py", "pz") - truth[k].tcp_p).norm() < 1e-5;

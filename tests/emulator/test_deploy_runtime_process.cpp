@@ -62,6 +62,15 @@ void expect_signal_stops_safely(int sig, const std::string& name) {
   EXPECT_EQ(summary["log_rows"], static_cast<long>(log.rows));
   EXPECT_EQ(summary["log_rows_dropped"], 0);
   EXPECT_TRUE(summary["log_error"].is_null());
+  // The streams' counters, as the closing line prints them.
+  ASSERT_TRUE(summary["ft"].is_object() && summary["haptic"].is_object()) << summary.dump();
+  EXPECT_GT(summary["ft"]["records"].get<long>(), 0);
+  EXPECT_GT(summary["haptic"]["packets"].get<long>(), 0);
+  EXPECT_EQ(summary["haptic"]["bad_mac"], 0);
+  EXPECT_NE(err.find("F/T " + std::to_string(summary["ft"]["records"].get<long>()) + " records"), std::string::npos) << err;
+  EXPECT_NE(err.find("haptic " + std::to_string(summary["haptic"]["packets"].get<long>()) + " packets"),
+            std::string::npos)
+      << err;
 }
 
 TEST(DeployRuntime, SigtermStopsSafelyAndCompletesTheLog) { expect_signal_stops_safely(SIGTERM, "SIGTERM"); }

@@ -61,6 +61,15 @@ TEST(ControllerConfigFile, ErrorsNameFileAndKey) {
   EXPECT_NE(error_of("a: [1, 2").find("c.yaml:"), std::string::npos);  // syntax error with a line number
 }
 
+TEST(InputErrorText, ControlCharactersOfAQuotedValueAreEscapedSoTheMessageIsOneLine) {
+  // A value quoted from a file or a datagram may hold a newline or a terminal escape.
+  const InputError e("log.csv:3", "expected a number, got 'a\nb\x1b[2J\t\x7f'");
+  EXPECT_STREQ(e.what(), "log.csv:3: expected a number, got 'a\\nb\\x1b[2J\\t\\x7f'");
+  EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+  EXPECT_EQ(escape_control_characters("plain: 5 N, \xc2\xb0"), "plain: 5 N, \xc2\xb0");  // UTF-8 passes
+  EXPECT_NE(error_of("mode: \"a\\nb\"").find("a\\nb"), std::string::npos);  // a YAML value with a newline
+}
+
 TEST(ControllerConfigFile, DegreesAreConverted) {
   const ControllerConfig c = parse_controller_config("orientation: {max_step_deg: 1.0}", "c.yaml");
   EXPECT_NEAR(c.orientation.max_step_rad, M_PI / 180.0, 1e-15);

@@ -6,10 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <vector>
 
+#include "core/control/ft_filter.hpp"
 #include "core/control/latency_schedule.hpp"
+#include "core/control/orientation_adjustment.hpp"
 #include "core/control/variable_stiffness_admittance.hpp"
 
 namespace hrcscan {
@@ -85,6 +88,66 @@ TEST(LatencySchedule, TheScheduledLoopIsTheReferenceLoopTimeScaled) {
     // Unscheduled, the gains for 120 ms are slower than they need be at this latency.
     EXPECT_GT(settling_ticks(unscheduled), 1.5 * settling_ticks(scheduled)) << delay;
   }
+}
+
+TEST(LatencySchedule, TheOrientationLoopIsSlowedNeverSpedUp) {
+  OrientationConfig o;  // gain 0.2, 1°/tick, reference 20 ms
+  const double alpha = (0.12 + kDt) / (0.02 + kDt);
+  EXPECT_DOUBLE_EQ(orientation_latency_scale(o, 0.12, kDt), alpha);
+  const OrientationConfig s = orientation_for_latency(o, 0.12, kDt);
+  EXPECT_DOUBLE_EQ(s.gain, o.gain / alpha);
+  EXPECT_DOUBLE_EQ(s.max_step_rad, o.max_step_rad / alpha);
+  EXPECT_DOUBLE_EQ(orientation_for_latency(o, 0.01, kDt).gain, o.gain);  // never faster than configured
+  EXPECT_DOUBLE_EQ(orientation_for_latency(o, 0.0, kDt).gain, o.gain);   // latency unknown
+  o.reference_latency_s = 0.0;
+  EXPECT_DOUBLE_EQ(orientation_for_latency(o, 0.12, kDt).gain, o.gain);  // not scheduled
+}
+
+// The orientation loop alone, in the x–z plane: the surface normal along Z, the
+// tool tilted by θ; the contact force (5 N) pushes back along the normal, is read in
+// the tool frame through the 2 Hz F/T filter (the default controller's), and each
+// turn reaches the tool `delay` ticks later (lookahead / period + the arm's tick).
+// The tool's tilt (rad) per tick, from 10°.
+std::vector<double> tilt_response(const OrientationConfig& config, int delay, int ticks) {
+  OrientationAdjuster adjuster(config);
+  FtFilter filter(FtFilterConfig{});
+  std::vector<double> turns(delay, 0.0), theta;
+  double tilt = 10.0 * M_PI / 180.0;
+  for (int k = 0; k < ticks; ++k) {
+    theta.push_back(tilt);
+    Wrench w;
+    w.force = Vec3(5.0 * std::sin(tilt), 0.0, -5.0 * std::cos(tilt));  // −F at −θ from tool Z
+    const Mat3 R = adjuster.step(filter.step(w, kDt).force);
+    const Vec3 z = R * Vec3::UnitZ();
+    turns.push_back(std::atan2(z.x(), z.z()));
+    tilt += turns.front();
+    turns.erase(turns.begin());
+  }
+  return theta;
+}
+
+double amplitude_after(const std::vector<double>& theta, std::size_t from) {
+  double a = 0.0;
+  for (std::size_t k = from; k < theta.size(); ++k) a = std::max(a, std::abs(theta[k]));
+  return a;
+}
+
+TEST(LatencySchedule, TheScheduledOrientationLoopSettlesBehind120MsWhereTheReferenceGainRings) {
+  const OrientationConfig o;
+  const double deg = M_PI / 180.0;
+  // The reference timing (lookahead 20 ms = one period: two ticks to the tool): settled.
+  const std::vector<double> ref = tilt_response(o, 2, 1500);
+  EXPECT_LT(amplitude_after(ref, 250), 0.1 * deg);  // within 0.1° after 5 s
+  // Behind 120 ms (seven ticks) the reference gain rings on: a limit cycle at θ_thresh.
+  const std::vector<double> ringing = tilt_response(o, 7, 1500);
+  EXPECT_GT(amplitude_after(ringing, 1000), 1.0 * deg);
+  // Scheduled for the latency it settles, α times slower than the reference.
+  const std::vector<double> scheduled = tilt_response(orientation_for_latency(o, 0.12, kDt), 7, 1500);
+  EXPECT_LT(amplitude_after(scheduled, 1000), 0.1 * deg);
+  EXPECT_LT(amplitude_after(scheduled, 0), 10.0 * deg + 1e-12);  // no overshoot past the start
+  std::printf("tilt amplitude after 20 s: reference timing %.3g deg, 120 ms unscheduled %.3g deg, scheduled %.3g deg\n",
+              amplitude_after(ref, 1000) / deg, amplitude_after(ringing, 1000) / deg,
+              amplitude_after(scheduled, 1000) / deg);
 }
 
 }  // namespace

@@ -244,6 +244,24 @@ TEST(DeploySummary, NamesTheReflexAndItsFigureAndIsWrittenAtomically) {
   const nlohmann::json clean = nlohmann::json::parse(deploy_summary_json(SessionResult{}, 0.02, log));
   EXPECT_EQ(clean["ended"], "done");
   EXPECT_TRUE(clean["stop_value"].is_null());
+  EXPECT_TRUE(clean["ft"].is_null());  // no stream figures given
+  EXPECT_TRUE(clean["haptic"].is_null());
+  drivers::NetFtStats ft;
+  ft.records = 500;
+  ft.dropped = 2;
+  drivers::HapticUdpStats haptic;
+  haptic.packets = 40;
+  haptic.bad_mac = 3;
+  haptic.replayed = 1;
+  DeployRunExtras extras;
+  extras.ft = &ft;
+  extras.haptic = &haptic;
+  const nlohmann::json streams = nlohmann::json::parse(deploy_summary_json(SessionResult{}, 0.02, log, extras));
+  EXPECT_EQ(streams["ft"]["records"], 500);
+  EXPECT_EQ(streams["ft"]["dropped"], 2);
+  EXPECT_EQ(streams["haptic"]["packets"], 40);
+  EXPECT_EQ(streams["haptic"]["rejected"], 4);  // bad MAC + replayed
+  EXPECT_EQ(streams["haptic"]["bad_mac"], 3);
   std::filesystem::remove_all(dir);
 }
 
