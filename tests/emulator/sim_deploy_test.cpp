@@ -205,8 +205,10 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
   };
   experiments::RunTrace trace;
   out.stale_ticks = 0;
+  double deadlines = 0.0;  // the tick's deadline number: rows, plus the deadlines skipped before them
   for (std::size_t k = 0; k < ticks; ++k) {
-    trace.push(tick_log.number(k, "t"), tick_log.number(k, "fez"), tick_log.number(k, "fd"), truth[k].normal_n,
+    deadlines += tick_log.number(k, "tick_skipped");
+    trace.push(0.02 * (static_cast<double>(k) + deadlines), tick_log.number(k, "fez"), tick_log.number(k, "fd"), truth[k].normal_n,
                truth[k].contact, truth[k].angle_rad, tick_log.text(k, tick_log.index("safety")) == "ok");
     // A tick that read the previous step's monitor frame or a mix of two steps' F/T records.
     const bool pose_ok = (vec3(k, "px", "py", "pz") - truth[k].tcp_p).norm() < 1e-5;
