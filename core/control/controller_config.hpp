@@ -85,6 +85,15 @@ struct ForceControlConfig {
   double contact_off_n = 0.5;
   /// |ẋ_c| away from the surface is limited to this (m/s) in contact; 0: no limit.
   double max_retract_speed_m_s = 0.05;
+  /// With the guarded approach on: in contact ẋ_c into the surface is also held to
+  /// this force rate over the surface's measured stiffness, max_press_rate / k̂_e
+  /// (N/s; k̂_e the approach's estimate, before any touch its initial value). The
+  /// force stop sees a crossing of max_force_n at most a tick (a tick and a half on
+  /// a tick mean) late, and the arm stops a few ms after the brake: 100 N/s keeps
+  /// the press of the law itself within 2–3.5 N of the limit on any surface up to
+  /// the estimator's 20 000 N/m (where the 0.02 m/s limit alone is 8 N per tick).
+  /// Below 5000 N/m max_approach_speed is the lower bound. 0: no limit.
+  double max_press_rate_n_per_s = 100.0;
   StiffnessEstimationConfig stiffness_estimation;
 };
 

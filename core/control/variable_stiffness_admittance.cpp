@@ -53,13 +53,17 @@ double VariableStiffnessAdmittance::step(double f_e, double dt, double contact_f
   const double pid = gains_.kp * df + gains_.ki * integral_ + gains_.kd * ddf;
   // Eq. (37): ẋ_c = ((k_p + 1)Δf + k_i∫Δf + k_dΔḟ + f_d) / b
   const double law = (df + pid + f_d) / damping_;
-  const double up = config_.max_approach_speed_m_s > 0.0 ? config_.max_approach_speed_m_s : kUnlimited;
+  double up = config_.max_approach_speed_m_s > 0.0 ? config_.max_approach_speed_m_s : kUnlimited;
   const double down = config_.max_retract_speed_m_s > 0.0 ? config_.max_retract_speed_m_s : kUnlimited;
   bool charge = true;
   if (!in_contact_ && up < kUnlimited) {
     velocity_ = up;  // out of contact: towards the surface at the approach speed
     charge = false;
   } else {
+    // In contact no faster into the surface than a force rate the force stop can catch
+    // within a tick: max_press_rate / k̂_e (ForceControlConfig::max_press_rate_n_per_s).
+    if (up < kUnlimited && config_.max_press_rate_n_per_s > 0.0)
+      up = std::min(up, config_.max_press_rate_n_per_s / stiffness_.estimate());
     velocity_ = std::clamp(law, -down, up);
     // Conditional integration: Δf > 0 drives ẋ_c up, so it is not integrated while
     // ẋ_c is held at the upper limit (nor Δf < 0 at the lower one).

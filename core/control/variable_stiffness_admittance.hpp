@@ -5,8 +5,8 @@
 //   ẋ_c = ((k_p + 1)·Δf + k_i·∫Δf dt + k_d·Δḟ + f_d) / b,   x_c(t) = x_c(t−1) + ẋ_c·Δt.
 // Positive ẋ_c moves along +Z of RE, into the surface. Departure (ForceControlConfig):
 // out of contact the tool approaches at max_approach_speed with ∫Δf frozen; in
-// contact ẋ_c is limited to [−max_retract_speed, +max_approach_speed] with
-// conditional integration while limited.
+// contact ẋ_c is limited to [−max_retract_speed, +min(max_approach_speed,
+// max_press_rate / k̂_e)] with conditional integration while limited.
 
 #include <limits>
 
