@@ -118,6 +118,7 @@ void World::step_physics() {
     truth_ft_sum_ += c.tangential_force_RB.norm();
     ++truth_contact_steps_;
   }
+  if (step_observer_) step_observer_(now(), c);
   if (config_.mode == ScanMode::kTeleoperation) {
     OperatorObservation obs;
     const SurfacePoint s = surface_under_tool();

@@ -18,6 +18,7 @@
 //   world.run_ticks(controller, 1500, &tick_log_sink);  // 30 s at 20 ms
 //   world.last_tick_truth(), world.tool_normal_angle_rad() ...   // for the metrics
 
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -82,6 +83,11 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
                           bool end_on_stop = true);
   /// One physics step (what sleep_until repeats).
   void step_physics();
+  /// Called after every physics step with the time and the true contact: the force
+  /// between ticks, for tests (a reflex's true peak). Empty (the default): none.
+  void set_step_observer(std::function<void(double t_s, const ContactState& contact)> fn) {
+    step_observer_ = std::move(fn);
+  }
 
   // Ground truth.
   ContactState true_contact() const;       ///< of the last physics step
@@ -115,6 +121,7 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
   std::unique_ptr<FtSensorModel> sensor_;
   std::unique_ptr<OperatorModel> operator_;
   std::string error_;
+  std::function<void(double, const ContactState&)> step_observer_;
 
   long steps_ = 0;
   long steps_per_tick_ = 20;

@@ -1,12 +1,14 @@
 #pragma once
 // `hrcscan deploy` against the three emulators on 127.0.0.1 (DeployRig): the F/T
 // emulator reads a spring surface 5 mm under the emulated arm's start TCP, plus
-// the load's gravity if the rig is given one; and the tick log read back.
+// the load's gravity if the rig is given one; and the tick log read back. The
+// surface's true force is recorded at each F/T record (surface_samples()).
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -40,13 +42,22 @@ struct DeployRigOptions {
   EcEmulatorOptions ec = ec66_home_emulator();
   NetFtEmulatorOptions ft;      ///< its `wrench` is the rig's surface (and load)
   double load_gravity_n = 0.0;  ///< a probe of this weight hangs on the sensor (the F/T reads its gravity)
+  double surface_stiffness_n_per_m = 500.0;  ///< the spring surface 5 mm under the start TCP
+};
+
+/// One F/T record's truth: when the emulator sampled the surface, and its force (N, >= 0).
+struct SurfaceSample {
+  std::chrono::steady_clock::time_point t;
+  double force_n = 0.0;
 };
 
 /// The three emulators, a spring surface 5 mm under the TCP, and a deploy.yaml for them.
 class DeployRig {
  public:
   explicit DeployRig(const std::string& name, DeployRigOptions options = {})
-      : chain_(SerialChain::from_urdf_file(ec66_urdf())), load_gravity_n_(options.load_gravity_n) {
+      : chain_(SerialChain::from_urdf_file(ec66_urdf())),
+        load_gravity_n_(options.load_gravity_n),
+        stiffness_n_per_m_(options.surface_stiffness_n_per_m) {
     dir_ = fresh_test_dir("hrcscan_deploy", name);
     ec_ = std::make_unique<EcControllerEmulator>(options.ec);
     options.ft.wrench = [this](double) { return surface_wrench(); };
@@ -77,7 +88,7 @@ class DeployRig {
         << top_extra
         << "robot:\n  address: 127.0.0.1\n  command_port: " << ec_->command_port()
         << "\n  monitor_port: " << ec_->monitor_port() << "\n  urdf: " << ec66_urdf()
-        << "\n  lookahead_s: 0.04\n  monitor_stale_s: 0.04\n"
+        << "\n  lookahead_s: " << lookahead_s << "\n  monitor_stale_s: 0.04\n"
         << robot_extra
         << "ft:\n  address: 127.0.0.1\n  port: " << ft_->port() << "\n  local_address: 127.0.0.1\n  stale_s: 0.02\n"
         << (ft_extra.find("config_port:") == std::string::npos
@@ -107,6 +118,15 @@ class DeployRig {
   /// kUnvalidated.
   std::string params_line = std::string("params: [") + HRCSCAN_DATA_DIR + "/params/emulator.yaml]\n";
 
+  /// The deploy.yaml's robot.lookahead_s (the EC emulator's TT lookahead).
+  double lookahead_s = 0.04;
+
+  /// The surface's true force at every F/T record so far.
+  std::vector<SurfaceSample> surface_samples() const {
+    std::lock_guard<std::mutex> lock(samples_mutex_);
+    return samples_;
+  }
+
   /// The deploy.yaml's `controller` line (e.g. a mapping that sets `mode`).
   std::string controller_line = std::string("controller: ") + HRCSCAN_DATA_DIR + "/config/controller.yaml\n";
   /// Set before write_config: the haptic sender signs with this key (version 2) and the
@@ -128,13 +148,21 @@ class DeployRig {
     // (tool Z down) that reads as negative Fz. The load's weight pulls the sensor along −Z in RB.
     const Pose tcp = chain_.fk(Eigen::VectorXd(ec_->joints_rad()));
     const double depth = std::max(0.0, 0.345 - tcp.p.z());
+    const double f = stiffness_n_per_m_ * depth;
+    {
+      std::lock_guard<std::mutex> lock(samples_mutex_);
+      samples_.push_back({Clock::now(), f});
+    }
     Wrench w;
-    w.force = tcp.q.conjugate() * Vec3(0, 0, 500.0 * depth - load_gravity_n_);
+    w.force = tcp.q.conjugate() * Vec3(0, 0, f - load_gravity_n_);
     return w;
   }
 
   SerialChain chain_;
   double load_gravity_n_ = 0.0;
+  double stiffness_n_per_m_ = 500.0;
+  mutable std::mutex samples_mutex_;
+  std::vector<SurfaceSample> samples_;
   std::filesystem::path dir_;
   std::unique_ptr<EcControllerEmulator> ec_;
   std::unique_ptr<NetFtEmulator> ft_;
