@@ -17,9 +17,10 @@ target_link_libraries(hrcscan_experiments PUBLIC hrcscan_core ${HRCSCAN_UPPER_LI
   PRIVATE $<BUILD_INTERFACE:hrcscan_warnings>)
 install(TARGETS hrcscan_experiments EXPORT hrcscanTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ./ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hrcscan/experiments FILES_MATCHING PATTERN "*.hpp"
-  PATTERN cli EXCLUDE)
+  PATTERN cli EXCLUDE PATTERN live EXCLUDE)
 
+add_subdirectory(live)
 add_executable(hrcscan ${HRCSCAN_CLI_SOURCES})
-target_link_libraries(hrcscan PRIVATE hrcscan_experiments hrcscan_warnings)
+target_link_libraries(hrcscan PRIVATE hrcscan_experiments hrcscan_live hrcscan_warnings)
 install(TARGETS hrcscan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 target_compile_definitions(hrcscan_experiments PRIVATE HRCSCAN_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")

@@ -30,7 +30,7 @@ std::string summary_document(const Scenario& scenario, const RunOutcome& outcome
 }
 
 RunFiles run_to_directory(const Scenario& scenario, const std::filesystem::path& dir, bool plot,
-                          RunOutcome* outcome_out, const ForceGains* gains) {
+                          RunOutcome* outcome_out, const ForceGains* gains, TickTap* tap) {
   std::filesystem::create_directories(dir);
   RunFiles files;
   files.log = dir / "log.csv";
@@ -39,7 +39,7 @@ RunFiles run_to_directory(const Scenario& scenario, const std::filesystem::path&
   RunOutcome outcome;
   {
     AtomicFile log(files.log);
-    outcome = run_scenario(scenario, &log.stream(), gains);
+    outcome = run_scenario(scenario, &log.stream(), gains, tap);
     log.commit();
   }
   write_file_atomically(files.summary, summary_document(scenario, outcome));

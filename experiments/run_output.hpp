@@ -19,9 +19,9 @@ struct RunFiles {
 
 /// Runs `scenario` and writes `dir`/log.csv and `dir`/summary.json (the
 /// summary plus the scenario's name, mode, phantom, operator, seed and gains);
-/// draws `dir`/force.png if `plot`. Creates `dir`.
+/// draws `dir`/force.png if `plot`. Creates `dir`. `tap` (may be null) sees every tick.
 RunFiles run_to_directory(const Scenario& scenario, const std::filesystem::path& dir, bool plot,
-                          RunOutcome* outcome = nullptr, const ForceGains* gains = nullptr);
+                          RunOutcome* outcome = nullptr, const ForceGains* gains = nullptr, TickTap* tap = nullptr);
 
 /// The summary.json document: the run summary keys plus a "scenario" object.
 std::string summary_document(const Scenario& scenario, const RunOutcome& outcome);

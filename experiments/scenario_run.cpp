@@ -17,8 +17,8 @@ constexpr double kGravity = 9.81;  // the simulator's (sim::PhysicsOptions::grav
 /// Records the trace and, if asked, the tick log with the truth columns.
 class TruthSink final : public TickSink {
  public:
-  TruthSink(const sim::World& world, RunTrace& trace, std::ostream* log)
-      : world_(world), trace_(trace) {
+  TruthSink(const sim::World& world, RunTrace& trace, std::ostream* log, TickTap* tap)
+      : world_(world), trace_(trace), tap_(tap) {
     if (log) writer_.emplace(*log, truth_columns());
   }
   void set_timing(const TickTiming& timing) override {
@@ -42,11 +42,13 @@ class TruthSink final : public TickSink {
       x[5] = angle * kRadToDeg;
       writer_->write(in, out);
     }
+    if (tap_) tap_->tick(in, out, angle);
   }
 
  private:
   const sim::World& world_;
   RunTrace& trace_;
+  TickTap* tap_;
   std::optional<TickLogWriter> writer_;
 };
 
@@ -58,7 +60,7 @@ const std::vector<std::string>& truth_columns() {
   return cols;
 }
 
-RunOutcome run_scenario(const Scenario& scenario, std::ostream* log, const ForceGains* gains) {
+RunOutcome run_scenario(const Scenario& scenario, std::ostream* log, const ForceGains* gains, TickTap* tap) {
   const auto wall_start = std::chrono::steady_clock::now();
   sim::World world(scenario.world);
   RunOutcome outcome;
@@ -77,7 +79,7 @@ RunOutcome run_scenario(const Scenario& scenario, std::ostream* log, const Force
   HybridController controller(controller_config, outcome.params);
   const long ticks = std::lround(scenario.duration_s / scenario.world.control_period_s);
   outcome.trace.reserve(static_cast<std::size_t>(ticks));
-  TruthSink sink(world, outcome.trace, log);
+  TruthSink sink(world, outcome.trace, log, tap);
   outcome.session = world.run_ticks(controller, ticks, &sink, /*end_on_stop=*/false);
   outcome.trace.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

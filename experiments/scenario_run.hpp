@@ -21,6 +21,15 @@ namespace hrcscan::experiments {
 /// normal under the tool, RB), normal_angle_deg (tool Z to the inward normal).
 const std::vector<std::string>& truth_columns();
 
+/// Sees every simulated tick, on the simulation thread, after the tick log (e.g. the
+/// live view's feed: experiments/live/sim_live_feed.hpp). It may pace the simulation.
+class TickTap {
+ public:
+  virtual ~TickTap() = default;
+  /// `normal_angle_rad`: tool Z to the inward surface normal under the tool (the truth).
+  virtual void tick(const ControllerInput& in, const ControllerOutput& out, double normal_angle_rad) = 0;
+};
+
 struct RunOutcome {
   RunTrace trace;
   RunSummary summary;
@@ -30,8 +39,10 @@ struct RunOutcome {
 
 /// Runs `scenario` for its duration. `log` (may be null) receives the tick log
 /// CSV with the truth columns. `gains` (may be null) replaces the scenario's gains.
+/// `tap` (may be null) sees every tick.
 /// A protective stop does not end the run: the controller holds, and the
 /// summary counts it. Throws InputError if the world cannot be built (start pose).
-RunOutcome run_scenario(const Scenario& scenario, std::ostream* log = nullptr, const ForceGains* gains = nullptr);
+RunOutcome run_scenario(const Scenario& scenario, std::ostream* log = nullptr, const ForceGains* gains = nullptr,
+                        TickTap* tap = nullptr);
 
 }  // namespace hrcscan::experiments

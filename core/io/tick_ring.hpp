@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 
 #include "core/control/controller_io.hpp"
@@ -25,6 +26,9 @@ struct TickRecord {
   ControllerInput in;
   ControllerOutput out;
   TickTiming timing;
+  /// Tool Z to the surface normal (rad) where it is known, i.e. the simulation's truth;
+  /// NaN on the real robot.
+  double normal_angle_rad = std::numeric_limits<double>::quiet_NaN();
 };
 
 class TickRing {
@@ -44,7 +48,8 @@ class TickRing {
   }
 
   /// Producer only. False (nothing written) when the primary consumer is `capacity` behind.
-  bool try_push(const ControllerInput& in, const ControllerOutput& out, const TickTiming& timing) noexcept {
+  bool try_push(const ControllerInput& in, const ControllerOutput& out, const TickTiming& timing,
+                double normal_angle_rad = std::numeric_limits<double>::quiet_NaN()) noexcept {
     const std::uint64_t h = head_.load(std::memory_order_relaxed);
     if (h - tail_.load(std::memory_order_acquire) >= capacity_) return false;
     Slot& s = slots_[h % capacity_];
@@ -54,6 +59,7 @@ class TickRing {
     s.record.in = in;
     s.record.out = out;
     s.record.timing = timing;
+    s.record.normal_angle_rad = normal_angle_rad;
     s.version.store(2 * h + 2, std::memory_order_release);  // even: record h complete
     head_.store(h + 1, std::memory_order_release);
     return true;

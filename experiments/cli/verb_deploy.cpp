@@ -27,6 +27,7 @@
 #include "core/io/tick_log_thread.hpp"
 #include "core/robot/session.hpp"
 #include "experiments/cli/interrupt_guard.hpp"
+#include "experiments/cli/live_options.hpp"
 #include "experiments/cli/verb.hpp"
 #include "experiments/deploy_config.hpp"
 #include "experiments/deploy_devices.hpp"
@@ -61,6 +62,7 @@ class DeployVerb final : public Verb {
                  "run without a load from a parameters file: gravity and F/T bias not compensated (logged)");
     app.add_flag("--no-friction-compensation", choices_.no_friction_compensation,
                  "run without a friction coefficient from a parameters file: friction compensation off (logged)");
+    live_.add(app);
     app.add_flag("--allow-unvalidated-gains", choices_.allow_unvalidated_gains,
                  "run gains whose validated latency range is absent or does not cover the deploy's command "
                  "latency (logged)");
@@ -90,6 +92,10 @@ class DeployVerb final : public Verb {
       std::cerr << "hrcscan deploy: " << e.what() << "\n";
       return 2;
     }
+    // The live view reads the tick log's ring (attached below), never the control thread's
+    // state; a bad address, a port in use or a missing token file is bad input (exit 2).
+    std::unique_ptr<live::LiveServer> live_server;
+    if (live_.enabled()) live_server = live_.start("deploy", config_, cfg.period_s);
     // From here SIGINT / SIGTERM / SIGHUP raise the flag: a signal during start-up ends
     // the run at its first tick, holding.
     InterruptGuard guard;
@@ -143,6 +149,20 @@ class DeployVerb final : public Verb {
     } catch (const std::runtime_error& e) {
       std::cerr << "hrcscan deploy: tick log: " << e.what() << "\n";
       return 1;
+    }
+
+    // Stopped before the ring (in `log`) and the drivers it reads go away.
+    struct LiveStop {
+      live::LiveServer* server;
+      ~LiveStop() {
+        if (server) server->stop();
+      }
+    } live_stop{live_server.get()};
+    if (live_server) {
+      live_server->attach(log->ring(), [&ft, &haptic](live::LiveCounters& c) {
+        c.ft_records_dropped = ft.stats().dropped;
+        c.haptic_packets_lost = haptic->stats().lost;
+      });
     }
 
     SessionOptions options;
@@ -233,6 +253,7 @@ class DeployVerb final : public Verb {
   bool realtime_ = false;
   bool clear_alarm_ = false;
   DeployChoices choices_;
+  LiveOptions live_;
 };
 
 HRCSCAN_REGISTER_VERB(DeployVerb, "deploy", "Run the controller on the Elite robot, Net F/T and haptic master")
