@@ -33,6 +33,10 @@ foreach(dir IN LISTS HRCSCAN_TEST_DIRS)
   endif()
 endforeach()
 
+# ctest -L live: the live view (experiments/live) — its frames, token and server, the CLI's
+# bad input, and the page in headless Chromium — whatever HRCSCAN_TEST_DIRS an older cache holds.
+add_subdirectory(live)
+
 # The cluster tests run scripts against a real Slurm, not GoogleTest binaries: in every
 # build but the sanitizer one (whose hrcscan is several times slower and not what a
 # cluster runs), whatever HRCSCAN_TEST_DIRS an older cache holds.
