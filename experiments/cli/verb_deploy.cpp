@@ -4,7 +4,8 @@
 // ticks, overruns skipped and bounded, a watchdog; `--realtime`: SCHED_FIFO,
 // mlockall, CPU affinity). The tick log and the live status line are written by
 // a thread of their own from a ring of preallocated records, never by the
-// control thread. Ctrl-C, SIGTERM and SIGHUP stop safely (exit 0); SIGPIPE is
+// control thread; `--live` serves a browser view that reads the same ring
+// (experiments/live/). Ctrl-C, SIGTERM and SIGHUP stop safely (exit 0); SIGPIPE is
 // ignored; a fault, a protective stop, an overrun, the watchdog or a log that
 // cannot be written stop with the reason (exit 1); bad input exits 2.
 

@@ -15,7 +15,19 @@ expect_one_line_error() {  # RC PATTERN COMMAND...
   printf '%s\n' "$err" | grep -q -- "$pattern" || fail "$*: '$err' does not name '$pattern'"
   echo "ok: exit $want, one line: $err"
 }
+# deploy logs its preflight notes (e.g. --allow-unvalidated-gains) first: its error is the last line.
+expect_last_line_error() {  # RC PATTERN COMMAND...
+  local want="$1" pattern="$2"; shift 2
+  local err rc=0
+  err="$("$@" 2>&1 >/dev/null)" || rc=$?
+  [ "$rc" -eq "$want" ] || fail "$* exited $rc (expected $want): $err"
+  printf '%s\n' "$err" | tail -1 | grep -q -- "$pattern" || fail "$*: '$err' does not end naming '$pattern'"
+  echo "ok: exit $want, last line: $(printf '%s\n' "$err" | tail -1)"
+}
 SCEN="$DATA/stop_scenario.yaml"
+ROOT_DATA="$DATA/../../../data"
+DEPLOY=("$HRCSCAN" deploy --config "$ROOT_DATA/deploy/loopback.yaml" --params "$ROOT_DATA/params/emulator.yaml"
+        --params "$ROOT_DATA/params/paper.yaml" --allow-unvalidated-gains --quiet --log "$WORK/deploy/log.csv")
 
 # A port in use (held by a listener of our own).
 python3 -c 'import socket,sys,time
@@ -40,4 +52,9 @@ expect_one_line_error 2 "--live 127.0.0.1:http" "$HRCSCAN" run "$SCEN" --live 12
 expect_one_line_error 2 "$WORK/empty-run/log.csv: no tick log here" "$HRCSCAN" view "$WORK/empty-run" --live 127.0.0.1:0
 "$HRCSCAN" run "$SCEN" --no-plot --out "$WORK/run" >/dev/null 2>&1 || fail "the scenario does not run"
 expect_one_line_error 2 "127.0.0.1:$PORT: cannot listen" "$HRCSCAN" view "$WORK/run" --live "127.0.0.1:$PORT"
+# deploy refuses before it touches a device (no emulator runs here: it would wait for haptic packets).
+expect_last_line_error 2 "127.0.0.1:$PORT: cannot listen" "${DEPLOY[@]}" --live "127.0.0.1:$PORT"
+expect_last_line_error 2 "--live 0.0.0.0:0: a non-loopback address needs --live-token" "${DEPLOY[@]}" --live 0.0.0.0:0
+expect_last_line_error 2 "$WORK/no-token: --live-token" "${DEPLOY[@]}" --live 0.0.0.0:0 --live-token "$WORK/no-token"
+[ ! -e "$WORK/deploy/log.csv" ] || fail "deploy with a bad --live wrote a tick log"
 echo "all live CLI bad-input checks passed"
