@@ -66,6 +66,14 @@ def start_hrcscan(args):
     fail("no live-view URL from hrcscan " + " ".join(args))
 
 
+def shows(text, value):
+    """The page's 2-decimal text is the log's value (the frame carries 9 significant digits)."""
+    try:
+        return abs(float(text) - float(value)) <= 0.005 + 1e-6
+    except ValueError:
+        return False
+
+
 class DevTools:
     def __init__(self, ws_url):
         self.ws = websocket.create_connection(ws_url, timeout=30)
@@ -175,7 +183,7 @@ try:
         row = by_t.get(t)
         if row is None:
             fail("the page shows t = %s, no such tick in the log" % s["t"])
-        if s["force"] != "%.2f" % float(row["fez"]):
+        if not shows(s["force"], row["fez"]):
             fail("at t = %s the page shows f_ez %s N, the log %s" % (s["t"], s["force"], row["fez"]))
         if s["reason"] != row["safety"]:
             fail("at t = %s the page shows safety %s, the log %s" % (s["t"], s["reason"], row["safety"]))
@@ -218,7 +226,7 @@ try:
         time.sleep(0.1)
     if s["records"] != len(rows):
         fail("hrcscan view: the page holds %d records, the log %d rows" % (s["records"], len(rows)))
-    if s["safety"] != "STOP " + first_stop["safety"] or s["force"] != "%.2f" % float(first_stop["fez"]):
+    if s["safety"] != "STOP " + first_stop["safety"] or not shows(s["force"], first_stop["fez"]):
         fail("hrcscan view shows %s / %s N, not the log's first stop %s / %s N"
              % (s["safety"], s["force"], first_stop["safety"], first_stop["fez"]))
     time.sleep(0.5)
