@@ -17,7 +17,8 @@ void LiveOptions::add(CLI::App& app) {
               ->expected(0, 1);
   app.add_option("--live-token", token_file_,
                  "a file holding the token every live-view request must carry (?token= or Authorization: "
-                 "Bearer); required for a non-loopback --live address");
+                 "Bearer); required for a non-loopback --live address")
+      ->needs(live_);
 }
 
 std::unique_ptr<live::LiveServer> LiveOptions::start(const std::string& verb, const std::string& title,
