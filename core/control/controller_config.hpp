@@ -89,11 +89,13 @@ struct ForceControlConfig {
   /// this force rate over the surface's measured stiffness, max_press_rate / k̂_e
   /// (N/s; k̂_e the approach's estimate, before any touch its initial value). The
   /// force stop sees a crossing of max_force_n at most a tick (a tick and a half on
-  /// a tick mean) late, and the arm stops a few ms after the brake: 100 N/s keeps
-  /// the press of the law itself within 2–3.5 N of the limit on any surface up to
-  /// the estimator's 20 000 N/m (where the 0.02 m/s limit alone is 8 N per tick).
-  /// Below 5000 N/m max_approach_speed is the lower bound. 0: no limit.
-  double max_press_rate_n_per_s = 100.0;
+  /// a tick mean) late, and the arm stops a few ms after the brake. The contact's
+  /// |F| rises faster than the normal press (friction while the tool turns: up to
+  /// 4.6 N in a tick at 100 N/s behind 100 ms in the simulator, 25.8 N peak): 75 N/s,
+  /// 1.5 N per tick, keeps the true peak at 22–23 N on the estimator's 20 000 N/m
+  /// (where the 0.02 m/s limit alone is 8 N per tick). Below 3750 N/m
+  /// max_approach_speed is the lower bound. 0: no limit.
+  double max_press_rate_n_per_s = 75.0;
   StiffnessEstimationConfig stiffness_estimation;
 };
 

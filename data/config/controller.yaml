@@ -28,9 +28,9 @@ force:                       # Eqs. (32)-(37)
                              #   −f_d/k_i, Eq. (37) closes the rest
   contact_off_n: 0.5         # contact lost below this: the guarded approach resumes
   max_retract_speed_m_s: 0.05   # |ẋ_c| away from the surface; 0 = off
-  max_press_rate_n_per_s: 100  # in contact ẋ_c into the surface also <= this / k̂_e (the stiffness
-                             #   estimate below): a press the force stop catches within a tick, 2 N
-                             #   per tick on 20 000 N/m; below 5000 N/m max_approach_speed binds. 0 = off
+  max_press_rate_n_per_s: 75  # in contact ẋ_c into the surface also <= this / k̂_e (the stiffness
+                             #   estimate below): a press the force stop catches within a tick, 1.5 N
+                             #   per tick on 20 000 N/m; below 3750 N/m max_approach_speed binds. 0 = off
   stiffness_estimation:      # k_e measured on the guarded approach: a recursive least squares line
                              #   through force along f_d against the commanded displacement, fitted
                              #   at the touch and kept in contact; it schedules b = b_ref·k̂_e/k_ref

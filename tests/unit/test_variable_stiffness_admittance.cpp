@@ -164,7 +164,7 @@ TEST(VariableStiffnessAdmittance, ApproachSpeedIsLimitedAndTheIntegralDoesNotWin
   EXPECT_NEAR(b.velocity(), ((g.kp + 1.0) * -0.1 + g.ki * (rest - 0.1 * 0.02) - 5.0) / g.damping_ns_per_m, 1e-15);
 }
 
-// In contact the press into the surface is held to max_press_rate / k̂_e: 2 N per tick on a
+// In contact the press into the surface is held to max_press_rate / k̂_e: 1.5 N per tick on a
 // surface read as 20 000 N/m (a touch too stiff to resolve), which the force stop catches
 // within a tick; on a soft surface the approach speed binds as before. Away: unchanged.
 TEST(VariableStiffnessAdmittance, InContactThePressIsHeldToAForceRateOverTheMeasuredStiffness) {
@@ -175,19 +175,19 @@ TEST(VariableStiffnessAdmittance, InContactThePressIsHeldToAForceRateOverTheMeas
   g.damping_ns_per_m = 54.26;
   ForceControlConfig fc;
   fc.desired_force_n = -25.0;
-  ASSERT_DOUBLE_EQ(fc.max_press_rate_n_per_s, 100.0);
+  ASSERT_DOUBLE_EQ(fc.max_press_rate_n_per_s, 75.0);
   ASSERT_DOUBLE_EQ(fc.stiffness_estimation.max_n_per_m, 20000.0);
   VariableStiffnessAdmittance stiff(g, fc);
-  EXPECT_DOUBLE_EQ(stiff.step(-10.0, 0.02), 100.0 / 20000.0);  // touches unresolved: read as 20 000 N/m
+  EXPECT_DOUBLE_EQ(stiff.step(-10.0, 0.02), 75.0 / 20000.0);  // touches unresolved: read as 20 000 N/m
   EXPECT_TRUE(stiff.touched());
   EXPECT_TRUE(stiff.limited());
-  EXPECT_DOUBLE_EQ(stiff.step(-10.0, 0.02), 0.005);
+  EXPECT_DOUBLE_EQ(stiff.step(-10.0, 0.02), 0.00375);
   EXPECT_DOUBLE_EQ(stiff.step(-40.0, 0.02), -0.05);  // the retract limit is untouched
   ForceControlConfig soft_fc = fc;
   soft_fc.stiffness_estimation.max_n_per_m = 600.0;
   soft_fc.stiffness_estimation.initial_n_per_m = 600.0;
   VariableStiffnessAdmittance soft(g, soft_fc);
-  EXPECT_DOUBLE_EQ(soft.step(-10.0, 0.02), 0.02);  // 100 / 600 N/m is above the approach speed
+  EXPECT_DOUBLE_EQ(soft.step(-10.0, 0.02), 0.02);  // 75 / 600 N/m is above the approach speed
   ForceControlConfig off = fc;
   off.max_press_rate_n_per_s = 0.0;
   VariableStiffnessAdmittance unlimited(g, off);
