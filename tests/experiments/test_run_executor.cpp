@@ -22,7 +22,8 @@ const std::string kData = HRCSCAN_DATA_DIR;
 const std::filesystem::path kDir = std::filesystem::path(HRCSCAN_BINARY_DIR) / "test_run_executor";
 
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+  // memcmp of an empty vector's null data() is UB even for 0 bytes.
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 
 void expect_same_trace(const RunTrace& a, const RunTrace& b) {
