@@ -1,10 +1,18 @@
 #include "core/control/latency_schedule.hpp"
 
 namespace hrcscan {
+namespace {
+
+// α = (L + T)/(L_ref + T); 1 when either latency is unknown (not positive).
+double time_scale(double reference_latency_s, double command_latency_s, double period_s) noexcept {
+  if (!(reference_latency_s > 0.0) || !(command_latency_s > 0.0)) return 1.0;
+  return (command_latency_s + period_s) / (reference_latency_s + period_s);
+}
+
+}  // namespace
 
 double latency_scale(const ForceGains& gains, double command_latency_s, double period_s) noexcept {
-  if (!(gains.reference_latency_s > 0.0) || !(command_latency_s > 0.0)) return 1.0;
-  return (command_latency_s + period_s) / (gains.reference_latency_s + period_s);
+  return time_scale(gains.reference_latency_s, command_latency_s, period_s);
 }
 
 ForceGains gains_for_latency(const ForceGains& gains, double command_latency_s, double period_s) noexcept {
@@ -17,8 +25,7 @@ ForceGains gains_for_latency(const ForceGains& gains, double command_latency_s, 
 }
 
 double orientation_latency_scale(const OrientationConfig& config, double command_latency_s, double period_s) noexcept {
-  if (!(config.reference_latency_s > 0.0) || !(command_latency_s > 0.0)) return 1.0;
-  const double alpha = (command_latency_s + period_s) / (config.reference_latency_s + period_s);
+  const double alpha = time_scale(config.reference_latency_s, command_latency_s, period_s);
   return alpha > 1.0 ? alpha : 1.0;
 }
 
