@@ -1,6 +1,5 @@
 # Helpers for the cluster tests (sourced; run under with_slurm.sh).
-fail() { echo "FAIL: $*" >&2; exit 1; }
-pass() { echo "ok: $*"; }
+. "$(dirname "${BASH_SOURCE[0]}")/../lib/expect_cli.sh"  # fail, pass, expect_one_line_error
 
 # wait_job JOBID SECONDS: until no task of JOBID is pending, running or completing.
 wait_job() {
@@ -16,13 +15,3 @@ job_state() {
   scontrol show job "$1" -o | tr ' ' '\n' | awk -F= '/^JobState=/ {s=$2} /^ExitCode=/ {e=$2} END {print s, e}'
 }
 
-# expect_one_line_error EXPECTED_RC PATTERN COMMAND...: exit code and one stderr line matching PATTERN.
-expect_one_line_error() {
-  local want="$1" pattern="$2"; shift 2
-  local err rc=0
-  err="$("$@" 2>&1 >/dev/null)" || rc=$?
-  [ "$rc" -eq "$want" ] || fail "$* exited $rc (expected $want): $err"
-  [ "$(printf '%s\n' "$err" | grep -c .)" -eq 1 ] || fail "$* printed more than one line: $err"
-  printf '%s\n' "$err" | grep -q -- "$pattern" || fail "$*: '$err' does not name '$pattern'"
-  pass "exit $want, one line: $err"
-}

@@ -5,16 +5,7 @@
 set -euo pipefail
 HRCSCAN="$1" DATA="$2" WORK="$3"
 rm -rf "$WORK"; mkdir -p "$WORK/empty-run"
-fail() { echo "FAIL: $*" >&2; exit 1; }
-expect_one_line_error() {  # RC PATTERN COMMAND...
-  local want="$1" pattern="$2"; shift 2
-  local err rc=0
-  err="$("$@" 2>&1 >/dev/null)" || rc=$?
-  [ "$rc" -eq "$want" ] || fail "$* exited $rc (expected $want): $err"
-  [ "$(printf '%s\n' "$err" | grep -c .)" -eq 1 ] || fail "$* printed more than one line: $err"
-  printf '%s\n' "$err" | grep -q -- "$pattern" || fail "$*: '$err' does not name '$pattern'"
-  echo "ok: exit $want, one line: $err"
-}
+. "$(dirname "$0")/../lib/expect_cli.sh"  # fail, pass, expect_one_line_error
 # deploy logs its preflight notes (e.g. --allow-unvalidated-gains) first: its error is the last line.
 expect_last_line_error() {  # RC PATTERN COMMAND...
   local want="$1" pattern="$2"; shift 2
