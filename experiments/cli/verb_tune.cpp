@@ -165,7 +165,11 @@ class TuneVerb final : public Verb {
     };
     auto result = identification::tune_gains(cost, options, [&](const identification::TuningStep& s) {
       char note[96];
-      std::snprintf(note, sizeof note, "best cost %.4f (%s)", s.best, s.phase.c_str());
+      // Until a set meets the first-contact peak limit there is no best cost to show.
+      if (std::isnan(s.best))
+        std::snprintf(note, sizeof note, "none within the %.1f N peak yet (%s)", options.peak_limit_n, s.phase.c_str());
+      else
+        std::snprintf(note, sizeof note, "best cost %.4f (%s)", s.best, s.phase.c_str());
       bar.update(s.index, note);
     });
     bar.finish();
