@@ -60,7 +60,8 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
   if (auto f = doc.optional_child("ft_filter")) c.ft_filter = read_ft_filter(*f, c.ft_filter);
   if (auto f = doc.optional_child("force")) {
     f->reject_unknown({"desired_force_n", "integral_limit_ns", "max_approach_speed_m_s", "max_retract_speed_m_s",
-                        "max_press_rate_n_per_s", "contact_on_n", "contact_off_n", "stiffness_estimation"});
+                        "max_press_rate_n_per_s", "contact_on_n", "contact_off_n", "stiffness_estimation",
+                        "compensate_latency_beyond_s"});
     c.force.desired_force_n = f->number_or("desired_force_n", c.force.desired_force_n, -100.0, 100.0);
     c.force.integral_limit_ns = f->number_or("integral_limit_ns", c.force.integral_limit_ns, 0.0, 1e6);
     c.force.max_approach_speed_m_s = f->number_or("max_approach_speed_m_s", c.force.max_approach_speed_m_s, 0.0, 1.0);
@@ -68,6 +69,8 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
     c.force.max_press_rate_n_per_s = f->number_or("max_press_rate_n_per_s", c.force.max_press_rate_n_per_s, 0.0, 1e5);
     c.force.contact_on_n = f->number_or("contact_on_n", c.force.contact_on_n, 0.0, 100.0);
     c.force.contact_off_n = f->number_or("contact_off_n", c.force.contact_off_n, 0.0, c.force.contact_on_n);
+    c.force.compensate_latency_beyond_s =
+        f->number_or("compensate_latency_beyond_s", c.force.compensate_latency_beyond_s, 0.0, 1.0);
     if (auto e = f->optional_child("stiffness_estimation")) {
       auto& k = c.force.stiffness_estimation;
       e->reject_unknown({"forgetting", "fit_from_n", "initial_n_per_m", "min_n_per_m", "max_n_per_m"});

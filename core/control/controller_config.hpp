@@ -97,6 +97,15 @@ struct ForceControlConfig {
   /// max_approach_speed is the lower bound. 0: no limit.
   double max_press_rate_n_per_s = 75.0;
   StiffnessEstimationConfig stiffness_estimation;
+  /// Dead-time compensation (dead_time_compensation.hpp; not in the paper; off by default):
+  /// in contact, Δf is taken on the force the targets in flight beyond this latency (s)
+  /// will add, so the loop sees this latency whatever the robot's
+  /// (ControllerConfig::command_latency_s). The gains' own reference latency, when they name
+  /// one, takes its place; their latency schedule (latency_schedule.hpp) then acts only
+  /// below it. Its model is the spring k̂_e alone: exact on a spring (tests), it helps on
+  /// the simulated chest at 60 ms and rings on the damped soft belly at 120 ms (README,
+  /// "Robust tuning"). 0: off (the paper's law: the loop sees the whole latency).
+  double compensate_latency_beyond_s = 0.0;
 };
 
 /// Classical admittance on X/Y of RE, Eq. (40): m·ë + b·ė + k·e = F'_e.

@@ -21,6 +21,14 @@ Pose nan_pose() {
   return p;
 }
 
+// The Z admittance for the robot's latency: the part beyond the reference compensated, the
+// gains scheduled for the rest (latency_schedule.hpp).
+VariableStiffnessAdmittance force_loop(const ControllerConfig& c, const ForceGains& gains) {
+  const ForceLatencyPlan plan = force_latency_plan(gains, c.force, c.command_latency_s, c.period_s);
+  return VariableStiffnessAdmittance(gains_for_latency(gains, plan.gains_latency_s, c.period_s), c.force,
+                                     plan.reference_ticks, plan.extra_ticks, c.ft_filter);
+}
+
 bool force_stop(SafetyReason r) { return r == SafetyReason::kForceLimit || r == SafetyReason::kForceLimitRaw; }
 
 }  // namespace
@@ -33,7 +41,7 @@ HybridController::HybridController(const ControllerConfig& config, const Paramet
       filter_(config.ft_filter),
       orientation_filter_(config.orientation.filter),
       friction_(config.friction, params.friction.mu_k),
-      admittance_z_(gains_for_latency(params.gains, config.command_latency_s, config.period_s), config.force),
+      admittance_z_(force_loop(config, params.gains)),
       admittance_xy_(config.xy_admittance),
       orientation_(orientation_for_latency(config.orientation, config.command_latency_s, config.period_s)),
       inertia_(config.inertia, params.load, config.period_s),

@@ -1,5 +1,7 @@
 #include "core/control/latency_schedule.hpp"
 
+#include <cmath>
+
 namespace hrcscan {
 namespace {
 
@@ -13,6 +15,18 @@ double time_scale(double reference_latency_s, double command_latency_s, double p
 
 double latency_scale(const ForceGains& gains, double command_latency_s, double period_s) noexcept {
   return time_scale(gains.reference_latency_s, command_latency_s, period_s);
+}
+
+ForceLatencyPlan force_latency_plan(const ForceGains& gains, const ForceControlConfig& force,
+                                    double command_latency_s, double period_s) noexcept {
+  ForceLatencyPlan plan;
+  plan.gains_latency_s = command_latency_s;
+  const double reference = gains.reference_latency_s > 0.0 ? gains.reference_latency_s : force.compensate_latency_beyond_s;
+  if (!(force.compensate_latency_beyond_s > 0.0) || !(period_s > 0.0) || !(command_latency_s > reference)) return plan;
+  plan.reference_ticks = static_cast<int>(std::lround(reference / period_s)) + 1;
+  plan.extra_ticks = static_cast<int>(std::lround((command_latency_s - reference) / period_s));
+  if (plan.extra_ticks > 0) plan.gains_latency_s = reference;
+  return plan;
 }
 
 ForceGains gains_for_latency(const ForceGains& gains, double command_latency_s, double period_s) noexcept {

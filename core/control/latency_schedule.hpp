@@ -18,6 +18,19 @@
 
 namespace hrcscan {
 
+/// How the force loop meets the robot's latency: the part beyond the reference latency
+/// compensated (dead_time_compensation.hpp), the rest through the gains' schedule.
+struct ForceLatencyPlan {
+  double gains_latency_s = 0.0;  ///< the latency the gains are scheduled for (the loop's own)
+  int reference_ticks = 1;       ///< D_ref = round(L_ref / T) + 1
+  int extra_ticks = 0;           ///< D − D_ref = round((L − L_ref) / T); 0: nothing compensated
+};
+/// The reference latency is the gains' own (ForceGains::reference_latency_s) when they name
+/// one, else ForceControlConfig::compensate_latency_beyond_s; compensation off (that key 0),
+/// an unknown latency (0) or one at or below the reference: nothing compensated.
+ForceLatencyPlan force_latency_plan(const ForceGains& gains, const ForceControlConfig& force,
+                                    double command_latency_s, double period_s) noexcept;
+
 /// α of the header; 1 when the gains name no reference latency.
 double latency_scale(const ForceGains& gains, double command_latency_s, double period_s) noexcept;
 

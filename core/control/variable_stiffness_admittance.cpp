@@ -9,9 +9,14 @@ namespace {
 constexpr double kUnlimited = std::numeric_limits<double>::infinity();
 }  // namespace
 
-VariableStiffnessAdmittance::VariableStiffnessAdmittance(const ForceGains& gains,
-                                                         const ForceControlConfig& config) noexcept
-    : gains_(gains), damping_(gains.damping_ns_per_m), config_(config), stiffness_(config.stiffness_estimation) {
+VariableStiffnessAdmittance::VariableStiffnessAdmittance(const ForceGains& gains, const ForceControlConfig& config,
+                                                         int reference_ticks, int extra_ticks,
+                                                         const FtFilterConfig& filter)
+    : gains_(gains),
+      damping_(gains.damping_ns_per_m),
+      config_(config),
+      stiffness_(config.stiffness_estimation),
+      dead_time_(reference_ticks, extra_ticks, filter) {
   schedule();
 }
 
@@ -24,15 +29,13 @@ void VariableStiffnessAdmittance::reset() noexcept {
   stiffness_.reset();
   schedule();
   primed_ = false;
-  integral_ = df_prev_ = velocity_ = e_ = kv_ = 0.0;
+  integral_ = df_prev_ = velocity_ = e_ = kv_ = correction_ = 0.0;
+  dead_time_.restart(0.0);
   limited_ = in_contact_ = touched_ = false;
 }
 
 double VariableStiffnessAdmittance::step(double f_e, double dt, double contact_f_e) noexcept {
   const double f_d = config_.desired_force_n;
-  // Eq. (33): Δf = f_e − f_d
-  const double df = f_e - f_d;
-  const double ddf = primed_ ? (df - df_prev_) / dt : 0.0;
   // The guarded approach and the speed limits (departures from Eq. 37, see
   // ForceControlConfig): contact by the force along f_d, with hysteresis.
   const double f_contact = std::isnan(contact_f_e) ? f_e : contact_f_e;
@@ -48,6 +51,16 @@ double VariableStiffnessAdmittance::step(double f_e, double dt, double contact_f
     stiffness_.touch();
     schedule();
   }
+  // The force the targets in flight will add (dead_time_compensation.hpp): in contact, on
+  // a stiffness measured at a touch; a touch (the brake drops the queue) or a change of
+  // contact state leaves nothing in flight.
+  if (in_contact_ != was_in_contact) dead_time_.restart(e_);
+  correction_ = in_contact_ && was_in_contact && stiffness_.samples() > 0
+                    ? dead_time_.step(e_, stiffness_.estimate(), dt)
+                    : 0.0;
+  // Eq. (33): Δf = f_e − f_d, on the predicted force
+  const double df = f_e + correction_ - f_d;
+  const double ddf = primed_ ? (df - df_prev_) / dt : 0.0;
   // At the end of the guarded approach ∫Δf takes its rest value: k_i∫Δf = −f_d.
   if (touched_ && gains_.ki != 0.0) integral_ = -f_d / gains_.ki;
   const double pid = gains_.kp * df + gains_.ki * integral_ + gains_.kd * ddf;

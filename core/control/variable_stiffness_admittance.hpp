@@ -6,11 +6,14 @@
 // Positive ẋ_c moves along +Z of RE, into the surface. Departure (ForceControlConfig):
 // out of contact the tool approaches at max_approach_speed with ∫Δf frozen; in
 // contact ẋ_c is limited to [−max_retract_speed, +min(max_approach_speed,
-// max_press_rate / k̂_e)] with conditional integration while limited.
+// max_press_rate / k̂_e)] with conditional integration while limited; and, with the robot's
+// latency known, Δf is taken on the force the targets already in flight will give
+// (dead_time_compensation.hpp).
 
 #include <limits>
 
 #include "core/control/controller_config.hpp"
+#include "core/control/dead_time_compensation.hpp"
 #include "core/control/parameters.hpp"
 #include "core/control/stiffness_estimator.hpp"
 
@@ -18,7 +21,10 @@ namespace hrcscan {
 
 class VariableStiffnessAdmittance {
  public:
-  VariableStiffnessAdmittance(const ForceGains& gains, const ForceControlConfig& config) noexcept;
+  /// `reference_ticks`, `extra_ticks`, `filter`: the dead-time compensation in contact
+  /// (DeadTimeCompensator; extra_ticks 0: none, the paper's law).
+  VariableStiffnessAdmittance(const ForceGains& gains, const ForceControlConfig& config, int reference_ticks = 1,
+                              int extra_ticks = 0, const FtFilterConfig& filter = FtFilterConfig{});
 
   /// One step with the measured force f_e (N, along tool Z). Returns ẋ_c (m/s).
   /// ∫Δf is the left Riemann sum up to this tick (so at t = 0 the integral is 0),
@@ -39,6 +45,8 @@ class VariableStiffnessAdmittance {
   double displacement() const noexcept { return e_; }
   double integral() const noexcept { return integral_; }
   double force_error() const noexcept { return df_prev_; }
+  /// The dead-time compensation's correction of the last step (N along tool Z; 0 when off).
+  double latency_correction() const noexcept { return correction_; }
   /// Eq. (35): k_v = −(k_p Δf + k_i ∫Δf + k_d Δḟ) / e (0 while e = 0).
   double stiffness() const noexcept { return kv_; }
   double desired_force() const noexcept { return config_.desired_force_n; }
@@ -60,6 +68,8 @@ class VariableStiffnessAdmittance {
   double damping_;
   ForceControlConfig config_;
   StiffnessEstimator stiffness_;
+  DeadTimeCompensator dead_time_;
+  double correction_ = 0.0;
   bool primed_ = false;
   double integral_ = 0.0;
   double df_prev_ = 0.0;

@@ -31,6 +31,12 @@ force:                       # Eqs. (32)-(37)
   max_press_rate_n_per_s: 75  # in contact ẋ_c into the surface also <= this / k̂_e (the stiffness
                              #   estimate below): a press the force stop catches within a tick, 1.5 N
                              #   per tick on 20 000 N/m; below 3750 N/m max_approach_speed binds. 0 = off
+  compensate_latency_beyond_s: 0  # dead-time compensation (a Smith predictor, not in the paper; off):
+                             #   in contact the loop acts on the force the targets already in flight
+                             #   beyond this latency will add (k̂_e times their displacement, through
+                             #   the F/T filter), so it sees this latency whatever the robot's. Exact
+                             #   on a spring; on the damped phantoms it helps at 60 ms, not at 120 ms
+                             #   (README, "Robust tuning"). 0 = off
   stiffness_estimation:      # k_e measured on the guarded approach: a recursive least squares line
                              #   through force along f_d against the commanded displacement, fitted
                              #   at the touch and kept in contact; it schedules b = b_ref·k̂_e/k_ref

@@ -57,6 +57,11 @@ TEST(ControllerConfigFile, ErrorsNameFileAndKey) {
   EXPECT_NE(error_of("orientation: {gain: 1.5}").find("gain"), std::string::npos);
   EXPECT_NE(error_of("inertia_compensation: {delay_ticks: 9}").find("delay_ticks"), std::string::npos);
   EXPECT_NE(error_of("orientation: {filter: {type: kalman}}").find("type"), std::string::npos);
+  EXPECT_NE(error_of("force: {compensate_latency_beyond_s: -0.01}").find("force.compensate_latency_beyond_s"),
+            std::string::npos);
+  EXPECT_EQ(parse_controller_config("force: {compensate_latency_beyond_s: 0.04}", "c.yaml")
+                .force.compensate_latency_beyond_s,
+            0.04);
   EXPECT_NE(error_of("safety: [1, 2]").find("key safety: expected a mapping"), std::string::npos);
   EXPECT_NE(error_of("a: [1, 2").find("c.yaml:"), std::string::npos);  // syntax error with a line number
 }

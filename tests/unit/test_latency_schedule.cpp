@@ -152,3 +152,38 @@ TEST(LatencySchedule, TheScheduledOrientationLoopSettlesBehind120MsWhereTheRefer
 
 }  // namespace
 }  // namespace hrcscan
+
+namespace hrcscan {
+namespace {
+
+// Which part of the latency the dead-time compensation takes (dead_time_compensation.hpp).
+TEST(ForceLatencyPlan, CompensatesTheLatencyBeyondTheReference) {
+  ForceControlConfig f;
+  ForceGains g;
+  EXPECT_EQ(f.compensate_latency_beyond_s, 0.0);  // off by default: the paper's law
+  ForceLatencyPlan off = force_latency_plan(g, f, 0.12, 0.02);
+  EXPECT_EQ(off.extra_ticks, 0);
+  EXPECT_EQ(off.gains_latency_s, 0.12);  // the gains' own schedule sees the whole latency
+  f.compensate_latency_beyond_s = 0.02;
+  const ForceLatencyPlan p = force_latency_plan(g, f, 0.12, 0.02);
+  EXPECT_EQ(p.reference_ticks, 2);  // round(0.02 / 0.02) + 1
+  EXPECT_EQ(p.extra_ticks, 5);      // round(0.10 / 0.02)
+  EXPECT_EQ(p.gains_latency_s, 0.02);
+  // At or below the reference, or with the latency unknown: nothing compensated.
+  EXPECT_EQ(force_latency_plan(g, f, 0.02, 0.02).extra_ticks, 0);
+  EXPECT_EQ(force_latency_plan(g, f, 0.0, 0.02).extra_ticks, 0);
+  // Less than half a tick beyond: nothing, and the gains keep the robot's latency.
+  const ForceLatencyPlan small = force_latency_plan(g, f, 0.029, 0.02);
+  EXPECT_EQ(small.extra_ticks, 0);
+  EXPECT_EQ(small.gains_latency_s, 0.029);
+  // Gains that name their own reference latency are compensated beyond theirs.
+  g.reference_latency_s = 0.06;
+  const ForceLatencyPlan own = force_latency_plan(g, f, 0.12, 0.02);
+  EXPECT_EQ(own.reference_ticks, 4);
+  EXPECT_EQ(own.extra_ticks, 3);
+  EXPECT_EQ(own.gains_latency_s, 0.06);
+  EXPECT_DOUBLE_EQ(latency_scale(g, own.gains_latency_s, 0.02), 1.0);
+}
+
+}  // namespace
+}  // namespace hrcscan

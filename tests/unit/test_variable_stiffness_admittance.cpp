@@ -237,3 +237,94 @@ TEST(VariableStiffnessAdmittance, LongApproachTouchesAtTheLimitWithoutAFirstPeak
 
 }  // namespace
 }  // namespace hrcscan
+
+namespace hrcscan {
+namespace {
+
+// A 1-D spring behind `delay_ticks` of command delay (as LongApproach above: the robot
+// plays x_c delay_ticks + 1 ticks after it is computed, counting the tick the force is
+// read in); returns the true contact force from the touch on.
+std::vector<double> spring_run(const ForceGains& g, double k_e, int delay_ticks, int reference_ticks,
+                               int extra_ticks, int ticks, double* stiffness_estimate = nullptr) {
+  VariableStiffnessAdmittance a(g, ForceControlConfig{}, reference_ticks, extra_ticks, FtFilterConfig{});
+  FtFilter filter(FtFilterConfig{});
+  std::vector<double> x_c(delay_ticks + 1, 0.0);
+  const double x_e = 0.01, dt = 0.02;
+  double x = 0.0;
+  std::vector<double> after_touch;
+  for (int k = 0; k < ticks; ++k) {
+    const double f = x > x_e ? -k_e * (x - x_e) : 0.0;
+    if (!after_touch.empty() || a.in_contact()) after_touch.push_back(-f);
+    Wrench w;
+    w.force.z() = f;
+    const double v = a.step(filter.step(w, dt).force.z(), dt, f);
+    if (a.touched()) std::fill(x_c.begin(), x_c.end(), x);
+    std::rotate(x_c.rbegin(), x_c.rbegin() + 1, x_c.rend());
+    x_c[0] = x_c[1] + v * dt;
+    x = x_c[delay_ticks];
+  }
+  if (stiffness_estimate) *stiffness_estimate = a.stiffness_estimate();
+  return after_touch;
+}
+
+// The Smith predictor's closed form: with the surface's stiffness measured at the touch
+// (a linear spring: exactly), the loop behind 6 ticks with the 5 beyond the reference
+// compensated is the loop behind 1 tick, force for force from the touch on, 5 ticks later
+// (what the robot has not yet played no controller can hasten) — and the same gains
+// uncompensated behind 6 ticks ring.
+TEST(DeadTimeCompensation, SixTicksBehindBehaveAsOne) {
+  ForceGains g;  // loop gain k_e(k_p + 1)/b 8 s⁻¹ on 3000 N/m: settled behind one tick, unstable behind six
+  g.kp = 3.857;
+  g.ki = 13.29;
+  g.kd = 0.0;
+  g.damping_ns_per_m = 1800.0;
+  for (const double k_e : {600.0, 3000.0}) {
+    double k_hat = 0.0;
+    const std::vector<double> reference = spring_run(g, k_e, 1, 2, 0, 1500, &k_hat);
+    EXPECT_NEAR(k_hat, k_e, 1e-6 * k_e);
+    const std::vector<double> compensated = spring_run(g, k_e, 6, 2, 5, 1500);
+    const std::vector<double> uncompensated = spring_run(g, k_e, 6, 2, 0, 1500);
+    ASSERT_GT(reference.size(), 1000u);
+    const std::size_t n = std::min(reference.size(), compensated.size() - 5);
+    for (std::size_t i = 0; i < n; ++i) ASSERT_NEAR(compensated[i + 5], reference[i], 1e-9) << k_e << " tick " << i;
+    for (std::size_t i = 0; i < 5; ++i) ASSERT_EQ(compensated[i], compensated[0]);  // held at the brake
+    EXPECT_NEAR(reference.back(), 5.0, 1e-3) << k_e;
+    if (k_e < 3000.0) continue;
+    // Uncompensated: still swinging by more than a newton at the end.
+    const auto [lo, hi] = std::minmax_element(uncompensated.end() - 100, uncompensated.end());
+    EXPECT_GT(*hi - *lo, 1.0) << k_e;
+  }
+}
+
+// Off (extra_ticks 0) it is the paper's law, bit for bit; a brake restarts it.
+TEST(DeadTimeCompensation, OffIsThePapersLaw) {
+  ForceGains g;
+  g.kp = 1.0;
+  g.ki = 4.0;
+  g.kd = 0.0;
+  g.damping_ns_per_m = 1500.0;
+  VariableStiffnessAdmittance plain(g, ForceControlConfig{});
+  VariableStiffnessAdmittance off(g, ForceControlConfig{}, 2, 0, FtFilterConfig{});
+  for (int k = 0; k < 300; ++k) {
+    const double f = k < 50 ? 0.0 : -0.2 * (k - 50);
+    ASSERT_EQ(plain.step(f, 0.02, f), off.step(f, 0.02, f));
+    ASSERT_EQ(off.latency_correction(), 0.0);
+  }
+}
+
+TEST(DeadTimeCompensator, PredictsTheForceInFlight) {
+  // No filter, 1 tick reference, 3 extra: the correction is −k̂·(x_c(k−1) − x_c(k−4)).
+  DeadTimeCompensator c(1, 3, FtFilterConfig{FtFilterType::kNone, 2.0, 10});
+  const double xs[] = {0.0, 0.001, 0.003, 0.006, 0.010, 0.015};
+  const double expected[] = {0.0, -1.0, -3.0, -6.0, -9.0, -12.0};  // k̂ = 1000 N/m
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(c.step(xs[k], 1000.0, 0.02), expected[k], 1e-12) << k;
+  c.restart(0.015);
+  EXPECT_NEAR(c.step(0.015, 1000.0, 0.02), 0.0, 1e-15);  // nothing in flight
+  EXPECT_NEAR(c.step(0.016, 1000.0, 0.02), -1.0, 1e-12);
+  DeadTimeCompensator off(2, 0, FtFilterConfig{});
+  EXPECT_FALSE(off.enabled());
+  EXPECT_EQ(off.step(0.01, 1000.0, 0.02), 0.0);
+}
+
+}  // namespace
+}  // namespace hrcscan
