@@ -19,11 +19,13 @@
 
 #include "core/drivers/haptic_packet.hpp"
 #include "core/drivers/posix_socket.hpp"
+#include "core/io/seqlock_value.hpp"
 #include "core/robot/interfaces.hpp"
 
 namespace hrcscan::drivers {
 
-struct HapticUdpStats {
+/// The receiver's counters (plain numbers: lock-free to read, HapticUdpDevice::counts()).
+struct HapticUdpCounts {
   long packets = 0;        ///< packets accepted
   long lost = 0;           ///< sequence numbers skipped
   long out_of_order = 0;   ///< dropped: the sequence went backwards (v1: or repeated)
@@ -34,11 +36,15 @@ struct HapticUdpStats {
   long bad_mac = 0;        ///< dropped: the MAC does not verify (forged, altered, other key)
   long replayed = 0;       ///< dropped: v2, the last accepted sequence again
   long session_refused = 0;  ///< dropped: v2, a new session while the clutch is held, or a replaced one
-  std::string last_malformed;  ///< why the last malformed datagram was rejected
-  std::string last_rejected;   ///< why the last dropped datagram (any reason) was rejected
 
   /// Every datagram dropped by an authentication or sequence rule.
   long rejected() const { return out_of_order + unauthenticated + truncated + bad_mac + replayed + session_refused; }
+};
+
+/// The counters and why the last datagrams were dropped.
+struct HapticUdpStats : HapticUdpCounts {
+  std::string last_malformed;  ///< why the last malformed datagram was rejected
+  std::string last_rejected;   ///< why the last dropped datagram (any reason) was rejected
 };
 
 /// True for 127.0.0.0/8 (a numeric IPv4 address; false for anything else).
@@ -72,7 +78,12 @@ class HapticUdpDevice final : public HapticDevice {
 
   bool read(HapticReading& reading) override;
   const std::string& last_error() const override { return error_; }
+  /// The counters and the last reasons; takes the mutex read() takes (not for a thread
+  /// that must never delay the control thread: counts()).
   HapticUdpStats stats() const;
+  /// The counters as of the last datagram. Lock-free (a seqlock copy the receiver
+  /// publishes after each datagram): the live view calls it every frame.
+  HapticUdpCounts counts() const { return published_.load(); }
 
  private:
   void run();
@@ -93,6 +104,7 @@ class HapticUdpDevice final : public HapticDevice {
   HapticPacket latest_;
   double last_rx_s_ = -1.0;
   HapticUdpStats stats_;
+  SeqlockValue<HapticUdpCounts> published_;  ///< stats_'s counters, stored under mutex_ after each datagram
 
   bool failed_ = false;
   std::string error_;

@@ -85,6 +85,7 @@ void NetFtSensor::start() {
     have_sequence_ = false;
     seen_mask_ = 0;
     stats_ = NetFtStats{};
+    published_.store(stats_);
     thread_failed_ = false;
     thread_error_.clear();
   }
@@ -163,6 +164,11 @@ void NetFtSensor::run() {
 
 void NetFtSensor::ingest(const std::uint8_t* packet, std::size_t size, double t) {
   std::lock_guard<std::mutex> lock(mutex_);
+  struct Publish {  // on every way out, before the lock is released
+    const NetFtStats& stats;
+    SeqlockValue<NetFtStats>& to;
+    ~Publish() { to.store(stats); }
+  } publish{stats_, published_};
   if (size == 0 || size % rdt::kRecordBytes != 0) {
     ++stats_.malformed;
     if (!thread_failed_) {
@@ -289,11 +295,6 @@ bool NetFtSensor::read(FtSample& sample) {
   sum_ = Wrench{};
   count_ = 0;
   return true;
-}
-
-NetFtStats NetFtSensor::stats() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return stats_;
 }
 
 }  // namespace hrcscan::drivers

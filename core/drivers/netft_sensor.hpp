@@ -36,6 +36,7 @@
 #include <thread>
 
 #include "core/drivers/posix_socket.hpp"
+#include "core/io/seqlock_value.hpp"
 #include "core/robot/interfaces.hpp"
 
 namespace hrcscan::drivers {
@@ -94,7 +95,10 @@ class NetFtSensor final : public ForceTorqueSensor {
   bool read(FtSample& sample) override;
   const std::string& last_error() const override { return error_; }
 
-  NetFtStats stats() const;
+  /// The counters as of the last datagram. Lock-free (a seqlock copy the receiver
+  /// publishes after each datagram): a reader never takes the mutex read() takes, so
+  /// the live view may call it every frame without ever delaying the control thread.
+  NetFtStats stats() const { return published_.load(); }
   /// What the receiver thread does with one datagram that arrived at `rx_s` (s since
   /// the epoch): checks it is whole records, the sequences and status, and adds the
   /// records to the tick's mean. Locks the mutex. Public for the protocol's fuzzer and
@@ -132,6 +136,7 @@ class NetFtSensor final : public ForceTorqueSensor {
   std::uint32_t last_ft_sequence_ = 0;
   double ft_advance_rx_s_ = -1.0;   ///< when ft_sequence last advanced
   NetFtStats stats_;
+  SeqlockValue<NetFtStats> published_;  ///< stats_, stored under mutex_ after each change
   bool thread_failed_ = false;
   std::string thread_error_;
 

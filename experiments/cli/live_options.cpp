@@ -45,6 +45,10 @@ std::unique_ptr<live::LiveServer> start_live_server(const std::string& verb, con
   std::string url = server->url();
   if (token) url = url.substr(0, url.find('?')) + "?token=<the token of " + token_file + ">";
   std::cerr << "hrcscan " << verb << ": live view on " << url << " (read-only)\n";
+  // Never silently at the control thread's priority: say what the server's threads got.
+  if (!server->thread_priority().idle)
+    std::cerr << "hrcscan " << verb << ": live view: its threads could not take SCHED_IDLE, running at "
+              << server->thread_priority().how << "\n";
   return server;
 }
 

@@ -160,9 +160,10 @@ class DeployVerb final : public Verb {
       }
     } live_stop{live_server.get()};
     if (live_server) {
+      // Per frame, on a server thread: lock-free copies, never the mutex the control thread's read() takes.
       live_server->attach(log->ring(), [&ft, &haptic](live::LiveCounters& c) {
         c.ft_records_dropped = ft.stats().dropped;
-        c.haptic_packets_lost = haptic->stats().lost;
+        c.haptic_packets_lost = haptic->counts().lost;
       });
     }
 
@@ -192,6 +193,11 @@ class DeployVerb final : public Verb {
     }
     status(std::string("running (Ctrl-C stops safely)") + (cfg.realtime.enabled ? ", real-time" : "") +
            "; tick log " + cfg.log_path.string());
+    // The server cannot disturb the loop (SCHED_IDLE, lock-free reads); a browser on this
+    // machine can, unless the loop runs SCHED_FIFO (README, "Watching a scan live").
+    if (live_server && !cfg.realtime.enabled)
+      status("live view: a browser on this machine competes with the control thread for the CPU; "
+             "--realtime keeps the loop ahead of it (or watch from another machine, --live-token)");
     const SessionResult result = session.run(&guard.flag());
     devices.close();
     const TickLogStats& log_stats = log->finish();

@@ -20,6 +20,7 @@
 
 #include "core/io/input_error.hpp"
 #include "experiments/live/live_frame.hpp"
+#include "experiments/live/live_thread_priority.hpp"
 #include "experiments/live/live_token.hpp"
 
 namespace hrcscan::live {
@@ -101,6 +102,8 @@ struct LiveServer::Impl {
   std::thread thread;
   std::atomic<bool> stopping{false};
   std::atomic<bool> listen_done{false};
+  std::atomic<bool> lowered{false};  // `priority` is set
+  ThreadPriority priority;
   std::atomic<int> streams{0};
   int port = -1;
   bool started = false;
@@ -292,16 +295,22 @@ void LiveServer::start() {
     m.port = m.options.endpoint.port;
   }
   m.thread = std::thread([&m] {
+    // Before httplib makes its worker pool in this thread: the workers inherit it.
+    m.priority = lower_this_thread();
+    m.lowered.store(true);
     m.server.listen_after_bind();
     m.listen_done.store(true);
   });
   m.started = true;
   // httplib's stop() does nothing until the accept loop runs: wait for it, so that a
   // stop() right after start() cannot leave the loop running (and join() waiting).
-  while (!m.server.is_running() && !m.listen_done.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  while (!m.lowered.load() || (!m.server.is_running() && !m.listen_done.load()))
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 
 int LiveServer::port() const { return impl_->port; }
+
+const ThreadPriority& LiveServer::thread_priority() const { return impl_->priority; }
 
 std::string LiveServer::url() const {
   return "http://" + impl_->options.endpoint.host + ":" + std::to_string(impl_->port) + "/" + impl_->query();

@@ -9,7 +9,9 @@
 //   /log                    a finished run's records (`hrcscan view`), one JSON document
 //   /mode                   {"mode":"live"|"log","title":...}
 // The control thread never waits for it: the server only reads the ring (seqlock
-// copies), and a slow client stalls only its own connection, which a write timeout ends.
+// copies) and counters that are lock-free to read, its threads run at SCHED_IDLE
+// (live_thread_priority.hpp), and a slow client stalls only its own connection, which
+// a write timeout ends.
 // With a token every request needs `?token=` or `Authorization: Bearer` (else 401).
 
 #include <filesystem>
@@ -21,6 +23,7 @@
 #include "core/io/tick_ring.hpp"
 #include "experiments/live/live_counters.hpp"
 #include "experiments/live/live_endpoint.hpp"
+#include "experiments/live/live_thread_priority.hpp"
 
 namespace hrcscan::live {
 
@@ -38,7 +41,8 @@ struct LiveServerOptions {
 };
 
 /// Fills the counters the ring does not know (F/T dropped, haptic lost); runs on a
-/// server thread, once per frame.
+/// server thread, once per frame and per client: it must not take a lock the control
+/// thread takes (read lock-free copies, e.g. NetFtSensor::stats, HapticUdpDevice::counts).
 using CountersFn = std::function<void(LiveCounters&)>;
 
 class LiveServer {
@@ -62,6 +66,8 @@ class LiveServer {
   void start();
   /// The port bound (the chosen one for port 0). After start().
   int port() const;
+  /// What the server's threads got (SCHED_IDLE, or the fallback and why). After start().
+  const ThreadPriority& thread_priority() const;
   /// http://HOST:PORT/ (with ?token=... when a token is set).
   std::string url() const;
   /// Ends every stream and joins the threads. Idempotent.

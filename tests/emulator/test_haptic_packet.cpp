@@ -108,6 +108,13 @@ TEST(HapticUdpDevice, ReceivesCountsGapsAndIgnoresJunk) {
   EXPECT_EQ(stats.lost, 4);
   EXPECT_EQ(stats.out_of_order, 1);
   EXPECT_EQ(stats.malformed, 1);
+  // The lock-free copy the live view reads carries the same counters.
+  const drivers::HapticUdpCounts counts = device.counts();
+  EXPECT_EQ(counts.packets, stats.packets);
+  EXPECT_EQ(counts.lost, stats.lost);
+  EXPECT_EQ(counts.out_of_order, stats.out_of_order);
+  EXPECT_EQ(counts.malformed, stats.malformed);
+  EXPECT_EQ(counts.rejected(), stats.rejected());
 }
 
 TEST(HapticUdpDeviceFaults, SilentDevice) {

@@ -117,7 +117,7 @@ class DevTools:
 
 SNAPSHOT = """(() => {
   const s = window.hrcscanLive; const f = document.getElementById('force');
-  return { frames: s ? s.frames : 0, records: s ? s.records : 0, t: f.dataset.t, i: f.dataset.i,
+  return { frames: s ? s.frames : 0, draws: s ? s.draws : 0, records: s ? s.records : 0, t: f.dataset.t, i: f.dataset.i,
            force: f.textContent, safety: document.getElementById('safety').textContent,
            reason: document.getElementById('safety').dataset.reason || null,
            detail: document.getElementById('safety-detail').textContent,
@@ -203,6 +203,11 @@ try:
     print("display lag behind the newest displayed tick: median %.3f s, p90 %.3f s, max %.3f s over %d snapshots "
           "(frame period 0.05 s, snapshots every 0.1 s)" % (rel[len(rel) // 2], rel[int(0.9 * len(rel))], rel[-1],
                                                              len(rel)))
+    span = snaps[-1]["wall"] - snaps[0]["wall"]
+    if span > 0:
+        print("page: %.1f frames/s received, %.1f redraws/s (at most 10 by design) over %.1f s"
+              % ((snaps[-1]["frames"] - snaps[0]["frames"]) / span, (snaps[-1]["draws"] - snaps[0]["draws"]) / span,
+                 span))
     shown_stop = [s for s in snaps if s["reason"] not in (None, "ok")]
     if len(shown_stop) == len(snaps) or not shown_stop:
         fail("the page showed %d stopped of %d snapshots: the run was not watched before and after its stop"

@@ -8,7 +8,12 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <dirent.h>
+#include <sched.h>
+#include <sys/resource.h>
+
 #include <atomic>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -93,6 +98,47 @@ TEST(LiveServer, SseFramesCarryEveryTickOfTheRingInOrder) {
   EXPECT_DOUBLE_EQ(records[199]["safety_value"].get<double>(), 8.5);
   EXPECT_GE(frames, 3);
   server.stop();
+}
+
+/// The TIDs of this process's threads named `name`.
+std::vector<pid_t> threads_named(const std::string& name) {
+  std::vector<pid_t> tids;
+  DIR* dir = ::opendir("/proc/self/task");
+  if (!dir) return tids;
+  while (const dirent* e = ::readdir(dir)) {
+    if (e->d_name[0] == '.') continue;
+    std::ifstream comm(std::string("/proc/self/task/") + e->d_name + "/comm");
+    std::string line;
+    if (std::getline(comm, line) && line == name) tids.push_back(static_cast<pid_t>(std::stoi(e->d_name)));
+  }
+  ::closedir(dir);
+  return tids;
+}
+
+// Every thread of the server (the listening one and httplib's workers, which inherit
+// it) runs at SCHED_IDLE, the lowest priority there is, so serving never delays the
+// control thread; the thread that started it keeps its own.
+TEST(LiveServer, ItsThreadsRunAtTheLowestPriority) {
+  const int policy_before = sched_getscheduler(0);
+  TickRing ring(64);
+  push(ring, 0);
+  LiveServer server(options());
+  server.attach(ring);
+  server.start();
+  read_events(server.port(), [](const nlohmann::json&) { return false; });  // a worker served a stream
+  const ThreadPriority& p = server.thread_priority();
+  const auto tids = threads_named(kLiveThreadName);
+  ASSERT_GE(tids.size(), 2u) << "the listening thread and at least one worker";
+  if (p.idle) {
+    EXPECT_EQ(p.how, "SCHED_IDLE");
+    for (pid_t tid : tids) EXPECT_EQ(sched_getscheduler(tid), SCHED_IDLE) << "thread " << tid;
+  } else {  // refused here (e.g. a seccomp filter): nice 19, said in `how`
+    ASSERT_EQ(p.how.rfind("nice 19", 0), 0u) << p.how;
+    for (pid_t tid : tids) EXPECT_EQ(getpriority(PRIO_PROCESS, static_cast<id_t>(tid)), 19) << "thread " << tid;
+  }
+  EXPECT_EQ(sched_getscheduler(0), policy_before);  // the caller's thread is left alone
+  server.stop();
+  EXPECT_TRUE(threads_named(kLiveThreadName).empty());
 }
 
 TEST(LiveServer, ServesThePageAndAssetsReadOnly) {

@@ -6,18 +6,27 @@
   const token = new URLSearchParams(location.search).get('token');
   const suffix = token ? '?token=' + encodeURIComponent(token) : '';
   const WINDOW_S = 20;  // the live plots scroll over the last 20 s
+  const SLACK_S = 2;    // ... and hold up to 2 s more, trimmed in one go (not every frame)
+  const DRAW_MS = 100;  // redraw at most every 100 ms (10 Hz; frames arrive at 20 Hz)
+  const MIN_DT_S = WINDOW_S / 2000;  // live plots: at most 2000 points over the window (decimated beyond)
   const el = (id) => document.getElementById(id);
   const fmt = (v, d) => (v === null || v === undefined || !isFinite(v)) ? '–' : v.toFixed(d);
 
   const T = [], FEZ = [], FD = [], UP = [], LO = [];
   const X = [], Y = [], CX = [], CY = [];
-  const state = { mode: 'live', frames: 0, records: 0, last: null, counters: null, firstStop: null, error: null };
+  const state = { mode: 'live', frames: 0, draws: 0, records: 0, last: null, counters: null, firstStop: null,
+                  error: null };
   window.hrcscanLive = state;
 
   const width = () => Math.max(320, Math.min(900, window.innerWidth - 380));
   const forcePlot = new uPlot({
     title: 'contact force along the tool axis', width: width(), height: 300,
-    scales: { x: { time: false } },
+    // Live: the last WINDOW_S seconds of what is held (the arrays carry up to SLACK_S more).
+    scales: { x: { time: false, range: (u, mn, mx) => {
+      if (mn === null || mx === null) return [0, 1];
+      if (!(mx > mn)) return [mn - 0.5, mn + 0.5];
+      return [state.mode === 'live' ? Math.max(mn, mx - WINDOW_S) : mn, mx];
+    } } },
     axes: [{ label: 't (s)' }, { label: 'N' }],
     series: [
       { label: 't', value: (u, v) => fmt(v, 2) },
@@ -48,20 +57,28 @@
     el('top-plot').textContent = 'top view unavailable: ' + e;
   }
 
-  function push(r) {
+  let plottedT = -Infinity;  // the newest record in the plot arrays
+  function push(r, decimate) {
+    if (r.safety !== 'ok' && !state.firstStop) state.firstStop = r;
+    state.records++;
+    if (decimate && r.t - plottedT < MIN_DT_S && r.t >= plottedT) return;  // (a restart's smaller t is kept)
+    plottedT = r.t;
     T.push(r.t); FEZ.push(r.f_ez); FD.push(r.f_d);
     UP.push(r.f_d === null ? null : r.f_d + 1); LO.push(r.f_d === null ? null : r.f_d - 1);
     X.push(r.x); Y.push(r.y); CX.push(r.cmd_x); CY.push(r.cmd_y);
-    if (r.safety !== 'ok' && !state.firstStop) state.firstStop = r;
-    state.records++;
   }
 
-  function trim() {  // keep the last WINDOW_S seconds
-    if (!T.length) return;
+  function trim() {  // the last WINDOW_S seconds, cut once SLACK_S more have piled up
+    if (!T.length || T[0] >= T[T.length - 1] - WINDOW_S - SLACK_S) return;
     const from = T[T.length - 1] - WINDOW_S;
     let n = 0;
     while (n < T.length && T[n] < from) n++;
     if (n) for (const a of [T, FEZ, FD, UP, LO, X, Y, CX, CY]) a.splice(0, n);
+  }
+
+  function clear() {
+    for (const a of [T, FEZ, FD, UP, LO, X, Y, CX, CY]) a.length = 0;
+    plottedT = -Infinity;
   }
 
   function redraw() {
@@ -108,26 +125,62 @@
     el('missed').textContent = c.view_missed;
   }
 
-  function live() {
-    const es = new EventSource('events' + suffix);
+  // Live: the frames (20 Hz) only append; what they brought is drawn at most every
+  // DRAW_MS on an animation frame, and not at all while the page is hidden (then the
+  // stream is closed; showing the page again reopens it with the server's recent past).
+  let es = null, newest = null, counters = null, dirty = false, drawPending = false, lastDraw = -Infinity;
+
+  function draw() {
+    drawPending = false;
+    lastDraw = performance.now();
+    if (newest) showSample(newest);
+    if (counters) showCounters(counters);
+    if (dirty) redraw();
+    state.draws++;
+    newest = counters = null;
+    dirty = false;
+  }
+
+  function scheduleDraw() {
+    if (drawPending || document.hidden) return;
+    drawPending = true;
+    const wait = Math.max(0, DRAW_MS - (performance.now() - lastDraw));
+    setTimeout(() => requestAnimationFrame(draw), wait);
+  }
+
+  function connect() {
+    es = new EventSource('events' + suffix);
     es.onopen = () => { el('link').textContent = 'live'; };
     es.onerror = () => { el('link').textContent = 'disconnected (retrying)'; };
     es.onmessage = (ev) => {
       const f = JSON.parse(ev.data);
-      for (const r of f.records) push(r);
-      if (f.records.length) showSample(f.records[f.records.length - 1]);
-      showCounters(f.counters);
+      for (const r of f.records) push(r, true);
+      if (f.records.length) { newest = f.records[f.records.length - 1]; dirty = true; }
+      counters = f.counters;
       trim();
-      redraw();
       state.frames++;
       state.lastFrameMs = Date.now();
+      scheduleDraw();
     };
+  }
+
+  function live() {
+    document.addEventListener('visibilitychange', () => {
+      if (document.hidden) {
+        if (es) { es.close(); es = null; }
+        el('link').textContent = 'paused (page hidden)';
+      } else if (!es) {
+        clear();  // the new stream starts with the server's recent past
+        connect();
+      }
+    });
+    if (!document.hidden) connect();
   }
 
   function log() {
     el('mode').textContent = 'log';
     fetch('log' + suffix).then((r) => r.json()).then((f) => {
-      for (const r of f.records) push(r);
+      for (const r of f.records) push(r, false);
       if (f.records.length) showSample(state.firstStop || f.records[f.records.length - 1]);
       showCounters(f.counters);
       redraw();
