@@ -40,13 +40,19 @@ TEST(SeqlockValue, ReadersSeeWholeStoresInOrderWhileTheWriterStores) {
     }
   };
   std::thread r1(reader), r2(reader);
-  for (long k = 1; k <= kStores; ++k) value.store(Counters{k, 3 * k, -k, k + 7, static_cast<std::uint32_t>(k)});
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  for (long k = 1; k <= kStores; ++k) {
+    value.store(Counters{k, 3 * k, -k, k + 7, static_cast<std::uint32_t>(k)});
+    // Every 1000 stores, until the readers have read as often: they overlap the stores.
+    while (k % 1000 == 0 && reads.load() < k / 1000 && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::yield();
+  }
   done.store(true, std::memory_order_release);
   r1.join();
   r2.join();
   EXPECT_EQ(torn.load(), 0);
   EXPECT_EQ(backwards.load(), 0);
-  EXPECT_GT(reads.load(), 0);
+  EXPECT_GE(reads.load(), kStores / 1000);
   const Counters last = value.load();
   EXPECT_EQ(last.a, kStores);
   EXPECT_EQ(last.d, kStores + 7);
