@@ -192,6 +192,13 @@ class TuneVerb final : public Verb {
       std::cerr << "stability boundary: stable up to a lookahead of " << boundary << " s at " << k_hi << " N/m\n";
     }
 
+    char boundary_text[160];
+    if (no_boundary_)
+      std::snprintf(boundary_text, sizeof boundary_text, "# Stability boundary: not computed (--no-boundary).\n");
+    else
+      std::snprintf(boundary_text, sizeof boundary_text,
+                    "# Stability boundary: stable up to a lookahead of %.3f s at %.0f N/m.\n", boundary, k_hi);
+    const std::string boundary_line = boundary_text;
     Parameters p;
     p.gains = result.best;
     char header[1024];
@@ -199,11 +206,11 @@ class TuneVerb final : public Verb {
                   "# Tuned by `hrcscan tune` (NLopt %s then %s, %d evaluations) on %zu variant(s) x %zu seed(s):\n"
                   "# latency %.3g-%.3g s, stiffness %.0f-%.0f N/m, start heights %s m%s.\n"
                   "# Cost (max + mean over runs of RMS error + overshoot and settling penalties) %.6g, first-contact "
-                  "peak %.3f N.\n# Stability boundary: stable up to a lookahead of %.3f s at %.0f N/m.\n",
+                  "peak %.3f N.\n%s",
                   global_.c_str(), local_.c_str(), result.evaluations, variants.size(), seeds.size(), l_lo, l_hi, k_lo,
                   k_hi, heights_.c_str(),
                   schedule_reference_ > 0.0 ? ", b scheduled on the estimated stiffness" : "", result.best_value.cost,
-                  result.best_value.peak_force_n, boundary, k_hi);
+                  result.best_value.peak_force_n, boundary_line.c_str());
     char validated[256];
     std::snprintf(validated, sizeof validated, "  validated: {latency_s: [%s, %s], stiffness_n_per_m: [%s, %s]}\n",
                   format_double(l_lo).c_str(), format_double(l_hi).c_str(), format_double(k_lo).c_str(),
