@@ -17,7 +17,6 @@ void DeadTimeCompensator::restart(double x_c) noexcept {
   head_ = 0;
   filter_.reset();
   filter_.step(Wrench{}, 0.0);  // primed at rest: nothing in flight, as the reading's own filter has been
-  in_flight_ = 0.0;
 }
 
 double DeadTimeCompensator::step(double x_c, double stiffness_n_per_m, double dt) noexcept {
@@ -27,10 +26,9 @@ double DeadTimeCompensator::step(double x_c, double stiffness_n_per_m, double dt
   history_[static_cast<std::size_t>(head_)] = x_c;  // x_c(k − 1)
   // j ticks further back than x_c(k − 1): x_c(k − 1 − j).
   auto back = [&](int j) { return history_[static_cast<std::size_t>((head_ - j + n) % n)]; };
-  in_flight_ = back(reference_ticks_ - 1) - back(n - 1);  // x_c(k − D_ref) − x_c(k − D)
-  Wrench w;
-  w.force.z() = in_flight_;
-  return -stiffness_n_per_m * filter_.step(w, dt).force.z();
+  Wrench in_flight;
+  in_flight.force.z() = back(reference_ticks_ - 1) - back(n - 1);  // x_c(k − D_ref) − x_c(k − D)
+  return -stiffness_n_per_m * filter_.step(in_flight, dt).force.z();
 }
 
 }  // namespace hrcscan

@@ -38,11 +38,7 @@ class DeadTimeCompensator {
   /// −k̂·F[x_c(k − D_ref) − x_c(k − D)], `x_c` = x_c(k − 1), the displacement commanded up
   /// to the last tick (before this tick's command).
   double step(double x_c, double stiffness_n_per_m, double dt) noexcept;
-  /// The compensated displacement at the last step (m), before the filter.
-  double in_flight_m() const noexcept { return in_flight_; }
   bool enabled() const noexcept { return extra_ticks_ > 0; }
-  int reference_ticks() const noexcept { return reference_ticks_; }
-  int extra_ticks() const noexcept { return extra_ticks_; }
 
  private:
   int reference_ticks_;
@@ -50,7 +46,6 @@ class DeadTimeCompensator {
   std::vector<double> history_;  ///< x_c(k − 1) … x_c(k − D), a ring; head_ the newest
   int head_ = 0;
   FtFilter filter_;
-  double in_flight_ = 0.0;
 };
 
 }  // namespace hrcscan

@@ -6,9 +6,9 @@
 // Positive ẋ_c moves along +Z of RE, into the surface. Departure (ForceControlConfig):
 // out of contact the tool approaches at max_approach_speed with ∫Δf frozen; in
 // contact ẋ_c is limited to [−max_retract_speed, +min(max_approach_speed,
-// max_press_rate / k̂_e)] with conditional integration while limited; and, with the robot's
-// latency known, Δf is taken on the force the targets already in flight will give
-// (dead_time_compensation.hpp).
+// max_press_rate / k̂_e)] with conditional integration while limited; and, with the
+// dead-time compensation on (ForceControlConfig::compensate_latency_beyond_s), Δf is taken
+// on the force the targets already in flight will give (dead_time_compensation.hpp).
 
 #include <limits>
 
