@@ -59,11 +59,7 @@ void HapticUdpDevice::run() {
         decode_haptic_datagram(data, static_cast<std::size_t>(n), options_.key ? &*options_.key : nullptr, rx_state_,
                                packet, lost, &why);
     std::lock_guard<std::mutex> lock(mutex_);
-    struct Publish {  // on every way out of this datagram, before the lock is released
-      const HapticUdpCounts& counts;
-      SeqlockValue<HapticUdpCounts>& to;
-      ~Publish() { to.store(counts); }
-    } publish{stats_, published_};
+    const PublishOnExit<HapticUdpCounts> publish(stats_, published_);  // on every way out of this datagram
     switch (verdict) {
       case HapticVerdict::kAccepted:
         stats_.lost += static_cast<long>(lost);

@@ -164,11 +164,7 @@ void NetFtSensor::run() {
 
 void NetFtSensor::ingest(const std::uint8_t* packet, std::size_t size, double t) {
   std::lock_guard<std::mutex> lock(mutex_);
-  struct Publish {  // on every way out, before the lock is released
-    const NetFtStats& stats;
-    SeqlockValue<NetFtStats>& to;
-    ~Publish() { to.store(stats); }
-  } publish{stats_, published_};
+  const PublishOnExit<NetFtStats> publish(stats_, published_);  // on every way out
   if (size == 0 || size % rdt::kRecordBytes != 0) {
     ++stats_.malformed;
     if (!thread_failed_) {

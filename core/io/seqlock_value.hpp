@@ -63,4 +63,20 @@ class SeqlockValue {
   std::array<std::atomic<std::uint64_t>, kWords> words_{};
 };
 
+/// Stores `value` into `to` when it goes out of scope: a writer updating its own copy under
+/// its lock publishes it on every way out of the update, before the lock is released
+/// (declare it after the lock_guard).
+template <typename T>
+class PublishOnExit {
+ public:
+  PublishOnExit(const T& value, SeqlockValue<T>& to) noexcept : value_(value), to_(to) {}
+  PublishOnExit(const PublishOnExit&) = delete;
+  PublishOnExit& operator=(const PublishOnExit&) = delete;
+  ~PublishOnExit() { to_.store(value_); }
+
+ private:
+  const T& value_;
+  SeqlockValue<T>& to_;
+};
+
 }  // namespace hrcscan
