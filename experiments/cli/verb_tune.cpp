@@ -198,7 +198,6 @@ class TuneVerb final : public Verb {
     else
       std::snprintf(boundary_text, sizeof boundary_text,
                     "# Stability boundary: stable up to a lookahead of %.3f s at %.0f N/m.\n", boundary, k_hi);
-    const std::string boundary_line = boundary_text;
     Parameters p;
     p.gains = result.best;
     char header[1024];
@@ -210,7 +209,7 @@ class TuneVerb final : public Verb {
                   global_.c_str(), local_.c_str(), result.evaluations, variants.size(), seeds.size(), l_lo, l_hi, k_lo,
                   k_hi, heights_.c_str(),
                   schedule_reference_ > 0.0 ? ", b scheduled on the estimated stiffness" : "", result.best_value.cost,
-                  result.best_value.peak_force_n, boundary_line.c_str());
+                  result.best_value.peak_force_n, boundary_text);
     char validated[256];
     std::snprintf(validated, sizeof validated, "  validated: {latency_s: [%s, %s], stiffness_n_per_m: [%s, %s]}\n",
                   format_double(l_lo).c_str(), format_double(l_hi).c_str(), format_double(k_lo).c_str(),
