@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "core/control/latency_schedule.hpp"
 #include "core/io/input_error.hpp"
 
 namespace hrcscan {
@@ -75,6 +76,28 @@ std::vector<std::string> apply_deploy_preflight(DeployConfig& c, const RobotTimi
     throw InputError(deploy_file, text);
   }
   return notes;
+}
+
+std::string gains_in_use(const DeployConfig& c) {
+  const ForceGains& g = c.params.gains;
+  const double latency = c.controller.command_latency_s;
+  const ForceGains set = latency_set(g, latency);
+  const ForceGains run = gains_for_latency(g, latency, c.controller.period_s);
+  char scaled[64] = "";
+  if (set.reference_latency_s > 0.0)
+    std::snprintf(scaled, sizeof scaled, " (its %s set scaled by %.3g)", seconds(set.reference_latency_s).c_str(),
+                  latency_scale(set, latency, c.controller.period_s));
+  char text[400];
+  std::string which = "gains";
+  if (g.by_latency_count > 0)
+    which = "the set for " + seconds(set.reference_latency_s) + " of the " + std::to_string(g.by_latency_count + 1) +
+            " in the latency schedule";
+  std::snprintf(text, sizeof text, "%s of %s at a command latency of %s: kp %.4g, ki %.4g, kd %.4g, b %.4g N·s/m%s%s",
+                which.c_str(), c.params.from_file.gains.empty() ? "the defaults" : c.params.from_file.gains.c_str(),
+                seconds(latency).c_str(), run.kp, run.ki, run.kd, run.damping_ns_per_m,
+                scaled,
+                run.reference_stiffness_n_per_m > 0.0 ? ", b then scheduled on the stiffness measured at the touch" : "");
+  return text;
 }
 
 }  // namespace hrcscan

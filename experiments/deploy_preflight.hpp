@@ -32,4 +32,8 @@ struct DeployChoices {
 std::vector<std::string> apply_deploy_preflight(DeployConfig& config, const RobotTiming& timing,
                                                 const DeployChoices& choices, const std::string& deploy_file);
 
+/// One line: the gain set the controller runs at the deploy's command latency (after
+/// apply_deploy_preflight) — which set of a latency schedule, and how it is scaled.
+std::string gains_in_use(const DeployConfig& config);
+
 }  // namespace hrcscan

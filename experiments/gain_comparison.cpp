@@ -105,9 +105,17 @@ std::string gain_comparison_table(const std::vector<NamedGains>& gains, const st
     if (gg.reference_latency_s > 0.0)
       schedule += " and " + std::to_string(std::lround(gg.reference_latency_s * 1000)) + " ms";
     if (!schedule.empty()) schedule += ", scheduled";
-    std::snprintf(buf, sizeof buf, "%s (kp %.4g, ki %.4g, kd %.4g, b %.4g N·s/m%s): targets met", gains[g].name.c_str(),
-                  gg.kp, gg.ki, gg.kd, gg.damping_ns_per_m, schedule.c_str());
+    std::snprintf(buf, sizeof buf, "%s (kp %.4g, ki %.4g, kd %.4g, b %.4g N·s/m%s", gains[g].name.c_str(), gg.kp, gg.ki,
+                  gg.kd, gg.damping_ns_per_m, schedule.c_str());
     out += buf;
+    // A latency schedule: each further set, by the latency it is for.
+    for (int i = 0; i < gg.by_latency_count; ++i) {
+      const GainSet& set = gg.by_latency[static_cast<std::size_t>(i)];
+      std::snprintf(buf, sizeof buf, "; from %ld ms: kp %.4g, ki %.4g, kd %.4g, b %.4g", std::lround(set.reference_latency_s * 1000),
+                    set.kp, set.ki, set.kd, set.damping_ns_per_m);
+      out += buf;
+    }
+    out += "): targets met";
     for (std::size_t l = 0; l < L; ++l) {
       std::snprintf(buf, sizeof buf, "%s %d of %zu @%ld ms", l ? "," : "", ok[g * L + l], rows.size(),
                     std::lround((rows.empty() ? 0.0 : rows.front().lookahead_s[l]) * 1000));

@@ -9,17 +9,37 @@ namespace {
 
 // A new field here must travel in the recipe, or a cluster task runs other gains or
 // another timing than the job asked for: add it below, then bump these.
-static_assert(sizeof(ForceGains) == 6 * sizeof(double), "ForceGains changed: carry the new field in run_recipe");
+static_assert(sizeof(GainSet) == 6 * sizeof(double), "GainSet changed: carry the new field in run_recipe");
+static_assert(sizeof(ForceGains) == (ForceGains::kMaxLatencySets + 1) * sizeof(GainSet) + sizeof(double),
+              "ForceGains changed: carry the new field in run_recipe");
 static_assert(sizeof(RobotTiming) == 5 * sizeof(double), "RobotTiming changed: carry the new field in run_recipe");
 
-nlohmann::json gains_json(const ForceGains& g) {
+nlohmann::json gain_set_json(const GainSet& g) {
   return {{"kp", g.kp}, {"ki", g.ki}, {"kd", g.kd}, {"damping_ns_per_m", g.damping_ns_per_m},
           {"reference_stiffness_n_per_m", g.reference_stiffness_n_per_m}, {"reference_latency_s", g.reference_latency_s}};
+}
+
+nlohmann::json gains_json(const ForceGains& g) {
+  nlohmann::json j = gain_set_json(g);
+  j["by_latency"] = nlohmann::json::array();
+  for (int i = 0; i < g.by_latency_count; ++i) j["by_latency"].push_back(gain_set_json(g.by_latency[static_cast<std::size_t>(i)]));
+  return j;
 }
 
 double number(const nlohmann::json& j, const char* key) {
   if (!j.contains(key) || !j[key].is_number()) throw InputError(std::string("run recipe: key ") + key, "expected a number");
   return j[key].get<double>();
+}
+
+GainSet gain_set_from_json(const nlohmann::json& g) {
+  GainSet s;
+  s.kp = number(g, "kp");
+  s.ki = number(g, "ki");
+  s.kd = number(g, "kd");
+  s.damping_ns_per_m = number(g, "damping_ns_per_m");
+  s.reference_stiffness_n_per_m = number(g, "reference_stiffness_n_per_m");
+  s.reference_latency_s = number(g, "reference_latency_s");
+  return s;
 }
 
 }  // namespace
@@ -68,12 +88,13 @@ RunJob job_from_recipe(const nlohmann::json& j) {
   if (j.contains("gains")) {
     const auto& g = j["gains"];
     job.override_gains = true;
-    job.gains.kp = number(g, "kp");
-    job.gains.ki = number(g, "ki");
-    job.gains.kd = number(g, "kd");
-    job.gains.damping_ns_per_m = number(g, "damping_ns_per_m");
-    job.gains.reference_stiffness_n_per_m = number(g, "reference_stiffness_n_per_m");
-    job.gains.reference_latency_s = number(g, "reference_latency_s");
+    static_cast<GainSet&>(job.gains) = gain_set_from_json(g);
+    if (!g.contains("by_latency") || !g["by_latency"].is_array() ||
+        g["by_latency"].size() > static_cast<std::size_t>(ForceGains::kMaxLatencySets))
+      throw InputError("run recipe: key gains.by_latency",
+                       "expected a list of at most " + std::to_string(ForceGains::kMaxLatencySets) + " gain sets");
+    for (const auto& set : g["by_latency"]) job.gains.by_latency[static_cast<std::size_t>(job.gains.by_latency_count++)] =
+        gain_set_from_json(set);
   }
   return job;
 }

@@ -2,6 +2,10 @@
 
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 #include "core/config/yaml_reader.hpp"
 #include "core/io/csv_table.hpp"
@@ -33,6 +37,53 @@ GainValidation read_validation(const YamlReader& g) {
   return out;
 }
 
+/// kp, ki, kd, b of a gains mapping (`fallback`'s where absent) and its own schedules.
+GainSet read_gain_set(const YamlReader& g, const GainSet& fallback) {
+  GainSet s;
+  s.kp = g.number_or("kp", fallback.kp, -1e3, 1e3);
+  s.ki = g.number_or("ki", fallback.ki, -1e3, 1e3);
+  s.kd = g.number_or("kd", fallback.kd, -1e3, 1e3);
+  s.damping_ns_per_m = g.number_or("damping_ns_per_m", fallback.damping_ns_per_m, 1e-6, 1e7);
+  s.reference_stiffness_n_per_m = g.number_or("reference_stiffness_n_per_m", 0.0, 0.0, 1e7);
+  s.reference_latency_s = g.number_or("reference_latency_s", 0.0, 0.0, 1.0);
+  return s;
+}
+
+/// `gains.by_latency`: a list of complete gain sets, each for a reference latency above the
+/// one before it (the first above the gains' own, which must name one).
+void read_latency_sets(const YamlReader& g, ForceGains& gains) {
+  const YAML::Node list = g.node()["by_latency"];
+  const std::string key = g.path("by_latency");
+  if (!list.IsSequence() || list.size() == 0)
+    g.fail("by_latency", "expected a list of gain sets, each with reference_latency_s, kp, ki, kd, damping_ns_per_m");
+  if (list.size() > static_cast<std::size_t>(ForceGains::kMaxLatencySets))
+    g.fail("by_latency", "expected at most " + std::to_string(ForceGains::kMaxLatencySets) + " gain sets, got " +
+                             std::to_string(list.size()));
+  if (!(gains.reference_latency_s > 0.0))
+    g.fail("reference_latency_s", "required (> 0) with by_latency: the latency the first gain set is for");
+  double previous = gains.reference_latency_s;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YamlReader set(list[i], g.file(), key + "[" + std::to_string(i) + "]");
+    if (!list[i].IsMap())
+      g.fail("by_latency[" + std::to_string(i) + "]", "expected a mapping of reference_latency_s, kp, ki, kd, damping_ns_per_m");
+    set.reject_unknown({"reference_latency_s", "kp", "ki", "kd", "damping_ns_per_m", "reference_stiffness_n_per_m"});
+    GainSet s;
+    s.kp = set.number("kp", -1e3, 1e3);
+    s.ki = set.number("ki", -1e3, 1e3);
+    s.kd = set.number("kd", -1e3, 1e3);
+    s.damping_ns_per_m = set.number("damping_ns_per_m", 1e-6, 1e7);
+    s.reference_stiffness_n_per_m = set.number_or("reference_stiffness_n_per_m", 0.0, 0.0, 1e7);
+    s.reference_latency_s = set.number("reference_latency_s", 0.0, 1.0);
+    if (!(s.reference_latency_s > previous))
+      set.fail("reference_latency_s", "expected more than " + format_double(previous) +
+                                          " s (each set for a longer latency than the one before), got " +
+                                          format_double(s.reference_latency_s));
+    previous = s.reference_latency_s;
+    gains.by_latency[i] = s;
+    gains.by_latency_count = static_cast<int>(i) + 1;
+  }
+}
+
 void merge(const YamlReader& doc, Parameters& p) {
   if (auto load = doc.optional_child("load")) {
     p.from_file.load = doc.file();
@@ -54,13 +105,9 @@ void merge(const YamlReader& doc, Parameters& p) {
     // What the gains were validated for belongs to this file's gains: a section without
     // `validated` leaves the merged gains validated for nothing.
     p.gains_validated = read_validation(*g);
-    p.gains.kp = g->number_or("kp", p.gains.kp, -1e3, 1e3);
-    p.gains.ki = g->number_or("ki", p.gains.ki, -1e3, 1e3);
-    p.gains.kd = g->number_or("kd", p.gains.kd, -1e3, 1e3);
-    p.gains.damping_ns_per_m = g->number_or("damping_ns_per_m", p.gains.damping_ns_per_m, 1e-6, 1e7);
-    p.gains.reference_stiffness_n_per_m =
-        g->number_or("reference_stiffness_n_per_m", 0.0, 0.0, 1e7);  // each gains section names its own schedule
-    p.gains.reference_latency_s = g->number_or("reference_latency_s", 0.0, 0.0, 1.0);
+    static_cast<GainSet&>(p.gains) = read_gain_set(*g, p.gains);
+    p.gains.by_latency_count = 0;  // each gains section names its own schedule
+    if (g->has("by_latency")) read_latency_sets(*g, p.gains);
   }
 }
 
@@ -73,6 +120,29 @@ std::string validated_yaml(const GainValidation& v) {
   if (v.latency_s) s += "latency_s: " + range_yaml(*v.latency_s);
   if (v.stiffness_n_per_m) s += (s.empty() ? "" : ", ") + std::string("stiffness_n_per_m: ") + range_yaml(*v.stiffness_n_per_m);
   return "{" + s + "}";
+}
+
+/// A gain set's keys, each as indent + "key: value" + separator (the last without it when
+/// `inline_map`); the schedules only when set.
+std::string gain_set_yaml(const GainSet& g, const std::string& indent, const std::string& separator,
+                          bool inline_map = false) {
+  std::vector<std::pair<const char*, double>> keys;
+  if (inline_map) keys.emplace_back("reference_latency_s", g.reference_latency_s);
+  keys.insert(keys.end(), {{"kp", g.kp}, {"ki", g.ki}, {"kd", g.kd}, {"damping_ns_per_m", g.damping_ns_per_m}});
+  if (g.reference_stiffness_n_per_m > 0.0) keys.emplace_back("reference_stiffness_n_per_m", g.reference_stiffness_n_per_m);
+  if (!inline_map && g.reference_latency_s > 0.0) keys.emplace_back("reference_latency_s", g.reference_latency_s);
+  std::string s;
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    s += indent + keys[i].first + ": " + format_double(keys[i].second) +
+         (inline_map && i + 1 == keys.size() ? "" : separator);
+  return s;
+}
+
+nlohmann::json gain_set_json(const GainSet& g) {
+  nlohmann::json j = {{"kp", g.kp}, {"ki", g.ki}, {"kd", g.kd}, {"damping_ns_per_m", g.damping_ns_per_m}};
+  if (g.reference_stiffness_n_per_m > 0.0) j["reference_stiffness_n_per_m"] = g.reference_stiffness_n_per_m;
+  if (g.reference_latency_s > 0.0) j["reference_latency_s"] = g.reference_latency_s;
+  return j;
 }
 
 std::string seq(const Vec3& v) {
@@ -110,18 +180,16 @@ std::string parameters_yaml(const Parameters& p, bool load, bool friction, bool 
         << format_double(p.load.base_tilt_rad[1]) << "]\n";
   }
   if (friction) o << "friction:\n  mu_k: " << format_double(p.friction.mu_k) << "\n";
-  if (gains)
-    o << "gains:\n"
-      << "  kp: " << format_double(p.gains.kp) << "\n"
-      << "  ki: " << format_double(p.gains.ki) << "\n"
-      << "  kd: " << format_double(p.gains.kd) << "\n"
-      << "  damping_ns_per_m: " << format_double(p.gains.damping_ns_per_m) << "\n";
-  if (gains && p.gains.reference_stiffness_n_per_m > 0.0)
-    o << "  reference_stiffness_n_per_m: " << format_double(p.gains.reference_stiffness_n_per_m) << "\n";
-  if (gains && p.gains.reference_latency_s > 0.0)
-    o << "  reference_latency_s: " << format_double(p.gains.reference_latency_s) << "\n";
-  if (gains && (p.gains_validated.latency_s || p.gains_validated.stiffness_n_per_m))
-    o << "  validated: " << validated_yaml(p.gains_validated) << "\n";
+  if (gains) {
+    o << "gains:\n" << gain_set_yaml(p.gains, "  ", "\n");
+    if (p.gains.by_latency_count > 0) {
+      o << "  by_latency:\n";
+      for (int i = 0; i < p.gains.by_latency_count; ++i)
+        o << "    - {" << gain_set_yaml(p.gains.by_latency[static_cast<std::size_t>(i)], "", ", ", true) << "}\n";
+    }
+    if (p.gains_validated.latency_s || p.gains_validated.stiffness_n_per_m)
+      o << "  validated: " << validated_yaml(p.gains_validated) << "\n";
+  }
   return o.str();
 }
 
@@ -138,13 +206,9 @@ nlohmann::json parameters_json(const Parameters& p, bool load, bool friction, bo
   }
   if (friction) j["friction"] = {{"mu_k", p.friction.mu_k}};
   if (gains) {
-    j["gains"] = {{"kp", p.gains.kp},
-                  {"ki", p.gains.ki},
-                  {"kd", p.gains.kd},
-                  {"damping_ns_per_m", p.gains.damping_ns_per_m}};
-    if (p.gains.reference_stiffness_n_per_m > 0.0)
-      j["gains"]["reference_stiffness_n_per_m"] = p.gains.reference_stiffness_n_per_m;
-    if (p.gains.reference_latency_s > 0.0) j["gains"]["reference_latency_s"] = p.gains.reference_latency_s;
+    j["gains"] = gain_set_json(p.gains);
+    for (int i = 0; i < p.gains.by_latency_count; ++i)
+      j["gains"]["by_latency"].push_back(gain_set_json(p.gains.by_latency[static_cast<std::size_t>(i)]));
     const GainValidation& v = p.gains_validated;
     if (v.latency_s || v.stiffness_n_per_m) {
       nlohmann::json val = nlohmann::json::object();

@@ -1,5 +1,6 @@
 #include "core/control/latency_schedule.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hrcscan {
@@ -13,12 +14,26 @@ double time_scale(double reference_latency_s, double command_latency_s, double p
 
 }  // namespace
 
+ForceGains latency_set(const ForceGains& gains, double command_latency_s) noexcept {
+  // A tolerance of 1 µs: a latency written as 0.06 meets the set tuned at 0.06.
+  constexpr double kTolerance = 1e-6;
+  ForceGains chosen{static_cast<const GainSet&>(gains)};
+  const int n = std::min(gains.by_latency_count, ForceGains::kMaxLatencySets);
+  if (command_latency_s > 0.0)
+    for (int i = 0; i < n; ++i) {
+      const GainSet& set = gains.by_latency[static_cast<std::size_t>(i)];
+      if (set.reference_latency_s <= command_latency_s + kTolerance) static_cast<GainSet&>(chosen) = set;
+    }
+  return chosen;
+}
+
 double latency_scale(const ForceGains& gains, double command_latency_s, double period_s) noexcept {
   return time_scale(gains.reference_latency_s, command_latency_s, period_s);
 }
 
-ForceLatencyPlan force_latency_plan(const ForceGains& gains, const ForceControlConfig& force,
+ForceLatencyPlan force_latency_plan(const ForceGains& schedule, const ForceControlConfig& force,
                                     double command_latency_s, double period_s) noexcept {
+  const ForceGains gains = latency_set(schedule, command_latency_s);
   ForceLatencyPlan plan;
   plan.gains_latency_s = command_latency_s;
   const double reference = gains.reference_latency_s > 0.0 ? gains.reference_latency_s : force.compensate_latency_beyond_s;
@@ -30,8 +45,8 @@ ForceLatencyPlan force_latency_plan(const ForceGains& gains, const ForceControlC
 }
 
 ForceGains gains_for_latency(const ForceGains& gains, double command_latency_s, double period_s) noexcept {
-  const double alpha = latency_scale(gains, command_latency_s, period_s);
-  ForceGains g = gains;
+  ForceGains g = latency_set(gains, command_latency_s);
+  const double alpha = latency_scale(g, command_latency_s, period_s);
   g.damping_ns_per_m *= alpha;
   g.ki /= alpha;
   g.kd *= alpha;

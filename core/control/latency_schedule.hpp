@@ -25,16 +25,23 @@ struct ForceLatencyPlan {
   int reference_ticks = 1;       ///< D_ref = round(L_ref / T) + 1
   int extra_ticks = 0;           ///< D − D_ref = round((L − L_ref) / T); 0: nothing compensated
 };
-/// The reference latency is the gains' own (ForceGains::reference_latency_s) when they name
+/// Planned on latency_set(gains, command_latency_s). The reference latency is the gains' own (ForceGains::reference_latency_s) when they name
 /// one, else ForceControlConfig::compensate_latency_beyond_s; compensation off (that key 0),
 /// an unknown latency (0) or one at or below the reference: nothing compensated.
 ForceLatencyPlan force_latency_plan(const ForceGains& gains, const ForceControlConfig& force,
                                     double command_latency_s, double period_s) noexcept;
 
-/// α of the header; 1 when the gains name no reference latency.
+/// The set of `gains` a robot with this command latency runs: of the first set and its
+/// by_latency sets, the one with the largest reference latency at or below the robot's; the
+/// first set when none is (or the latency is unknown, 0). The result has no by_latency sets.
+ForceGains latency_set(const ForceGains& gains, double command_latency_s) noexcept;
+
+/// α of the header for `gains`' own reference latency (not the set latency_set() picks);
+/// 1 when the gains name no reference latency.
 double latency_scale(const ForceGains& gains, double command_latency_s, double period_s) noexcept;
 
-/// The gains for a robot whose command latency is `command_latency_s`.
+/// The gains for a robot whose command latency is `command_latency_s`: latency_set(), then
+/// scaled by its α.
 ForceGains gains_for_latency(const ForceGains& gains, double command_latency_s, double period_s) noexcept;
 
 /// α for the orientation loop: max(1, (L + T)/(L_ref + T)); 1 without a reference or latency.

@@ -2,6 +2,7 @@
 // What identification learns and the controller consumes (DESIGN.md,
 // "Parameters"). Plain values; the YAML form lives in core/config/parameters_file.hpp.
 
+#include <array>
 #include <optional>
 #include <string>
 
@@ -44,8 +45,9 @@ struct GainValidation {
   std::optional<ValidatedRange> stiffness_n_per_m;  ///< surface stiffness k_e
 };
 
-/// Gains of the variable-stiffness admittance, Eqs. (35)–(37). Defaults: the paper's Section 6.
-struct ForceGains {
+/// One set of gains of the variable-stiffness admittance, Eqs. (35)–(37), with its
+/// schedules. Defaults: the paper's Section 6.
+struct GainSet {
   double kp = 0.08;
   double ki = 0.1;
   double kd = 0.3;
@@ -58,6 +60,20 @@ struct ForceGains {
   /// robot's (ControllerConfig::command_latency_s) by latency_schedule.hpp —
   /// b and k_d by α, k_i by 1/α, α = (L + T)/(reference + T) (not in the paper). 0: as they are.
   double reference_latency_s = 0.0;
+};
+
+/// The force gains: one set (the paper's form), or a latency schedule — further sets for
+/// longer command latencies beside this one (`gains.by_latency`, not in the paper). The
+/// time-scaling of reference_latency_s holds only near the latency a set was tuned at (the
+/// 2 Hz F/T filter, the monitor frames and the speed limits do not scale with it), so a
+/// set tuned at each of a few latencies serves a robot better than one set scaled from
+/// 20 ms to 120 ms. The controller takes the set with the largest reference latency at or
+/// below the robot's and scales it from there (latency_schedule.hpp: only slowed).
+struct ForceGains : GainSet {
+  static constexpr int kMaxLatencySets = 6;
+  /// The further sets, reference_latency_s ascending and above this set's (> 0).
+  std::array<GainSet, kMaxLatencySets> by_latency{};
+  int by_latency_count = 0;
 };
 
 /// Which file each section of a Parameters came from ("": none — the compiled-in

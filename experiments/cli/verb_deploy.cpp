@@ -85,6 +85,7 @@ class DeployVerb final : public Verb {
       std::cerr << "hrcscan deploy: " << note << "\n";
       overrides += (overrides.empty() ? "" : "; ") + note;
     }
+    std::cerr << "hrcscan deploy: " << gains_in_use(cfg) << "\n";
 
     // Before any device is touched: the OS's refusal is bad input (exit 2).
     try {

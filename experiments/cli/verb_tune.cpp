@@ -1,7 +1,10 @@
 // hrcscan tune: NLopt over kp, ki, kd, b on simulated scans under a set of
 // conditions (command latency, stiffness, start height, seeds) -> gains.yaml with
 // the range it was validated for, its stability boundary and a convergence plot.
+// With --latency-points, one set tuned at each latency: a latency schedule
+// (ForceGains::by_latency), validated at the points and halfway between them.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -37,7 +40,12 @@ class TuneVerb final : public Verb {
                    "start height at force.max_approach_speed_m_s comes on top)")
         ->check(CLI::Range(5.0, 3600.0));
     app.add_option("--latency", latency_,
-                   "command latency range a,b (s, TT lookahead): runs at a, (a+b)/2 and b (default 0.02,0.12)");
+                   "command latency range a,b (s, TT lookahead): runs at a, (a+b)/2 and b (default 0.02,0.12)")
+        ->each([this](const std::string&) { latency_given_ = true; });
+    app.add_option("--latency-points", latency_points_,
+                   "a latency schedule: one gain set tuned at each of these TT lookaheads (s, ascending, "
+                   "comma-separated, e.g. 0.02,0.04,0.06,0.12); the robot runs the set for the largest at or "
+                   "below its own, slowed to it (core/control/latency_schedule.hpp)");
     app.add_option("--deploy", deploy_, "tune for the timing of this deploy YAML (its lookahead) instead of --latency")
         ->check(CLI::ExistingFile);
     app.add_option("--timing", timing_, "tune for this timing file (hrcscan identify-latency) instead of --latency")
@@ -50,8 +58,9 @@ class TuneVerb final : public Verb {
                    "0: no latency schedule")
         ->check(CLI::Range(0.0, 1.0));
     app.add_option("--schedule-reference", schedule_reference_,
-                   "schedule b on the estimated stiffness with this reference (N/m); 0: one fixed b (default 1000)")
-        ->check(CLI::Range(0.0, 1e6));
+                   "schedule b on the estimated stiffness with this reference (N/m); 0: one fixed b (default 1000); "
+                   "with --latency-points one value, or one per point, comma-separated")
+        ->delimiter(',');
     app.add_flag("--no-boundary", no_boundary_, "skip the stability-boundary bisection");
     app.add_option("--start", start_, "parameters YAML whose gains start the search (default: the first scenario's)")
         ->check(CLI::ExistingFile);
@@ -110,7 +119,20 @@ class TuneVerb final : public Verb {
 
     // The conditions: latency, stiffness, start height.
     experiments::RunConditions conditions;
-    if (!deploy_.empty() || !timing_.empty()) {
+    std::vector<double> points;  // --latency-points: one gain set tuned at each
+    if (!latency_points_.empty()) {
+      if (!deploy_.empty() || !timing_.empty() || latency_reference_ >= 0.0 || latency_given_)
+        throw InputError("--latency-points", "replaces --latency, --deploy, --timing and --latency-reference");
+      points = experiments::parse_number_list(latency_points_, "--latency-points");
+      for (std::size_t i = 0; i < points.size(); ++i)
+        if (!(points[i] >= 0.01 && points[i] <= 1.0) || (i > 0 && !(points[i] > points[i - 1])))
+          throw InputError("--latency-points", "expected ascending TT lookaheads within 0.01-1 s, got '" +
+                                                   latency_points_ + "'");
+      if (points.size() > static_cast<std::size_t>(ForceGains::kMaxLatencySets) + 1)
+        throw InputError("--latency-points", "expected at most " + std::to_string(ForceGains::kMaxLatencySets + 1) +
+                                                 " latencies, got " + std::to_string(points.size()));
+      conditions.lookahead_s = points;
+    } else if (!deploy_.empty() || !timing_.empty()) {
       if (!deploy_.empty() && !timing_.empty()) throw InputError("--deploy/--timing", "give one of them, not both");
       const RobotTiming t = !deploy_.empty() ? load_deploy_timing(deploy_) : load_robot_timing(timing_);
       for (auto& sc : scenarios) sc.world.timing = t;
@@ -122,6 +144,15 @@ class TuneVerb final : public Verb {
       conditions.lookahead_s = range[0] == range[1] ? std::vector<double>{range[0]}
                                                     : std::vector<double>{range[0], 0.5 * (range[0] + range[1]), range[1]};
     }
+    const std::size_t n_sets = points.empty() ? 1 : points.size();
+    std::vector<double> schedule_reference = schedule_reference_;
+    if (schedule_reference.empty()) schedule_reference = {1000.0};
+    for (const double k : schedule_reference)
+      if (!(k >= 0.0 && k <= 1e6)) throw InputError("--schedule-reference", "expected N/m within 0-1e6");
+    if (schedule_reference.size() == 1) schedule_reference.resize(n_sets, schedule_reference.front());
+    if (schedule_reference.size() != n_sets)
+      throw InputError("--schedule-reference", "expected one value, or one per --latency-points latency (" +
+                                                   std::to_string(n_sets) + ")");
     conditions.stiffness_n_per_m = experiments::parse_number_list(stiff_, "--stiff");
     conditions.start_height_m = experiments::parse_number_list(heights_, "--heights");
     conditions.duration_after_contact_s = duration_;
@@ -132,107 +163,198 @@ class TuneVerb final : public Verb {
       k_hi = std::max(k_hi, v.stiffness_n_per_m);
     }
     const double l_lo = conditions.lookahead_s.front(), l_hi = conditions.lookahead_s.back();
-    const double latency_reference = latency_reference_ >= 0.0 ? latency_reference_ : (l_hi > l_lo ? l_hi : 0.0);
+    const double range_reference = latency_reference_ >= 0.0 ? latency_reference_ : (l_hi > l_lo ? l_hi : 0.0);
 
-    identification::GainTuningOptions options;
-    options.budget = budget_;
-    options.global_fraction = global_fraction_;
-    options.global = global_ == "crs2" ? identification::GlobalAlgorithm::kCrs2 : identification::GlobalAlgorithm::kDirectL;
-    options.local = local_ == "cobyla" ? identification::LocalAlgorithm::kCobyla : identification::LocalAlgorithm::kBobyqa;
-    // b up to 4000 N·s/m: behind 120 ms the contact loop gain k_e·(k_p + 1)/b must stay
-    // near 2 s⁻¹, i.e. b ≈ 500·(k_p + 1) N·s/m per 1000 N/m (DESIGN.md). With b scheduled on
-    // the stiffness the box is the band of loop gains 0.25–10 s⁻¹ at the reference, and
-    // k_d small (a derivative at the 25 Hz Nyquist rate only rings through the probe's m·a).
-    options.bounds.hi.damping_ns_per_m = 4000.0;
-    if (schedule_reference_ > 0.0) {
-      options.bounds.lo = ForceGains{0.0, 0.5, 0.0, 100.0};
-      options.bounds.hi = ForceGains{3.0, 20.0, 0.05, 4000.0};
-    }
-    options.seed = seed_;
-    options.start = start_.empty() ? scenarios.front().params.gains : load_parameters(start_).gains;
-
-    options.peak_limit_n = 1.5 * std::abs(scenarios.front().controller.force.desired_force_n);
-    std::cerr << "tuning on " << variants.size() << " variant(s) (" << scenarios.size() << " scenario(s) x "
-              << conditions.stiffness_n_per_m.size() << " stiffness x " << conditions.start_height_m.size()
-              << " start height x " << conditions.lookahead_s.size() << " latency) x " << seeds.size()
-              << " seed(s), budget " << budget_ << " evaluations, first-contact peak <= " << options.peak_limit_n
+    const ForceGains start = start_.empty() ? scenarios.front().params.gains : load_parameters(start_).gains;
+    const double peak_limit_n = 1.5 * std::abs(scenarios.front().controller.force.desired_force_n);
+    std::cerr << "tuning " << n_sets << " gain set(s) on " << variants.size() / n_sets << " variant(s) ("
+              << scenarios.size() << " scenario(s) x " << conditions.stiffness_n_per_m.size() << " stiffness x "
+              << conditions.start_height_m.size() << " start height x "
+              << (points.empty() ? conditions.lookahead_s.size() : 1) << " latency) x " << seeds.size()
+              << " seed(s), budget " << budget_ << " evaluations each, first-contact peak <= " << peak_limit_n
               << " N\n";
-    experiments::ProgressBar bar(budget_, "evals");
-    const auto cost = [&](ForceGains g) {
-      g.reference_stiffness_n_per_m = schedule_reference_;
-      g.reference_latency_s = latency_reference;
-      return experiments::evaluate_gains(g, variants, seeds, *executor);
+
+    // One tuned set: over `own` (the variants at its latencies), for `latency_reference`.
+    struct TunedSet {
+      identification::GainTuningResult result;
+      double boundary = std::nan("");
+      double latency_lo = 0.0, latency_hi = 0.0;
     };
-    auto result = identification::tune_gains(cost, options, [&](const identification::TuningStep& s) {
-      char note[96];
-      // Until a set meets the first-contact peak limit there is no best cost to show.
-      if (std::isnan(s.best))
-        std::snprintf(note, sizeof note, "none within the %.1f N peak yet (%s)", options.peak_limit_n, s.phase.c_str());
-      else
-        std::snprintf(note, sizeof note, "best cost %.4f (%s)", s.best, s.phase.c_str());
-      bar.update(s.index, note);
-    });
-    bar.finish();
-    if (!result.feasible) std::cerr << "warning: no evaluated gain set met the peak-force constraint\n";
+    const auto tune_set = [&](const std::vector<experiments::ConditionedScenario>& own, double latency_reference,
+                              double stiffness_reference, const std::string& label) {
+      identification::GainTuningOptions options;
+      options.budget = budget_;
+      options.global_fraction = global_fraction_;
+      options.global = global_ == "crs2" ? identification::GlobalAlgorithm::kCrs2 : identification::GlobalAlgorithm::kDirectL;
+      options.local = local_ == "cobyla" ? identification::LocalAlgorithm::kCobyla : identification::LocalAlgorithm::kBobyqa;
+      // b up to 4000 N·s/m: behind 120 ms the contact loop gain k_e·(k_p + 1)/b must stay
+      // near 2 s⁻¹, i.e. b ≈ 500·(k_p + 1) N·s/m per 1000 N/m (DESIGN.md). With b scheduled on
+      // the stiffness the box is the band of loop gains 0.25–10 s⁻¹ at the reference, and
+      // k_d small (a derivative at the 25 Hz Nyquist rate only rings through the probe's m·a).
+      options.bounds.hi.damping_ns_per_m = 4000.0;
+      if (stiffness_reference > 0.0) {
+        options.bounds.lo = ForceGains{{0.0, 0.5, 0.0, 100.0}};
+        options.bounds.hi = ForceGains{{3.0, 20.0, 0.05, 4000.0}};
+      }
+      options.seed = seed_;
+      options.start = start;
+      options.peak_limit_n = peak_limit_n;
+      experiments::ProgressBar bar(budget_, "evals");
+      const auto cost = [&](ForceGains g) {
+        g.reference_stiffness_n_per_m = stiffness_reference;
+        g.reference_latency_s = latency_reference;
+        return experiments::evaluate_gains(g, own, seeds, *executor);
+      };
+      TunedSet t;
+      t.result = identification::tune_gains(cost, options, [&](const identification::TuningStep& s) {
+        char note[128];
+        // Until a set meets the first-contact peak limit there is no best cost to show.
+        if (std::isnan(s.best))
+          std::snprintf(note, sizeof note, "%snone within the %.1f N peak yet (%s)", label.c_str(), options.peak_limit_n,
+                        s.phase.c_str());
+        else
+          std::snprintf(note, sizeof note, "%sbest cost %.4f (%s)", label.c_str(), s.best, s.phase.c_str());
+        bar.update(s.index, note);
+      });
+      bar.finish();
+      if (!t.result.feasible) std::cerr << "warning: " << label << "no evaluated gain set met the peak-force constraint\n";
+      t.result.best.reference_stiffness_n_per_m = stiffness_reference;
+      t.result.best.reference_latency_s = latency_reference;
+      t.latency_lo = own.front().lookahead_s;
+      t.latency_hi = own.front().lookahead_s;
+      for (const auto& v : own) {
+        t.latency_lo = std::min(t.latency_lo, v.lookahead_s);
+        t.latency_hi = std::max(t.latency_hi, v.lookahead_s);
+      }
+      // The stability boundary: the largest lookahead at which the tuned gains stay
+      // stable on the stiffest variants, from the short start.
+      if (!no_boundary_) {
+        std::vector<experiments::ConditionedScenario> stiffest;
+        for (const auto& v : own)
+          if (v.stiffness_n_per_m >= k_hi && v.lookahead_s == t.latency_lo &&
+              v.scenario.world.start_height_m == conditions.start_height_m.front())
+            stiffest.push_back(v);
+        std::cerr << label << "stability boundary: bisecting the lookahead on " << stiffest.size()
+                  << " stiffest variant(s)...\n";
+        t.boundary = experiments::stability_boundary(t.result.best, stiffest, {seeds.front()}, t.latency_lo, 1.0, 6,
+                                                     *executor);
+        std::cerr << label << "stability boundary: stable up to a lookahead of " << t.boundary << " s at " << k_hi
+                  << " N/m\n";
+      }
+      return t;
+    };
 
-    result.best.reference_stiffness_n_per_m = schedule_reference_;
-    result.best.reference_latency_s = latency_reference;
-
-    // The stability boundary: the largest lookahead at which the tuned gains stay
-    // stable on the stiffest variants, from the short start.
-    double boundary = std::nan("");
-    if (!no_boundary_) {
-      std::vector<experiments::ConditionedScenario> stiffest;
-      for (const auto& v : variants)
-        if (v.stiffness_n_per_m >= k_hi && v.lookahead_s == l_lo &&
-            v.scenario.world.start_height_m == conditions.start_height_m.front())
-          stiffest.push_back(v);
-      std::cerr << "stability boundary: bisecting the lookahead on " << stiffest.size() << " stiffest variant(s)...\n";
-      boundary = experiments::stability_boundary(result.best, stiffest, {seeds.front()}, l_lo, 1.0, 6, *executor);
-      std::cerr << "stability boundary: stable up to a lookahead of " << boundary << " s at " << k_hi << " N/m\n";
+    std::vector<TunedSet> sets;
+    if (points.empty()) {
+      sets.push_back(tune_set(variants, range_reference, schedule_reference.front(), ""));
+    } else {
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        std::vector<experiments::ConditionedScenario> own;
+        for (const auto& v : variants)
+          if (v.lookahead_s == points[i]) own.push_back(v);
+        char label[64];
+        std::snprintf(label, sizeof label, "set %zu/%zu (%.0f ms): ", i + 1, points.size(), points[i] * 1000);
+        sets.push_back(tune_set(own, points[i], schedule_reference[i], label));
+      }
     }
+    // The schedule: the first set, and each further one for its latency.
+    ForceGains tuned = sets.front().result.best;
+    for (std::size_t i = 1; i < sets.size(); ++i)
+      tuned.by_latency[static_cast<std::size_t>(tuned.by_latency_count++)] = sets[i].result.best;
 
-    char boundary_text[160];
-    if (no_boundary_)
-      std::snprintf(boundary_text, sizeof boundary_text, "# Stability boundary: not computed (--no-boundary).\n");
-    else
-      std::snprintf(boundary_text, sizeof boundary_text,
-                    "# Stability boundary: stable up to a lookahead of %.3f s at %.0f N/m.\n", boundary, k_hi);
+    // The paper's gains and the tuned gains side by side on seeds not used for tuning and on
+    // stiff variants; with --latency-points also halfway between the points (whole ms), where
+    // the set below is slowed to the robot's latency.
+    std::vector<std::uint64_t> vseeds(validate_seeds_.begin(), validate_seeds_.end());
+    if (vseeds.empty()) vseeds = {1001, 1002, 1003};
+    experiments::RunConditions validation = conditions;
+    if (!points.empty()) {
+      validation.lookahead_s.clear();
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        if (i > 0) validation.lookahead_s.push_back(std::round(500.0 * (points[i - 1] + points[i])) / 1000.0);
+        validation.lookahead_s.push_back(points[i]);
+      }
+      validation.lookahead_s.erase(std::unique(validation.lookahead_s.begin(), validation.lookahead_s.end()),
+                                   validation.lookahead_s.end());
+    }
+    std::cerr << "validating on " << vseeds.size() << " unused seed(s) at " << validation.lookahead_s.size()
+              << " latency(ies)...\n";
+    const std::vector<experiments::NamedGains> named = {{"paper", ForceGains{}}, {"tuned", tuned}};
+    const auto rows = experiments::compare_gains(named, scenarios, vseeds, validation, *executor);
+    // Validated for the latencies from the first up to the first one where a validation run
+    // stopped: what `deploy` then accepts.
+    const std::size_t L = validation.lookahead_s.size();
+    double validated_hi = l_hi;
+    std::string stopped_at;
+    for (std::size_t l = 0; l < L && stopped_at.empty(); ++l)
+      for (const auto& row : rows)
+        if (row.per_run[L + l].safety_stops > 0) {
+          validated_hi = l > 0 ? validation.lookahead_s[l - 1] : l_lo;
+          char b[96];
+          std::snprintf(b, sizeof b, "%.0f ms (%s, seed %llu)", validation.lookahead_s[l] * 1000, row.scenario.c_str(),
+                        static_cast<unsigned long long>(row.seed));
+          stopped_at = b;
+          break;
+        }
+    if (!stopped_at.empty())
+      std::cerr << "warning: a validation run stopped at " << stopped_at << ": validated only up to " << validated_hi
+                << " s\n";
+
+    std::string header;
+    char line[512];
+    const identification::GainTuningResult& first = sets.front().result;
+    std::snprintf(line, sizeof line,
+                  "# Tuned by `hrcscan tune` (NLopt %s then %s, %d evaluations per set) on %zu variant(s) x %zu "
+                  "seed(s):\n# latency %.3g-%.3g s%s, stiffness %.0f-%.0f N/m, start heights %s m%s.\n",
+                  global_.c_str(), local_.c_str(), first.evaluations, variants.size() / n_sets, seeds.size(), l_lo,
+                  l_hi, points.empty() ? "" : " (one set tuned at each)", k_lo, k_hi, heights_.c_str(),
+                  schedule_reference.front() > 0.0 ? ", b scheduled on the estimated stiffness" : "");
+    header += line;
+    for (const TunedSet& t : sets) {
+      const std::string at = points.empty() ? "" : "At " + std::to_string(std::lround(t.latency_lo * 1000)) + " ms: c";
+      std::snprintf(line, sizeof line,
+                    "# %sost (max + mean over runs of RMS error + overshoot and settling penalties) %.6g, "
+                    "first-contact peak %.3f N.\n",
+                    at.empty() ? "C" : at.c_str(), t.result.best_value.cost, t.result.best_value.peak_force_n);
+      header += line;
+      if (no_boundary_)
+        std::snprintf(line, sizeof line, "# Stability boundary: not computed (--no-boundary).\n");
+      else
+        std::snprintf(line, sizeof line, "# Stability boundary: stable up to a lookahead of %.3f s at %.0f N/m.\n",
+                      t.boundary, k_hi);
+      header += line;
+    }
+    header += "# Validation on seeds not used for tuning (targets met of " + std::to_string(rows.size()) + " runs):";
+    for (std::size_t l = 0; l < L; ++l) {
+      int met = 0;
+      for (const auto& row : rows) met += row.meets[L + l] ? 1 : 0;
+      std::snprintf(line, sizeof line, "%s %d @%ld ms", l ? "," : "", met, std::lround(validation.lookahead_s[l] * 1000));
+      header += line;
+    }
+    header += ".\n";
+    if (!stopped_at.empty()) header += "# A validation run stopped at " + stopped_at + ".\n";
+
     Parameters p;
-    p.gains = result.best;
-    char header[1024];
-    std::snprintf(header, sizeof header,
-                  "# Tuned by `hrcscan tune` (NLopt %s then %s, %d evaluations) on %zu variant(s) x %zu seed(s):\n"
-                  "# latency %.3g-%.3g s, stiffness %.0f-%.0f N/m, start heights %s m%s.\n"
-                  "# Cost (max + mean over runs of RMS error + overshoot and settling penalties) %.6g, first-contact "
-                  "peak %.3f N.\n%s",
-                  global_.c_str(), local_.c_str(), result.evaluations, variants.size(), seeds.size(), l_lo, l_hi, k_lo,
-                  k_hi, heights_.c_str(),
-                  schedule_reference_ > 0.0 ? ", b scheduled on the estimated stiffness" : "", result.best_value.cost,
-                  result.best_value.peak_force_n, boundary_text);
-    char validated[256];
-    std::snprintf(validated, sizeof validated, "  validated: {latency_s: [%s, %s], stiffness_n_per_m: [%s, %s]}\n",
-                  format_double(l_lo).c_str(), format_double(l_hi).c_str(), format_double(k_lo).c_str(),
-                  format_double(k_hi).c_str());
-    write_file_atomically(out_, std::string(header) + parameters_yaml(p, false, false, true) + validated);
-    const std::string csv = out_ + ".convergence.csv", png = out_ + ".convergence.png";
-    write_file_atomically(csv, identification::tuning_history_csv(result.history));
-    std::string error;
-    if (experiments::run_plot_script("plot_convergence.py", {csv, png}, error))
-      std::cerr << "convergence plot: " << png << "\n";
-    else
-      std::cerr << "convergence plot not drawn: " << error << "\n";
+    p.gains = tuned;
+    p.gains_validated.latency_s = ValidatedRange{l_lo, validated_hi};
+    p.gains_validated.stiffness_n_per_m = ValidatedRange{k_lo, k_hi};
+    write_file_atomically(out_, header + parameters_yaml(p, false, false, true));
+    for (std::size_t i = 0; i < sets.size(); ++i) {
+      const std::string stem =
+          points.empty() ? out_ : out_ + "." + std::to_string(std::lround(points[i] * 1000)) + "ms";
+      const std::string csv = stem + ".convergence.csv", png = stem + ".convergence.png";
+      write_file_atomically(csv, identification::tuning_history_csv(sets[i].result.history));
+      std::string error;
+      if (experiments::run_plot_script("plot_convergence.py", {csv, png}, error))
+        std::cerr << "convergence plot: " << png << "\n";
+      else
+        std::cerr << "convergence plot not drawn: " << error << "\n";
+    }
     if (json_)
       std::cout << parameters_json(p, false, false, true).dump(2) << "\n" << std::flush;
     else
       std::cout << parameters_yaml(p, false, false, true) << std::flush;
-
-    // The paper's gains and the tuned gains side by side on seeds not used for tuning and on stiff variants.
-    std::vector<std::uint64_t> vseeds(validate_seeds_.begin(), validate_seeds_.end());
-    if (vseeds.empty()) vseeds = {1001, 1002, 1003};
-    const std::vector<experiments::NamedGains> sets = {{"paper", ForceGains{}}, {"tuned", result.best}};
-    const auto rows = experiments::compare_gains(sets, scenarios, vseeds, conditions, *executor);
-    std::cout << "\n" << experiments::gain_comparison_table(sets, rows) << std::flush;
+    std::cout << "\n" << experiments::gain_comparison_table(named, rows) << std::flush;
     if (slurm != nullptr) {
       const auto& st = slurm->stats();
       std::fprintf(stderr,
@@ -251,7 +373,9 @@ class TuneVerb final : public Verb {
   std::string out_;
   double duration_ = 8.0;
   std::string latency_ = "0.02,0.12", deploy_, timing_, stiff_ = "300,0,3000", heights_ = "0.005,0.2";
-  double schedule_reference_ = 1000.0;
+  std::string latency_points_;
+  bool latency_given_ = false;
+  std::vector<double> schedule_reference_;  ///< empty: 1000 N/m
   double latency_reference_ = -1.0;  ///< < 0: the default (see --latency-reference)
   bool no_boundary_ = false;
   std::string start_;

@@ -85,6 +85,8 @@ TEST(RunRecipe, RebuiltJobRunsBitIdenticalToTheConditionedOne) {
   const auto variants = expand_conditions({load_scenario(kData + "/scenarios/tune_belly.yaml")}, c);
   ASSERT_EQ(variants.size(), 1u);
   RunJob job{variants[0].scenario, true, ForceGains{0.5, 2.0, 0.0, 800.0, 1000.0, 0.06}};
+  job.gains.by_latency[0] = GainSet{0.4, 1.0, 0.01, 900.0, 1000.0, 0.1};  // a latency schedule travels too
+  job.gains.by_latency_count = 1;
   job.scenario.world.seed = 9;
   job.scenario.world.timing.jitter_s = 0.001;
 
@@ -95,6 +97,10 @@ TEST(RunRecipe, RebuiltJobRunsBitIdenticalToTheConditionedOne) {
   EXPECT_EQ(back.scenario.duration_s, job.scenario.duration_s);
   EXPECT_EQ(back.gains.reference_stiffness_n_per_m, 1000.0);
   EXPECT_EQ(back.gains.reference_latency_s, 0.06);
+  ASSERT_EQ(back.gains.by_latency_count, 1);
+  EXPECT_EQ(back.gains.by_latency[0].damping_ns_per_m, 900.0);
+  EXPECT_EQ(back.gains.by_latency[0].kd, 0.01);
+  EXPECT_EQ(back.gains.by_latency[0].reference_latency_s, 0.1);
 
   LocalExecutor local(2);
   const auto runs = local.run({job, back});

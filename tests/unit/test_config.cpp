@@ -177,6 +177,71 @@ TEST(ParametersFile, GainsStateWhatTheyWereValidatedFor) {
       << parameters_error("gains: {validated: {latency: [0, 0.1]}}\n");
 }
 
+TEST(ParametersFile, ALatencyScheduleRoundTripsAndErrorsNameTheKey) {
+  const std::string text =
+      "gains:\n  kp: 1.3\n  ki: 32\n  kd: 0\n  damping_ns_per_m: 23\n  reference_latency_s: 0.02\n"
+      "  by_latency:\n"
+      "    - {reference_latency_s: 0.06, kp: 1.4, ki: 0.5, kd: 0.05, damping_ns_per_m: 100, reference_stiffness_n_per_m: 1000}\n"
+      "    - {reference_latency_s: 0.12, kp: 0.1, ki: 0.8, kd: 0.05, damping_ns_per_m: 124}\n"
+      "  validated: {latency_s: [0.02, 0.12]}\n";
+  const Parameters p = parse_parameters(text, "p.yaml");
+  ASSERT_EQ(p.gains.by_latency_count, 2);
+  EXPECT_EQ(p.gains.damping_ns_per_m, 23.0);
+  EXPECT_EQ(p.gains.by_latency[0].reference_latency_s, 0.06);
+  EXPECT_EQ(p.gains.by_latency[0].reference_stiffness_n_per_m, 1000.0);
+  EXPECT_EQ(p.gains.by_latency[1].ki, 0.8);
+  EXPECT_EQ(p.gains.by_latency[1].reference_stiffness_n_per_m, 0.0);
+  // Written and read again: the same schedule; JSON alike.
+  const Parameters q = parse_parameters(parameters_yaml(p), "q.yaml");
+  ASSERT_EQ(q.gains.by_latency_count, 2);
+  for (int i = 0; i < 2; ++i) {
+    const GainSet& a = p.gains.by_latency[static_cast<std::size_t>(i)];
+    const GainSet& b = q.gains.by_latency[static_cast<std::size_t>(i)];
+    EXPECT_EQ(a.kp, b.kp);
+    EXPECT_EQ(a.ki, b.ki);
+    EXPECT_EQ(a.kd, b.kd);
+    EXPECT_EQ(a.damping_ns_per_m, b.damping_ns_per_m);
+    EXPECT_EQ(a.reference_stiffness_n_per_m, b.reference_stiffness_n_per_m);
+    EXPECT_EQ(a.reference_latency_s, b.reference_latency_s);
+  }
+  const auto j = parameters_json(p)["gains"];
+  ASSERT_EQ(j["by_latency"].size(), 2u);
+  EXPECT_EQ(j["by_latency"][1]["damping_ns_per_m"], 124.0);
+  EXPECT_FALSE(parameters_json(parse_parameters("gains: {kp: 1}\n", "p.yaml"))["gains"].contains("by_latency"));
+  // A later gains section names its own schedule: no sets left over from an earlier file.
+  const auto file = std::filesystem::temp_directory_path() / ("hrcscan_later_" + std::to_string(getpid()) + ".yaml");
+  std::ofstream(file) << "gains: {kp: 2, ki: 1, kd: 0, damping_ns_per_m: 50}\n";
+  Parameters merged = p;
+  merge_parameters(file, merged);
+  std::filesystem::remove(file);
+  EXPECT_EQ(merged.gains.by_latency_count, 0);
+  EXPECT_EQ(merged.gains.kp, 2.0);
+
+  const std::string head = "gains: {kp: 1, ki: 1, kd: 0, damping_ns_per_m: 50, reference_latency_s: 0.02, by_latency: ";
+  EXPECT_NE(parameters_error("gains: {kp: 1, by_latency: [{reference_latency_s: 0.06, kp: 1, ki: 1, kd: 0, "
+                             "damping_ns_per_m: 50}]}\n")
+                .find("p.yaml: key gains.reference_latency_s: required (> 0) with by_latency"),
+            std::string::npos);
+  EXPECT_NE(parameters_error(head + "[{reference_latency_s: 0.02, kp: 1, ki: 1, kd: 0, damping_ns_per_m: 50}]}\n")
+                .find("key gains.by_latency[0].reference_latency_s: expected more than 0.02 s"),
+            std::string::npos)
+      << parameters_error(head + "[{reference_latency_s: 0.02, kp: 1, ki: 1, kd: 0, damping_ns_per_m: 50}]}\n");
+  EXPECT_NE(parameters_error(head + "[{reference_latency_s: 0.06, kp: 1, ki: 1, kd: 0}]}\n")
+                .find("key gains.by_latency[0].damping_ns_per_m"),
+            std::string::npos);
+  EXPECT_NE(parameters_error(head + "[{reference_latency_s: 0.06, kp: 1, ki: 1, kd: 0, damping_ns_per_m: 50, b: 3}]}\n")
+                .find("key gains.by_latency[0].b: unknown key"),
+            std::string::npos);
+  EXPECT_NE(parameters_error(head + "{kp: 1}}\n").find("key gains.by_latency: expected a list of gain sets"),
+            std::string::npos);
+  EXPECT_NE(parameters_error(head + "[3]}\n").find("key gains.by_latency[0]: expected a mapping"), std::string::npos);
+  std::string many = head + "[";
+  for (int i = 0; i < ForceGains::kMaxLatencySets + 1; ++i)
+    many += std::string(i ? ", " : "") + "{reference_latency_s: 0." + std::to_string(3 + i) +
+            ", kp: 1, ki: 1, kd: 0, damping_ns_per_m: 50}";
+  EXPECT_NE(parameters_error(many + "]}\n").find("key gains.by_latency: expected at most"), std::string::npos);
+}
+
 TEST(ParametersFile, ProvenanceNamesTheFileOfEachSection) {
   const Parameters d;
   EXPECT_TRUE(d.from_file.load.empty());

@@ -230,5 +230,45 @@ TEST_F(TuneCli, RejectsAReversedLatencyRangeAndRecordsWhatItTunedFor) {
   EXPECT_NE(ok.out.find("@40 ms"), std::string::npos) << ok.out;  // the table's latency columns
 }
 
+TEST_F(TuneCli, LatencyPointsTuneOneSetEachAndValidateBetweenThem) {
+  const std::string scen = std::string(HRCSCAN_DATA_DIR) + "/scenarios/tune_belly.yaml";
+  const fs::path out = dir_ / "schedule.yaml";
+  const std::string base = "tune --scenarios \"" + scen + "\" --stiff 0 --heights 0.005 --seeds 1 --budget 8 "
+                           "--duration 5 --no-boundary --validate-seeds 1001 --out \"" + out.string() + "\" ";
+  for (const std::string& bad : {std::string("--latency-points 0.04,0.02"), std::string("--latency-points 0.02,0.02"),
+                                 std::string("--latency-points 0.002"), std::string("--latency-points 0.02,x"),
+                                 std::string("--latency-points 0.02,0.04 --latency 0.02,0.04"),
+                                 std::string("--latency-points 0.02,0.04 --latency-reference 0.02"),
+                                 std::string("--latency-points 0.02,0.04 --schedule-reference 0,1000,1000")}) {
+    CliRun r = hrcscan(base + bad, dir_);
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_TRUE(r.err.find("--latency-points") != std::string::npos ||
+                r.err.find("--schedule-reference") != std::string::npos)
+        << bad << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << bad;
+  }
+  CliRun ok = hrcscan(base + "--latency-points 0.02,0.04 --schedule-reference 0,1000", dir_);
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  const Parameters p = load_parameters(out);
+  // The first set for 20 ms with a fixed b, one further set for 40 ms with b on the stiffness.
+  EXPECT_DOUBLE_EQ(p.gains.reference_latency_s, 0.02);
+  EXPECT_EQ(p.gains.reference_stiffness_n_per_m, 0.0);
+  ASSERT_EQ(p.gains.by_latency_count, 1);
+  EXPECT_DOUBLE_EQ(p.gains.by_latency[0].reference_latency_s, 0.04);
+  EXPECT_EQ(p.gains.by_latency[0].reference_stiffness_n_per_m, 1000.0);
+  ASSERT_TRUE(p.gains_validated.latency_s.has_value());
+  EXPECT_DOUBLE_EQ(p.gains_validated.latency_s->min, 0.02);
+  EXPECT_LE(p.gains_validated.latency_s->max, 0.04);
+  // Validated at the points and halfway between them; a convergence record per set.
+  for (const char* column : {"@20 ms", "@30 ms", "@40 ms"}) EXPECT_NE(ok.out.find(column), std::string::npos) << ok.out;
+  EXPECT_NE(ok.out.find("from 40 ms: kp"), std::string::npos) << ok.out;
+  EXPECT_TRUE(fs::exists(dir_ / "schedule.yaml.20ms.convergence.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "schedule.yaml.40ms.convergence.csv"));
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("# Validation on seeds not used for tuning"), std::string::npos) << text;
+  EXPECT_NE(text.find("by_latency:"), std::string::npos) << text;
+}
+
 }  // namespace
 }  // namespace hrcscan::identification
