@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "controller_fixture.hpp"
 
@@ -196,6 +198,36 @@ TEST(HybridController, SameInputsGiveBitIdenticalOutputs) {
     ASSERT_EQ(oa.cmd_RB.q.coeffs(), ob.cmd_RB.q.coeffs());
     ASSERT_EQ(oa.stiffness_kv, ob.stiffness_kv);
   }
+}
+
+// A latency schedule (ForceGains::by_latency): at each latency the controller runs exactly
+// what the set for it would run alone — the first set below the second's latency, the
+// second from its own on — bit for bit; in contact the sets differ.
+TEST(HybridController, RunsTheSetOfItsLatencyFromALatencySchedule) {
+  Parameters schedule;
+  static_cast<GainSet&>(schedule.gains) = GainSet{1.3, 32.0, 0.0, 23.0, 0.0, 0.02};
+  schedule.gains.by_latency[0] = GainSet{1.4, 0.5, 0.05, 100.0, 1000.0, 0.06};
+  schedule.gains.by_latency_count = 1;
+  Parameters first = schedule, second = schedule;
+  first.gains.by_latency_count = second.gains.by_latency_count = 0;
+  static_cast<GainSet&>(second.gains) = schedule.gains.by_latency[0];
+  const auto run = [](const Parameters& p, double latency) {
+    ControllerConfig c;
+    c.command_latency_s = latency;
+    HybridController h(c, p);
+    std::vector<double> z;
+    Pose tcp = start_pose();  // the robot one tick behind its targets
+    for (int k = 0; k < 200; ++k) {  // free space, then pressing on a 2000 N/m surface below 0.298 m
+      const double depth = std::max(0.0, 0.298 - tcp.p.z());
+      const ControllerOutput out = h.step(make_input(k * kDt, tcp, Vec3(0, 0, -2000.0 * depth)), kDt);
+      tcp = out.cmd_RB;
+      z.push_back(tcp.p.z());
+    }
+    return z;
+  };
+  for (const double latency : {0.02, 0.04, 0.059}) EXPECT_EQ(run(schedule, latency), run(first, latency)) << latency;
+  for (const double latency : {0.06, 0.09, 0.2}) EXPECT_EQ(run(schedule, latency), run(second, latency)) << latency;
+  EXPECT_NE(run(first, 0.06), run(second, 0.06));
 }
 
 }  // namespace
