@@ -19,11 +19,13 @@ ForceGains latency_set(const ForceGains& gains, double command_latency_s) noexce
   constexpr double kTolerance = 1e-6;
   ForceGains chosen{static_cast<const GainSet&>(gains)};
   const int n = std::min(gains.by_latency_count, ForceGains::kMaxLatencySets);
-  if (command_latency_s > 0.0)
-    for (int i = 0; i < n; ++i) {
-      const GainSet& set = gains.by_latency[static_cast<std::size_t>(i)];
-      if (set.reference_latency_s <= command_latency_s + kTolerance) static_cast<GainSet&>(chosen) = set;
-    }
+  if (!(command_latency_s > 0.0) || command_latency_s <= gains.reference_latency_s + kTolerance) return chosen;
+  // The first set tuned for at least the robot's latency, else the last (then slowed).
+  for (int i = 0; i < n; ++i) {
+    const GainSet& set = gains.by_latency[static_cast<std::size_t>(i)];
+    static_cast<GainSet&>(chosen) = set;
+    if (set.reference_latency_s >= command_latency_s - kTolerance) break;
+  }
   return chosen;
 }
 

@@ -32,8 +32,11 @@ ForceLatencyPlan force_latency_plan(const ForceGains& gains, const ForceControlC
                                     double command_latency_s, double period_s) noexcept;
 
 /// The set of `gains` a robot with this command latency runs: of the first set and its
-/// by_latency sets, the one with the largest reference latency at or below the robot's; the
-/// first set when none is (or the latency is unknown, 0). The result has no by_latency sets.
+/// by_latency sets, the one with the smallest reference latency at or above the robot's — a
+/// set tuned for a longer latency, sped up by α < 1 to the robot's, keeps the margin it was
+/// tuned with, where one slowed from a shorter latency rings on a stiff surface (measured:
+/// README, "Robust tuning"); above the last set's latency, the last (slowed). The first set
+/// when the latency is unknown (0). The result has no by_latency sets.
 ForceGains latency_set(const ForceGains& gains, double command_latency_s) noexcept;
 
 /// α of the header for `gains`' own reference latency (not the set latency_set() picks);

@@ -67,8 +67,8 @@ struct GainSet {
 /// time-scaling of reference_latency_s holds only near the latency a set was tuned at (the
 /// 2 Hz F/T filter, the monitor frames and the speed limits do not scale with it), so a
 /// set tuned at each of a few latencies serves a robot better than one set scaled from
-/// 20 ms to 120 ms. The controller takes the set with the largest reference latency at or
-/// below the robot's and scales it from there (latency_schedule.hpp: only slowed).
+/// 20 ms to 120 ms. The controller takes the set tuned for the smallest latency at or
+/// above the robot's and scales it to the robot's by α (latency_schedule.hpp).
 struct ForceGains : GainSet {
   static constexpr int kMaxLatencySets = 6;
   /// The further sets, reference_latency_s ascending and above this set's (> 0).

@@ -44,8 +44,8 @@ class TuneVerb final : public Verb {
         ->each([this](const std::string&) { latency_given_ = true; });
     app.add_option("--latency-points", latency_points_,
                    "a latency schedule: one gain set tuned at each of these TT lookaheads (s, ascending, "
-                   "comma-separated, e.g. 0.02,0.04,0.06,0.12); the robot runs the set for the largest at or "
-                   "below its own, slowed to it (core/control/latency_schedule.hpp)");
+                   "comma-separated, e.g. 0.02,0.04,0.06,0.12); the robot runs the set for the smallest at or "
+                   "above its own, scaled to it (core/control/latency_schedule.hpp)");
     app.add_option("--deploy", deploy_, "tune for the timing of this deploy YAML (its lookahead) instead of --latency")
         ->check(CLI::ExistingFile);
     app.add_option("--timing", timing_, "tune for this timing file (hrcscan identify-latency) instead of --latency")
@@ -264,7 +264,7 @@ class TuneVerb final : public Verb {
 
     // The paper's gains and the tuned gains side by side on seeds not used for tuning and on
     // stiff variants; with --latency-points also halfway between the points (whole ms), where
-    // the set below is slowed to the robot's latency.
+    // the set above is sped up to the robot's latency.
     std::vector<std::uint64_t> vseeds(validate_seeds_.begin(), validate_seeds_.end());
     if (vseeds.empty()) vseeds = {1001, 1002, 1003};
     experiments::RunConditions validation = conditions;

@@ -201,8 +201,8 @@ TEST(HybridController, SameInputsGiveBitIdenticalOutputs) {
 }
 
 // A latency schedule (ForceGains::by_latency): at each latency the controller runs exactly
-// what the set for it would run alone — the first set below the second's latency, the
-// second from its own on — bit for bit; in contact the sets differ.
+// what the set for it would run alone — the first set up to its own latency, the second
+// beyond it — bit for bit; in contact the sets differ.
 TEST(HybridController, RunsTheSetOfItsLatencyFromALatencySchedule) {
   Parameters schedule;
   static_cast<GainSet&>(schedule.gains) = GainSet{1.3, 32.0, 0.0, 23.0, 0.0, 0.02};
@@ -225,8 +225,8 @@ TEST(HybridController, RunsTheSetOfItsLatencyFromALatencySchedule) {
     }
     return z;
   };
-  for (const double latency : {0.02, 0.04, 0.059}) EXPECT_EQ(run(schedule, latency), run(first, latency)) << latency;
-  for (const double latency : {0.06, 0.09, 0.2}) EXPECT_EQ(run(schedule, latency), run(second, latency)) << latency;
+  for (const double latency : {0.0, 0.01, 0.02}) EXPECT_EQ(run(schedule, latency), run(first, latency)) << latency;
+  for (const double latency : {0.021, 0.04, 0.06, 0.2}) EXPECT_EQ(run(schedule, latency), run(second, latency)) << latency;
   EXPECT_NE(run(first, 0.06), run(second, 0.06));
 }
 

@@ -185,8 +185,9 @@ TEST(ForceLatencyPlan, CompensatesTheLatencyBeyondTheReference) {
   EXPECT_DOUBLE_EQ(latency_scale(g, own.gains_latency_s, 0.02), 1.0);
 }
 
-// A latency schedule (ForceGains::by_latency): the set for the largest reference latency at
-// or below the robot's, then scaled from its own reference by α — so only ever slowed.
+// A latency schedule (ForceGains::by_latency): the set for the smallest reference latency at
+// or above the robot's, then scaled from its own reference by α (sped up; slowed only beyond
+// the last set).
 ForceGains schedule() {
   ForceGains g;
   static_cast<GainSet&>(g) = GainSet{1.3, 32.0, 0.0, 23.0, 0.0, 0.02};
@@ -196,52 +197,54 @@ ForceGains schedule() {
   return g;
 }
 
-TEST(LatencyGainSchedule, TheRobotRunsTheSetForTheLargestReferenceAtOrBelowItsLatency) {
+TEST(LatencyGainSchedule, TheRobotRunsTheSetForTheSmallestReferenceAtOrAboveItsLatency) {
   const ForceGains g = schedule();
-  EXPECT_EQ(latency_set(g, 0.02).damping_ns_per_m, 23.0);
-  EXPECT_EQ(latency_set(g, 0.059).damping_ns_per_m, 23.0);
-  EXPECT_EQ(latency_set(g, 0.06).damping_ns_per_m, 100.0);  // at its own latency
-  EXPECT_EQ(latency_set(g, 0.09).damping_ns_per_m, 100.0);
+  EXPECT_EQ(latency_set(g, 0.02).damping_ns_per_m, 23.0);   // at its own latency
+  EXPECT_EQ(latency_set(g, 0.021).damping_ns_per_m, 100.0);
+  EXPECT_EQ(latency_set(g, 0.06).damping_ns_per_m, 100.0);
+  EXPECT_EQ(latency_set(g, 0.09).damping_ns_per_m, 124.0);
   EXPECT_EQ(latency_set(g, 0.12).damping_ns_per_m, 124.0);
-  EXPECT_EQ(latency_set(g, 0.5).damping_ns_per_m, 124.0);
+  EXPECT_EQ(latency_set(g, 0.5).damping_ns_per_m, 124.0);   // beyond the last: the last
   // Below the first set's latency, or the latency unknown: the first set.
   EXPECT_EQ(latency_set(g, 0.01).damping_ns_per_m, 23.0);
   EXPECT_EQ(latency_set(g, 0.0).damping_ns_per_m, 23.0);
   // The chosen set keeps its own schedules and carries no further sets.
-  const ForceGains mid = latency_set(g, 0.09);
+  const ForceGains mid = latency_set(g, 0.04);
   EXPECT_EQ(mid.reference_stiffness_n_per_m, 1000.0);
   EXPECT_EQ(mid.reference_latency_s, 0.06);
   EXPECT_EQ(mid.by_latency_count, 0);
   // A count beyond the array is not read past its end.
   ForceGains bad = g;
   bad.by_latency_count = 1000;
-  EXPECT_EQ(latency_set(bad, 0.09).damping_ns_per_m, 100.0);
+  EXPECT_EQ(latency_set(bad, 0.09).damping_ns_per_m, 124.0);
 }
 
 TEST(LatencyGainSchedule, TheChosenSetIsScaledFromItsOwnReference) {
   const ForceGains g = schedule();
-  // 90 ms: the 60 ms set slowed by α = (0.09 + T)/(0.06 + T).
-  const double alpha = (0.09 + kDt) / (0.06 + kDt);
-  const ForceGains s = gains_for_latency(g, 0.09, kDt);
+  // 40 ms: the 60 ms set sped up by α = (0.04 + T)/(0.06 + T) < 1.
+  const double alpha = (0.04 + kDt) / (0.06 + kDt);
+  const ForceGains s = gains_for_latency(g, 0.04, kDt);
   EXPECT_DOUBLE_EQ(s.kp, 1.4);
   EXPECT_DOUBLE_EQ(s.ki, 0.5 / alpha);
   EXPECT_DOUBLE_EQ(s.kd, 0.05 * alpha);
   EXPECT_DOUBLE_EQ(s.damping_ns_per_m, 100.0 * alpha);
   EXPECT_EQ(s.by_latency_count, 0);
-  // At each set's own latency: that set as it is.
+  // At each set's own latency: that set as it is; beyond the last: the last slowed.
   EXPECT_DOUBLE_EQ(gains_for_latency(g, 0.12, kDt).damping_ns_per_m, 124.0);
   EXPECT_DOUBLE_EQ(gains_for_latency(g, 0.02, kDt).ki, 32.0);
+  EXPECT_DOUBLE_EQ(gains_for_latency(g, 0.2, kDt).damping_ns_per_m, 124.0 * (0.2 + kDt) / (0.12 + kDt));
   // Without further sets the schedule is the one set's, as before.
   ForceGains one = g;
   one.by_latency_count = 0;
   EXPECT_DOUBLE_EQ(gains_for_latency(one, 0.09, kDt).damping_ns_per_m, 23.0 * (0.09 + kDt) / (0.02 + kDt));
-  // The dead-time compensation plans on the chosen set's reference.
+  // The dead-time compensation plans on the chosen set's reference: none beyond it below it.
   ForceControlConfig f;
   f.compensate_latency_beyond_s = 0.02;
-  const ForceLatencyPlan plan = force_latency_plan(g, f, 0.10, kDt);
-  EXPECT_EQ(plan.gains_latency_s, 0.06);
+  EXPECT_EQ(force_latency_plan(g, f, 0.10, kDt).extra_ticks, 0);
+  const ForceLatencyPlan plan = force_latency_plan(g, f, 0.16, kDt);
+  EXPECT_EQ(plan.gains_latency_s, 0.12);
   EXPECT_EQ(plan.extra_ticks, 2);
-  EXPECT_DOUBLE_EQ(gains_for_latency(g, plan.gains_latency_s, kDt).damping_ns_per_m, 100.0);
+  EXPECT_DOUBLE_EQ(gains_for_latency(g, plan.gains_latency_s, kDt).damping_ns_per_m, 124.0);
 }
 
 }  // namespace
