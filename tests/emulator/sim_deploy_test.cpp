@@ -7,8 +7,8 @@
 //
 // The world is lock-stepped to the command stream: each TT joint target the
 // EC emulator receives becomes the world's target, played by the world as the EC
-// plays its TT buffer at the deploy file's lookahead (20 ms: what tuned.yaml is
-// validated for; the pure run has the same timing block), and one control period
+// plays its TT buffer at the deploy file's lookahead (20 ms, and the shipped deploy
+// file's 0.1 s; the pure run has the same timing block), and one control period
 // of physics runs; then the world's joints go out on the monitor port, its tick-mean
 // F/T reading as Net F/T records, its operator's stylus as a haptic packet —
 // the same sequence of world calls as the pure simulator's Session, but every
@@ -223,15 +223,15 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
   fs::remove_all(dir);
 }
 
-TEST(DeployAgainstSimulator, TenSecondScanMatchesThePureSimulatorWithinTenPercent) {
+void scan_matches_the_pure_simulator(double lookahead_s) {
   // The belly phantom and volunteer_a, as data/scenarios/belly_hrc.yaml, starting 4 mm above
   // the skin; the default controller and the tuned gains (the paper's gains creep towards
-  // f_d for ~10 s after so short an approach, DESIGN.md). The controller mapping goes
-  // verbatim into deploy.yaml too.
+  // f_d for ~10 s after so short an approach, DESIGN.md) — at this lookahead the set of
+  // their latency schedule for it. The controller mapping goes verbatim into deploy.yaml too.
   const std::string controller_yaml = std::string("{file: ") + HRCSCAN_DATA_DIR + "/config/controller.yaml}";
   experiments::Scenario scenario = experiments::parse_scenario(
       "name: deploy_vs_sim\nphantom: belly\noperator: volunteer_a\nmode: hybrid\nduration_s: 30\nseed: 1\n"
-      "start: {height_m: 0.004}\ntiming: {lookahead_s: 0.02}\n"
+      "start: {height_m: 0.004}\ntiming: {lookahead_s: " + format_double(lookahead_s) + "}\n"
       "controller: " + controller_yaml + "\nparams: " + HRCSCAN_DATA_DIR +
           "/params/tuned.yaml\nload: truth\n",
       "deploy_vs_sim.yaml", HRCSCAN_DATA_DIR);
@@ -268,14 +268,15 @@ TEST(DeployAgainstSimulator, TenSecondScanMatchesThePureSimulatorWithinTenPercen
   DeployAttempt attempt;
   for (int k = 0; k < 3; ++k) {
     run_deploy_once(scenario, pure, controller_yaml, attempt);
-    if (HasFatalFailure()) return;
+    if (::testing::Test::HasFatalFailure()) return;
     if (attempt.late_advances == 0 && attempt.stale_ticks == 0) break;
     std::printf("attempt %d: %ld late world advances, %ld stale ticks; again\n", k + 1, attempt.late_advances,
                 attempt.stale_ticks);
   }
   const experiments::RunSummary& d = attempt.summary;
   const experiments::RunSummary& s = pure.summary;
-  std::printf("deploy (emulators + simulator) vs pure simulator, %g s of belly_hrc:\n", kScanS);
+  std::printf("deploy (emulators + simulator) vs pure simulator, %g s of belly_hrc at a %g s lookahead:\n", kScanS,
+              lookahead_s);
   expect_close("first_contact_s", d.first_contact_s, s.first_contact_s, 0.04);
   expect_close("settling_time_s", d.settling_time_s, s.settling_time_s, 0.1);
   expect_close("steady_rms_error_n", d.steady_rms_error_n, s.steady_rms_error_n, 0.05);
@@ -294,6 +295,16 @@ TEST(DeployAgainstSimulator, TenSecondScanMatchesThePureSimulatorWithinTenPercen
   expect_close("contact_lost_fraction", d.contact_lost_fraction, s.contact_lost_fraction, 0.02);
   expect_close("mean_true_normal_force_n", d.mean_true_normal_force_n, s.mean_true_normal_force_n, 0.1);
   EXPECT_EQ(d.safety_stops, s.safety_stops);
+}
+
+// At the lookahead of tuned.yaml's first set, and at the shipped deploy file's (0.1 s), where
+// the EC plays the TT buffer five ticks behind the targets.
+TEST(DeployAgainstSimulator, TenSecondScanMatchesThePureSimulatorWithinTenPercent) {
+  scan_matches_the_pure_simulator(0.02);
+}
+
+TEST(DeployAgainstSimulator, AtTheShippedDeployFilesLookaheadTooWithinTenPercent) {
+  scan_matches_the_pure_simulator(0.1);
 }
 
 }  // namespace
