@@ -85,7 +85,6 @@ class DeployVerb final : public Verb {
       std::cerr << "hrcscan deploy: " << note << "\n";
       overrides += (overrides.empty() ? "" : "; ") + note;
     }
-    std::cerr << "hrcscan deploy: " << gains_in_use(cfg) << "\n";
 
     // Before any device is touched: the OS's refusal is bad input (exit 2).
     try {
@@ -94,6 +93,8 @@ class DeployVerb final : public Verb {
       std::cerr << "hrcscan deploy: " << e.what() << "\n";
       return 2;
     }
+    // Which gains run, whatever --quiet says: with a latency schedule, the set for this latency.
+    std::cerr << "hrcscan deploy: " << gains_in_use(cfg) << "\n";
     // The live view reads the tick log's ring (attached below), never the control thread's
     // state; a bad address, a port in use or a missing token file is bad input (exit 2).
     std::unique_ptr<live::LiveServer> live_server;

@@ -200,7 +200,13 @@ TEST(DeployProcess, GainsMustBeValidatedForTheDeploysLatency) {
       << err;
   EXPECT_NE(err.find("its command latency is 0.04 s"), std::string::npos) << err;
   EXPECT_TRUE(rig.ec().methods().empty());
-  // The measured timing (identify-latency's output) says 0.07 s: covered, it runs.
+  // The measured timing (identify-latency's output) says 0.07 s: covered, it runs — gains
+  // with a latency schedule, of which it runs the 0.12 s set sped up to 0.07 s and says so
+  // (α = (0.07 + 0.02)/(0.12 + 0.02), b = 300·α), --quiet or not.
+  std::ofstream(gains) << "gains: {kp: 0.08, ki: 0.1, kd: 0.3, damping_ns_per_m: 100, reference_latency_s: 0.06,\n"
+                       << "        by_latency: [{reference_latency_s: 0.12, kp: 0.1, ki: 0.2, kd: 0.01,\n"
+                       << "                      damping_ns_per_m: 300}],\n"
+                       << "        validated: {latency_s: [0.06, 0.12], stiffness_n_per_m: [300, 3000]}}\n";
   std::ofstream(rig.dir() / "timing.yaml") << "timing:\n  lookahead_s: 0.07\n";
   {
     std::ifstream in(config);
@@ -210,6 +216,10 @@ TEST(DeployProcess, GainsMustBeValidatedForTheDeploysLatency) {
   }
   EXPECT_EQ(run_deploy(rig, {"--config", config.string(), "--duration", "0.5", "--quiet"}, 30.0, err), 0);
   EXPECT_EQ(err.find("ran with"), std::string::npos) << err;
+  EXPECT_NE(err.find("the set for 0.12 s of the 2 in the latency schedule of " + gains.string() +
+                     " at a command latency of 0.07 s: kp 0.1, ki 0.3111, kd 0.006429, b 192.9 N·s/m"),
+            std::string::npos)
+      << err;
 }
 
 }  // namespace
