@@ -281,15 +281,15 @@ class TuneVerb final : public Verb {
               << " latency(ies)...\n";
     const std::vector<experiments::NamedGains> named = {{"paper", ForceGains{}}, {"tuned", tuned}};
     const auto rows = experiments::compare_gains(named, scenarios, vseeds, validation, *executor);
-    // Validated for the latencies from the first up to the first one where a validation run
-    // stopped: what `deploy` then accepts.
+    // Validated for the latencies from the first up to the one before the first where a
+    // validation run stopped (none, if that is the first): what `deploy` then accepts.
     const std::size_t L = validation.lookahead_s.size();
-    double validated_hi = l_hi;
+    std::size_t clean = L;  // latencies without a stop, from the first
     std::string stopped_at;
     for (std::size_t l = 0; l < L && stopped_at.empty(); ++l)
       for (const auto& row : rows)
         if (row.per_run[L + l].safety_stops > 0) {
-          validated_hi = l > 0 ? validation.lookahead_s[l - 1] : l_lo;
+          clean = l;
           char b[96];
           std::snprintf(b, sizeof b, "%.0f ms (%s, seed %llu)", validation.lookahead_s[l] * 1000, row.scenario.c_str(),
                         static_cast<unsigned long long>(row.seed));
@@ -297,8 +297,10 @@ class TuneVerb final : public Verb {
           break;
         }
     if (!stopped_at.empty())
-      std::cerr << "warning: a validation run stopped at " << stopped_at << ": validated only up to " << validated_hi
-                << " s\n";
+      std::cerr << "warning: a validation run stopped at " << stopped_at << ": "
+                << (clean > 0 ? "validated only up to " + format_double(validation.lookahead_s[clean - 1]) + " s"
+                              : std::string("validated for no latency"))
+                << "\n";
 
     std::string header;
     char line[512];
@@ -336,7 +338,7 @@ class TuneVerb final : public Verb {
 
     Parameters p;
     p.gains = tuned;
-    p.gains_validated.latency_s = ValidatedRange{l_lo, validated_hi};
+    if (clean > 0) p.gains_validated.latency_s = ValidatedRange{l_lo, validation.lookahead_s[clean - 1]};
     p.gains_validated.stiffness_n_per_m = ValidatedRange{k_lo, k_hi};
     write_file_atomically(out_, header + parameters_yaml(p, false, false, true));
     for (std::size_t i = 0; i < sets.size(); ++i) {

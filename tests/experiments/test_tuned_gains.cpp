@@ -100,5 +100,26 @@ TEST_F(TunedGains, HoldTheSoftBellyBehindAHundredAndTwentyMilliseconds) {
   EXPECT_EQ(belly, 2);
 }
 
+// What is left at 120 ms on the chest and the stiff variants is the surface under the stroke,
+// not the loop: with the operator's hand still (no strokes) the same gains behind the same
+// 120 ms meet every target on both phantoms and their 3000 N/m variants.
+TEST_F(TunedGains, HoldEverySurfaceBehindAHundredAndTwentyMillisecondsWhenTheHandIsStill) {
+  std::vector<Scenario> still = {load_scenario(kData + "/scenarios/tune_belly.yaml"),
+                                 load_scenario(kData + "/scenarios/tune_chest.yaml")};
+  for (Scenario& s : still) s.world.stroke_start_s = 3600.0;
+  RunConditions c;
+  c.lookahead_s = {0.12};
+  c.stiffness_n_per_m = {0.0, 3000.0};
+  c.start_height_m = {0.005};
+  c.duration_after_contact_s = 8.0;
+  const auto rows = compare_gains({{"tuned", params_->gains}}, still, {1001}, c);
+  ASSERT_EQ(rows.size(), 4u);
+  for (const GainComparisonRow& r : rows) {
+    EXPECT_TRUE(r.meets[0]) << r.scenario;
+    EXPECT_LE(r.per_run[0].steady_rms_error_n, 0.3) << r.scenario;
+    EXPECT_LE(r.per_run[0].first_contact_peak_n, 7.5) << r.scenario;
+  }
+}
+
 }  // namespace
 }  // namespace hrcscan::experiments
