@@ -36,6 +36,7 @@ std::string deploy_summary_json(const SessionResult& r, double period_s, const s
   doc["interrupted_by"] =
       extras.interrupted_by.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(extras.interrupted_by);
   doc["realtime"] = extras.realtime;
+  doc["gains"] = extras.gains.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(extras.gains);
   doc["ticks_skipped"] = r.skipped_ticks;
   doc["tick_overruns"] = r.overrun_ticks;
   const double nan = std::nan("");

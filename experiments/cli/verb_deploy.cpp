@@ -94,7 +94,8 @@ class DeployVerb final : public Verb {
       return 2;
     }
     // Which gains run, whatever --quiet says: with a latency schedule, the set for this latency.
-    std::cerr << "hrcscan deploy: " << gains_in_use(cfg) << "\n";
+    const std::string gains_line = gains_in_use(cfg);
+    std::cerr << "hrcscan deploy: " << gains_line << "\n";
     // The live view reads the tick log's ring (attached below), never the control thread's
     // state; a bad address, a port in use or a missing token file is bad input (exit 2).
     std::unique_ptr<live::LiveServer> live_server;
@@ -209,6 +210,7 @@ class DeployVerb final : public Verb {
     DeployRunExtras extras;
     extras.interrupted_by = result.interrupted ? guard.signal_name() : "";
     extras.realtime = cfg.realtime.enabled;
+    extras.gains = gains_line;
     extras.log = &log_stats;
     extras.ft = &fs;
     extras.haptic = &hs;

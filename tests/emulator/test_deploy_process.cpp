@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 
 #include <algorithm>
 #include <atomic>
@@ -220,6 +222,11 @@ TEST(DeployProcess, GainsMustBeValidatedForTheDeploysLatency) {
                      " at a command latency of 0.07 s: kp 0.1, ki 0.3111, kd 0.006429, b 192.9 N·s/m"),
             std::string::npos)
       << err;
+  // The run's summary says so too.
+  std::ifstream in(rig.dir() / "log.summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in, nullptr, false);
+  ASSERT_FALSE(summary.is_discarded());
+  EXPECT_NE(summary["gains"].get<std::string>().find("the set for 0.12 s of the 2"), std::string::npos) << summary;
 }
 
 }  // namespace

@@ -246,6 +246,7 @@ TEST(DeploySummary, NamesTheReflexAndItsFigureAndIsWrittenAtomically) {
   EXPECT_TRUE(clean["stop_value"].is_null());
   EXPECT_TRUE(clean["ft"].is_null());  // no stream figures given
   EXPECT_TRUE(clean["haptic"].is_null());
+  EXPECT_TRUE(clean["gains"].is_null());  // not known
   drivers::NetFtStats ft;
   ft.records = 500;
   ft.dropped = 2;
@@ -262,6 +263,8 @@ TEST(DeploySummary, NamesTheReflexAndItsFigureAndIsWrittenAtomically) {
   EXPECT_EQ(streams["haptic"]["packets"], 40);
   EXPECT_EQ(streams["haptic"]["rejected"], 4);  // bad MAC + replayed
   EXPECT_EQ(streams["haptic"]["bad_mac"], 3);
+  extras.gains = "the set for 0.12 s of the 4 in the latency schedule of tuned.yaml";
+  EXPECT_EQ(nlohmann::json::parse(deploy_summary_json(SessionResult{}, 0.02, log, extras))["gains"], extras.gains);
   std::filesystem::remove_all(dir);
 }
 
