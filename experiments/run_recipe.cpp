@@ -58,6 +58,7 @@ nlohmann::json run_recipe(const RunJob& job) {
       {"stiffness_scale", s.world.stiffness_scale},
       {"stiffness_override_n_per_m", s.world.stiffness_override_n_per_m},
       {"start_height_m", s.world.start_height_m},
+      {"stroke_start_s", s.world.stroke_start_s},
       {"duration_s", s.duration_s},
   };
   if (job.override_gains) j["gains"] = gains_json(job.gains);
@@ -84,6 +85,7 @@ RunJob job_from_recipe(const nlohmann::json& j) {
   s.world.stiffness_scale = number(j, "stiffness_scale");
   s.world.stiffness_override_n_per_m = number(j, "stiffness_override_n_per_m");
   s.world.start_height_m = number(j, "start_height_m");
+  s.world.stroke_start_s = number(j, "stroke_start_s");
   s.duration_s = number(j, "duration_s");
   if (j.contains("gains")) {
     const auto& g = j["gains"];

@@ -227,13 +227,17 @@ class TuneVerb final : public Verb {
         t.latency_hi = std::max(t.latency_hi, v.lookahead_s);
       }
       // The stability boundary: the largest lookahead at which the tuned gains stay
-      // stable on the stiffest variants, from the short start.
+      // stable on the stiffest variants, from the short start, with the operator's hand
+      // still — under the stroke the surface's own disturbance (the chest's ribs) leaves more
+      // than the criterion's 1 N RMS behind a long latency whether or not the loop is stable.
       if (!no_boundary_) {
         std::vector<experiments::ConditionedScenario> stiffest;
         for (const auto& v : own)
           if (v.stiffness_n_per_m >= k_hi && v.lookahead_s == t.latency_lo &&
-              v.scenario.world.start_height_m == conditions.start_height_m.front())
+              v.scenario.world.start_height_m == conditions.start_height_m.front()) {
             stiffest.push_back(v);
+            stiffest.back().scenario.world.stroke_start_s = 1e9;
+          }
         std::cerr << label << "stability boundary: bisecting the lookahead on " << stiffest.size()
                   << " stiffest variant(s)...\n";
         t.boundary = experiments::stability_boundary(t.result.best, stiffest, {seeds.front()}, t.latency_lo, 1.0, 6,
@@ -322,7 +326,8 @@ class TuneVerb final : public Verb {
       if (no_boundary_)
         std::snprintf(line, sizeof line, "# Stability boundary: not computed (--no-boundary).\n");
       else
-        std::snprintf(line, sizeof line, "# Stability boundary: stable up to a lookahead of %.3f s at %.0f N/m.\n",
+        std::snprintf(line, sizeof line,
+                      "# Stability boundary: stable up to a lookahead of %.3f s at %.0f N/m (the hand still).\n",
                       t.boundary, k_hi);
       header += line;
     }

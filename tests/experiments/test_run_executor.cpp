@@ -89,12 +89,14 @@ TEST(RunRecipe, RebuiltJobRunsBitIdenticalToTheConditionedOne) {
   job.gains.by_latency_count = 1;
   job.scenario.world.seed = 9;
   job.scenario.world.timing.jitter_s = 0.001;
+  job.scenario.world.stroke_start_s = 1.5;  // a still hand for a while (tune's stability boundary)
 
   const RunJob back = job_from_recipe(nlohmann::json::parse(run_recipe(job).dump()));
   EXPECT_EQ(back.scenario.world.seed, 9u);
   EXPECT_EQ(back.scenario.world.timing.lookahead_s, 0.06);
   EXPECT_EQ(back.scenario.world.stiffness_override_n_per_m, 3000.0);
   EXPECT_EQ(back.scenario.duration_s, job.scenario.duration_s);
+  EXPECT_EQ(back.scenario.world.stroke_start_s, 1.5);
   EXPECT_EQ(back.gains.reference_stiffness_n_per_m, 1000.0);
   EXPECT_EQ(back.gains.reference_latency_s, 0.06);
   ASSERT_EQ(back.gains.by_latency_count, 1);
