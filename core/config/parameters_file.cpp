@@ -37,15 +37,21 @@ GainValidation read_validation(const YamlReader& g) {
   return out;
 }
 
-/// kp, ki, kd, b of a gains mapping (`fallback`'s where absent) and its own schedules.
-GainSet read_gain_set(const YamlReader& g, const GainSet& fallback) {
+/// kp, ki, kd, b of a gains mapping and its own schedules: with a `fallback`, its gains where
+/// absent and no schedule unless named (the top-level gains section); without, a complete
+/// set that names its reference latency (an entry of by_latency).
+GainSet read_gain_set(const YamlReader& g, const GainSet* fallback) {
+  const auto gain = [&](const char* key, double GainSet::*field, double lo, double hi) {
+    return fallback ? g.number_or(key, fallback->*field, lo, hi) : g.number(key, lo, hi);
+  };
   GainSet s;
-  s.kp = g.number_or("kp", fallback.kp, -1e3, 1e3);
-  s.ki = g.number_or("ki", fallback.ki, -1e3, 1e3);
-  s.kd = g.number_or("kd", fallback.kd, -1e3, 1e3);
-  s.damping_ns_per_m = g.number_or("damping_ns_per_m", fallback.damping_ns_per_m, 1e-6, 1e7);
+  s.kp = gain("kp", &GainSet::kp, -1e3, 1e3);
+  s.ki = gain("ki", &GainSet::ki, -1e3, 1e3);
+  s.kd = gain("kd", &GainSet::kd, -1e3, 1e3);
+  s.damping_ns_per_m = gain("damping_ns_per_m", &GainSet::damping_ns_per_m, 1e-6, 1e7);
   s.reference_stiffness_n_per_m = g.number_or("reference_stiffness_n_per_m", 0.0, 0.0, 1e7);
-  s.reference_latency_s = g.number_or("reference_latency_s", 0.0, 0.0, 1.0);
+  s.reference_latency_s =
+      fallback ? g.number_or("reference_latency_s", 0.0, 0.0, 1.0) : g.number("reference_latency_s", 0.0, 1.0);
   return s;
 }
 
@@ -67,13 +73,7 @@ void read_latency_sets(const YamlReader& g, ForceGains& gains) {
     if (!list[i].IsMap())
       g.fail("by_latency[" + std::to_string(i) + "]", "expected a mapping of reference_latency_s, kp, ki, kd, damping_ns_per_m");
     set.reject_unknown({"reference_latency_s", "kp", "ki", "kd", "damping_ns_per_m", "reference_stiffness_n_per_m"});
-    GainSet s;
-    s.kp = set.number("kp", -1e3, 1e3);
-    s.ki = set.number("ki", -1e3, 1e3);
-    s.kd = set.number("kd", -1e3, 1e3);
-    s.damping_ns_per_m = set.number("damping_ns_per_m", 1e-6, 1e7);
-    s.reference_stiffness_n_per_m = set.number_or("reference_stiffness_n_per_m", 0.0, 0.0, 1e7);
-    s.reference_latency_s = set.number("reference_latency_s", 0.0, 1.0);
+    const GainSet s = read_gain_set(set, nullptr);
     if (!(s.reference_latency_s > previous))
       set.fail("reference_latency_s", "expected more than " + format_double(previous) +
                                           " s (each set for a longer latency than the one before), got " +
@@ -105,7 +105,7 @@ void merge(const YamlReader& doc, Parameters& p) {
     // What the gains were validated for belongs to this file's gains: a section without
     // `validated` leaves the merged gains validated for nothing.
     p.gains_validated = read_validation(*g);
-    static_cast<GainSet&>(p.gains) = read_gain_set(*g, p.gains);
+    static_cast<GainSet&>(p.gains) = read_gain_set(*g, &p.gains);
     p.gains.by_latency_count = 0;  // each gains section names its own schedule
     if (g->has("by_latency")) read_latency_sets(*g, p.gains);
   }

@@ -178,10 +178,10 @@ class TuneVerb final : public Verb {
     struct TunedSet {
       identification::GainTuningResult result;
       double boundary = std::nan("");
-      double latency_lo = 0.0, latency_hi = 0.0;
+      double latency_lo = 0.0;  ///< the lowest latency it was tuned at
     };
-    const auto tune_set = [&](const std::vector<experiments::ConditionedScenario>& own, double latency_reference,
-                              double stiffness_reference, const std::string& label) {
+    const auto tune_set = [&](const std::vector<experiments::ConditionedScenario>& own, double latency_lo,
+                              double latency_reference, double stiffness_reference, const std::string& label) {
       identification::GainTuningOptions options;
       options.budget = budget_;
       options.global_fraction = global_fraction_;
@@ -220,12 +220,7 @@ class TuneVerb final : public Verb {
       if (!t.result.feasible) std::cerr << "warning: " << label << "no evaluated gain set met the peak-force constraint\n";
       t.result.best.reference_stiffness_n_per_m = stiffness_reference;
       t.result.best.reference_latency_s = latency_reference;
-      t.latency_lo = own.front().lookahead_s;
-      t.latency_hi = own.front().lookahead_s;
-      for (const auto& v : own) {
-        t.latency_lo = std::min(t.latency_lo, v.lookahead_s);
-        t.latency_hi = std::max(t.latency_hi, v.lookahead_s);
-      }
+      t.latency_lo = latency_lo;
       // The stability boundary: the largest lookahead at which the tuned gains stay
       // stable on the stiffest variants, from the short start, with the operator's hand
       // still — under the stroke the surface's own disturbance (the chest's ribs) leaves more
@@ -250,7 +245,7 @@ class TuneVerb final : public Verb {
 
     std::vector<TunedSet> sets;
     if (points.empty()) {
-      sets.push_back(tune_set(variants, range_reference, schedule_reference.front(), ""));
+      sets.push_back(tune_set(variants, l_lo, range_reference, schedule_reference.front(), ""));
     } else {
       for (std::size_t i = 0; i < points.size(); ++i) {
         std::vector<experiments::ConditionedScenario> own;
@@ -258,7 +253,7 @@ class TuneVerb final : public Verb {
           if (v.lookahead_s == points[i]) own.push_back(v);
         char label[64];
         std::snprintf(label, sizeof label, "set %zu/%zu (%.0f ms): ", i + 1, points.size(), points[i] * 1000);
-        sets.push_back(tune_set(own, points[i], schedule_reference[i], label));
+        sets.push_back(tune_set(own, points[i], points[i], schedule_reference[i], label));
       }
     }
     // The schedule: the first set, and each further one for its latency.
