@@ -196,6 +196,13 @@ TEST(HapticAttacksReceiver, NoAttackMovesTheReadingAndEachIsCounted) {
   ASSERT_TRUE(legit.send(p0, 0.0, 0, error));
   ASSERT_TRUE(legit.send(p0, 0.001, 0, error));
   rx.wait_for_first();
+  // Both legitimate packets counted before the first attack's "before" (the first only
+  // wakes wait_for_first: the second may still be in flight, and would be counted as the attack).
+  const auto settled = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (rx.stats().packets < 2 && std::chrono::steady_clock::now() < settled) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_EQ(rx.stats().packets, 2);
   const std::uint64_t session = legit.session_id();
   const std::uint64_t next = legit.next_sequence();
   const HapticSample evil = at(0.25, true);
