@@ -232,10 +232,26 @@ class JointServo final : public btMultiBodyConstraint {
 // step and a forward-kinematics pass): only continuous collision detection of
 // rigid bodies and their AABB sweeps read interpolation transforms; link
 // colliders are neither, and the skin does not move.
+//
+// Nor the per-step work whose result never changes here: Bullet refreshes
+// every collision object's AABB in the broadphase each step (7 link colliders
+// and the skin), but only the tip's can ever make a pair (the other links are
+// in no collision group, the skin does not move); and it re-decides each
+// step whether the arm may sleep, which it may not (setCanSleep(false): its
+// colliders stay ACTIVE_TAG from their creation).
 class ArmWorld final : public btMultiBodyDynamicsWorld {
  public:
   using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
   void predictUnconstraintMotion(btScalar dt) override { btDiscreteDynamicsWorld::predictUnconstraintMotion(dt); }
+  void updateAabbs() override {
+    if (tip_) updateSingleAabb(tip_);
+  }
+  void updateActivationState(btScalar) override {}
+  /// The only moving collider that meets anything (its AABB set when added, as every object's).
+  void set_tip(btCollisionObject* tip) { tip_ = tip; }
+
+ private:
+  btCollisionObject* tip_ = nullptr;
 };
 
 btVector3 diagonal_inertia(const Mat3& I) {
@@ -340,6 +356,7 @@ struct ArmPhysics::Impl {
         shapes.push_back(std::move(sphere));
       }
       world.addCollisionObject(col.get(), group, mask);
+      if (i == model.probe_index()) world.set_tip(col.get());
       body->getLink(i).m_collider = col.get();
       colliders.push_back(std::move(col));
     }

@@ -9,6 +9,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 Mat3 rot_z(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
+Vec3 unit_normal(const Eigen::Vector2d& g) { return Vec3(-g.x(), -g.y(), 1.0).normalized(); }
 }  // namespace
 
 Phantom::Phantom(const PhantomSpec& spec, std::uint64_t seed, double stiffness_scale)
@@ -43,34 +44,22 @@ Phantom::Phantom(const PhantomSpec& spec, std::uint64_t seed, double stiffness_s
   bounds_max_ = Vec3(spec.half_length_u_m, spec.half_length_v_m, zmax + bump_max + spec.ribs.amplitude_m);
 }
 
-double Phantom::height_PH(double u, double v) const {
-  double h = 0.0;
-  if (spec_.radius_u_m > 0.0) h -= u * u / (2.0 * spec_.radius_u_m);
-  if (spec_.radius_v_m > 0.0) h -= v * v / (2.0 * spec_.radius_v_m);
-  for (const auto& b : spec_.bumps) {
-    const double du = u - b.u_m, dv = v - b.v_m;
-    h += b.amplitude_m * std::exp(-(du * du + dv * dv) / (2.0 * b.sigma_m * b.sigma_m));
+void Phantom::skin_PH(double u, double v, double& h, Eigen::Vector2d& g) const {
+  h = 0.0;
+  g.setZero();
+  if (spec_.radius_u_m > 0.0) {
+    h -= u * u / (2.0 * spec_.radius_u_m);
+    g.x() -= u / spec_.radius_u_m;
   }
-  const RibRidges& r = spec_.ribs;
-  if (r.amplitude_m != 0.0) {
-    const double x = v - r.phase_m;
-    const double d = x - r.spacing_m * std::round(x / r.spacing_m);
-    if (std::abs(d) < 0.5 * r.width_m) {
-      const double c = std::cos(kPi * d / r.width_m);
-      h += r.amplitude_m * c * c;
-    }
+  if (spec_.radius_v_m > 0.0) {
+    h -= v * v / (2.0 * spec_.radius_v_m);
+    g.y() -= v / spec_.radius_v_m;
   }
-  return h;
-}
-
-Eigen::Vector2d Phantom::gradient_PH(double u, double v) const {
-  Eigen::Vector2d g = Eigen::Vector2d::Zero();
-  if (spec_.radius_u_m > 0.0) g.x() -= u / spec_.radius_u_m;
-  if (spec_.radius_v_m > 0.0) g.y() -= v / spec_.radius_v_m;
   for (const auto& b : spec_.bumps) {
     const double du = u - b.u_m, dv = v - b.v_m;
     const double s2 = b.sigma_m * b.sigma_m;
     const double e = b.amplitude_m * std::exp(-(du * du + dv * dv) / (2.0 * s2));
+    h += e;
     g.x() -= e * du / s2;
     g.y() -= e * dv / s2;
   }
@@ -79,17 +68,29 @@ Eigen::Vector2d Phantom::gradient_PH(double u, double v) const {
     const double x = v - r.phase_m;
     const double d = x - r.spacing_m * std::round(x / r.spacing_m);
     if (std::abs(d) < 0.5 * r.width_m) {
+      const double c = std::cos(kPi * d / r.width_m);
+      h += r.amplitude_m * c * c;
       // d/dd [A cos²(π d / w)] = −A (π / w) sin(2π d / w)
       g.y() -= r.amplitude_m * (kPi / r.width_m) * std::sin(2.0 * kPi * d / r.width_m);
     }
   }
+}
+
+double Phantom::height_PH(double u, double v) const {
+  double h;
+  Eigen::Vector2d g;
+  skin_PH(u, v, h, g);
+  return h;
+}
+
+Eigen::Vector2d Phantom::gradient_PH(double u, double v) const {
+  double h;
+  Eigen::Vector2d g;
+  skin_PH(u, v, h, g);
   return g;
 }
 
-Vec3 Phantom::normal_PH(double u, double v) const {
-  const Eigen::Vector2d g = gradient_PH(u, v);
-  return Vec3(-g.x(), -g.y(), 1.0).normalized();
-}
+Vec3 Phantom::normal_PH(double u, double v) const { return unit_normal(gradient_PH(u, v)); }
 
 double Phantom::stiffness_PH(double u, double v) const {
   double k = spec_.stiffness_n_per_m * stiffness_scale_;
@@ -104,11 +105,13 @@ SurfacePoint Phantom::surface_at_RB(double x, double y) const {
   // Find (u, v) with [T_RB_PH · (u, v, h(u, v))].xy = (x, y) by Newton's method.
   Vec3 local = to_PH(Vec3(x, y, pose_RB_.p.z()));
   double u = local.x(), v = local.y();
+  double h;
+  Eigen::Vector2d g;
   for (int it = 0; it < 20; ++it) {
-    const Vec3 p = to_RB(Vec3(u, v, height_PH(u, v)));
+    skin_PH(u, v, h, g);
+    const Vec3 p = to_RB(Vec3(u, v, h));
     const Eigen::Vector2d err(x - p.x(), y - p.y());
     if (err.norm() < 1e-12) break;
-    const Eigen::Vector2d g = gradient_PH(u, v);
     Eigen::Matrix<double, 3, 2> dp_duv;
     dp_duv << 1, 0, 0, 1, g.x(), g.y();
     const Eigen::Matrix2d J = (R_RB_PH_ * dp_duv).topRows<2>();
@@ -116,9 +119,10 @@ SurfacePoint Phantom::surface_at_RB(double x, double y) const {
     u += step.x();
     v += step.y();
   }
+  skin_PH(u, v, h, g);
   SurfacePoint s;
-  s.point_RB = to_RB(Vec3(u, v, height_PH(u, v)));
-  s.normal_RB = R_RB_PH_ * normal_PH(u, v);
+  s.point_RB = to_RB(Vec3(u, v, h));
+  s.normal_RB = R_RB_PH_ * unit_normal(g);
   return s;
 }
 
@@ -127,9 +131,12 @@ SurfaceProjection Phantom::project_PH(const Vec3& c) const {
   // query's projection onto the tangent plane. Converges for smooth skins.
   double u = c.x(), v = c.y();
   SurfaceProjection out;
+  double h;
+  Eigen::Vector2d g;
   for (int it = 0; it < 40; ++it) {
-    const Vec3 foot(u, v, height_PH(u, v));
-    const Vec3 n = normal_PH(u, v);
+    skin_PH(u, v, h, g);
+    const Vec3 foot(u, v, h);
+    const Vec3 n = unit_normal(g);
     const double s = (c - foot).dot(n);
     const Vec3 q = c - s * n;  // the query projected onto the tangent plane at the foot
     const double du = q.x() - u, dv = q.y() - v;
@@ -137,8 +144,9 @@ SurfaceProjection Phantom::project_PH(const Vec3& c) const {
     v = q.y();
     if (du * du + dv * dv < 1e-24) break;
   }
-  out.foot_PH = Vec3(u, v, height_PH(u, v));
-  out.normal_PH = normal_PH(u, v);
+  skin_PH(u, v, h, g);
+  out.foot_PH = Vec3(u, v, h);
+  out.normal_PH = unit_normal(g);
   out.signed_distance_m = (c - out.foot_PH).dot(out.normal_PH);
   return out;
 }

@@ -118,6 +118,10 @@ class Phantom {
   Vec3 to_PH(const Vec3& p_RB) const { return R_RB_PH_.transpose() * (p_RB - pose_RB_.p); }
   Vec3 to_RB(const Vec3& p_PH) const { return R_RB_PH_ * p_PH + pose_RB_.p; }
 
+  /// h(u, v) and its gradient together (one exponential per bump): bit for bit
+  /// what height_PH and gradient_PH return, at half the cost of the two.
+  void skin_PH(double u, double v, double& h, Eigen::Vector2d& g) const;
+
  private:
   PhantomSpec spec_;
   double stiffness_scale_;

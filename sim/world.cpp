@@ -121,8 +121,9 @@ void World::step_physics() {
   if (step_observer_) step_observer_(now(), c);
   if (config_.mode == ScanMode::kTeleoperation) {
     OperatorObservation obs;
-    const SurfacePoint s = surface_under_tool();
-    obs.gap_m = tip_gap_m();
+    double distance = 0.0;  // one projection for both (as surface_under_tool and tip_gap_m)
+    const SurfacePoint s = phantom_->project_RB(physics_->tip_center_RB(), &distance);
+    obs.gap_m = distance - physics_->model().tip_radius_m;
     obs.normal_RB = s.normal_RB;
     obs.tool_z_RB = physics_->tcp_pose_RB().q * Vec3::UnitZ();
     operator_->observe(obs);
