@@ -5,6 +5,7 @@
 // per-tick growth).
 
 #include <benchmark/benchmark.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -55,6 +56,9 @@ void BM_BellyScanOneSimulatedSecond(benchmark::State& state) {
   state.counters["real_time_factor"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                                           benchmark::Counter::kIsRate);
   state.counters["in_contact"] = s.world->last_tick_truth().contact_fraction;
+  // The core it ran on (`taskset -c N` pins the run to one): on a shared VM the same
+  // binary runs 1.4x slower at times, on either vCPU (see the README's figures).
+  state.counters["cpu"] = sched_getcpu();
 }
 BENCHMARK(BM_BellyScanOneSimulatedSecond)->Unit(benchmark::kMillisecond);
 
