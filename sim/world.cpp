@@ -121,9 +121,7 @@ void World::step_physics() {
   if (step_observer_) step_observer_(now(), c);
   if (config_.mode == ScanMode::kTeleoperation) {
     OperatorObservation obs;
-    double distance = 0.0;  // one projection for both (as surface_under_tool and tip_gap_m)
-    const SurfacePoint s = phantom_->project_RB(physics_->tip_center_RB(), &distance);
-    obs.gap_m = distance - physics_->model().tip_radius_m;
+    const SurfacePoint s = surface_under_tool(obs.gap_m);
     obs.normal_RB = s.normal_RB;
     obs.tool_z_RB = physics_->tcp_pose_RB().q * Vec3::UnitZ();
     operator_->observe(obs);
@@ -234,10 +232,17 @@ Wrench World::true_sensor_wrench_SS() const { return physics_->sensor_wrench_SS(
 
 SurfacePoint World::surface_under_tool() const { return phantom_->project_RB(physics_->tip_center_RB(), nullptr); }
 
-double World::tip_gap_m() const {
+SurfacePoint World::surface_under_tool(double& gap_m) const {
   double d = 0.0;
-  phantom_->project_RB(physics_->tip_center_RB(), &d);
-  return d - physics_->model().tip_radius_m;
+  const SurfacePoint s = phantom_->project_RB(physics_->tip_center_RB(), &d);
+  gap_m = d - physics_->model().tip_radius_m;
+  return s;
+}
+
+double World::tip_gap_m() const {
+  double gap = 0.0;
+  surface_under_tool(gap);
+  return gap;
 }
 
 double World::tool_normal_angle_rad() const {

@@ -113,6 +113,8 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
 
  private:
   void finish_window();
+  /// surface_under_tool() and, in `gap_m`, tip_gap_m(): one projection for both.
+  SurfacePoint surface_under_tool(double& gap_m) const;
 
   WorldConfig config_;
   std::unique_ptr<Phantom> phantom_;
