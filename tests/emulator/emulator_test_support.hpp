@@ -60,6 +60,16 @@ inline std::chrono::steady_clock::time_point run_loop(int max_ticks, const std::
   return std::chrono::steady_clock::now();
 }
 
+/// Polls `done` every millisecond until it holds or `timeout_s` passes (what a receiver
+/// thread takes in is not there after any fixed sleep on a loaded machine); returns `done()`.
+inline bool wait_until(const std::function<bool()>& done, double timeout_s = 5.0) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!done() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return done();
+}
+
 inline double seconds_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }

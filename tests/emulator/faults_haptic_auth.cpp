@@ -198,10 +198,7 @@ TEST(HapticAttacksReceiver, NoAttackMovesTheReadingAndEachIsCounted) {
   rx.wait_for_first();
   // Both legitimate packets counted before the first attack's "before" (the first only
   // wakes wait_for_first: the second may still be in flight, and would be counted as the attack).
-  const auto settled = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-  while (rx.stats().packets < 2 && std::chrono::steady_clock::now() < settled) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
+  wait_until([&] { return rx.stats().packets >= 2; });
   ASSERT_EQ(rx.stats().packets, 2);
   const std::uint64_t session = legit.session_id();
   const std::uint64_t next = legit.next_sequence();
@@ -270,10 +267,7 @@ TEST(HapticAttacksReceiver, NoAttackMovesTheReadingAndEachIsCounted) {
     SCOPED_TRACE(a.name);
     const drivers::HapticUdpStats before = rx.stats();
     a.send();
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-    while (a.counter(rx.stats()) == a.counter(before) && std::chrono::steady_clock::now() < deadline) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
+    wait_until([&] { return a.counter(rx.stats()) != a.counter(before); });
     const drivers::HapticUdpStats after = rx.stats();
     EXPECT_EQ(a.counter(after), a.counter(before) + 1) << after.last_rejected;
     EXPECT_EQ(after.packets, before.packets) << "the attack was accepted";

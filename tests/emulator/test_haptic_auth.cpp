@@ -167,12 +167,7 @@ TEST(HapticPacketV2, SenderSignsAndReceiverAccepts) {
   s.button = true;
   s.p_TB.x() = 0.11;
   ASSERT_TRUE(tx.send(s, 0.001, 0, error));
-  // Until the receiver thread has taken the second packet (not a fixed sleep: a loaded
-  // machine may not run it within one).
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-  while (rx.stats().packets < 2 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
+  wait_until([&] { return rx.stats().packets >= 2; });  // the receiver thread has taken the second
   HapticReading r;
   ASSERT_TRUE(rx.read(r)) << rx.last_error();
   EXPECT_DOUBLE_EQ(r.sample.p_TB.x(), 0.11);

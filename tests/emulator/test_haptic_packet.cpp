@@ -98,14 +98,10 @@ TEST(HapticUdpDevice, ReceivesCountsGapsAndIgnoresJunk) {
   drivers::Socket junk(::socket(AF_INET, SOCK_DGRAM, 0));
   const sockaddr_in to = drivers::ipv4_endpoint("127.0.0.1", device.port());
   ::sendto(junk.fd(), "hello", 5, 0, reinterpret_cast<const sockaddr*>(&to), sizeof(to));
-  // Until the receiver thread has taken all four datagrams (not a fixed sleep: a loaded
-  // machine may not run it within one).
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-  while (std::chrono::steady_clock::now() < deadline) {
+  wait_until([&] {  // the receiver thread has taken all four datagrams
     const drivers::HapticUdpStats seen = device.stats();
-    if (seen.packets + seen.out_of_order + seen.malformed >= 4) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
+    return seen.packets + seen.out_of_order + seen.malformed >= 4;
+  });
   HapticReading r;
   ASSERT_TRUE(device.read(r)) << device.last_error();
   EXPECT_DOUBLE_EQ(r.sample.p_TB.x(), 0.5);
