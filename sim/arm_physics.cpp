@@ -42,7 +42,9 @@ void disable_bullet_profiler() {
 }
 
 // The arm's joint-space inverse mass matrix M⁻¹(q) at the start of a step,
-// computed once per step for the six servo rows (see JointServo), from the
+// computed once per step for the six servo rows (see JointServo) and the
+// probe's contact rows (see ArmSolver), with the joints' world axes z_j and
+// pivots p_j it is built from. From the
 // same link frames, masses and diagonal inertias Bullet integrates. M by the
 // composite-rigid-body algorithm (Featherstone, Rigid Body Dynamics
 // Algorithms, §6.2) in world coordinates about the origin O: going up from the
@@ -51,19 +53,21 @@ void disable_bullet_profiler() {
 // p_j × z_j), its composite's momentum (L_O, P) = (I_O·z_j + h × v_j,
 // m·v_j − h × z_j) with v_j = p_j × z_j, and M_ij = z_i·L_O + v_i·P for i ≤ j.
 // Bullet's own answer per row is one articulated-body pass.
-struct ServoResponse {
+struct ArmResponse {
   btMultiBody* body = nullptr;
   bool valid = false;
   Eigen::Matrix<double, 6, 6> M_inv = Eigen::Matrix<double, 6, 6>::Zero();
+  btVector3 z[6], pivot[6];  // joint j's world axis and a point on it
 
   void update() {
     double M[6][6] = {};  // upper triangle
-    btVector3 z[6], v[6];
+    btVector3 v[6];
     for (int j = 0; j < 6; ++j) {
       const btMultibodyLink& link = body->getLink(j);
       const btTransform& tr = link.m_cachedWorldTransform;
       z[j] = tr.getBasis() * link.m_axes[0].m_topVec;
-      v[j] = (tr.getOrigin() - tr.getBasis() * link.m_dVector).cross(z[j]);
+      pivot[j] = tr.getOrigin() - tr.getBasis() * link.m_dVector;
+      v[j] = pivot[j].cross(z[j]);
     }
     double m = 0.0;
     btVector3 h(0, 0, 0);
@@ -123,13 +127,13 @@ struct ServoResponse {
 // unit impulse with an articulated-body pass (two per row per step, one of
 // them empty) and adds the empty side's zeros in every solver iteration. Here
 // the row sits on the child link against the solver's fixed body, and its
-// response is column i of M⁻¹ (ServoResponse), shared by the six rows: the
+// response is column i of M⁻¹ (ArmResponse), shared by the six rows: the
 // same row up to rounding. What the motor's parent side did carry is the
 // reaction torque on the parent link, seen only by Bullet's joint feedback,
 // which this file no longer uses (see sensor_wrench_SS).
 class JointServo final : public btMultiBodyConstraint {
  public:
-  JointServo(btMultiBody* body, int link, btScalar max_impulse, ServoResponse& response)
+  JointServo(btMultiBody* body, int link, btScalar max_impulse, ArmResponse& response)
       : btMultiBodyConstraint(body, nullptr, link, -1, 1, true, MULTIBODY_CONSTRAINT_1DOF_JOINT_MOTOR),
         response_(response) {
     m_maxAppliedImpulse = max_impulse;
@@ -222,9 +226,241 @@ class JointServo final : public btMultiBodyConstraint {
   }
 
  private:
-  ServoResponse& response_;
+  ArmResponse& response_;
   btScalar q_target_ = 0, qd_target_ = 0, kp_ = 0, kd_ = 1, erp_ = 1;
   btScalar rhs_clamp_ = SIMD_INFINITY;
+};
+
+// Bullet's multibody solver with the probe's contact rows built here. Bullet
+// builds each of a contact's three rows (normal and two friction directions)
+// with a walk of the chain for its Jacobian and an articulated-body pass for
+// the response to a unit impulse along it; here the Jacobian is
+// J_j = d·(z_j × (x − p_j)) for each joint on the chain (d the row's
+// direction, x the contact point) and the response M⁻¹·Jᵀ from the same
+// ArmResponse as the servo rows: the same rows up to rounding. Everything
+// else is Bullet 3.24's row, term for term (btMultiBodyConstraintSolver::
+// setupMultiBodyContactConstraint and convertMultiBodyContact): the soft
+// contact's cfm and erp from its stiffness and damping, the penetration and
+// restitution terms, the friction directions from btPlaneSpace1 and their
+// limits set from the normal row's impulse in each iteration (m_frictionIndex).
+// Only what this arm meets takes this path: a fixed-base arm, a static body
+// on the other side, no rolling or spinning friction, Bullet's default solver
+// mode of a multibody world (two friction directions, no articulated warm
+// starting, no friction-direction caching); anything else is Bullet's own.
+class ArmSolver final : public btMultiBodyConstraintSolver {
+ public:
+  explicit ArmSolver(ArmResponse& response, bool own_rows) : response_(response), own_rows_(own_rows) {}
+
+  void convertContacts(btPersistentManifold** manifolds, int count, const btContactSolverInfo& info) override {
+    for (int i = 0; i < count; ++i) {
+      btPersistentManifold* manifold = manifolds[i];
+      if (own_rows_ && convert_arm_contact(manifold, info)) continue;
+      const bool multibody = btMultiBodyLinkCollider::upcast(manifold->getBody0()) ||
+                             btMultiBodyLinkCollider::upcast(manifold->getBody1());
+      if (multibody)
+        convertMultiBodyContact(manifold, info);
+      else
+        convertContact(manifold, info);
+    }
+    // The multibody constraints (the servo rows), as Bullet does after the contacts.
+    btMultiBodyConstraintSolver::convertContacts(manifolds, 0, info);
+  }
+
+ private:
+  struct Side {
+    btMultiBody* body = nullptr;  // the arm's side, or null
+    int link = -1;
+    int solver_body = -1;  // the static side's solver body
+  };
+
+  bool convert_arm_contact(btPersistentManifold* manifold, const btContactSolverInfo& info) {
+    constexpr int kNeeded = SOLVER_USE_2_FRICTION_DIRECTIONS;
+    constexpr int kExcluded = SOLVER_USE_ARTICULATED_WARMSTARTING | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING |
+                              SOLVER_DISABLE_IMPLICIT_CONE_FRICTION;
+    if ((info.m_solverMode & kNeeded) != kNeeded || (info.m_solverMode & kExcluded) != 0) return false;
+    auto* obj0 = const_cast<btCollisionObject*>(manifold->getBody0());
+    auto* obj1 = const_cast<btCollisionObject*>(manifold->getBody1());
+    const btMultiBodyLinkCollider* link0 = btMultiBodyLinkCollider::upcast(obj0);
+    const btMultiBodyLinkCollider* link1 = btMultiBodyLinkCollider::upcast(obj1);
+    if ((link0 != nullptr) == (link1 != nullptr)) return false;
+    const btMultiBodyLinkCollider* arm = link0 ? link0 : link1;
+    if (arm->m_multiBody != response_.body || !arm->m_multiBody->hasFixedBase() || arm->m_link < 0) return false;
+    for (int j = 0; j < manifold->getNumContacts(); ++j) {
+      const btManifoldPoint& cp = manifold->getContactPoint(j);
+      if (cp.m_combinedRollingFriction > 0 || cp.m_combinedSpinningFriction > 0) return false;
+    }
+    Side a, b;
+    if (link0) {
+      a.body = link0->m_multiBody;
+      a.link = link0->m_link;
+      b.solver_body = getOrInitSolverBody(*obj1, info.m_timeStep);
+    } else {
+      a.solver_body = getOrInitSolverBody(*obj0, info.m_timeStep);
+      b.body = link1->m_multiBody;
+      b.link = link1->m_link;
+    }
+    const int other = a.body ? b.solver_body : a.solver_body;
+    if (m_tmpSolverBodyPool[other].m_originalBody != nullptr) return false;  // not static
+    if (!response_.valid) response_.update();
+
+    for (int j = 0; j < manifold->getNumContacts(); ++j) {
+      btManifoldPoint& cp = manifold->getContactPoint(j);
+      if (cp.getDistance() > manifold->getContactProcessingThreshold()) {
+        cp.m_appliedImpulse = 0;
+        cp.m_prevRHS = 0;
+        continue;
+      }
+      const int normal_index = m_multiBodyNormalContactConstraints.size();
+      btMultiBodySolverConstraint& normal = m_multiBodyNormalContactConstraints.expandNonInitializing();
+      setup_row(normal, a, b, cp.m_normalWorldOnB, cp, info, false);
+      normal.m_frictionIndex = m_multiBodyFrictionContactConstraints.size();
+      btPlaneSpace1(cp.m_normalWorldOnB, cp.m_lateralFrictionDir1, cp.m_lateralFrictionDir2);
+      cp.m_lateralFrictionDir1.normalize();
+      cp.m_lateralFrictionDir2.normalize();
+      for (btVector3* dir : {&cp.m_lateralFrictionDir1, &cp.m_lateralFrictionDir2}) {
+        applyAnisotropicFriction(obj0, *dir, btCollisionObject::CF_ANISOTROPIC_FRICTION);
+        applyAnisotropicFriction(obj1, *dir, btCollisionObject::CF_ANISOTROPIC_FRICTION);
+        btMultiBodySolverConstraint& friction = m_multiBodyFrictionContactConstraints.expandNonInitializing();
+        friction.m_frictionIndex = normal_index;
+        setup_row(friction, a, b, *dir, cp, info, true);
+      }
+    }
+    return true;
+  }
+
+  /// The arm side's Jacobian row for direction d at x (all 6 + dofs entries,
+  /// the fixed base's six as Bullet fills them) and its response M⁻¹·Jᵀ.
+  void arm_row(const btMultiBody* body, int link, const btVector3& x, const btVector3& d, btScalar* jac,
+               btScalar* response) const {
+    const btVector3 base = (x - body->getBasePos()).cross(d);
+    jac[0] = base.x();
+    jac[1] = base.y();
+    jac[2] = base.z();
+    jac[3] = d.x();
+    jac[4] = d.y();
+    jac[5] = d.z();
+    double J[6] = {};
+    for (int l = link; l >= 0; l = body->getParent(l)) {
+      const btMultibodyLink& ln = body->getLink(l);
+      if (ln.m_jointType == btMultibodyLink::eRevolute)
+        J[ln.m_dofOffset] = d.dot(response_.z[ln.m_dofOffset].cross(x - response_.pivot[ln.m_dofOffset]));
+    }
+    for (int i = 0; i < 6; ++i) {
+      jac[6 + i] = J[i];
+      response[i] = 0;
+      double r = 0.0;
+      for (int k = 0; k < 6; ++k) r += response_.M_inv(i, k) * J[k];
+      response[6 + i] = r;
+    }
+  }
+
+  /// Bullet's setupMultiBodyContactConstraint for one side the arm, the other static.
+  void setup_row(btMultiBodySolverConstraint& row, const Side& a, const Side& b, const btVector3& n,
+                 btManifoldPoint& cp, const btContactSolverInfo& info, bool friction) {
+    row.m_orgConstraint = nullptr;
+    row.m_orgDofIndex = -1;
+    row.m_overrideNumSolverIterations = -1;
+    row.m_solverBodyIdA = a.solver_body;
+    row.m_solverBodyIdB = b.solver_body;
+    row.m_multiBodyA = a.body;
+    row.m_linkA = a.link;
+    row.m_multiBodyB = b.body;
+    row.m_linkB = b.link;
+    row.m_deltaVelAindex = row.m_jacAindex = row.m_deltaVelBindex = row.m_jacBindex = -1;
+    row.m_originalContactPoint = &cp;
+
+    const btScalar inv_dt = btScalar(1) / info.m_timeStep;
+    btScalar cfm = info.m_globalCfm;
+    if (friction) {
+      cfm = info.m_frictionCFM;
+    } else if (cp.m_contactPointFlags & (BT_CONTACT_FLAG_HAS_CONTACT_CFM | BT_CONTACT_FLAG_HAS_CONTACT_ERP)) {
+      if (cp.m_contactPointFlags & BT_CONTACT_FLAG_HAS_CONTACT_CFM) cfm = cp.m_contactCFM;
+    } else if (cp.m_contactPointFlags & BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING) {
+      btScalar denom = info.m_timeStep * cp.m_combinedContactStiffness1 + cp.m_combinedContactDamping1;
+      if (denom < SIMD_EPSILON) denom = SIMD_EPSILON;
+      cfm = btScalar(1) / denom;
+    }
+    btScalar erp = friction ? info.m_frictionERP : info.m_erp2;
+    if (!friction) {
+      if (cp.m_contactPointFlags & (BT_CONTACT_FLAG_HAS_CONTACT_CFM | BT_CONTACT_FLAG_HAS_CONTACT_ERP)) {
+        if (cp.m_contactPointFlags & BT_CONTACT_FLAG_HAS_CONTACT_ERP) erp = cp.m_contactERP;
+      } else if (cp.m_contactPointFlags & BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING) {
+        btScalar denom = info.m_timeStep * cp.m_combinedContactStiffness1 + cp.m_combinedContactDamping1;
+        if (denom < SIMD_EPSILON) denom = SIMD_EPSILON;
+        erp = (info.m_timeStep * cp.m_combinedContactStiffness1) / denom;
+      }
+    }
+    cfm *= inv_dt;
+
+    // The arm's side: its Jacobian and response; the static side: nothing moves.
+    const bool arm_is_a = a.body != nullptr;
+    btMultiBody* arm = arm_is_a ? a.body : b.body;
+    const int ndof = arm->getNumDofs() + 6;
+    int& vel_index = arm_is_a ? row.m_deltaVelAindex : row.m_deltaVelBindex;
+    int& jac_index = arm_is_a ? row.m_jacAindex : row.m_jacBindex;
+    vel_index = arm->getCompanionId();
+    if (vel_index < 0) {
+      vel_index = m_data.m_deltaVelocities.size();
+      arm->setCompanionId(vel_index);
+      m_data.m_deltaVelocities.resize(m_data.m_deltaVelocities.size() + ndof);
+    }
+    jac_index = m_data.m_jacobians.size();
+    m_data.m_jacobians.resize(m_data.m_jacobians.size() + ndof);
+    m_data.m_deltaVelocitiesUnitImpulse.resize(m_data.m_deltaVelocitiesUnitImpulse.size() + ndof);
+    btScalar* jac = &m_data.m_jacobians[jac_index];
+    btScalar* response = &m_data.m_deltaVelocitiesUnitImpulse[jac_index];
+    const int link = arm_is_a ? a.link : b.link;
+    const btVector3& x = arm_is_a ? cp.getPositionWorldOnA() : cp.getPositionWorldOnB();
+    arm_row(arm, link, x, arm_is_a ? n : -n, jac, response);
+    const btVector3& com = arm->getLink(link).m_cachedWorldTransform.getOrigin();
+    const btSolverBody& fixed = m_tmpSolverBodyPool[arm_is_a ? b.solver_body : a.solver_body];
+    const btVector3 rel_pos1 = cp.getPositionWorldOnA() - (arm_is_a ? com : fixed.getWorldTransform().getOrigin());
+    const btVector3 rel_pos2 = cp.getPositionWorldOnB() - (arm_is_a ? fixed.getWorldTransform().getOrigin() : com);
+    row.m_relpos1CrossNormal = rel_pos1.cross(n);
+    row.m_contactNormal1 = n;
+    row.m_relpos2CrossNormal = -rel_pos2.cross(n);
+    row.m_contactNormal2 = -n;
+    row.m_angularComponentA.setZero();
+    row.m_angularComponentB.setZero();
+
+    btScalar denom = 0;
+    for (int i = 0; i < ndof; ++i) denom += jac[i] * response[i];
+    const btScalar d = denom + btScalar(0) + cfm;
+    row.m_jacDiagABInv = d > SIMD_EPSILON ? info.m_sor / d : btScalar(0);
+
+    btScalar distance = 0;
+    if (!friction)
+      distance = cp.getDistance() + info.m_linearSlop;
+    else if (cp.m_contactPointFlags & BT_CONTACT_FLAG_FRICTION_ANCHOR)
+      distance = (cp.getPositionWorldOnA() - cp.getPositionWorldOnB()).dot(n);
+    btScalar rel_vel = 0;
+    const btScalar* v = arm->getVelocityVector();
+    for (int i = 0; i < ndof; ++i) rel_vel += v[i] * jac[i];
+    row.m_friction = cp.m_combinedFriction;
+    btScalar restitution = 0;
+    if (!friction) {
+      restitution = restitutionCurve(rel_vel, cp.m_combinedRestitution, info.m_restitutionVelocityThreshold);
+      if (restitution <= btScalar(0)) restitution = 0;
+    }
+    btScalar positional_error = 0;
+    btScalar velocity_error = restitution - rel_vel;
+    if (!friction && distance > 0)
+      velocity_error -= distance / info.m_timeStep;
+    else
+      positional_error = -distance * erp / info.m_timeStep;
+    const btScalar penetration_impulse = positional_error * row.m_jacDiagABInv;
+    const btScalar velocity_impulse = velocity_error * row.m_jacDiagABInv;
+    row.m_rhs = penetration_impulse + velocity_impulse;
+    row.m_rhsPenetration = 0;
+    row.m_lowerLimit = friction ? -row.m_friction : btScalar(0);
+    row.m_upperLimit = friction ? row.m_friction : btScalar(1e10f);
+    row.m_cfm = cfm * row.m_jacDiagABInv;
+    row.m_appliedImpulse = 0;  // no articulated warm starting (Bullet's default)
+    row.m_appliedPushImpulse = 0;
+  }
+
+  ArmResponse& response_;
+  bool own_rows_;
 };
 
 // The multibody world without the predicted ("interpolation") link
@@ -268,14 +504,14 @@ struct ArmPhysics::Impl {
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
-  btMultiBodyConstraintSolver solver;
+  ArmResponse response;  // the arm's M⁻¹ for the servo and contact rows, once per step
+  ArmSolver solver{response, !options.bullet_joint_feedback};  // the reference path: Bullet's own rows
   ArmWorld world{&dispatcher, &broadphase, &solver, &config};
 
   std::unique_ptr<btMultiBody> body;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> servos;  // JointServo, or the motors (reference path)
-  ServoResponse servo_response;  // the servo rows' M⁻¹, once per step
   btMultiBodyJointFeedback feedback;  // the reference path only
   // Newton–Euler sensor wrench: the probe's world velocities at the end of the previous step.
   btVector3 probe_omega_W{0, 0, 0}, probe_v_W{0, 0, 0};
@@ -330,7 +566,7 @@ struct ArmPhysics::Impl {
     body->setCanSleep(false);
     body->setUseGyroTerm(true);
     world.addMultiBody(body.get());
-    servo_response.body = body.get();
+    response.body = body.get();
 
     // Every link gets a collider (a motor on a link without one is never
     // solved); only the probe's meets anything: a sphere at the tip.
@@ -371,7 +607,7 @@ struct ArmPhysics::Impl {
         motor->setRhsClamp(b.velocity_rad_s);
         servos.push_back(std::move(motor));
       } else {
-        auto servo = std::make_unique<JointServo>(body.get(), i, b.effort_nm * options.dt_s, servo_response);
+        auto servo = std::make_unique<JointServo>(body.get(), i, b.effort_nm * options.dt_s, response);
         servo->setRhsClamp(b.velocity_rad_s);
         servos.push_back(std::move(servo));
       }
@@ -515,7 +751,7 @@ void ArmPhysics::step() {
     }
     m.set_servo(i, m.q_target[i] + m.integral[i], m.qd_target[i]);
   }
-  m.servo_response.valid = false;  // the servos' rows recompute M⁻¹ at this step's configuration
+  m.response.valid = false;  // the servo and contact rows recompute M⁻¹ at this step's configuration
   m.world.stepSimulation(dt, 0, dt);
   if (!m.options.bullet_joint_feedback) m.update_sensor_wrench();
 }
