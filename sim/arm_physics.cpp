@@ -117,6 +117,78 @@ struct ArmResponse {
       }
     valid = true;
   }
+
+  /// The joint accelerations the arm's gravity, velocities and joint torques
+  /// give it, q̈ = M⁻¹·(τ − b(q, q̇)), with the bias b by the recursive
+  /// Newton–Euler equations (Featherstone §5.3) in world coordinates at the
+  /// links' centres of mass: what Bullet's articulated-body pass computes for
+  /// this serial chain on a fixed base (gyroscopic term on, no damping), to
+  /// rounding, for a sixth of its cost. Needs update() at this configuration.
+  void joint_accelerations(const btVector3& gravity, double qdd[6]) const {
+    const int n = body->getNumLinks();
+    btVector3 omega(0, 0, 0), v(0, 0, 0), alpha(0, 0, 0), a(0, 0, 0);  // the parent's, at its centre of mass
+    btVector3 c_parent = body->getBasePos();
+    btVector3 F[kMaxLinks], N[kMaxLinks], r[kMaxLinks], p[kMaxLinks];  // per link: force, moment, pivot → COM, pivot
+    for (int i = 0; i < n; ++i) {
+      const btMultibodyLink& link = body->getLink(i);
+      const btTransform& tr = link.m_cachedWorldTransform;
+      const btVector3& c = tr.getOrigin();
+      p[i] = i < 6 ? pivot[i] : c - tr.getBasis() * link.m_dVector;
+      r[i] = c - p[i];
+      const btVector3 d = p[i] - c_parent;
+      const btVector3 a_pivot = a + alpha.cross(d) + omega.cross(omega.cross(d));
+      const btVector3 v_pivot = v + omega.cross(d);
+      if (link.m_jointType == btMultibodyLink::eRevolute) {
+        const btVector3 w_joint = z[i] * body->getJointVel(i);
+        alpha += omega.cross(w_joint);
+        omega += w_joint;
+      }
+      v = v_pivot + omega.cross(r[i]);
+      a = a_pivot + alpha.cross(r[i]) + omega.cross(omega.cross(r[i]));
+      const btMatrix3x3& R = tr.getBasis();
+      const btVector3 I = body->getLinkInertia(i);
+      const auto inertia_times = [&](const btVector3& x) {
+        const btVector3 l = x * R;  // Rᵀ·x
+        return R * btVector3(I.x() * l.x(), I.y() * l.y(), I.z() * l.z());
+      };
+      F[i] = body->getLinkMass(i) * (a - gravity) - body->getLinkForce(i);
+      N[i] = inertia_times(alpha) + omega.cross(inertia_times(omega)) - body->getLinkTorque(i);
+      c_parent = c;
+    }
+    double tau[6] = {};
+    btVector3 f(0, 0, 0), m(0, 0, 0);  // the child's joint force and moment about its pivot
+    for (int i = n - 1; i >= 0; --i) {
+      const btVector3 m_i = N[i] + r[i].cross(F[i]) + m + (i + 1 < n ? (p[i + 1] - p[i]).cross(f) : btVector3(0, 0, 0));
+      f = F[i] + f;
+      m = m_i;
+      const btMultibodyLink& link = body->getLink(i);
+      if (link.m_jointType == btMultibodyLink::eRevolute)
+        tau[link.m_dofOffset] = body->getJointTorque(i) - z[i].dot(m);
+    }
+    for (int i = 0; i < 6; ++i) {
+      double x = 0.0;
+      for (int k = 0; k < 6; ++k) x += M_inv(i, k) * tau[k];
+      qdd[i] = x;
+    }
+  }
+
+  /// Whether joint_accelerations describes `b`: a fixed base, a serial chain
+  /// (each link's parent the one before) of six revolute joints and fixed
+  /// ones after them, no damping, the gyroscopic term on.
+  static bool describes(const btMultiBody& b) {
+    if (!b.hasFixedBase() || b.getNumDofs() != 6 || b.getNumLinks() > kMaxLinks || !b.getUseGyroTerm() ||
+        b.getLinearDamping() != 0 || b.getAngularDamping() != 0)
+      return false;
+    for (int i = 0; i < b.getNumLinks(); ++i) {
+      const btMultibodyLink& link = b.getLink(i);
+      if (link.m_parent != i - 1) return false;
+      const auto expected = i < 6 ? btMultibodyLink::eRevolute : btMultibodyLink::eFixed;
+      if (link.m_jointType != expected || (i < 6 && link.m_dofOffset != i)) return false;
+    }
+    return true;
+  }
+
+  static constexpr int kMaxLinks = 8;
 };
 
 // One joint's position servo as one constraint row: the row of Bullet's
@@ -475,10 +547,51 @@ class ArmSolver final : public btMultiBodyConstraintSolver {
 // in no collision group, the skin does not move); and it re-decides each
 // step whether the arm may sleep, which it may not (setCanSleep(false): its
 // colliders stay ACTIVE_TAG from their creation).
+//
+// And, on the fast path, the arm's unconstrained velocity step from
+// ArmResponse::joint_accelerations instead of Bullet's articulated-body pass:
+// btMultiBodyDynamicsWorld::solveExternalForces does the forward kinematics
+// and the solver's set-up, then (in some builds) adds each awake multibody's
+// gravity and steps its velocities by one articulated-body pass. It skips
+// both for a body one of whose colliders is ISLAND_SLEEPING and reads that
+// state for nothing else, so the arm sleeps for that call (link 0's collider,
+// which meets nothing) and its step is made here: q̇ += dt·M⁻¹·(τ − b), with
+// gravity in b (and none added by applyGravity, below).
 class ArmWorld final : public btMultiBodyDynamicsWorld {
  public:
-  using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+  ArmWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase, btMultiBodyConstraintSolver* solver,
+           btCollisionConfiguration* config, ArmResponse& response)
+      : btMultiBodyDynamicsWorld(dispatcher, broadphase, solver, config), response_(response) {}
   void predictUnconstraintMotion(btScalar dt) override { btDiscreteDynamicsWorld::predictUnconstraintMotion(dt); }
+  void solveExternalForces(btContactSolverInfo& info) override {
+    if (!own_dynamics_) {
+      btMultiBodyDynamicsWorld::solveExternalForces(info);
+      return;
+    }
+    btMultiBody* body = response_.body;
+    btCollisionObject* sleeper = body->getLink(0).m_collider;
+    const int state = sleeper->getActivationState();
+    sleeper->forceActivationState(ISLAND_SLEEPING);
+    btMultiBodyDynamicsWorld::solveExternalForces(info);
+    sleeper->forceActivationState(state);
+    response_.update();  // at the configuration forwardKinematics just cached
+    btScalar delta[12] = {};
+    double qdd[6];
+    response_.joint_accelerations(getGravity(), qdd);
+    for (int i = 0; i < 6; ++i) delta[6 + i] = qdd[i];
+    body->applyDeltaVeeMultiDof(delta, info.m_timeStep);
+  }
+  /// Bullet adds the multibodies' gravity either here or in solveExternalForces,
+  /// as it was built (BT_USE_VIRTUAL_CLEARFORCES_AND_GRAVITY): on the fast path
+  /// in neither, the arm's is in joint_accelerations.
+  void applyGravity() override {
+    if (own_dynamics_)
+      btDiscreteDynamicsWorld::applyGravity();
+    else
+      btMultiBodyDynamicsWorld::applyGravity();
+  }
+  /// Steps the arm's velocities itself (the arm must be one ArmResponse describes).
+  void set_own_dynamics(bool on) { own_dynamics_ = on; }
   void updateAabbs() override {
     if (tip_) updateSingleAabb(tip_);
   }
@@ -488,6 +601,8 @@ class ArmWorld final : public btMultiBodyDynamicsWorld {
 
  private:
   btCollisionObject* tip_ = nullptr;
+  ArmResponse& response_;
+  bool own_dynamics_ = false;
 };
 
 btVector3 diagonal_inertia(const Mat3& I) {
@@ -506,7 +621,7 @@ struct ArmPhysics::Impl {
   btDbvtBroadphase broadphase;
   ArmResponse response;  // the arm's M⁻¹ for the servo and contact rows, once per step
   ArmSolver solver{response, !options.bullet_joint_feedback};  // the reference path: Bullet's own rows
-  ArmWorld world{&dispatcher, &broadphase, &solver, &config};
+  ArmWorld world{&dispatcher, &broadphase, &solver, &config, response};
 
   std::unique_ptr<btMultiBody> body;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
@@ -567,6 +682,7 @@ struct ArmPhysics::Impl {
     body->setUseGyroTerm(true);
     world.addMultiBody(body.get());
     response.body = body.get();
+    world.set_own_dynamics(!options.bullet_joint_feedback && ArmResponse::describes(*body));
 
     // Every link gets a collider (a motor on a link without one is never
     // solved); only the probe's meets anything: a sphere at the tip.
