@@ -34,14 +34,16 @@ struct PhysicsOptions {
   /// ∫(q_d − q)dt / T_i, so gravity and contact loads leave no steady error, as
   /// on a real robot's position loop. 0: no integral action.
   double servo_integral_time_s = 0.05;
-  /// The reference path, for cross-checks only (about 1.8x slower): Bullet's
-  /// own btMultiBodyJointMotor servos and the F/T wrench from Bullet's joint
-  /// feedback (a second articulated-body pass per step; it counts the
-  /// velocity-product terms twice, off by ~half the probe's inertial force
-  /// when the tool turns at ~2 rad/s). false (default): the same servo rows on
-  /// the child link only, their response from one M⁻¹ per step, and the
-  /// wrench from the probe's Newton–Euler equations. The motion agrees to
-  /// rounding (tests/physics/test_arm_physics_paths.cpp).
+  /// The reference path, for cross-checks only (about 3x slower): Bullet's
+  /// own btMultiBodyJointMotor servos, contact rows and articulated-body
+  /// pass, and the F/T wrench from Bullet's joint feedback (a second
+  /// articulated-body pass per step; it counts the velocity-product terms
+  /// twice, off by ~half the probe's inertial force when the tool turns at
+  /// ~2 rad/s). false (default): the same servo rows on the child link only,
+  /// the same contact rows, both with their response from one M⁻¹ per step,
+  /// the unconstrained step q̈ = M⁻¹(τ − b) with b by recursive Newton–Euler,
+  /// and the wrench from the probe's Newton–Euler equations. The motion
+  /// agrees to rounding (tests/physics/test_arm_physics_paths.cpp).
   bool bullet_joint_feedback = false;
 };
 

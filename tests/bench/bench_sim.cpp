@@ -1,8 +1,9 @@
 // The simulator's speed: one simulated second of the belly scan (arm, phantom,
 // F/T sensor, operator, controller), reported as the real-time factor
 // (`real_time_factor` = simulated seconds per CPU second; target >= 100 on one
-// core), and the resident memory over a 10-minute simulated scan (flat: no
-// per-tick growth).
+// core), one physics step of the arm pressing a skin on the fast path and on
+// Bullet's reference path, and the resident memory over a 10-minute simulated
+// scan (flat: no per-tick growth).
 
 #include <benchmark/benchmark.h>
 #include <sched.h>
@@ -12,6 +13,9 @@
 #include <memory>
 
 #include "core/control/hybrid_controller.hpp"
+#include "core/robot/kinematics.hpp"
+#include "sim/arm_physics.hpp"
+#include "sim/phantom_file.hpp"
 #include "sim/world.hpp"
 
 namespace {
@@ -61,6 +65,43 @@ void BM_BellyScanOneSimulatedSecond(benchmark::State& state) {
   state.counters["cpu"] = sched_getcpu();
 }
 BENCHMARK(BM_BellyScanOneSimulatedSecond)->Unit(benchmark::kMillisecond);
+
+// One 1 ms physics step of the arm held 6 mm into a flat 1000 N/m skin (μ 0.6):
+// Arg 0 the fast path the World uses, Arg 1 Bullet's reference path
+// (PhysicsOptions::bullet_joint_feedback; the same motion to rounding).
+void BM_ArmPhysicsStepPressed(benchmark::State& state) {
+  const auto urdf = sim::shipped_data_dir() / "robots" / "elite_ec66.urdf";
+  const sim::ArmModel model = sim::load_arm_model(urdf);
+  const SerialChain chain = SerialChain::from_urdf_file(urdf, "", "tcp");
+  Eigen::VectorXd q(6), pressed_q(6);
+  for (int i = 0; i < 6; ++i) q[i] = model.home_q[i];
+  const Pose home = chain.fk(q);
+  sim::PhantomSpec spec;
+  spec.name = "flat";
+  spec.position_RB = home.p - Vec3(0, 0, 0.01);
+  spec.half_length_u_m = spec.half_length_v_m = 0.3;
+  spec.stiffness_n_per_m = 1000.0;
+  spec.damping_ns_per_m = 30.0;
+  spec.friction_mu = 0.6;
+  const sim::Phantom skin(spec, 0);
+  Pose pressed = home;
+  pressed.p.z() = spec.position_RB.z() - 0.006;
+  if (!chain.ik(pressed, q, pressed_q)) {
+    state.SkipWithError("IK failed");
+    return;
+  }
+  sim::PhysicsOptions options;
+  options.bullet_joint_feedback = state.range(0) == 1;
+  sim::ArmPhysics arm(model, &skin, options);
+  JointVector target;
+  for (int i = 0; i < 6; ++i) target[i] = pressed_q[i];
+  arm.set_motor_targets(target, JointVector::Zero());
+  for (int k = 0; k < 1000; ++k) arm.step();  // press and settle
+  for (auto _ : state) arm.step();
+  state.counters["normal_force_n"] = arm.contact().normal_force_n;
+  state.counters["cpu"] = sched_getcpu();
+}
+BENCHMARK(BM_ArmPhysicsStepPressed)->ArgName("reference")->Arg(0)->Arg(1);
 
 void BM_BellyScanTenMinutesMemory(benchmark::State& state) {
   for (auto _ : state) {

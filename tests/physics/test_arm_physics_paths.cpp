@@ -1,9 +1,11 @@
 // The fast physics path against the reference path (PhysicsOptions::
 // bullet_joint_feedback): the one-sided servo rows with their M⁻¹ response
 // move the arm as Bullet's joint motors do, and the probe's contact rows
-// built with the same M⁻¹ (ArmSolver) as Bullet's own contact rows do (to
-// rounding: 1e-12 rad, 1e-10 rad/s, 1e-10 of the effort limits, pressed,
-// holding and sliding), and the Newton–Euler sensor wrench equals
+// built with the same M⁻¹ (ArmSolver) as Bullet's own contact rows do, and
+// the unconstrained step from recursive Newton–Euler as Bullet's
+// articulated-body pass does (to rounding: 1e-12 rad, 1e-10 rad/s, 1e-10 of
+// the effort limits, in free space, pressed, holding and sliding), and the
+// Newton–Euler sensor wrench equals
 // Bullet's joint feedback at rest (pressed or not) and sliding at constant
 // speed to 1e-4 N and 1e-4 N·m. Under velocity changes the two part by what
 // grows with the joint speeds (Bullet's constraint pass adds the velocity-
