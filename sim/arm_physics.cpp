@@ -441,26 +441,20 @@ class ArmSolver final : public btMultiBodyConstraintSolver {
     row.m_deltaVelAindex = row.m_jacAindex = row.m_deltaVelBindex = row.m_jacBindex = -1;
     row.m_originalContactPoint = &cp;
 
+    // The row's softness: the contact's own cfm/erp if it has them, else from its
+    // stiffness k and damping c (cfm = 1/(dt·k + c), erp = dt·k/(dt·k + c)).
     const btScalar inv_dt = btScalar(1) / info.m_timeStep;
-    btScalar cfm = info.m_globalCfm;
-    if (friction) {
-      cfm = info.m_frictionCFM;
-    } else if (cp.m_contactPointFlags & (BT_CONTACT_FLAG_HAS_CONTACT_CFM | BT_CONTACT_FLAG_HAS_CONTACT_ERP)) {
-      if (cp.m_contactPointFlags & BT_CONTACT_FLAG_HAS_CONTACT_CFM) cfm = cp.m_contactCFM;
-    } else if (cp.m_contactPointFlags & BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING) {
+    btScalar cfm = friction ? info.m_frictionCFM : info.m_globalCfm;
+    btScalar erp = friction ? info.m_frictionERP : info.m_erp2;
+    const int flags = cp.m_contactPointFlags;
+    if (!friction && (flags & (BT_CONTACT_FLAG_HAS_CONTACT_CFM | BT_CONTACT_FLAG_HAS_CONTACT_ERP))) {
+      if (flags & BT_CONTACT_FLAG_HAS_CONTACT_CFM) cfm = cp.m_contactCFM;
+      if (flags & BT_CONTACT_FLAG_HAS_CONTACT_ERP) erp = cp.m_contactERP;
+    } else if (!friction && (flags & BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING)) {
       btScalar denom = info.m_timeStep * cp.m_combinedContactStiffness1 + cp.m_combinedContactDamping1;
       if (denom < SIMD_EPSILON) denom = SIMD_EPSILON;
       cfm = btScalar(1) / denom;
-    }
-    btScalar erp = friction ? info.m_frictionERP : info.m_erp2;
-    if (!friction) {
-      if (cp.m_contactPointFlags & (BT_CONTACT_FLAG_HAS_CONTACT_CFM | BT_CONTACT_FLAG_HAS_CONTACT_ERP)) {
-        if (cp.m_contactPointFlags & BT_CONTACT_FLAG_HAS_CONTACT_ERP) erp = cp.m_contactERP;
-      } else if (cp.m_contactPointFlags & BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING) {
-        btScalar denom = info.m_timeStep * cp.m_combinedContactStiffness1 + cp.m_combinedContactDamping1;
-        if (denom < SIMD_EPSILON) denom = SIMD_EPSILON;
-        erp = (info.m_timeStep * cp.m_combinedContactStiffness1) / denom;
-      }
+      erp = (info.m_timeStep * cp.m_combinedContactStiffness1) / denom;
     }
     cfm *= inv_dt;
 
