@@ -159,8 +159,10 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
   });
 
   // The parameters both runs use: the scenario's gains and the simulator's true load.
-  // Generous staleness limits: this test compares metrics, not fault detection (the fault
-  // tests do that), and a thread starved for a moment must not end the run.
+  // Generous staleness and watchdog limits: this test compares metrics, not fault detection
+  // (the fault tests do that), and a thread starved for a moment must not end the run (the
+  // development VM stalls a process for 50-95 ms at times, idle or not: a 3-period watchdog
+  // ended a run twice in a row in one clean-clone suite).
   Parameters params = pure.params;
   const fs::path params_path = dir / "params.yaml";
   std::ofstream(params_path) << parameters_yaml(params);
@@ -175,7 +177,8 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
                         << "\n  local_address: 127.0.0.1\n  stale_s: 0.5\n  counts_per_force: 1e8\n"
                         << "  counts_per_torque: 1e9\n"
                         << "haptic:\n  bind_address: 127.0.0.1\n  port: " << haptic_port
-                        << "\n  stale_s: 0.5\n  start_timeout_s: 5\n";
+                        << "\n  stale_s: 0.5\n  start_timeout_s: 5\n"
+                        << "realtime:\n  watchdog_periods: 25\n";
   // The scenario's load, μ and gains come from params.yaml, tuned.yaml's validated
   // latency range with them: deploy checks it covers the lookahead, as for a user.
   DeployProcess deploy({"--config", config.string(), "--quiet"}, dir);
