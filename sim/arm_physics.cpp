@@ -294,10 +294,6 @@ struct ArmPhysics::Impl {
     const btMatrix3x3& R = start.getBasis();
     const btVector3& C = start.getOrigin();
     const btVector3 I = body->getLinkInertia(p);
-    const auto inertia_times = [&](const btVector3& x) {
-      const btVector3 l = x * R;  // Rᵀ·x
-      return R * btVector3(I.x() * l.x(), I.y() * l.y(), I.z() * l.z());
-    };
     btVector3 F_c(0, 0, 0), M_c(0, 0, 0);  // contact force on the tool, and its moment about C
     const btCollisionObject* tip = colliders[p].get();
     for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {
@@ -318,7 +314,7 @@ struct ArmPhysics::Impl {
     const btVector3 a = (v_W - probe_v_W) / dt, alpha = (omega_W - probe_omega_W) / dt;
     const btVector3 F_p = body->getLinkMass(p) * (a - world.getGravity()) - F_c;
     const btVector3 P = C - R * bt(model.bodies[p].com);
-    const btVector3 M_p = inertia_times(alpha) + probe_omega_W.cross(inertia_times(probe_omega_W)) - M_c + (C - P).cross(F_p);
+    const btVector3 M_p = detail::world_inertia_times(R, I, alpha) + probe_omega_W.cross(detail::world_inertia_times(R, I, probe_omega_W)) - M_c + (C - P).cross(F_p);
     // The sensor reports the probe's wrench on it: the negative, in SS axes.
     const Mat3 R_SS_probe = model.R_probe_SS().transpose();
     wrench_SS.force = -(R_SS_probe * eig(F_p * R));

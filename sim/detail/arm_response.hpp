@@ -10,6 +10,13 @@
 
 namespace hrcscan::sim::detail {
 
+/// I_W·x for a body of diagonal inertia I (in its own axes) whose axes are R in the world:
+/// R·diag(I)·Rᵀ·x.
+inline btVector3 world_inertia_times(const btMatrix3x3& R, const btVector3& I, const btVector3& x) {
+  const btVector3 l = x * R;  // Rᵀ·x
+  return R * btVector3(I.x() * l.x(), I.y() * l.y(), I.z() * l.z());
+}
+
 // The arm's joint-space inverse mass matrix M⁻¹(q) at the start of a step,
 // computed once per step for the six servo rows (see JointServo) and the
 // probe's contact rows (see ArmSolver), with the joints' world axes z_j and
@@ -116,12 +123,8 @@ struct ArmResponse {
       a = a_pivot + alpha.cross(r[i]) + omega.cross(omega.cross(r[i]));
       const btMatrix3x3& R = tr.getBasis();
       const btVector3 I = body->getLinkInertia(i);
-      const auto inertia_times = [&](const btVector3& x) {
-        const btVector3 l = x * R;  // Rᵀ·x
-        return R * btVector3(I.x() * l.x(), I.y() * l.y(), I.z() * l.z());
-      };
       F[i] = body->getLinkMass(i) * (a - gravity) - body->getLinkForce(i);
-      N[i] = inertia_times(alpha) + omega.cross(inertia_times(omega)) - body->getLinkTorque(i);
+      N[i] = world_inertia_times(R, I, alpha) + omega.cross(world_inertia_times(R, I, omega)) - body->getLinkTorque(i);
       c_parent = c;
     }
     double tau[6] = {};

@@ -13,6 +13,22 @@
 
 namespace hrcscan::sim::detail {
 
+/// A row's slots on `body` in the solver's arrays, as Bullet's rows take them: the body's
+/// delta velocities (once per body and solve, through its companion id) and the row's
+/// Jacobian and unit-impulse response (6 + dofs entries each, filled by the caller).
+inline void take_row_slots(btMultiBody* body, btMultiBodyJacobianData& data, int& vel_index, int& jac_index) {
+  const int ndof = 6 + body->getNumDofs();
+  vel_index = body->getCompanionId();
+  if (vel_index < 0) {
+    vel_index = data.m_deltaVelocities.size();
+    body->setCompanionId(vel_index);
+    data.m_deltaVelocities.resize(data.m_deltaVelocities.size() + ndof);
+  }
+  jac_index = data.m_jacobians.size();
+  data.m_jacobians.resize(data.m_jacobians.size() + ndof);
+  data.m_deltaVelocitiesUnitImpulse.resize(data.m_deltaVelocitiesUnitImpulse.size() + ndof);
+}
+
 // One joint's position servo as one constraint row: the row of Bullet's
 // btMultiBodyJointMotor (target joint velocity q̇ + kp·(q_d − q)/dt +
 // kd·(q̇_d − q̇), clamped to ±rhs_clamp, impulse within ±max_impulse). The
@@ -78,17 +94,9 @@ class JointServo final : public btMultiBodyConstraint {
     row.m_linkB = -1;
     row.m_solverBodyIdA = data.m_fixedBodyId;
     row.m_solverBodyIdB = data.m_fixedBodyId;
-    row.m_deltaVelAindex = m_bodyA->getCompanionId();
-    if (row.m_deltaVelAindex < 0) {
-      row.m_deltaVelAindex = data.m_deltaVelocities.size();
-      m_bodyA->setCompanionId(row.m_deltaVelAindex);
-      data.m_deltaVelocities.resize(data.m_deltaVelocities.size() + ndof);
-    }
-    row.m_jacAindex = data.m_jacobians.size();
+    take_row_slots(m_bodyA, data, row.m_deltaVelAindex, row.m_jacAindex);
     row.m_deltaVelBindex = -1;
     row.m_jacBindex = -1;
-    data.m_jacobians.resize(data.m_jacobians.size() + ndof);
-    data.m_deltaVelocitiesUnitImpulse.resize(data.m_deltaVelocitiesUnitImpulse.size() + ndof);
     btScalar* jac = &data.m_jacobians[row.m_jacAindex];
     btScalar* response = &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
     for (int i = 0; i < ndof; ++i) jac[i] = response[i] = 0;
@@ -284,17 +292,8 @@ class ArmSolver final : public btMultiBodyConstraintSolver {
     const bool arm_is_a = a.body != nullptr;
     btMultiBody* arm = arm_is_a ? a.body : b.body;
     const int ndof = arm->getNumDofs() + 6;
-    int& vel_index = arm_is_a ? row.m_deltaVelAindex : row.m_deltaVelBindex;
     int& jac_index = arm_is_a ? row.m_jacAindex : row.m_jacBindex;
-    vel_index = arm->getCompanionId();
-    if (vel_index < 0) {
-      vel_index = m_data.m_deltaVelocities.size();
-      arm->setCompanionId(vel_index);
-      m_data.m_deltaVelocities.resize(m_data.m_deltaVelocities.size() + ndof);
-    }
-    jac_index = m_data.m_jacobians.size();
-    m_data.m_jacobians.resize(m_data.m_jacobians.size() + ndof);
-    m_data.m_deltaVelocitiesUnitImpulse.resize(m_data.m_deltaVelocitiesUnitImpulse.size() + ndof);
+    take_row_slots(arm, m_data, arm_is_a ? row.m_deltaVelAindex : row.m_deltaVelBindex, jac_index);
     btScalar* jac = &m_data.m_jacobians[jac_index];
     btScalar* response = &m_data.m_deltaVelocitiesUnitImpulse[jac_index];
     const int link = arm_is_a ? a.link : b.link;
@@ -313,7 +312,7 @@ class ArmSolver final : public btMultiBodyConstraintSolver {
 
     btScalar denom = 0;
     for (int i = 0; i < ndof; ++i) denom += jac[i] * response[i];
-    const btScalar d = denom + btScalar(0) + cfm;
+    const btScalar d = denom + cfm;  // the static side adds nothing
     row.m_jacDiagABInv = d > SIMD_EPSILON ? info.m_sor / d : btScalar(0);
 
     btScalar distance = 0;
