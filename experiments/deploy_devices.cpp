@@ -39,6 +39,7 @@ void DeployDevices::connect(const Status& status) {
     step = "robot";
     if (status) status("connecting to the Elite controller at " + robot_where_);
     robot_.connect();
+    if (status) status(robot_.tt_behaviour_note());
   } catch (const drivers::DriverError& e) {
     throw drivers::DriverError(std::string(step) + ": " + e.what());
   }
@@ -48,6 +49,7 @@ void DeployDevices::connect_robot(const Status& status) {
   try {
     if (status) status("connecting to the Elite controller at " + robot_where_);
     robot_.connect();
+    if (status) status(robot_.tt_behaviour_note());
   } catch (const drivers::DriverError& e) {
     throw drivers::DriverError(std::string("robot: ") + e.what());
   }

@@ -12,7 +12,8 @@ namespace {
 static_assert(sizeof(GainSet) == 6 * sizeof(double), "GainSet changed: carry the new field in run_recipe");
 static_assert(sizeof(ForceGains) == (ForceGains::kMaxLatencySets + 1) * sizeof(GainSet) + sizeof(double),
               "ForceGains changed: carry the new field in run_recipe");
-static_assert(sizeof(RobotTiming) == 5 * sizeof(double), "RobotTiming changed: carry the new field in run_recipe");
+// 6 doubles, 2 bools and an int, padded to 8 doubles.
+static_assert(sizeof(RobotTiming) == 8 * sizeof(double), "RobotTiming changed: carry the new field in run_recipe");
 
 nlohmann::json gain_set_json(const GainSet& g) {
   return {{"kp", g.kp}, {"ki", g.ki}, {"kd", g.kd}, {"damping_ns_per_m", g.damping_ns_per_m},
@@ -54,7 +55,9 @@ nlohmann::json run_recipe(const RunJob& job) {
       {"seed", s.world.seed},
       {"timing",
        {{"lookahead_s", t.lookahead_s}, {"monitor_period_s", t.monitor_period_s}, {"monitor_age_s", t.monitor_age_s},
-        {"ft_period_s", t.ft_period_s}, {"jitter_s", t.jitter_s}}},
+        {"ft_period_s", t.ft_period_s}, {"jitter_s", t.jitter_s}, {"tt_clear_ends", t.tt_clear_ends},
+        {"tt_reinit_s", t.tt_reinit_s}, {"tt_state_after_init", t.tt_state_after_init},
+        {"tt_underflow_ends", t.tt_underflow_ends}}},
       {"stiffness_scale", s.world.stiffness_scale},
       {"stiffness_override_n_per_m", s.world.stiffness_override_n_per_m},
       {"start_height_m", s.world.start_height_m},
@@ -82,6 +85,13 @@ RunJob job_from_recipe(const nlohmann::json& j) {
   s.world.timing.monitor_age_s = number(t, "monitor_age_s");
   s.world.timing.ft_period_s = number(t, "ft_period_s");
   s.world.timing.jitter_s = number(t, "jitter_s");
+  if (!t.contains("tt_clear_ends") || !t["tt_clear_ends"].is_boolean() || !t.contains("tt_underflow_ends") ||
+      !t["tt_underflow_ends"].is_boolean())
+    throw InputError("run recipe: key timing.tt_clear_ends / tt_underflow_ends", "expected true or false");
+  s.world.timing.tt_clear_ends = t["tt_clear_ends"].get<bool>();
+  s.world.timing.tt_reinit_s = number(t, "tt_reinit_s");
+  s.world.timing.tt_state_after_init = static_cast<int>(number(t, "tt_state_after_init"));
+  s.world.timing.tt_underflow_ends = t["tt_underflow_ends"].get<bool>();
   s.world.stiffness_scale = number(j, "stiffness_scale");
   s.world.stiffness_override_n_per_m = number(j, "stiffness_override_n_per_m");
   s.world.start_height_m = number(j, "start_height_m");

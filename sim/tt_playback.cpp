@@ -14,6 +14,7 @@ TtPlayback::TtPlayback(double lookahead_s, double period_s, const JointVector& q
       q_now_(q0) {}
 
 double TtPlayback::push(double arrival_s, const JointVector& q) {
+  if (ended_ || arrival_s < taking_from_s_) return std::numeric_limits<double>::quiet_NaN();
   const double due = std::max(arrival_s + lookahead_s_, last_due_s_ + period_s_);
   points_.push_back({due, q});
   last_due_s_ = due;
@@ -25,10 +26,12 @@ void TtPlayback::setpoint(double tau_s, JointVector& q, JointVector& qd) {
     p_prev_s_ = points_.front().due_s;
     q_prev_ = points_.front().q;
     points_.pop_front();
+    played_ = true;
   }
   qd.setZero();
   if (points_.empty()) {
     q_now_ = q_prev_;
+    if (underflow_ends_ && played_ && tau_s > p_prev_s_ + period_s_) ended_ = true;
   } else {
     const Point& next = points_.front();
     const double begin = std::max(p_prev_s_, next.due_s - period_s_);
@@ -51,6 +54,14 @@ void TtPlayback::clear(double tau_s) {
   p_prev_s_ = tau_s;
   points_.clear();
   last_due_s_ = -std::numeric_limits<double>::infinity();
+}
+
+void TtPlayback::brake(double tau_s) {
+  clear(tau_s);
+  if (clear_ends_) {
+    taking_from_s_ = tau_s + reinit_s_;
+    played_ = false;  // TT set up again: underflow is judged from its first point
+  }
 }
 
 }  // namespace hrcscan::sim

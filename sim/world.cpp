@@ -80,6 +80,7 @@ World::World(const WorldConfig& config) : config_(config) {
   physics_->reset(start_q_);
   jitter_rng_.seed(derive_seed(config.seed, kTiming));
   tt_ = std::make_unique<TtPlayback>(timing.lookahead_s, config.control_period_s, start_q_, -config.settle_s);
+  tt_->set_behaviour(timing.tt_clear_ends, timing.tt_reinit_s, timing.tt_underflow_ends);
   monitor_ = std::make_unique<MonitorFrames>(timing.monitor_period_s, timing.monitor_age_s, config.physics_dt_s);
 
   // Settle at the start pose, then start the clock at 0 with one tick's mean ready.
@@ -91,6 +92,7 @@ World::World(const WorldConfig& config) : config_(config) {
   finish_window();
   steps_ = 0;
   tt_ = std::make_unique<TtPlayback>(timing.lookahead_s, config.control_period_s, start_q_, 0.0);
+  tt_->set_behaviour(timing.tt_clear_ends, timing.tt_reinit_s, timing.tt_underflow_ends);
   monitor_->reset(0.0, physics_->q());
 }
 
@@ -189,7 +191,11 @@ bool World::send_target(const Pose& tcp_RB) {
     arrival += std::uniform_real_distribution<double>(0.0, config_.timing.jitter_s)(jitter_rng_);
   JointVector q;
   for (int i = 0; i < 6; ++i) q[i] = ik_out_[i];
-  tt_->push(arrival, q);
+  if (!tt_->accepting()) {
+    error_ = "the robot left transparent transmission (its buffer ran dry: timing.tt_underflow_ends)";
+    return false;
+  }
+  tt_->push(arrival, q);  // NaN: dropped while TT is set up again after a brake (tt_clear_ends)
   error_.clear();
   return true;
 }
@@ -197,7 +203,7 @@ bool World::send_target(const Pose& tcp_RB) {
 void World::hold() { tt_->clear(now()); }
 
 bool World::brake() {
-  hold();  // the simulator's hold is the TT clear already: the arm goes on taking targets
+  tt_->brake(now());  // the arm goes on taking targets (after tt_reinit_s if the clear ends TT)
   return true;
 }
 

@@ -2,9 +2,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# hrcscan_add_test(NAME name LABEL label SOURCES a.cpp b.cpp LIBS lib...); LABEL may be a list ("emulator;faults")
+# The EC emulator's TT models other than the default ("keeps") that `ctest -L conformance` runs
+# the emulator tests under (tests/emulator/ec_controller_emulator.hpp, EcTtBehaviour).
+set(HRCSCAN_EC_CONFORMANCE_MODELS "v3_11_2;strict" CACHE STRING "EC emulator models for ctest -L conformance")
+
+# hrcscan_add_test(NAME name LABEL label SOURCES a.cpp b.cpp LIBS lib... [CONFORMANCE]); LABEL may be a
+# list ("emulator;faults"). CONFORMANCE: the binary's tests are registered once more per model of
+# HRCSCAN_EC_CONFORMANCE_MODELS, named <model>/<test>, with HRCSCAN_EC_MODEL set, label conformance.
 function(hrcscan_add_test)
-  cmake_parse_arguments(ARG "" "NAME;TIMEOUT" "SOURCES;LIBS;LABEL" ${ARGN})
+  cmake_parse_arguments(ARG "CONFORMANCE" "NAME;TIMEOUT" "SOURCES;LIBS;LABEL" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main hrcscan_warnings)
   target_compile_definitions(${ARG_NAME} PRIVATE HRCSCAN_DATA_DIR="${HRCSCAN_DATA_DIR}"
@@ -22,6 +28,13 @@ function(hrcscan_add_test)
     set(script "${CMAKE_CURRENT_BINARY_DIR}/${ARG_NAME}_labels.cmake")
     file(WRITE "${script}" "foreach(t IN LISTS ${ARG_NAME}_TESTS)\n  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${ARG_LABEL}\")\nendforeach()\n")
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${script}")
+  endif()
+  if(ARG_CONFORMANCE)
+    foreach(model IN LISTS HRCSCAN_EC_CONFORMANCE_MODELS)
+      gtest_discover_tests(${ARG_NAME} TEST_PREFIX "${model}/" TEST_LIST ${ARG_NAME}_${model}_TESTS
+        PROPERTIES LABELS conformance TIMEOUT ${ARG_TIMEOUT} ENVIRONMENT "HRCSCAN_EC_MODEL=${model}"
+        DISCOVERY_TIMEOUT 60)
+    endforeach()
   endif()
 endfunction()
 

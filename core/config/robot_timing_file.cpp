@@ -8,12 +8,19 @@
 namespace hrcscan {
 
 RobotTiming read_robot_timing(const YamlReader& y, RobotTiming t) {
-  y.reject_unknown({"lookahead_s", "monitor_period_s", "monitor_age_s", "ft_period_s", "jitter_s"});
+  y.reject_unknown({"lookahead_s", "monitor_period_s", "monitor_age_s", "ft_period_s", "jitter_s", "tt_clear_ends",
+                    "tt_reinit_s", "tt_state_after_init", "tt_underflow_ends"});
   t.lookahead_s = y.number_or("lookahead_s", t.lookahead_s, kMinLookaheadS, kMaxLookaheadS);
   t.monitor_period_s = y.number_or("monitor_period_s", t.monitor_period_s, 1e-4, 1.0);
   t.monitor_age_s = y.number_or("monitor_age_s", t.monitor_age_s, 0.0, 1.0);
   t.ft_period_s = y.number_or("ft_period_s", t.ft_period_s, 1e-4, 0.1);
   t.jitter_s = y.number_or("jitter_s", t.jitter_s, 0.0, 0.5);
+  t.tt_clear_ends = y.boolean_or("tt_clear_ends", t.tt_clear_ends);
+  t.tt_reinit_s = y.number_or("tt_reinit_s", t.tt_reinit_s, 0.0, 5.0);
+  t.tt_state_after_init = static_cast<int>(y.integer_or("tt_state_after_init", t.tt_state_after_init, 0, 3));
+  if (t.tt_state_after_init != 0 && t.tt_state_after_init != 3)
+    y.fail("tt_state_after_init", "expected 0 or 3, got " + std::to_string(t.tt_state_after_init));
+  t.tt_underflow_ends = y.boolean_or("tt_underflow_ends", t.tt_underflow_ends);
   return t;
 }
 
@@ -47,7 +54,11 @@ std::string robot_timing_yaml(const RobotTiming& t) {
     << "  monitor_period_s: " << format_double(t.monitor_period_s) << "\n"
     << "  monitor_age_s: " << format_double(t.monitor_age_s) << "\n"
     << "  ft_period_s: " << format_double(t.ft_period_s) << "\n"
-    << "  jitter_s: " << format_double(t.jitter_s) << "\n";
+    << "  jitter_s: " << format_double(t.jitter_s) << "\n"
+    << "  tt_clear_ends: " << (t.tt_clear_ends ? "true" : "false") << "\n"
+    << "  tt_reinit_s: " << format_double(t.tt_reinit_s) << "\n"
+    << "  tt_state_after_init: " << t.tt_state_after_init << "\n"
+    << "  tt_underflow_ends: " << (t.tt_underflow_ends ? "true" : "false") << "\n";
   return o.str();
 }
 

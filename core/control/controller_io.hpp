@@ -83,6 +83,11 @@ struct ControllerOutput {
   double force_bound_n = std::numeric_limits<double>::quiet_NaN();
   /// How far the retract has commanded the tool back along −tool Z from the stop pose (m).
   double retract_m = 0.0;
+  /// While retracting: the farthest the retract goes (the stop pose, retract_max_m back along
+  /// −tool Z) and its speed (m/s), for a robot that relieves by one point-to-point move
+  /// (RobotInterface::relieve) instead of streaming cmd_RB.
+  Pose retract_end_RB;
+  double retract_speed_m_s = 0.0;
 };
 
 }  // namespace hrcscan

@@ -111,6 +111,8 @@ ControllerOutput HybridController::stop(const SafetyVerdict& verdict, const Cont
     out.retract_m = retract_.commanded_m();
     if (retract_.active()) {
       out.cmd_RB = target;
+      out.retract_end_RB = retract_.end();
+      out.retract_speed_m_s = retract_.speed_m_s();
       out.stop_action = StopAction::kRetract;
       last_ = out;
       return out;
@@ -152,6 +154,8 @@ ControllerOutput HybridController::stopped_step(const ControllerInput& in, doubl
     out.retract_m = retract_.commanded_m();
     if (retract_.active()) {
       out.cmd_RB = target;
+      out.retract_end_RB = retract_.end();
+      out.retract_speed_m_s = retract_.speed_m_s();
       out.stop_action = StopAction::kRetract;
       last_ = out;
       return out;

@@ -24,6 +24,12 @@ void StopRetract::begin(const Pose& stop_RB, bool blind) noexcept {
   settle_s_ = 0.0;
 }
 
+Pose StopRetract::end() const noexcept {
+  Pose end = stop_RB_;
+  end.p = stop_RB_.p + back_RB_ * config_.retract_max_m;
+  return end;
+}
+
 void StopRetract::reset() noexcept {
   active_ = blind_ = released_ = false;
   commanded_m_ = settle_s_ = 0.0;

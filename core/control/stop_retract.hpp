@@ -41,6 +41,9 @@ class StopRetract {
   /// True once it ended because |F| fell below the release force.
   bool released() const noexcept { return released_; }
   const Pose& target() const noexcept { return target_RB_; }
+  /// The farthest target: the stop pose moved retract_max_m along −tool Z (valid once begun).
+  Pose end() const noexcept;
+  double speed_m_s() const noexcept { return config_.retract_speed_m_per_s; }
 
  private:
   SafetyConfig config_;

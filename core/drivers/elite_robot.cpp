@@ -19,12 +19,14 @@ constexpr double kMonitorFrameS = 0.008;
 
 /// Why a monitor frame does not allow streaming (nullptr: it does). The whitelist:
 /// running (3), servo on, remote mode (2), motors synchronised, no e-stop, no collision.
-const char* stream_state_problem(const EliteMonitorFrame& f, char* text, std::size_t size) {
+/// `stopped_ok`: state 0 (stop) is allowed too (right after an init, while TT is set up
+/// again after a clear that ended it, and during a relief move).
+const char* stream_state_problem(const EliteMonitorFrame& f, char* text, std::size_t size, bool stopped_ok) {
   if (f.has_estop && f.estop) return "the robot reports an emergency stop";
   if (f.collision) return "the robot reports a collision";
-  if (f.robot_state != 3) {
-    std::snprintf(text, size, "the robot reports state %d (%s) while streaming; expected 3 (running)", f.robot_state,
-                  elite_robot_state_name(f.robot_state));
+  if (f.robot_state != 3 && !(stopped_ok && f.robot_state == 0)) {
+    std::snprintf(text, size, "the robot reports state %d (%s) while streaming; expected 3 (running)%s",
+                  f.robot_state, elite_robot_state_name(f.robot_state), stopped_ok ? " or 0 (stop)" : "");
     return text;
   }
   if (f.servo_ready != 1) return "the robot's servo is off";
@@ -86,6 +88,7 @@ EliteRobot::EliteRobot(EliteRobotOptions options)
   q_seed_ = Eigen::VectorXd::Zero(6);
   q_solution_ = Eigen::VectorXd::Zero(6);
   q_measured_ = Eigen::VectorXd::Zero(6);
+  q_relief_ = Eigen::VectorXd::Zero(6);
   max_step_rad_ = Eigen::VectorXd::Zero(6);
   for (int i = 0; i < 6; ++i) {
     const double v = chain_.joints()[static_cast<std::size_t>(i)].velocity_rad_s;
@@ -125,7 +128,13 @@ void EliteRobot::connect() {
   error_.clear();
   cleared_alarm_.clear();
   hold_report_.clear();
+  link_ = Link::kOn;
+  relief_ = Relief::kNone;
+  clears_ended_tt_ = clears_kept_tt_ = 0;
+  state_after_init_ = -1;
   rpc_.connect(o.address, o.command_port, o.connect_timeout_s);
+  // The monitor from the start: the alarm check reads its e-stop flag.
+  monitor_.start(o.address, o.monitor_port, o.connect_timeout_s);
   const double rt = o.reply_timeout_s;
   const nlohmann::json none = nlohmann::json::object();
 
@@ -187,11 +196,14 @@ void EliteRobot::connect() {
   if (rpc_bool(rpc_.call("get_transparent_transmission_state", none, rt), "get_transparent_transmission_state")) {
     rpc_.call("tt_clear_servo_joint_buf", {{"clear", 0}}, rt);
   }
-  monitor_.start(o.address, o.monitor_port, o.connect_timeout_s);
-  rpc_.call("transparent_transmission_init",
-            {{"lookahead", lookahead_ms}, {"t", t_ms}, {"smoothness", o.smoothness},
-             {"response_enable", o.tt_response ? 1 : 0}},
-            rt);
+  const nlohmann::json init = rpc_.call("transparent_transmission_init",
+                                        {{"lookahead", lookahead_ms}, {"t", t_ms}, {"smoothness", o.smoothness},
+                                         {"response_enable", o.tt_response ? 1 : 0}},
+                                        rt);
+  if (!rpc_bool(init, "transparent_transmission_init")) {
+    throw DriverError("transparent_transmission_init answered " + init.dump() +
+                      ": the controller did not enter transparent transmission");
+  }
   streaming_ = true;
 
   // A frame that passes the streaming whitelist (the first ones may predate the init).
@@ -201,7 +213,8 @@ void EliteRobot::connect() {
   char text[160];
   for (;;) {
     if (!monitor_.snapshot(snap, error)) throw DriverError("monitor port: " + error);
-    const char* problem = snap.frames > 0 ? stream_state_problem(snap.frame, text, sizeof(text)) : "no frame";
+    // State 0 too: some firmware reads 0 until lookahead/t points are queued (none is yet).
+    const char* problem = snap.frames > 0 ? stream_state_problem(snap.frame, text, sizeof(text), true) : "no frame";
     if (problem == nullptr) break;
     if (std::chrono::steady_clock::now() > deadline) {
       throw DriverError("after transparent_transmission_init: " + std::string(problem) + " (waited " +
@@ -218,6 +231,9 @@ void EliteRobot::connect() {
   puts_.head = puts_.size = 0;
   last_poll_s_ = monitor_.now_s();
   pending_poll_id_ = -1;
+  state_after_init_ = snap.frame.robot_state;
+  running_by_s_ = 1e300;
+  first_after_init_ = true;
 }
 
 void EliteRobot::check_alarm_at_start() {
@@ -237,13 +253,41 @@ void EliteRobot::check_alarm_at_start() {
                       "the pendant or start deploy with --clear-alarm");
   }
   cleared_alarm_ = "the latched " + what + " (state " + std::to_string(state) + ", " + name + ")";
+  // An e-stop pressed can read as an alarm (state 4): the monitor's flag says which.
+  MonitorSnapshot snap;
+  std::string error;
+  const auto seen = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.connect_timeout_s);
+  while (monitor_.snapshot(snap, error) && snap.frames == 0 && std::chrono::steady_clock::now() < seen)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  if (snap.frames > 0 && snap.frame.has_estop && snap.frame.estop) {
+    throw DriverError("getRobotState: state " + std::to_string(state) + " (" + name +
+                      ") is an emergency stop (the monitor's emergencyStopState is 1): release the e-stop and "
+                      "recover on the pendant; deploy does not clear it");
+  }
   rpc_.call("clearAlarm", none, rt);
+  // As the vendor's examples do: give the controller its time, then read the state again.
+  std::this_thread::sleep_for(std::chrono::duration<double>(options_.clear_alarm_wait_s));
   const long after = rpc_int(rpc_.call("getRobotState", none, rt), "getRobotState");
   if (after != 0) {
     throw DriverError("clearAlarm: the robot still reports state " + std::to_string(after) + " (" +
                       elite_robot_state_name(static_cast<std::int32_t>(after)) + ") after clearing " +
                       cleared_alarm_);
   }
+}
+
+std::string EliteRobot::tt_behaviour_note() const {
+  std::string note = "transparent transmission: robot state " + std::to_string(state_after_init_) +
+                     " right after init" +
+                     (state_after_init_ == 0 ? " (this firmware starts once points are queued: 0 is accepted until "
+                                               "the first is due)"
+                                             : "") +
+                     "; after each brake (tt_clear_servo_joint_buf) the driver reads TT's state and initialises TT "
+                     "again if the clear ended it; a stop in contact is relieved by stop + moveByLine";
+  if (clears_ended_tt_ + clears_kept_tt_ > 0) {
+    note += "; clears so far: " + std::to_string(clears_ended_tt_) + " ended TT, " + std::to_string(clears_kept_tt_) +
+            " kept it";
+  }
+  return note;
 }
 
 bool EliteRobot::fail(const std::string& why) {
@@ -254,45 +298,84 @@ bool EliteRobot::fail(const std::string& why) {
   return false;
 }
 
+bool EliteRobot::handle_reply() {
+  char text[200];
+  // A TT target's reply: replies come in request order, so one to a later target
+  // means the earlier ones went unanswered.
+  std::size_t k = 0;
+  while (k < puts_.size && puts_.id[(puts_.head + k) % puts_.id.size()] != reply_.id) ++k;
+  if (k < puts_.size) {
+    if (k > 0) {
+      std::snprintf(text, sizeof(text), "no reply to tt_put_servo_joint_to_buf (target #%ld), a later one was answered",
+                    puts_.target[puts_.head]);
+      return fail(text);
+    }
+    const long target = puts_.target[puts_.head];
+    puts_.head = (puts_.head + 1) % puts_.id.size();
+    --puts_.size;
+    if (!reply_.ok) {
+      std::snprintf(text, sizeof(text), "controller error reply to tt_put_servo_joint_to_buf (target #%ld rejected): ",
+                    target);
+      return fail(text + reply_.error);
+    }
+    if (reply_.result.is_boolean() && !reply_.result.get<bool>()) {
+      // Not an error reply, but not taken either (firmware answers so while TT is off).
+      std::snprintf(text, sizeof(text),
+                    "tt_put_servo_joint_to_buf answered false (target #%ld rejected: the controller is not in "
+                    "transparent transmission)",
+                    target);
+      return fail(text);
+    }
+    return true;
+  }
+  if (reply_.id == pending_poll_id_) {
+    pending_poll_id_ = -1;
+    if (!reply_.ok) return fail("controller error reply to get_transparent_transmission_state: " + reply_.error);
+    bool on = false;
+    if (reply_.result.is_boolean()) on = reply_.result.get<bool>();
+    else if (reply_.result.is_number()) on = reply_.result.get<double>() != 0.0;
+    else return fail("malformed reply to get_transparent_transmission_state: " + reply_.result.dump());
+    // Off is expected while TT is set up again or a relief moves; otherwise the stream has ended.
+    if (!on && link_ == Link::kOn && relief_ == Relief::kNone) return fail("the controller left transparent-transmission mode");
+    return true;
+  }
+  if (reply_.id == init_id_) {
+    init_id_ = -1;
+    if (!reply_.ok) return fail("controller error reply to transparent_transmission_init (after a clear ended TT): " + reply_.error);
+    if (reply_.result.is_boolean() && !reply_.result.get<bool>())
+      return fail("transparent_transmission_init answered false (after a clear ended TT)");
+    link_ = Link::kOn;
+    running_by_s_ = 1e300;
+    first_after_init_ = true;
+    last_reinit_s_ = monitor_.now_s() - brake_s_;
+    return true;
+  }
+  if (reply_.id == relief_stop_id_) {
+    relief_stop_id_ = -1;
+    if (!reply_.ok) return fail("relief: controller error reply to stop: " + reply_.error);
+    relief_stop_ok_ = true;
+    return true;
+  }
+  if (reply_.id == relief_move_id_) {
+    relief_move_id_ = -1;
+    if (!reply_.ok) return fail("relief: controller error reply to moveByLine (refused): " + reply_.error);
+    if (reply_.result.is_boolean() && !reply_.result.get<bool>()) return fail("relief: moveByLine answered false (refused)");
+    relief_move_ok_ = true;
+    return true;
+  }
+  // Not ours to await: an error without a request we know of is still the controller's
+  // complaint; an ok reply to an earlier (timed-out) request is stale and skipped.
+  if (!reply_.ok) return fail("controller error reply: " + reply_.error);
+  return true;
+}
+
 bool EliteRobot::drain_replies(double timeout_margin_s) {
   char text[200];
   for (;;) {
     const auto status = rpc_.read_reply(0.0, reply_, scratch_);
     if (status == EliteRpcClient::ReadStatus::kTimeout) break;
     if (status != EliteRpcClient::ReadStatus::kReply) return fail(scratch_);
-    // A TT target's reply: replies come in request order, so one to a later target
-    // means the earlier ones went unanswered.
-    std::size_t k = 0;
-    while (k < puts_.size && puts_.id[(puts_.head + k) % puts_.id.size()] != reply_.id) ++k;
-    if (k < puts_.size) {
-      if (k > 0) {
-        std::snprintf(text, sizeof(text), "no reply to tt_put_servo_joint_to_buf (target #%ld), a later one was answered",
-                      puts_.target[puts_.head]);
-        return fail(text);
-      }
-      const long target = puts_.target[puts_.head];
-      puts_.head = (puts_.head + 1) % puts_.id.size();
-      --puts_.size;
-      if (!reply_.ok) {
-        std::snprintf(text, sizeof(text), "controller error reply to tt_put_servo_joint_to_buf (target #%ld rejected): ",
-                      target);
-        return fail(text + reply_.error);
-      }
-      continue;
-    }
-    if (reply_.id == pending_poll_id_) {
-      pending_poll_id_ = -1;
-      if (!reply_.ok) return fail("controller error reply to get_transparent_transmission_state: " + reply_.error);
-      bool on = false;
-      if (reply_.result.is_boolean()) on = reply_.result.get<bool>();
-      else if (reply_.result.is_number()) on = reply_.result.get<double>() != 0.0;
-      else return fail("malformed reply to get_transparent_transmission_state: " + reply_.result.dump());
-      if (!on) return fail("the controller left transparent-transmission mode");
-      continue;
-    }
-    // Not ours to await: an error without a request we know of is still the controller's
-    // complaint; an ok reply to an earlier (timed-out) request is stale and skipped.
-    if (!reply_.ok) return fail("controller error reply: " + reply_.error);
+    if (!handle_reply()) return false;
   }
   const double now = monitor_.now_s();
   if (puts_.size > 0 && now - puts_.sent_s[puts_.head] > options_.stream_reply_timeout_s + timeout_margin_s) {
@@ -302,6 +385,87 @@ bool EliteRobot::drain_replies(double timeout_margin_s) {
   }
   if (pending_poll_id_ >= 0 && now - pending_since_s_ > options_.reply_timeout_s + timeout_margin_s) {
     return fail("no reply to get_transparent_transmission_state within " + std::to_string(options_.reply_timeout_s) + " s");
+  }
+  return true;
+}
+
+bool EliteRobot::call_in_loop(const char* method, const char* params, double timeout_s, RpcReply& out) {
+  long id = -1;
+  if (!rpc_.send_request(method, params, id, scratch_)) return fail(scratch_);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (;;) {
+    const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    const auto status = rpc_.read_reply(std::max(left, 0.0), reply_, scratch_);
+    if (status == EliteRpcClient::ReadStatus::kTimeout) {
+      char text[160];
+      std::snprintf(text, sizeof(text), "no reply to %s within %.0f ms", method, timeout_s * 1e3);
+      return fail(text);
+    }
+    if (status != EliteRpcClient::ReadStatus::kReply) return fail(scratch_);
+    if (reply_.id == id) {
+      out = reply_;
+      return true;
+    }
+    if (!handle_reply()) return false;
+  }
+}
+
+bool EliteRobot::send_init() {
+  init_id_ = rpc_.next_id();
+  const int n = std::snprintf(line_, sizeof(line_),
+                              "{\"jsonrpc\":\"2.0\",\"method\":\"transparent_transmission_init\",\"params\":{"
+                              "\"lookahead\":%ld,\"t\":%ld,\"smoothness\":%.6g,\"response_enable\":%d},\"id\":%ld}\n",
+                              std::lround(options_.lookahead_s * 1e3), std::lround(options_.period_s * 1e3),
+                              options_.smoothness, options_.tt_response ? 1 : 0, init_id_);
+  if (!rpc_.send_line(line_, static_cast<std::size_t>(n), scratch_)) return fail(scratch_);
+  link_ = Link::kInitialising;
+  link_deadline_s_ = monitor_.now_s() + options_.reply_timeout_s;
+  return true;
+}
+
+bool EliteRobot::advance(const EliteMonitorFrame& f) {
+  const double now = monitor_.now_s();
+  char text[200];
+  if (relief_ == Relief::kStopping) {
+    if (relief_stop_ok_ && f.robot_state == 0) {
+      relief_move_id_ = rpc_.next_id();
+      const int n = std::snprintf(
+          line_, sizeof(line_),
+          "{\"jsonrpc\":\"2.0\",\"method\":\"moveByLine\",\"params\":{\"targetPos\":[%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,0,0],"
+          "\"speed\":%.0f,\"speed_type\":0},\"id\":%ld}\n",
+          q_relief_[0] / kDeg, q_relief_[1] / kDeg, q_relief_[2] / kDeg, q_relief_[3] / kDeg, q_relief_[4] / kDeg,
+          q_relief_[5] / kDeg, relief_speed_mm_s_, relief_move_id_);
+      if (!rpc_.send_line(line_, static_cast<std::size_t>(n), scratch_)) return fail(scratch_);
+      relief_ = Relief::kMoving;
+      relief_sent_s_ = now;
+      relief_deadline_s_ = now + relief_move_s_ + options_.move_timeout_margin_s;
+    } else if (now > relief_deadline_s_) {
+      std::snprintf(text, sizeof(text), "relief: after stop the robot did not reach state 0 within %.0f ms (state %d)",
+                    options_.tt_settle_timeout_s * 1e3, f.robot_state);
+      return fail(text);
+    }
+  } else if (relief_ == Relief::kMoving) {
+    if (f.robot_state == 3) relief_seen_moving_ = true;
+    if (relief_move_ok_ && f.robot_state == 0 && (relief_seen_moving_ || now - relief_sent_s_ >= relief_move_s_)) {
+      relief_ = Relief::kDone;
+    } else if (now > relief_deadline_s_) {
+      std::snprintf(text, sizeof(text), "relief: moveByLine did not end within %.0f ms (state %d)",
+                    (relief_deadline_s_ - relief_sent_s_) * 1e3, f.robot_state);
+      return fail(text);
+    }
+  }
+  if (link_ == Link::kSettling) {
+    if (f.robot_state == 0) return send_init();
+    if (now > link_deadline_s_) {
+      std::snprintf(text, sizeof(text),
+                    "after tt_clear_servo_joint_buf ended transparent transmission the robot did not reach state 0 "
+                    "within %.0f ms (state %d)",
+                    options_.tt_settle_timeout_s * 1e3, f.robot_state);
+      return fail(text);
+    }
+  } else if (link_ == Link::kInitialising && now > link_deadline_s_) {
+    return fail("no reply to transparent_transmission_init (after a clear ended TT) within " +
+                std::to_string(options_.reply_timeout_s) + " s");
   }
   return true;
 }
@@ -330,7 +494,8 @@ bool EliteRobot::check_monitor(MonitorSnapshot& snap) {
   }
   const EliteMonitorFrame& f = snap.frame;
   if (streaming_ && !held_) {
-    if (const char* problem = stream_state_problem(f, text, sizeof(text))) return fail(problem);
+    const bool stopped_ok = link_ != Link::kOn || relief_ != Relief::kNone || snap.rx_s < running_by_s_;
+    if (const char* problem = stream_state_problem(f, text, sizeof(text), stopped_ok)) return fail(problem);
     return true;
   }
   // Not streaming (before connect() finished, or held): only what forbids any use.
@@ -345,7 +510,10 @@ bool EliteRobot::check_tracking(double t_frame_s) {
   // targets due in [t − w, t + w], the last one due before, and the first one due after.
   // Between them the arm interpolates, so the measured joints must lie in their per-joint
   // range, to within max_tracking_error_rad. Holding still, the range is one point.
-  const double w = options_.period_s + kMonitorFrameS;
+  // The controller's own smoothing lags the set-point behind the points (TT `smoothness`):
+  // assumed at most smoothness × lookahead (a first-order lag whose constant is that share of
+  // the buffer; not documented by Elite), so a clean scan is never taken for a stalled joint.
+  const double w = options_.period_s + kMonitorFrameS + options_.smoothness * options_.lookahead_s;
   auto& tl = timeline_;
   const std::size_t cap = tl.due_s.size();
   while (tl.size >= 2 && tl.due_s[(tl.head + 1) % cap] <= t_frame_s - w) {
@@ -382,8 +550,9 @@ bool EliteRobot::read_state(RobotState& state) {
   // why, while the error replies to the targets it then refuses would not.
   if (!check_monitor(snap_)) return false;
   if (!drain_replies()) return false;
+  if (streaming_ && !held_ && !advance(snap_.frame)) return false;
   for (int i = 0; i < 6; ++i) q_measured_[i] = snap_.frame.joints_deg[static_cast<std::size_t>(i)] * kDeg;
-  if (streaming_ && !held_ && !check_tracking(snap_.rx_s)) return false;
+  if (streaming_ && !held_ && relief_ == Relief::kNone && !check_tracking(snap_.rx_s)) return false;
   state.q = q_measured_;
   state.tcp_RB = options_.pose_from_controller ? elite_pose_to_si(snap_.frame.tcp_mm_rad.data())
                                                : tcp_from_joints(q_measured_);
@@ -396,6 +565,11 @@ bool EliteRobot::send_target(const Pose& tcp_RB) {
   if (failed_) return false;
   if (held_) return fail("the robot is holding after a protective stop");
   if (!streaming_) return fail("not streaming (connect() first)");
+  // A relief moves the arm by itself; while TT is set up again after a clear that ended it,
+  // no target can be taken: the arm rests where it stopped (the controller integrates from
+  // the measured pose), and the targets go out again once the init has answered.
+  if (relief_ != Relief::kNone) return true;
+  if (link_ != Link::kOn) return drain_replies(options_.period_s);
   // Replies are read here too (a caller may stream several targets between reads), but
   // the reply timeouts are judged here one period late: read_state() should find them
   // first, so that the failure reaches the controller in its tick (and the tick log's row).
@@ -439,6 +613,11 @@ bool EliteRobot::send_target(const Pose& tcp_RB) {
     --tl.size;
   }
   const double due = std::max(now + options_.lookahead_s, tl.last_due_s + options_.period_s);
+  if (first_after_init_) {
+    // Some firmware reads state 0 until the first point is due: accepted until then.
+    first_after_init_ = false;
+    running_by_s_ = due + options_.period_s + kMonitorFrameS;
+  }
   const std::size_t at = (tl.head + tl.size) % cap;
   tl.due_s[at] = due;
   for (int i = 0; i < 6; ++i) tl.q[at][i] = q_solution_[i];
@@ -459,13 +638,20 @@ bool EliteRobot::send_target(const Pose& tcp_RB) {
 
 bool EliteRobot::brake() {
   const std::lock_guard<std::mutex> lock(mutex_);
-  if (!streaming_ || held_ || failed_) return false;
-  const long id = rpc_.next_id();
-  const int m = std::snprintf(line_, sizeof(line_),
-                              "{\"jsonrpc\":\"2.0\",\"method\":\"tt_clear_servo_joint_buf\",\"params\":{\"clear\":0},"
-                              "\"id\":%ld}\n",
-                              id);
-  if (!rpc_.send_line(line_, static_cast<std::size_t>(m), scratch_)) return fail(scratch_);
+  if (!streaming_ || held_ || failed_ || relief_ != Relief::kNone || link_ != Link::kOn) return false;
+  // The clear, then TT's state, each awaited here (two round trips in this tick; the replies
+  // to targets still owed are handled on the way): whether a clear ends TT differs between
+  // sources, so nothing after it assumes either.
+  if (!call_in_loop("tt_clear_servo_joint_buf", "{\"clear\":0}", options_.stream_reply_timeout_s, own_reply_))
+    return false;
+  if (!own_reply_.ok) return fail("controller error reply to tt_clear_servo_joint_buf: " + own_reply_.error);
+  if (!call_in_loop("get_transparent_transmission_state", "{}", options_.stream_reply_timeout_s, own_reply_))
+    return false;
+  if (!own_reply_.ok) return fail("controller error reply to get_transparent_transmission_state: " + own_reply_.error);
+  bool on = false;
+  if (own_reply_.result.is_boolean()) on = own_reply_.result.get<bool>();
+  else if (own_reply_.result.is_number()) on = own_reply_.result.get<double>() != 0.0;
+  else return fail("malformed reply to get_transparent_transmission_state: " + own_reply_.result.dump());
   // The TT set-point now (the model of the timeline's comment), where the arm stops.
   auto& tl = timeline_;
   const std::size_t cap = tl.due_s.size();
@@ -484,6 +670,43 @@ bool EliteRobot::brake() {
   tl.due_s[0] = -1e300;
   tl.q[0] = q_stop;
   tl.last_due_s = -1e300;
+  for (int i = 0; i < 6; ++i) q_seed_[i] = q_stop[i];
+  if (on) {
+    ++clears_kept_tt_;
+  } else {
+    // TT ended: it reads state 3 until the arm is in position, then 0; then TT is set up again.
+    ++clears_ended_tt_;
+    brake_s_ = now;
+    link_ = Link::kSettling;
+    link_deadline_s_ = now + options_.tt_settle_timeout_s;
+  }
+  return true;
+}
+
+bool EliteRobot::relieve(const Pose& tcp_RB, double speed_m_s) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (failed_) return false;
+  if (held_ || !streaming_) return fail("relief: the robot is not streaming (held or not connected)");
+  if (!(speed_m_s > 0.0)) return fail("relief: the speed must be > 0 m/s");
+  Pose tip;
+  tip.q = (tcp_RB.q * options_.tool_in_tip.q.conjugate()).normalized();
+  tip.p = tcp_RB.p - tip.q * options_.tool_in_tip.p;
+  if (!chain_.ik(tip, q_measured_, q_relief_, options_.ik))
+    return fail("relief: IK did not converge for the relief pose " + format_pose(tcp_RB));
+  const Pose from = tcp_from_joints(q_measured_);
+  relief_speed_mm_s_ = std::clamp(speed_m_s * 1e3, 1.0, 3000.0);  // moveByLine's range (mm/s)
+  relief_move_s_ = (tcp_RB.p - from.p).norm() / (relief_speed_mm_s_ * 1e-3);
+  // The queue cleared and the stream stopped (in every model `stop` ends TT), then the move
+  // once the robot reads state 0 (advance()). The clear's reply is not awaited: an ok one is
+  // skipped as stale, an error one is the controller's complaint.
+  long clear_id = -1;
+  if (!rpc_.send_request("tt_clear_servo_joint_buf", "{\"clear\":0}", clear_id, scratch_)) return fail(scratch_);
+  if (!rpc_.send_request("stop", "{}", relief_stop_id_, scratch_)) return fail(scratch_);
+  relief_ = Relief::kStopping;
+  relief_stop_ok_ = relief_move_ok_ = relief_seen_moving_ = false;
+  relief_deadline_s_ = monitor_.now_s() + options_.tt_settle_timeout_s;
+  link_ = Link::kOn;
+  init_id_ = -1;
   return true;
 }
 

@@ -46,10 +46,27 @@
 // calls; it then waits for the call in progress, whose every wait is bounded by
 // its reply timeout (at most reply_timeout_s).
 //
-// hold(): tt_clear_servo_joint_buf and stop are sent independently (a failed
-// clear never keeps stop from being sent; a dropped command connection is
-// reconnected once for them), their replies matched by id within
+// hold(): tt_clear_servo_joint_buf and stop are sent independently on the open
+// connection (a failed clear never keeps stop from being sent); only a dead command
+// connection is reconnected, once, for them (a real EC accepts a second client on
+// 8055 and closes it at once). Their replies are matched by id within
 // hold_reply_timeout_s; hold_report() says what each got.
+//
+// What TT does is not settled (DESIGN.md "Robot timing"), so no step depends on one
+// model: after a tt_clear_servo_joint_buf (brake) the driver asks
+// get_transparent_transmission_state. TT still on: the stream goes on. TT ended (as
+// firmware V3.11.2 is reported to do): no target goes out until the robot reads state
+// 0 (it reads 3 until in position) and transparent_transmission_init has answered true,
+// then streaming resumes; tt_clears_ended() counts what was seen. After any init the
+// whitelist takes state 0 as well as 3 until the first queued point is due (a forum
+// report: the arm starts once lookahead/t points wait). A put answered "false" is a
+// rejected target (a stop, named), never accepted silently.
+//
+// relieve(): tt_clear_servo_joint_buf and stop, then (the robot at state 0)
+// moveByLine to the relief pose at the relief speed: a point-to-point motion that does
+// not depend on TT. read_state() supervises it (monitor: no e-stop, collision, alarm or
+// pause; the move answered true; state 0 again within distance / speed +
+// move_timeout_margin_s); hold() ends it.
 //
 // Units on the wire: joints in degrees; get_tcp_pose with unit_type 1 and the
 // monitor's machinePose give x,y,z in mm and rx,ry,rz in rad, where
@@ -58,6 +75,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -86,6 +104,14 @@ struct EliteRobotOptions {
   /// No monitor frame with an advancing timestamp for this long: stale (the frames come every 8 ms).
   double monitor_stale_s = 0.04;
   double state_poll_period_s = 0.2;  ///< get_transparent_transmission_state while streaming
+  /// A clear that ended TT: the robot must read state 0 within this long (then TT is initialised
+  /// again), and relieve()'s stop likewise before its move.
+  double tt_settle_timeout_s = 1.0;
+  /// relieve(): the move must end within its distance / speed plus this (s).
+  double move_timeout_margin_s = 1.0;
+  /// clearAlarm: how long the controller takes to clear before the state is read again (the
+  /// vendor's examples wait 0.5 s), and then re-read for at most this long in all.
+  double clear_alarm_wait_s = 0.5;
   /// TT response_enable: true (1) = every target is answered, so a rejected one is seen at the next tick.
   bool tt_response = true;
   /// Per joint, the largest |commanded − measured| (rad) allowed while streaming (default 1 deg).
@@ -133,6 +159,8 @@ class EliteRobot final : public RobotInterface {
   /// like the others): the arm stops where its TT set-point is and plays the next
   /// targets as usual. The tracking reference becomes that stop.
   bool brake() override;
+  bool can_relieve() const override { return true; }
+  bool relieve(const Pose& tcp_RB, double speed_m_s) override;
   const std::string& last_error() const override { return error_; }
 
   /// Closes both connections (holding first if streaming).
@@ -145,12 +173,28 @@ class EliteRobot final : public RobotInterface {
   const std::string& cleared_alarm() const { return cleared_alarm_; }
   /// What the last hold() achieved, e.g. "tt_clear_servo_joint_buf: ok; stop: ok" ("" if none).
   const std::string& hold_report() const { return hold_report_; }
+  /// Brakes (tt_clear_servo_joint_buf while streaming) after which TT was found ended / still on.
+  int tt_clears_ended() const { return clears_ended_tt_; }
+  int tt_clears_kept() const { return clears_kept_tt_; }
+  /// The robot state the first frame after the last transparent_transmission_init showed (-1: none yet).
+  int state_after_init() const { return state_after_init_; }
+  /// From the last brake whose clear ended TT to transparent_transmission_init's true reply (s; NaN: none).
+  double last_reinit_s() const { return last_reinit_s_; }
+  /// One line for the operator: what TT showed at start-up and what the driver does about what is not settled.
+  std::string tt_behaviour_note() const;
 
  private:
   bool fail(const std::string& why);
   void hold_locked();
   /// Reads what has arrived; a reply owed for longer than its timeout + `timeout_margin_s` fails.
   bool drain_replies(double timeout_margin_s = 0.0);
+  /// One reply (reply_) matched against what is owed; false on a failure.
+  bool handle_reply();
+  /// Sends a preformatted request and waits for its reply (others are handled on the way).
+  bool call_in_loop(const char* method, const char* params, double timeout_s, RpcReply& out);
+  /// Moves the TT link and a relief on (re-init after a clear that ended TT; the relief's steps).
+  bool advance(const EliteMonitorFrame& f);
+  bool send_init();
   bool check_monitor(MonitorSnapshot& snap);
   bool check_tracking(double t_frame_s);
   void check_alarm_at_start();
@@ -189,6 +233,26 @@ class EliteRobot final : public RobotInterface {
     std::size_t head = 0, size = 0;
   } puts_;
 
+  /// The TT link: kOn, targets go out; kSettling, a clear ended TT and the robot must reach
+  /// state 0; kInitialising, transparent_transmission_init sent, its reply owed.
+  enum class Link { kOn, kSettling, kInitialising } link_ = Link::kOn;
+  double link_deadline_s_ = 0.0;
+  long init_id_ = -1;
+  /// After an init, state 0 is accepted until the first point queued since is due (+ a window).
+  double running_by_s_ = 1e300;
+  bool first_after_init_ = false;
+  int clears_ended_tt_ = 0, clears_kept_tt_ = 0;
+  int state_after_init_ = -1;
+  double brake_s_ = 0.0;
+  double last_reinit_s_ = std::numeric_limits<double>::quiet_NaN();
+  /// relieve(): kStopping (clear and stop sent, state 0 awaited), kMoving (moveByLine sent), kDone.
+  enum class Relief { kNone, kStopping, kMoving, kDone } relief_ = Relief::kNone;
+  long relief_stop_id_ = -1, relief_move_id_ = -1;
+  bool relief_stop_ok_ = false, relief_move_ok_ = false, relief_seen_moving_ = false;
+  double relief_deadline_s_ = 0.0, relief_move_s_ = 0.0, relief_sent_s_ = 0.0;
+  double relief_speed_mm_s_ = 0.0;
+  Eigen::VectorXd q_relief_;
+
   long pending_poll_id_ = -1;
   double pending_since_s_ = 0.0;
   double last_poll_s_ = 0.0;
@@ -199,6 +263,7 @@ class EliteRobot final : public RobotInterface {
   Eigen::VectorXd max_step_rad_;
   MonitorSnapshot snap_;
   RpcReply reply_;
+  RpcReply own_reply_;  ///< brake()'s own replies (reply_ is the one being handled)
   std::string scratch_;
   char line_[512];
 };

@@ -67,6 +67,13 @@ class RobotInterface : public virtual ErrorSource {
   /// it at first touch, so the approach queued behind the command latency does
   /// not press on. Returns false where the robot cannot (then nothing happens).
   virtual bool brake() { return false; }
+  /// True if relieve() is supported (a point-to-point motion command independent of streaming).
+  virtual bool can_relieve() const { return false; }
+  /// Relieves a contact after a stop by one point-to-point motion of the TCP, in a straight
+  /// line to `tcp_RB` at `speed_m_s`, whatever the streaming did before (an Elite EC: stop,
+  /// then moveByLine). Returns true once it is under way (later read_state() calls supervise
+  /// it; hold() ends it where it is); false if refused (last_error() says why).
+  virtual bool relieve(const Pose& /*tcp_RB*/, double /*speed_m_s*/) { return false; }
 };
 
 /// A six-axis force/torque sensor.

@@ -23,6 +23,18 @@ struct RobotTiming {
   /// Each target arrives up to this much later than sent (uniform in [0, jitter_s],
   /// seeded): network and scheduling jitter. 0: none.
   double jitter_s = 0.0;
+  /// What TT does where public sources disagree (DESIGN.md "Robot timing"; `hrcscan
+  /// identify-latency` probes the robot and records it). A clear (the brake at the touch)
+  /// ends TT: targets are not taken for `tt_reinit_s` after it (the arm settling to state 0,
+  /// then transparent_transmission_init; the driver sends none meanwhile).
+  bool tt_clear_ends = false;
+  double tt_reinit_s = 0.1;
+  /// The robot state right after transparent_transmission_init (3, or 0 until points are
+  /// queued): recorded, no effect on the motion.
+  int tt_state_after_init = 3;
+  /// The buffer running dry (no point within t after the last was reached) ends TT: later
+  /// targets are refused (a driver stops).
+  bool tt_underflow_ends = false;
 
   /// The delay from a target leaving the controller to the arm reaching it,
   /// on average (s): the lookahead plus half the jitter. What a gain set's

@@ -113,11 +113,23 @@ bool Session::step_tick(double t_s, double dt_s) {
     // latches the stop); hold() again is harmless.
     robot_.hold();
   } else if (out.stop_action == StopAction::kRetract) {
-    // Relieve, then hold: the retract's targets go out until the controller holds. On
-    // the stop tick the robot first discards what it has queued (the press that caused
-    // the stop, behind its command latency), so the retract is the next thing it plays.
-    if (!retracting_) robot_.brake();
-    if (!robot_.send_target(out.cmd_RB)) {
+    // Relieve, then hold. A robot with a point-to-point motion (an Elite EC's moveByLine)
+    // gets one move to the retract's farthest pose on the stop tick, whatever its streaming
+    // did (a clear may have ended it); hold() then ends that move where the controller's
+    // retract ends (released, or the full distance). Otherwise the retract's targets are
+    // streamed: on the stop tick the robot first discards what it has queued (the press that
+    // caused the stop, behind its command latency), so the retract is the next thing it plays.
+    if (!retracting_) {
+      relieving_ = robot_.can_relieve();
+      if (relieving_ && !robot_.relieve(out.retract_end_RB, out.retract_speed_m_s)) {
+        robot_failed_ = true;
+        fault("robot", robot_, t_s);
+        robot_.hold();
+      } else if (!relieving_) {
+        robot_.brake();
+      }
+    }
+    if (!relieving_ && !robot_failed_ && !robot_.send_target(out.cmd_RB)) {
       robot_failed_ = true;
       fault("robot", robot_, t_s);
       robot_.hold();

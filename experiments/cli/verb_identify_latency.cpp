@@ -209,8 +209,26 @@ class IdentifyLatencyVerb final : public Verb {
         late_s.push_back(sent_t.back() - due);
       }
       // The plan ends holding the start for hold_s (> the lookahead): the return has played by now.
+      // Then the TT probe, harmless in free space with the arm still: a brake (the clear deploy
+      // sends at the touch) and holding targets for a while; the driver reads TT's state after the
+      // clear and, if it ended TT, initialises it again (what deploy will meet).
+      if (!r.brake()) throw std::runtime_error("robot: the TT probe's clear: " + r.last_error());
+      const double probe_end = clock.now() + std::max(1.0, 2.0 * cfg.robot.lookahead_s + 0.5);
+      for (double due = clock.now() + po.period_s; due < probe_end; due += po.period_s) {
+        poll();
+        clock.sleep_until(due);
+        if (!r.send_target(tcp_of(start.q))) throw std::runtime_error("robot: " + r.last_error());
+      }
+      poll();
       return 0;
     });
+    const bool clear_ends = robot.tt_clears_ended() > 0;
+    const int state_after_init = robot.state_after_init();
+    const double reinit_s = robot.last_reinit_s();
+    char reinit[64] = "";
+    if (clear_ends) std::snprintf(reinit, sizeof(reinit), " (set up again after %.3f s)", reinit_s);
+    std::fprintf(stderr, "hrcscan identify-latency: TT behaviour: a clear %s TT%s; robot state %d right after init\n",
+                 clear_ends ? "ends" : "keeps", reinit, state_after_init);
     devices.close();
 
     // The fits, on the moved joints only.
@@ -272,6 +290,9 @@ class IdentifyLatencyVerb final : public Verb {
     timing.lookahead_s = delay.delay_s;
     if (frame_s >= 1e-4 && frame_s <= 1.0) timing.monitor_period_s = frame_s;
     timing.jitter_s = jitter_s;
+    timing.tt_clear_ends = clear_ends;
+    if (clear_ends && std::isfinite(reinit_s)) timing.tt_reinit_s = std::clamp(reinit_s, 0.0, 5.0);
+    timing.tt_state_after_init = state_after_init == 0 ? 0 : 3;
     std::ostringstream o;
     char line[1024];
     const std::time_t now = std::time(nullptr);
@@ -289,7 +310,10 @@ class IdentifyLatencyVerb final : public Verb {
                   "# jitter_s: the spread (max - min) of this process's sends behind their period slots; network\n"
                   "#   jitter is not observable here. monitor_period_s: the median interval of the monitor frames.\n"
                   "# ft_period_s: not measured (default). Configured TT lookahead (robot.lookahead_s) %.3f s,\n"
-                  "#   control period %.3f s.\n",
+                  "#   control period %.3f s.\n"
+                  "# tt_clear_ends, tt_reinit_s, tt_state_after_init: a brake (tt_clear_servo_joint_buf) with the\n"
+                  "#   arm still, then the driver's own check of TT's state and its re-init. tt_underflow_ends:\n"
+                  "#   not probed (default false: the public evidence).\n",
                   step_deg_, ramp_deg_, ramp_speed_deg_s_, delay.residual_rms * 1e3, lag.lag_s, lag.residual_rms_s,
                   lag.samples, cfg.robot.lookahead_s, po.period_s);
     o << line << robot_timing_yaml(timing);

@@ -10,7 +10,7 @@ target_link_libraries(hrcscan_emulators PUBLIC hrcscan_drivers PRIVATE hrcscan_w
 file(GLOB HRCSCAN_EMULATOR_TESTS CONFIGURE_DEPENDS test_*.cpp)
 list(FILTER HRCSCAN_EMULATOR_TESTS EXCLUDE REGEX "/test_touch_bridge\\.cpp$")  # its own target, below
 hrcscan_add_test(NAME hrcscan_emulator_tests LABEL emulator TIMEOUT 120 SOURCES ${HRCSCAN_EMULATOR_TESTS}
-  LIBS hrcscan_emulators)
+  LIBS hrcscan_emulators CONFORMANCE)
 # The deploy tests run the `hrcscan` CLI as a process.
 if(TARGET hrcscan)
   add_dependencies(hrcscan_emulator_tests hrcscan)
@@ -20,7 +20,7 @@ endif()
 # driver or the `hrcscan deploy` process, must stop with its reason and send `stop`.
 file(GLOB HRCSCAN_FAULT_TESTS CONFIGURE_DEPENDS faults_*.cpp)
 hrcscan_add_test(NAME hrcscan_emulator_fault_tests LABEL "emulator;faults" TIMEOUT 180
-  SOURCES ${HRCSCAN_FAULT_TESTS} LIBS hrcscan_emulators)
+  SOURCES ${HRCSCAN_FAULT_TESTS} LIBS hrcscan_emulators CONFORMANCE)
 if(TARGET hrcscan)
   add_dependencies(hrcscan_emulator_fault_tests hrcscan)
 endif()
@@ -28,7 +28,7 @@ endif()
 # Integration: deploy against the emulators with the simulator behind them.
 if(TARGET hrcscan_sim AND TARGET hrcscan)
   hrcscan_add_test(NAME hrcscan_deploy_sim_test LABEL emulator TIMEOUT 180 SOURCES sim_deploy_test.cpp
-    tt_model_test.cpp LIBS hrcscan_emulators hrcscan_experiments)
+    tt_model_test.cpp LIBS hrcscan_emulators hrcscan_experiments CONFORMANCE)
   add_dependencies(hrcscan_deploy_sim_test hrcscan)
 endif()
 

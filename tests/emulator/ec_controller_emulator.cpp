@@ -1,11 +1,14 @@
 #include "tests/emulator/ec_controller_emulator.hpp"
 
+#include <poll.h>
 #include <sys/socket.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <stdexcept>
 
 #include "core/control/euler_angles.hpp"
 #include "core/drivers/byte_order.hpp"
@@ -56,6 +59,26 @@ bool send_text(int fd, const std::string& text) {
 
 }  // namespace
 
+EcTtBehaviour ec_tt_model(const std::string& name) {
+  EcTtBehaviour b;
+  if (name == "keeps") return b;
+  if (name == "v3_11_2" || name == "strict") {
+    b.clear_ends_tt = true;
+    b.idle_until_queued = true;
+    b.put_off_answers_false = name == "v3_11_2";
+    b.underflow_ends_tt = name == "strict";
+    return b;
+  }
+  throw std::invalid_argument("HRCSCAN_EC_MODEL: unknown EC model '" + name + "' (expected keeps, v3_11_2 or strict)");
+}
+
+std::string ec_tt_model_name() {
+  const char* name = std::getenv("HRCSCAN_EC_MODEL");
+  return name && *name ? name : "keeps";
+}
+
+EcTtBehaviour ec_tt_model_from_env() { return ec_tt_model(ec_tt_model_name()); }
+
 EcControllerEmulator::EcControllerEmulator(EcEmulatorOptions options)
     : options_(std::move(options)),
       chain_(SerialChain::from_urdf_file(options_.urdf, "", options_.tip_link)),
@@ -70,7 +93,7 @@ EcControllerEmulator::EcControllerEmulator(EcEmulatorOptions options)
   q_now_ = options_.q0_rad;
   robot_mode_ = options_.robot_mode;
   robot_state_ = options_.robot_state;
-  estop_ = robot_state_ == 2;
+  estop_ = robot_state_ == 2 || (robot_state_ == 4 && options_.estop_reads_as_alarm);
   collision_ = robot_state_ == 5;
   command_thread_ = std::thread([this] { command_loop(); });
   monitor_thread_ = std::thread([this] { monitor_loop(); });
@@ -129,6 +152,7 @@ void EcControllerEmulator::inject(EcFault fault) {
     case EcFault::kFrozenTimestamp: frozen_ = true; break;
     case EcFault::kRejectTargets: reject_targets_ = true; break;
     case EcFault::kNoReply: no_reply_ = true; break;
+    case EcFault::kTtEnds: tt_active_ = false; break;
   }
   fault_time_ = now;
 }
@@ -138,6 +162,57 @@ void EcControllerEmulator::halt_arm(Clock::time_point now) {
   p_prev_s_ = seconds(now);
   points_.clear();
   last_due_s_ = -1e9;
+  moving_ = false;
+}
+
+void EcControllerEmulator::end_tt(double t_s) {
+  tt_active_ = false;
+  // The arm comes to rest where its set-point is: robotState 3 until it is "in position".
+  settle_until_s_ = t_s + options_.tt.clear_settle_s;
+}
+
+bool EcControllerEmulator::moving() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return moving_;
+}
+
+std::string EcControllerEmulator::start_move(const std::string& method, const nlohmann::json& params,
+                                             Clock::time_point now) {
+  if (tt_active_) return method + ": the robot is in transparent transmission";
+  if (robot_state_ != 0) return method + ": the robot is not stopped (state " + std::to_string(robot_state_) + ")";
+  if (!servo_on_) return method + ": servo is off";
+  if (!params.contains("targetPos") || !params["targetPos"].is_array() || params["targetPos"].size() < 6 ||
+      !params.contains("speed") || !params["speed"].is_number()) {
+    return method + ": targetPos (>= 6 joints, deg) and speed expected";
+  }
+  JointVector target;
+  for (int i = 0; i < 6; ++i) {
+    const auto& v = params["targetPos"][static_cast<std::size_t>(i)];
+    if (!v.is_number()) return method + ": targetPos holds a non-number";
+    target[i] = v.get<double>() * kDeg;
+  }
+  const double speed = params["speed"].get<double>();
+  move_from_q_ = q_now_;
+  move_to_q_ = target;
+  move_line_ = method == "moveByLine";
+  double duration = 0.0;
+  if (move_line_) {
+    if (!(speed >= 1.0 && speed <= 3000.0)) return method + ": speed must be 1..3000 mm/s";
+    move_from_tcp_ = chain_.fk(Eigen::VectorXd(q_now_));
+    move_to_tcp_ = chain_.fk(Eigen::VectorXd(target));
+    duration = (move_to_tcp_.p - move_from_tcp_.p).norm() / (speed * 1e-3);
+  } else {
+    if (!(speed > 0.0 && speed <= 100.0)) return method + ": speed must be in (0, 100] %";
+    for (int i = 0; i < 6; ++i) {
+      const double v = chain_.joints()[static_cast<std::size_t>(i)].velocity_rad_s;
+      duration = std::max(duration, std::fabs(target[i] - q_now_[i]) / ((v > 0.0 ? v : 3.0) * speed * 0.01));
+    }
+  }
+  moving_ = true;
+  move_t0_s_ = seconds(now);
+  move_dur_s_ = std::max(duration, options_.frame_period_s);
+  robot_state_ = 3;
+  return "";
 }
 
 long EcControllerEmulator::calls(const std::string& method) const {
@@ -178,6 +253,15 @@ std::vector<EcControllerEmulator::Clock::time_point> EcControllerEmulator::tt_ta
   return target_times_;
 }
 
+std::optional<EcControllerEmulator::Clock::time_point> EcControllerEmulator::first_call_time(
+    const std::string& method) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (std::size_t i = 0; i < methods_.size(); ++i) {
+    if (methods_[i] == method) return call_times_[i];
+  }
+  return std::nullopt;
+}
+
 std::optional<EcControllerEmulator::Clock::time_point> EcControllerEmulator::last_call_time(
     const std::string& method) const {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -215,15 +299,53 @@ bool EcControllerEmulator::wait_target(std::size_t index, std::vector<double>& d
 }
 
 void EcControllerEmulator::update_arm(Clock::time_point now) {
-  if (external_) return;
   const double tau = seconds(now);
+  // The controller's state, whoever moves the arm.
+  if (!tt_active_ && settle_until_s_ >= 0.0 && tau >= settle_until_s_) {
+    settle_until_s_ = -1.0;
+    if (robot_state_ == 3 && !moving_) robot_state_ = 0;
+  }
+  if (tt_active_ && robot_state_ == 0 && !points_.empty()) {
+    // idle_until_queued: running once lookahead/t points wait or the first one is due.
+    const auto wanted = static_cast<std::size_t>(std::ceil(tt_lookahead_s_ / tt_t_s_ - 1e-9));
+    if (points_.size() >= wanted || points_.front().first <= tau) robot_state_ = 3;
+  }
+  if (moving_) {
+    const double s = std::clamp((tau - move_t0_s_) / move_dur_s_, 0.0, 1.0);
+    if (external_) {
+      // moved by the outside model
+    } else if (!move_line_) {
+      q_now_ = move_from_q_ + (move_to_q_ - move_from_q_) * s;
+    } else {
+      Pose p;
+      p.p = move_from_tcp_.p + (move_to_tcp_.p - move_from_tcp_.p) * s;
+      p.q = move_from_tcp_.q.slerp(s, move_to_tcp_.q);
+      Eigen::VectorXd q(6);
+      if (chain_.ik(p, Eigen::VectorXd(q_now_), q, IkOptions{100, 1e-9, 1e-9, 1e-3})) q_now_ = q;
+    }
+    if (s >= 1.0) {
+      moving_ = false;
+      if (!external_) q_now_ = move_line_ ? q_now_ : move_to_q_;
+      q_prev_ = q_now_;
+      p_prev_s_ = tau;
+      if (robot_state_ == 3) robot_state_ = 0;
+    }
+    return;
+  }
+  if (external_) return;
   while (!points_.empty() && points_.front().first <= tau) {
     p_prev_s_ = points_.front().first;
     q_prev_ = points_.front().second;
     points_.pop_front();
+    tt_played_ = true;
   }
   if (points_.empty()) {
     q_now_ = q_prev_;
+    if (options_.tt.underflow_ends_tt && tt_active_ && tt_played_ && tau > p_prev_s_ + tt_t_s_) {
+      end_tt(tau);
+      robot_state_ = 0;
+      settle_until_s_ = -1.0;
+    }
     return;
   }
   const auto& [due, q_next] = points_.front();
@@ -265,7 +387,7 @@ std::string EcControllerEmulator::handle(const nlohmann::json& request, bool& re
   }
   if (method == "getRobotMode") return result_reply(id, robot_mode_);
   if (method == "clearAlarm") {
-    if (robot_state_ == 4 || robot_state_ == 5) robot_state_ = 0;
+    if ((robot_state_ == 4 && !estop_) || robot_state_ == 5) robot_state_ = 0;
     collision_ = false;
     return result_reply(id, true);
   }
@@ -315,12 +437,16 @@ std::string EcControllerEmulator::handle(const nlohmann::json& request, bool& re
       return error_reply(id, -32602, "transparent_transmission_init: parameter out of range");
     }
     if (!servo_on_) return error_reply(id, -32000, "servo is off");
-    if (robot_state_ != 0) return error_reply(id, -32000, "transparent_transmission_init: robot not stopped");
+    if (robot_state_ != 0 || moving_) return error_reply(id, -32000, "transparent_transmission_init: robot not stopped");
     tt_t_s_ = t * 1e-3;
     tt_lookahead_s_ = lookahead * 1e-3;
     tt_active_ = true;
+    tt_played_ = false;
+    settle_until_s_ = -1.0;
     tt_response_enable_ = params.value("response_enable", 1) != 0;
-    robot_state_ = 3;
+    robot_state_ = options_.tt.idle_until_queued ? 0 : 3;
+    q_prev_ = q_now_;
+    p_prev_s_ = seconds(now);
     points_.clear();
     last_due_s_ = -1e9;
     return result_reply(id, true);
@@ -330,6 +456,7 @@ std::string EcControllerEmulator::handle(const nlohmann::json& request, bool& re
     if (reject_targets_) return error_reply(id, -32000, "tt_put_servo_joint_to_buf: target rejected");
     if (!tt_active_) {
       reply = !no_reply_;
+      if (options_.tt.put_off_answers_false) return result_reply(id, false);
       return error_reply(id, -32000, "not in transparent transmission mode");
     }
     if (!params.contains("targetPos") || !params["targetPos"].is_array() || params["targetPos"].size() < 6) {
@@ -356,11 +483,21 @@ std::string EcControllerEmulator::handle(const nlohmann::json& request, bool& re
     p_prev_s_ = seconds(now);
     points_.clear();
     last_due_s_ = -1e9;
+    if (tt_active_ && options_.tt.clear_ends_tt) {
+      end_tt(seconds(now));
+      robot_state_ = robot_state_ == 0 ? 0 : 3;
+    }
+    return result_reply(id, true);
+  }
+  if (method == "moveByJoint" || method == "moveByLine") {
+    const std::string refused = start_move(method, params, now);
+    if (!refused.empty()) return error_reply(id, -32000, refused);
     return result_reply(id, true);
   }
   if (method == "stop") {
     halt_arm(now);
     tt_active_ = false;
+    settle_until_s_ = -1.0;
     if (robot_state_ == 1 || robot_state_ == 3) robot_state_ = 0;  // latched 2, 4, 5 stay
     return result_reply(id, true);
   }
@@ -380,7 +517,17 @@ void EcControllerEmulator::command_loop() {
         client.shutdown();
         break;
       }
-      if (drivers::wait_readable(client.fd(), 0.005) != drivers::WaitResult::kReady) continue;
+      pollfd fds[2] = {{client.fd(), POLLIN, 0}, {command_listener_.fd(), POLLIN, 0}};
+      if (::poll(fds, 2, 5) <= 0) continue;
+      if (fds[1].revents & POLLIN) {
+        // A second client while one is served: accepted and closed at once, as a real EC does.
+        drivers::Socket other(::accept4(command_listener_.fd(), nullptr, nullptr, SOCK_CLOEXEC));
+        if (other.valid()) {
+          ++refused_clients_;
+          other.shutdown();
+        }
+      }
+      if (!(fds[0].revents & (POLLIN | POLLHUP | POLLERR))) continue;
       const ssize_t n = ::recv(client.fd(), chunk, sizeof(chunk), MSG_DONTWAIT);
       if (n == 0) break;
       if (n < 0) {

@@ -30,9 +30,25 @@
 //   kRejectTargets every later TT target is refused and not played: an error reply
 //                  with response_enable 1, silence with 0
 //   kNoReply       requests are still carried out (stop too) but never answered
-// `stop` ends TT and returns a running or paused robot to state 0; it leaves a
-// latched e-stop, alarm or collision in place (only clearAlarm, or releasing the
-// e-stop, would).
+//   kTtEnds        TT ends while robotState stays 3 (a controller that drops the stream
+//                  without a state change): later puts are refused per EcTtBehaviour
+// `stop` ends TT (and a point-to-point move) and returns a running or paused robot
+// to state 0; it leaves a latched e-stop, alarm or collision in place (only
+// clearAlarm, or releasing the e-stop, would).
+//
+// Where public sources disagree on what a real EC does, EcTtBehaviour chooses
+// (README "Elite conformance" cites each source); the environment variable
+// HRCSCAN_EC_MODEL picks a named model for a whole test binary (ctest -L
+// conformance runs the emulator tests under each).
+//
+// Point-to-point motion (Elite's JSON-RPC moveByJoint / moveByLine, as Elite's
+// Python SDK sends them: targetPos joints in degrees, speed in % of the joint
+// speed limits / in mm/s): refused while TT is on or the robot is not stopped;
+// robotState 3 while moving, 0 once there. moveByJoint interpolates the joints;
+// moveByLine moves the TCP on the straight line (orientation by slerp) by IK.
+//
+// A second client on the command port while one is served is accepted and closed
+// at once (as a real controller does); the first goes on being served.
 
 #include <array>
 #include <atomic>
@@ -55,12 +71,43 @@
 
 namespace hrcscan::emulator {
 
+/// The TT behaviours the evidence allows (DESIGN.md "Robot timing").
+struct EcTtBehaviour {
+  /// tt_clear_servo_joint_buf while TT is on. false: empties the buffer, TT goes on (our first
+  /// model). true: ends TT; robotState stays 3 until the arm is in position (`clear_settle_s`),
+  /// then 0; get_transparent_transmission_state answers 0 and puts are refused until the next
+  /// init (an independent MuJoCo EC emulator's record of firmware V3.11.2; Elite's Python SDK
+  /// clears while the state reads 1, then inits again).
+  bool clear_ends_tt = false;
+  double clear_settle_s = 0.06;
+  /// Right after transparent_transmission_init. false: robotState 3 at once. true: 0 until
+  /// lookahead/t points are queued or the first is due (a forum report: the arm starts only then).
+  bool idle_until_queued = false;
+  /// A put while TT is off. false: an error reply. true: "result":"false" (V3.11.2).
+  bool put_off_answers_false = false;
+  /// The buffer running dry (no point for longer than t after the last was reached) while TT
+  /// is on. false: TT goes on, the arm holds (the evidence). true: TT ends (state 0).
+  bool underflow_ends_tt = false;
+};
+
+/// The named models: "keeps" (our first: the clear keeps TT), "v3_11_2" (the clear ends TT,
+/// state 0 after init until points are queued, a put while off answers false), "strict" (as
+/// v3_11_2, a put while off is an error and underflow ends TT). Throws on another name.
+EcTtBehaviour ec_tt_model(const std::string& name);
+/// The model HRCSCAN_EC_MODEL names ("keeps" when unset).
+EcTtBehaviour ec_tt_model_from_env();
+/// HRCSCAN_EC_MODEL's value, "keeps" when unset (for test output).
+std::string ec_tt_model_name();
+
 struct EcEmulatorOptions {
   std::filesystem::path urdf;
   std::string tip_link;                    ///< "" = the single leaf
   JointVector q0_rad = JointVector::Zero();  ///< the arm's start joints
   int robot_mode = 2;                      ///< 0 teach, 1 play, 2 remote
   int robot_state = 0;                     ///< at start: 0 stop, or a latched 4 (alarm) / 5 (collision) / 2 (e-stop)
+  /// The e-stop pressed while robotState reads 4 (alarm), as some firmware reports it: the
+  /// monitor's emergencyStopState is 1 and clearAlarm does not clear it.
+  bool estop_reads_as_alarm = false;
   bool motors_synced = false;              ///< false: the driver must call syncMotorStatus
   bool servo_on = false;                   ///< false: the driver must call set_servo_status
   double servo_on_delay_s = 0.03;          ///< set_servo_status takes effect after this
@@ -68,12 +115,13 @@ struct EcEmulatorOptions {
   double frame_period_s = 0.008;
   std::uint16_t command_port = 0;  ///< 0: ephemeral (tests); 8055 for a loopback demo
   std::uint16_t monitor_port = 0;  ///< 0: ephemeral; 8056 for a loopback demo
+  EcTtBehaviour tt = ec_tt_model_from_env();
 };
 
 enum class EcFault {
   kDropConnection, kErrorReply, kMalformedJson, kTruncatedFrame,
   kEstop, kCollision, kAlarm, kPause, kStopped, kServoOff, kModeChange, kMotorUnsync,
-  kFrozenTimestamp, kRejectTargets, kNoReply
+  kFrozenTimestamp, kRejectTargets, kNoReply, kTtEnds
 };
 
 class EcControllerEmulator {
@@ -105,11 +153,17 @@ class EcControllerEmulator {
   std::vector<std::vector<double>> tt_targets_deg() const;
   /// When each TT target arrived.
   std::vector<Clock::time_point> tt_target_times() const;
+  /// When `method` was first called (nullopt: never).
+  std::optional<Clock::time_point> first_call_time(const std::string& method) const;
   /// When `method` was last called (nullopt: never).
   std::optional<Clock::time_point> last_call_time(const std::string& method) const;
   /// The arm's joints now (rad).
   JointVector joints_rad();
   bool tt_active() const;
+  /// True while a moveByJoint / moveByLine is under way.
+  bool moving() const;
+  /// Second command-port clients accepted and closed at once so far.
+  long refused_clients() const { return refused_clients_.load(); }
 
   /// Hands the arm to an outside model (a simulator): from now on the monitor
   /// and get_joint_pos report these joints, and TT targets are only recorded.
@@ -122,7 +176,10 @@ class EcControllerEmulator {
   void monitor_loop();
   std::string handle(const nlohmann::json& request, bool& reply);
   void update_arm(Clock::time_point now);  // mutex held
-  void halt_arm(Clock::time_point now);    // mutex held: hold where it is, buffer cleared
+  void halt_arm(Clock::time_point now);    // mutex held: hold where it is, buffer cleared, no move
+  /// mutex held: starts a point-to-point move (returns the error text, "" if started).
+  std::string start_move(const std::string& method, const nlohmann::json& params, Clock::time_point now);
+  void end_tt(double t_s);  // mutex held: TT off (a clear that ends it, underflow)
   std::vector<std::uint8_t> make_frame(Clock::time_point now);  // mutex held
   double seconds(Clock::time_point t) const { return std::chrono::duration<double>(t - start_).count(); }
 
@@ -137,6 +194,7 @@ class EcControllerEmulator {
   std::thread monitor_thread_;
   std::atomic<bool> stop_{false};
   std::atomic<int> drop_generation_{0};  ///< incremented by each kDropConnection
+  std::atomic<long> refused_clients_{0};
 
   mutable std::mutex mutex_;
   mutable std::condition_variable target_cv_;
@@ -165,6 +223,14 @@ class EcControllerEmulator {
   bool tt_response_enable_ = true;
   double tt_t_s_ = 0.01;
   double tt_lookahead_s_ = 0.4;
+  double settle_until_s_ = -1.0;  ///< a clear that ended TT: robotState 3 until then, then 0
+  bool tt_played_ = false;        ///< a point was reached since the init (underflow is judged after)
+  // Point-to-point move: from q_prev_ (joints) or the start TCP (line), over [move_t0_s_, + move_dur_s_].
+  bool moving_ = false;
+  bool move_line_ = false;
+  double move_t0_s_ = 0.0, move_dur_s_ = 0.0;
+  JointVector move_from_q_, move_to_q_;
+  Pose move_from_tcp_, move_to_tcp_;
   // Arm.
   JointVector q_prev_;
   double p_prev_s_ = 0.0;

@@ -46,7 +46,9 @@ struct DeployRelief {
   double release_s = kNaN;   ///< first record after the stop below 1 N (s after the stop)
   double max_after_release_n = 0.0;
   double left_n = kNaN;      ///< the true force of the last record
-  bool stop_received = false;
+  bool stop_received = false;  ///< `stop` after the relief (the hold), or the hold's
+  long relief_moves = 0;       ///< moveByLine calls
+  long inits = 0;              ///< transparent_transmission_init calls (> 1: re-initialised after a clear)
   nlohmann::json summary;
 };
 
@@ -59,9 +61,10 @@ long count_rows_with(const fs::path& log, const std::string& cell) {
   return n;
 }
 
-DeployRelief run_deploy_relief(const std::string& name, double lookahead_s, const std::string& action) {
+DeployRelief run_deploy_relief(const std::string& name, double lookahead_s, const std::string& action,
+                               double stiffness = kStiffness) {
   DeployRigOptions o;
-  o.surface_stiffness_n_per_m = kStiffness;
+  o.surface_stiffness_n_per_m = stiffness;
   DeployRig rig(name, o);
   rig.lookahead_s = lookahead_s;
   rig.controller_line = std::string("controller: {file: ") + HRCSCAN_DATA_DIR +
@@ -84,12 +87,9 @@ DeployRelief run_deploy_relief(const std::string& name, double lookahead_s, cons
   r.retract_rows = count_rows_with(log, "retract");
   const auto times = rig.ec().tt_target_times();
   r.targets = times.size();
-  // Every ok tick sent one target, and so does every retract tick from the stop tick on:
-  // target number ok_rows is the stop tick's (sent right after its brake). A hold stop
-  // sends none: its tick clears the buffer (then `stop`).
-  std::optional<Clock::time_point> stop_tick;
-  if (r.log.ok_rows < times.size()) stop_tick = times[r.log.ok_rows];
-  else if (action == "hold") stop_tick = rig.ec().last_call_time("tt_clear_servo_joint_buf");
+  // The stop tick's first `stop`: the relief's (stop, then moveByLine) or the hold's
+  // (clear, then stop). No target is streamed after it.
+  const std::optional<Clock::time_point> stop_tick = rig.ec().first_call_time("stop");
   if (!stop_tick) return r;
   const auto t_stop = *stop_tick;
   const auto samples = rig.surface_samples();
@@ -103,14 +103,16 @@ DeployRelief run_deploy_relief(const std::string& name, double lookahead_s, cons
     }
   }
   if (!samples.empty()) r.left_n = samples.back().force_n;
+  r.relief_moves = rig.ec().calls("moveByLine");
+  r.inits = rig.ec().calls("transparent_transmission_init");
   const auto t_hold = rig.ec().last_call_time("stop");
-  r.stop_received = t_hold.has_value() && *t_hold >= t_stop;
+  r.stop_received = t_hold.has_value() && *t_hold >= t_stop && (action == "hold" || rig.ec().calls("stop") >= 2);
   const fs::path summary = rig.dir() / "log.summary.json";
   if (fs::exists(summary)) r.summary = nlohmann::json::parse(read_text(summary));
   const bool complete = static_cast<long>(r.log.rows) == r.ticks;
-  std::printf("| deploy lookahead %3.0f ms %-7s | reaction %4.1f ticks | true peak %5.1f N | |F| < 1 N %s%5.0f ms | "
+  std::printf("| EC model %-7s | %5.0f N/m | deploy lookahead %3.0f ms %-7s | reaction %4.1f ticks | true peak %5.1f N | |F| < 1 N %s%5.0f ms | "
               "left %5.1f N | stop received %-3s | log complete %-3s (%zu rows = %ld ticks) | %s |\n",
-              1e3 * lookahead_s, action.c_str(), -r.cross_s / kPeriod, r.peak_n,
+              ec_tt_model_name().c_str(), stiffness, 1e3 * lookahead_s, action.c_str(), -r.cross_s / kPeriod, r.peak_n,
               std::isnan(r.release_s) ? "never " : "after ", std::isnan(r.release_s) ? 0.0 : 1e3 * r.release_s,
               r.left_n, r.stop_received ? "yes" : "no", complete ? "yes" : "no", r.log.rows, r.ticks,
               r.summary.is_object() ? r.summary.value("stop_reflex", std::string()).c_str() : "no summary");
@@ -129,7 +131,10 @@ TEST_P(DeployRelief20kNm, RetractRelievesWithinHalfASecondAndHolds) {
   EXPECT_EQ(static_cast<long>(r.log.rows), r.ticks) << r.err;
   EXPECT_EQ(r.log.last_safety.rfind("force_limit", 0), 0u) << r.log.last_safety;
   EXPECT_GE(r.retract_rows, 1);
-  EXPECT_EQ(r.targets, r.log.ok_rows + static_cast<std::size_t>(r.retract_rows));
+  // Only ok ticks stream (fewer if a clear ended TT and it was set up again); the retract is
+  // the robot's own move (stop, then moveByLine), whatever TT did.
+  EXPECT_LE(r.targets, r.log.ok_rows);
+  EXPECT_EQ(r.relief_moves, 1);
   // The summary names the reflex and its figure, and the relief.
   const std::string reason = r.summary.value("stop_reason", std::string());
   EXPECT_TRUE(reason == "force_limit_raw" || reason == "force_limit") << reason;
@@ -139,7 +144,7 @@ TEST_P(DeployRelief20kNm, RetractRelievesWithinHalfASecondAndHolds) {
   EXPECT_GT(r.summary.value("retract_m", 0.0), 0.0);
   EXPECT_LE(r.summary.value("retract_m", 1.0), 0.01 + 1e-9);
   EXPECT_EQ(r.summary.value("ticks", -1L), r.ticks);
-  // The truth: within max_force_n + 5 N, relieved within 0.5 s, and kept so.
+  // The truth: within max_force_n + 5 N, relieved within 0.5 s, and kept so (issue 21 asks 1 s).
   EXPECT_LE(r.peak_n, kMaxForce + 5.0);
   ASSERT_FALSE(std::isnan(r.release_s)) << "never relieved";
   EXPECT_LE(r.release_s, 0.5);
@@ -159,6 +164,29 @@ TEST_P(DeployRelief20kNm, HoldLeavesTheProbePressing) {
   EXPECT_TRUE(r.stop_received);
   EXPECT_GT(r.left_n, 10.0);  // held where it stopped: still pressing
 }
+
+// Issue 21: relief < 1 N within 1 s of a force stop on a softer surface too (2500 N/m: the
+// probe sinks 8 mm at 20 N, so the relief move must go most of its 10 mm), at the vendor's
+// default 400 ms lookahead as well.
+class DeployRelief2500Nm : public ::testing::TestWithParam<double> {};
+
+TEST_P(DeployRelief2500Nm, RetractRelievesWithinASecondAndHolds) {
+  const DeployRelief r = run_deploy_relief("relief_retract_soft", GetParam(), "retract", 2500.0);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("force_limit"), std::string::npos) << r.err;
+  EXPECT_EQ(static_cast<long>(r.log.rows), r.ticks) << r.err;
+  EXPECT_EQ(r.relief_moves, 1);
+  ASSERT_FALSE(std::isnan(r.release_s)) << "never relieved";
+  EXPECT_LE(r.release_s, 1.0);
+  EXPECT_LT(r.max_after_release_n, 1.0);
+  EXPECT_LT(r.left_n, 1.0);
+  EXPECT_TRUE(r.stop_received);
+}
+
+INSTANTIATE_TEST_SUITE_P(Lookahead, DeployRelief2500Nm, ::testing::Values(0.1, 0.4),
+                         [](const ::testing::TestParamInfo<double>& i) {
+                           return std::to_string(std::lround(i.param * 1e3)) + "ms";
+                         });
 
 INSTANTIATE_TEST_SUITE_P(Lookahead, DeployRelief20kNm, ::testing::Values(0.02, 0.1),
                          [](const ::testing::TestParamInfo<double>& i) {
