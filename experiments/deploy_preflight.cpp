@@ -60,7 +60,9 @@ std::vector<std::string> apply_deploy_preflight(DeployConfig& c, const RobotTimi
     gains_problem = "the gains of " + c.params.from_file.gains + " were validated for a command latency of " +
                     range_text(*c.params.gains_validated.latency_s, " s") + ", its command latency is " + seconds(latency) +
                     " (the lookahead " + seconds(timing.lookahead_s) + " + half the jitter " +
-                    seconds(timing.jitter_s) + ")";
+                    seconds(timing.jitter_s) + "); extend the range by tuning a set at this latency: `hrcscan tune "
+                    "--scenarios <phantoms> --latency-points <the file's points>,<" + seconds(latency) + ">" +
+                    " ... --out gains.yaml` (the command in the gains file's header, this latency added)";
   }
   if (!gains_problem.empty()) {
     if (choices.allow_unvalidated_gains) {

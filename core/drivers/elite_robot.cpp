@@ -205,8 +205,10 @@ void EliteRobot::connect() {
                       ": the controller did not enter transparent transmission");
   }
   streaming_ = true;
+  const double init_s = monitor_.now_s();
 
-  // A frame that passes the streaming whitelist (the first ones may predate the init).
+  // A frame that passes the streaming whitelist (the first ones may predate the init: the
+  // state right after it is read from a frame received two frame periods after its reply).
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.connect_timeout_s);
   MonitorSnapshot snap;
   std::string error;
@@ -215,9 +217,10 @@ void EliteRobot::connect() {
     if (!monitor_.snapshot(snap, error)) throw DriverError("monitor port: " + error);
     // State 0 too: some firmware reads 0 until lookahead/t points are queued (none is yet).
     const char* problem = snap.frames > 0 ? stream_state_problem(snap.frame, text, sizeof(text), true) : "no frame";
-    if (problem == nullptr) break;
+    if (problem == nullptr && snap.rx_s > init_s + 2.0 * kMonitorFrameS) break;
     if (std::chrono::steady_clock::now() > deadline) {
-      throw DriverError("after transparent_transmission_init: " + std::string(problem) + " (waited " +
+      throw DriverError("after transparent_transmission_init: " +
+                        std::string(problem ? problem : "no monitor frame received since") + " (waited " +
                         std::to_string(o.connect_timeout_s) + " s)");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));

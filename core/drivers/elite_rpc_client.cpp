@@ -1,5 +1,9 @@
 #include "core/drivers/elite_rpc_client.hpp"
 
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+
 #include <sys/socket.h>
 
 #include <algorithm>
@@ -107,6 +111,12 @@ EliteRpcClient::ReadStatus EliteRpcClient::read_reply(double timeout_s, RpcReply
       return ReadStatus::kClosed;
     }
     framer_.append(buffer_, static_cast<std::size_t>(n));
+    // ACK at once: a controller whose TCP uses Nagle's algorithm holds its next reply until
+    // the previous one is acknowledged, and a delayed ACK (up to 40 ms on Linux) then turned
+    // each round trip of the brake (clear, then TT's state) into ~20 ms on loopback.
+    // TCP_QUICKACK is not sticky, so it is set again after every read.
+    const int one = 1;
+    ::setsockopt(socket_.fd(), IPPROTO_TCP, TCP_QUICKACK, &one, sizeof(one));
   }
 }
 

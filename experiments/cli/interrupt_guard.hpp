@@ -41,6 +41,9 @@ class InterruptibleRobot final : public RobotInterface {
   bool read_state(RobotState& state) override { return robot_.read_state(state); }
   bool send_target(const Pose& tcp_RB) override;
   void hold() override { robot_.hold(); }
+  bool brake() override { return robot_.brake(); }
+  bool can_relieve() const override { return robot_.can_relieve(); }
+  bool relieve(const Pose& tcp_RB, double speed_m_s) override { return robot_.relieve(tcp_RB, speed_m_s); }
   const std::string& last_error() const override { return interrupted_ ? error_ : robot_.last_error(); }
 
  private:

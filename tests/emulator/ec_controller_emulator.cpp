@@ -519,8 +519,9 @@ void EcControllerEmulator::command_loop() {
       }
       pollfd fds[2] = {{client.fd(), POLLIN, 0}, {command_listener_.fd(), POLLIN, 0}};
       if (::poll(fds, 2, 5) <= 0) continue;
-      if (fds[1].revents & POLLIN) {
-        // A second client while one is served: accepted and closed at once, as a real EC does.
+      if ((fds[1].revents & POLLIN) && !(fds[0].revents & (POLLIN | POLLHUP | POLLERR))) {
+        // A second client while one is served (and has not just hung up: then the new one is
+        // the next to serve): accepted and closed at once, as a real EC does.
         drivers::Socket other(::accept4(command_listener_.fd(), nullptr, nullptr, SOCK_CLOEXEC));
         if (other.valid()) {
           ++refused_clients_;

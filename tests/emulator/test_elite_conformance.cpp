@@ -84,6 +84,10 @@ TEST_P(EliteConformance, BrakeStopsTheQueuedApproachAndStreamingResumes) {
   ASSERT_TRUE(robot.read_state(state)) << robot.last_error();
   EXPECT_GT(state.tcp_RB.p.z(), z_at_brake - 0.0015) << GetParam();
   EXPECT_LT(state.tcp_RB.p.z(), start.p.z() - 0.003) << "the approach never moved";
+  std::printf("%s: TT set up again %.3f s after the brake\n", GetParam().c_str(), robot.last_reinit_s());
+  if (b.clear_ends_tt) {
+    EXPECT_GE(robot.last_reinit_s(), b.clear_settle_s - 0.005);
+  }
   EXPECT_EQ(robot.tt_clears_ended(), b.clear_ends_tt ? 1 : 0);
   EXPECT_EQ(robot.tt_clears_kept(), b.clear_ends_tt ? 0 : 1);
   EXPECT_EQ(emu.calls("transparent_transmission_init"), b.clear_ends_tt ? 2 : 1);

@@ -73,6 +73,16 @@ TEST(IdentifyLatencyOnEmulator, RecoversTheLookahead) {
     EXPECT_NEAR(t.monitor_period_s, 0.008, 0.002);
     EXPECT_NE(err.find("command delay"), std::string::npos) << err;
     EXPECT_NE(err.find("ramp lag"), std::string::npos) << err;
+    // Issue 21: the TT probe reports what the emulator's model does (HRCSCAN_EC_MODEL).
+    const EcTtBehaviour model = ec_tt_model_from_env();
+    EXPECT_EQ(t.tt_clear_ends, model.clear_ends_tt) << ec_tt_model_name() << "\n" << err;
+    EXPECT_EQ(t.tt_state_after_init, model.idle_until_queued ? 0 : 3) << ec_tt_model_name() << "\n" << err;
+    if (model.clear_ends_tt) {
+      // The emulator's settle (0.06 s) plus the re-init round trips, at most a few periods.
+      EXPECT_GT(t.tt_reinit_s, 0.05);
+      EXPECT_LT(t.tt_reinit_s, 0.25);
+    }
+    EXPECT_NE(err.find("TT behaviour: a clear"), std::string::npos) << err;
     const std::string text = read_text(out);
     EXPECT_NE(text.find("# lookahead_s: the TT-model delay fit"), std::string::npos) << text;
     EXPECT_NE(text.find("residual"), std::string::npos) << text;
