@@ -47,6 +47,8 @@ class TtPlayback {
   }
   /// False once TT has ended on underflow (every later push is refused).
   bool accepting() const { return !ended_; }
+  /// False while a push arriving at `tau_s` would be dropped (TT being set up again).
+  bool taking(double tau_s) const { return !ended_ && tau_s >= taking_from_s_; }
 
   /// The newest target (the held joints when the buffer is empty): what the
   /// next target continues from, e.g. to seed its IK.

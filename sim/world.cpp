@@ -202,6 +202,8 @@ bool World::send_target(const Pose& tcp_RB) {
 
 void World::hold() { tt_->clear(now()); }
 
+bool World::taking_targets() const { return tt_->taking(static_cast<double>(steps_) * config_.physics_dt_s); }
+
 bool World::brake() {
   tt_->brake(now());  // the arm goes on taking targets (after tt_reinit_s if the clear ends TT)
   return true;

@@ -68,6 +68,7 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
   /// Empties the TT buffer too (the EC's tt_clear_servo_joint_buf): targets sent
   /// from now on play as usual.
   bool brake() override;
+  bool taking_targets() const override;
   // ForceTorqueSensor: the mean of the 1 kHz samples over the last tick, SS.
   bool read(FtSample& sample) override;
   // HapticDevice: the simulated operator's stylus.

@@ -171,6 +171,12 @@ ControllerOutput HybridController::stopped_step(const ControllerInput& in, doubl
   return out;
 }
 
+void HybridController::continue_from(const Pose& measured_RB) noexcept {
+  if (!pose_valid(measured_RB)) return;
+  base_RB_ = measured_RB;
+  last_.cmd_RB = measured_RB;
+}
+
 ControllerOutput HybridController::step(const ControllerInput& in, double dt) noexcept {
   if (safety_.stopped()) return stopped_step(in, dt);
 

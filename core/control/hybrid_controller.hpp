@@ -38,6 +38,9 @@ class HybridController {
   /// One control tick. `dt` is the control period (s). The first call latches
   /// the start pose (x_r of Eq. 37, the start orientation of the tilt limit).
   ControllerOutput step(const ControllerInput& in, double dt) noexcept;
+  /// The robot did not take this tick's target (RobotInterface::taking_targets): the next
+  /// target continues from `measured_RB` (where the arm rests), not from one nobody played.
+  void continue_from(const Pose& measured_RB) noexcept;
 
   /// Latches a protective stop from outside (a driver fault). In contact, with
   /// safety.on_stop_in_contact = retract and the pose trusted, the next steps

@@ -160,6 +160,8 @@ class EliteRobot final : public RobotInterface {
   /// targets as usual. The tracking reference becomes that stop.
   bool brake() override;
   bool can_relieve() const override { return true; }
+  /// Read on the control thread, which alone changes the link (hold() does not).
+  bool taking_targets() const override { return link_ == Link::kOn && relief_ == Relief::kNone; }
   bool relieve(const Pose& tcp_RB, double speed_m_s) override;
   const std::string& last_error() const override { return error_; }
 

@@ -67,6 +67,10 @@ class RobotInterface : public virtual ErrorSource {
   /// it at first touch, so the approach queued behind the command latency does
   /// not press on. Returns false where the robot cannot (then nothing happens).
   virtual bool brake() { return false; }
+  /// False while the robot takes no target (an Elite EC setting TT up again after a clear
+  /// that ended it): the arm rests where it stopped, and the Session has the controller
+  /// continue from the measured pose rather than integrate commands nobody plays.
+  virtual bool taking_targets() const { return true; }
   /// True if relieve() is supported (a point-to-point motion command independent of streaming).
   virtual bool can_relieve() const { return false; }
   /// Relieves a contact after a stop by one point-to-point motion of the TCP, in a straight

@@ -79,6 +79,7 @@ bool Session::step_tick(double t_s, double dt_s) {
   // Every device is read until it fails; a failed one keeps its last reading (and stamp).
   if (!robot_failed_) {
     if (robot_.read_state(state_)) {
+      have_state_ = true;
       in.tcp_RB = state_.tcp_RB;
       in.tcp_stamp = state_.stamp_s;
     } else {
@@ -142,6 +143,8 @@ bool Session::step_tick(double t_s, double dt_s) {
     if (!robot_.send_target(out.cmd_RB)) {
       fault("robot", robot_, t_s);
       robot_.hold();
+    } else if (!robot_.taking_targets() && have_state_) {
+      controller_.continue_from(state_.tcp_RB);  // not played: the arm rests where it is
     }
   }
   retracting_ = out.stop_action == StopAction::kRetract && !robot_failed_ && !watchdog_fired_.load();

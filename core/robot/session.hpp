@@ -147,7 +147,8 @@ class Session {
   bool have_input_ = false;
   bool robot_failed_ = false, ft_failed_ = false, haptic_failed_ = false;
   bool retracting_ = false;
-  bool relieving_ = false;  ///< this retract is the robot's own move (RobotInterface::relieve), not streamed
+  bool relieving_ = false;
+  bool have_state_ = false;  ///< state_ holds a measured state  ///< this retract is the robot's own move (RobotInterface::relieve), not streamed
   ControllerOutput last_output_;
   SessionResult result_;
 

@@ -43,6 +43,7 @@ class InterruptibleRobot final : public RobotInterface {
   void hold() override { robot_.hold(); }
   bool brake() override { return robot_.brake(); }
   bool can_relieve() const override { return robot_.can_relieve(); }
+  bool taking_targets() const override { return robot_.taking_targets(); }
   bool relieve(const Pose& tcp_RB, double speed_m_s) override { return robot_.relieve(tcp_RB, speed_m_s); }
   const std::string& last_error() const override { return interrupted_ ? error_ : robot_.last_error(); }
 

@@ -42,13 +42,15 @@ struct DeployRigOptions {
   EcEmulatorOptions ec = ec66_home_emulator();
   NetFtEmulatorOptions ft;      ///< its `wrench` is the rig's surface (and load)
   double load_gravity_n = 0.0;  ///< a probe of this weight hangs on the sensor (the F/T reads its gravity)
-  double surface_stiffness_n_per_m = 500.0;  ///< the spring surface 5 mm under the start TCP
+  double surface_stiffness_n_per_m = 500.0;  ///< the spring surface `surface_gap_m` under the start TCP
+  double surface_gap_m = 0.005;
 };
 
 /// One F/T record's truth: when the emulator sampled the surface, and its force (N, >= 0).
 struct SurfaceSample {
   std::chrono::steady_clock::time_point t;
   double force_n = 0.0;
+  double tcp_z_m = 0.0;  ///< the emulated arm's TCP height then (m, RB)
 };
 
 /// The three emulators, a spring surface 5 mm under the TCP, and a deploy.yaml for them.
@@ -57,7 +59,8 @@ class DeployRig {
   explicit DeployRig(const std::string& name, DeployRigOptions options = {})
       : chain_(SerialChain::from_urdf_file(ec66_urdf())),
         load_gravity_n_(options.load_gravity_n),
-        stiffness_n_per_m_(options.surface_stiffness_n_per_m) {
+        stiffness_n_per_m_(options.surface_stiffness_n_per_m),
+        surface_z_m_(chain_.fk(Eigen::VectorXd(options.ec.q0_rad)).p.z() - options.surface_gap_m) {
     dir_ = fresh_test_dir("hrcscan_deploy", name);
     ec_ = std::make_unique<EcControllerEmulator>(options.ec);
     options.ft.wrench = [this](double) { return surface_wrench(); };
@@ -147,11 +150,11 @@ class DeployRig {
     // The environment pushes the tool up (+Z in RB) once the tip is below the surface: in SS
     // (tool Z down) that reads as negative Fz. The load's weight pulls the sensor along −Z in RB.
     const Pose tcp = chain_.fk(Eigen::VectorXd(ec_->joints_rad()));
-    const double depth = std::max(0.0, 0.345 - tcp.p.z());
+    const double depth = std::max(0.0, surface_z_m_ - tcp.p.z());
     const double f = stiffness_n_per_m_ * depth;
     {
       std::lock_guard<std::mutex> lock(samples_mutex_);
-      samples_.push_back({Clock::now(), f});
+      samples_.push_back({Clock::now(), f, tcp.p.z()});
     }
     Wrench w;
     w.force = tcp.q.conjugate() * Vec3(0, 0, f - load_gravity_n_);
@@ -161,6 +164,7 @@ class DeployRig {
   SerialChain chain_;
   double load_gravity_n_ = 0.0;
   double stiffness_n_per_m_ = 500.0;
+  double surface_z_m_ = 0.345;
   mutable std::mutex samples_mutex_;
   std::vector<SurfaceSample> samples_;
   std::filesystem::path dir_;

@@ -114,9 +114,11 @@ TEST(DeployReflexes, RejectedTargetAnswered) {
 }
 TEST(DeployReflexes, RejectedTargetWithoutResponses) {
   // response_enable 0: no reply at all; the arm stops following the (slow, free-space)
-  // approach and a tight tracking limit sees it.
+  // approach and a tight tracking limit sees it — or, where underflow ends TT (the strict
+  // model), the buffer running dry ends TT first and the state whitelist sees that.
   expect_deploy_reflex("rejected_silent", [](DeployRig& r) { r.ec().inject(EcFault::kRejectTargets); }, ec_fault,
-                        "does not follow its command",
+                        ec_tt_model_from_env().underflow_ends_tt ? "state 0 (stop) while streaming"
+                                                                 : "does not follow its command",
                         "  tt_response: false\n  max_tracking_error_deg: 0.05\n");
 }
 TEST(DeployReflexes, NoReply) {

@@ -126,7 +126,11 @@ TEST(EliteReflexes, RejectedTargetSilentlyWithoutResponses) {
   // (1 deg per joint) stops it: after the lookahead (3 periods) and ~6 periods of motion.
   const FaultOutcome r =
       stream_with_fault(EcFault::kRejectTargets, [](EliteRobotOptions& o) { o.tt_response = false; }, /*move=*/true);
-  EXPECT_NE(r.reason.find("does not follow its command"), std::string::npos) << r.reason;
+  // Where underflow ends TT (the strict model) the dry buffer ends it first: state 0, named.
+  EXPECT_NE(r.reason.find(ec_tt_model_from_env().underflow_ends_tt ? "state 0 (stop) while streaming"
+                                                                  : "does not follow its command"),
+            std::string::npos)
+      << r.reason;
   EXPECT_LE(r.ticks_to_report, 20) << r.reason;
   EXPECT_TRUE(r.stop_after_fault) << r.hold_report;
 }

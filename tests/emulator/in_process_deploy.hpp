@@ -50,6 +50,9 @@ class StallingRobot final : public RobotInterface {
   bool send_target(const Pose& tcp_RB) override { return robot_.send_target(tcp_RB); }
   void hold() override { robot_.hold(); }
   bool brake() override { return robot_.brake(); }
+  bool taking_targets() const override { return robot_.taking_targets(); }
+  bool can_relieve() const override { return robot_.can_relieve(); }
+  bool relieve(const Pose& tcp_RB, double speed_m_s) override { return robot_.relieve(tcp_RB, speed_m_s); }
   const std::string& last_error() const override { return robot_.last_error(); }
 
   Clock::time_point stall_start{}, stall_end{};

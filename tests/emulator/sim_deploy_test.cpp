@@ -50,6 +50,14 @@ struct TickTruthRow {
   Vec3 force = Vec3::Zero();  ///< ... and the F/T force
 };
 
+/// The pure run's TT switches for the EC model of this run (HRCSCAN_EC_MODEL): a clear that
+/// ends TT takes no target for ~0.1 s after it (the emulator's 0.06 s settle, seen at the next
+/// tick, then the init's reply at the one after: the driver skips four targets, the fifth goes).
+std::string tt_model_timing() {
+  const EcTtBehaviour b = ec_tt_model_from_env();
+  return b.clear_ends_tt ? std::string(", tt_clear_ends: true, tt_reinit_s: 0.09") : std::string();
+}
+
 /// |deploy − sim| <= max(relative · |sim|, floor).
 void expect_close(const char* key, double deploy, double sim, double floor, double relative = 0.10) {
   if (std::isnan(sim) || std::isnan(deploy)) {
@@ -147,6 +155,21 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
         if (took > 0.015) ++late_advances;
         max_advance_s = std::max(max_advance_s, took);
         sum_advance_s += took;
+      } else if (ec.tt_active() == false && ec.calls("tt_clear_servo_joint_buf") > clears_seen &&
+                 Clock::now() - last > std::chrono::milliseconds(22)) {
+        // A clear that ended TT (the EC model's): no target comes while the driver sets TT up
+        // again, but the world goes on, the arm resting where the clear stopped it, as the pure
+        // run's timing (tt_clear_ends) has it. One period per missed target, 2 ms after it was due.
+        world.brake();
+        clears_seen = ec.calls("tt_clear_servo_joint_buf");
+        world.sleep_until(world.now() + scenario.world.control_period_s);
+        publish();
+        last += std::chrono::milliseconds(20);
+      } else if (clears_seen > 0 && !ec.tt_active() && Clock::now() - last > std::chrono::milliseconds(22) &&
+                 Clock::now() - last < std::chrono::milliseconds(100)) {
+        world.sleep_until(world.now() + scenario.world.control_period_s);
+        publish();
+        last += std::chrono::milliseconds(20);
       } else if (Clock::now() - last > std::chrono::milliseconds(100)) {
         // Idle (start-up, before the first target): repeat the newest readings so the drivers
         // see live devices. Never while streaming (targets every 20 ms): a repeat landing
@@ -234,7 +257,7 @@ void scan_matches_the_pure_simulator(double lookahead_s) {
   const std::string controller_yaml = std::string("{file: ") + HRCSCAN_DATA_DIR + "/config/controller.yaml}";
   experiments::Scenario scenario = experiments::parse_scenario(
       "name: deploy_vs_sim\nphantom: belly\noperator: volunteer_a\nmode: hybrid\nduration_s: 30\nseed: 1\n"
-      "start: {height_m: 0.004}\ntiming: {lookahead_s: " + format_double(lookahead_s) + "}\n"
+      "start: {height_m: 0.004}\ntiming: {lookahead_s: " + format_double(lookahead_s) + tt_model_timing() + "}\n"
       "controller: " + controller_yaml + "\nparams: " + HRCSCAN_DATA_DIR +
           "/params/tuned.yaml\nload: truth\n",
       "deploy_vs_sim.yaml", HRCSCAN_DATA_DIR);

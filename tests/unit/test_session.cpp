@@ -15,7 +15,23 @@ namespace {
 class SpringWorld final : public RobotInterface, public ForceTorqueSensor, public HapticDevice, public Clock {
  public:
   double now() override { return t_; }
-  void sleep_until(double t) override { t_ = t; }
+  void sleep_until(double t) override {
+    if (relieving_) {  // the robot's own straight-line move at its speed
+      const Vec3 to_go = relief_to_.p - pose_.p;
+      const double step = relief_speed_ * (t - t_);
+      pose_.p += to_go.norm() <= step ? to_go : to_go.normalized() * step;
+    }
+    t_ = t;
+  }
+  bool can_relieve() const override { return can_relieve_; }
+  bool relieve(const Pose& to, double speed) override {
+    ++reliefs_;
+    relieving_ = true;
+    relief_to_ = to;
+    relief_speed_ = speed;
+    targets_at_relief_ = targets_;
+    return true;
+  }
   bool read_state(RobotState& s) override {
     if (fail_robot_at_ >= 0 && t_ >= fail_robot_at_) {
       error_ = "connection dropped";
@@ -30,7 +46,10 @@ class SpringWorld final : public RobotInterface, public ForceTorqueSensor, publi
     ++targets_;
     return true;
   }
-  void hold() override { ++holds_; }
+  void hold() override {
+    ++holds_;
+    relieving_ = false;  // ends the move where it is
+  }
   bool read(FtSample& f) override {
     f.stamp_s = t_;
     const double depth = std::max(0.0, surface_z_ - pose_.p.z());
@@ -47,6 +66,10 @@ class SpringWorld final : public RobotInterface, public ForceTorqueSensor, publi
   Pose pose_ = test::start_pose();
   int targets_ = 0, holds_ = 0;
   std::string error_;
+  bool can_relieve_ = false, relieving_ = false;
+  int reliefs_ = 0, targets_at_relief_ = -1;
+  Pose relief_to_;
+  double relief_speed_ = 0.0;
 };
 
 TEST(Session, RunsTheControllerAndReachesTheDesiredForce) {
@@ -83,6 +106,35 @@ TEST(Session, DriverFaultStopsWithTheReasonAndHolds) {
   EXPECT_EQ(r.ticks, 26);  // ticks at 0.00 .. 0.50: the faulty one is recorded, then the run ends
   EXPECT_GE(world.holds_, 1);
   EXPECT_TRUE(controller.stopped());
+}
+
+// Issue 21: a robot with its own point-to-point motion is relieved by one move to the
+// retract's farthest pose at the retract speed (not by streamed targets), then held once the
+// controller's retract ends (here: |F| below the release force).
+TEST(Session, AForceStopInContactIsRelievedByTheRobotsOwnMoveThenHeld) {
+  SpringWorld world;
+  world.stiffness_ = 20000.0;
+  world.can_relieve_ = true;
+  ControllerConfig cfg;
+  cfg.orientation.enabled = false;
+  cfg.force.desired_force_n = -25.0;  // presses through the 20 N limit
+  cfg.safety.max_force_n = 20.0;
+  cfg.safety.on_stop_in_contact = StopInContact::kRetract;
+  HybridController controller(cfg, Parameters{});
+  SessionOptions opt;
+  opt.duration_s = 20.0;
+  Session session(world, world, world, world, controller, opt);
+  const SessionResult r = session.run();
+  EXPECT_NE(r.stop, SafetyReason::kOk);
+  EXPECT_EQ(world.reliefs_, 1);
+  EXPECT_EQ(world.targets_, world.targets_at_relief_) << "a target was streamed after the relief began";
+  EXPECT_NEAR(world.relief_speed_, cfg.safety.retract_speed_m_per_s, 1e-12);
+  // The farthest pose: retract_max_m back along −tool Z (tool Z points down: up in RB).
+  EXPECT_GT(world.relief_to_.p.z(), world.surface_z_);
+  EXPECT_GE(world.holds_, 1);
+  EXPECT_FALSE(world.relieving_);
+  EXPECT_EQ(r.stop_action, StopAction::kHold);
+  EXPECT_LT(world.stiffness_ * std::max(0.0, world.surface_z_ - world.pose_.p.z()), 1.0);
 }
 
 TEST(Session, StopFlagInterrupts) {
