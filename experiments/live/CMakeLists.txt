@@ -15,14 +15,21 @@ target_link_libraries(hrcscan_live PUBLIC hrcscan_experiments PRIVATE PkgConfig:
 # (live_page_dir.hpp), so the page works offline from a build tree or an install.
 set(HRCSCAN_UPLOT_DIR ${PROJECT_SOURCE_DIR}/third_party/npm/node_modules/uplot/dist CACHE PATH
   "uPlot's dist folder (npm install uplot@1.6.32; scripts/setup does it)")
-if(NOT EXISTS ${HRCSCAN_UPLOT_DIR}/uPlot.iife.min.js)
-  message(FATAL_ERROR "uPlot not found in ${HRCSCAN_UPLOT_DIR} (the live view's plots): run scripts/setup")
-endif()
+# The demo's build (scripts/build --demo: no tests) goes without it: `--live` and `view`
+# then refuse to start, naming the missing file and scripts/setup.
 set(HRCSCAN_LIVE_PAGE_OUT ${CMAKE_BINARY_DIR}/share/hrcscan/live)
+if(NOT EXISTS ${HRCSCAN_UPLOT_DIR}/uPlot.iife.min.js)
+  if(HRCSCAN_BUILD_TESTS)
+    message(FATAL_ERROR "uPlot not found in ${HRCSCAN_UPLOT_DIR} (the live view's plots): run scripts/setup")
+  endif()
+  message(STATUS "uPlot not found in ${HRCSCAN_UPLOT_DIR}: the live view is built but will not start "
+    "until scripts/setup installs it")
+else()
+  foreach(f uPlot.iife.min.js uPlot.min.css)
+    configure_file(${HRCSCAN_UPLOT_DIR}/${f} ${HRCSCAN_LIVE_PAGE_OUT}/${f} COPYONLY)
+  endforeach()
+endif()
 foreach(f index.html live.js live.css)
   configure_file(page/${f} ${HRCSCAN_LIVE_PAGE_OUT}/${f} COPYONLY)
-endforeach()
-foreach(f uPlot.iife.min.js uPlot.min.css)
-  configure_file(${HRCSCAN_UPLOT_DIR}/${f} ${HRCSCAN_LIVE_PAGE_OUT}/${f} COPYONLY)
 endforeach()
 install(DIRECTORY ${HRCSCAN_LIVE_PAGE_OUT}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hrcscan/live)
