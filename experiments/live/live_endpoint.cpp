@@ -2,6 +2,8 @@
 
 #include <arpa/inet.h>
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 
 #include "core/io/input_error.hpp"
@@ -33,6 +35,28 @@ bool is_loopback(const std::string& host) {
   in_addr addr{};
   if (::inet_pton(AF_INET, host.c_str(), &addr) != 1) return false;
   return (ntohl(addr.s_addr) >> 24) == 127;
+}
+
+bool host_header_names_us(const std::string& host_header, const std::string& bound_host, int port,
+                          const std::string& local_addr) {
+  std::string host = host_header;
+  std::transform(host.begin(), host.end(), host.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (host.empty() || host.front() == '[') return false;  // IPv6: this server listens on IPv4 only
+  std::string name = host;
+  int host_port = 80;
+  if (const auto colon = host.rfind(':'); colon != std::string::npos) {
+    name = host.substr(0, colon);
+    const std::string digits = host.substr(colon + 1);
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), host_port);
+    if (digits.empty() || digits.size() > 5 || ec != std::errc() || end != digits.data() + digits.size()) return false;
+  }
+  if (host_port != port || name.empty()) return false;
+  in_addr addr{};
+  const bool literal = ::inet_pton(AF_INET, name.c_str(), &addr) == 1;
+  if (name == "localhost") return true;
+  if (bound_host == "localhost") return name == "127.0.0.1";
+  if (literal && name == bound_host && bound_host != "0.0.0.0") return true;
+  return literal && !local_addr.empty() && name == local_addr;
 }
 
 }  // namespace hrcscan::live

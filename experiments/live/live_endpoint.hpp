@@ -20,4 +20,13 @@ LiveEndpoint parse_live_endpoint(const std::string& text);
 /// 127.0.0.0/8 or "localhost".
 bool is_loopback(const std::string& host);
 
+/// Whether a request's Host header names this server, the guard against DNS rebinding
+/// (a page of a site whose name the attacker resolves to this address): the name must be
+/// "localhost", the bound address (127.0.0.1 for "localhost") or `local_addr` (the IPv4
+/// address the client connected to, an address no attacker's name can stand for), and
+/// the port `port` (no port: 80). Case-insensitive; anything else, an IPv6 literal or an
+/// empty header included, is false.
+bool host_header_names_us(const std::string& host_header, const std::string& bound_host, int port,
+                          const std::string& local_addr);
+
 }  // namespace hrcscan::live

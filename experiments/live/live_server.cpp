@@ -1,15 +1,22 @@
 #include "experiments/live/live_server.hpp"
 
 #include <arpa/inet.h>
+#include <dirent.h>
 #include <httplib.h>
+#include <netdb.h>
 #include <netinet/in.h>
+#include <poll.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <climits>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <mutex>
@@ -19,6 +26,7 @@
 #include <vector>
 
 #include "core/io/input_error.hpp"
+#include "experiments/live/live_connections.hpp"
 #include "experiments/live/live_frame.hpp"
 #include "experiments/live/live_thread_priority.hpp"
 #include "experiments/live/live_token.hpp"
@@ -85,6 +93,128 @@ std::string bind_error(const std::string& host, int port) {
   return why;
 }
 
+/// Descriptors this process may still open: RLIMIT_NOFILE's soft limit minus those open.
+long free_descriptors() {
+  rlimit rl{};
+  if (::getrlimit(RLIMIT_NOFILE, &rl) != 0 || rl.rlim_cur == RLIM_INFINITY) return LONG_MAX;
+  long open = 0;
+  if (DIR* dir = ::opendir("/proc/self/fd")) {
+    while (const dirent* e = ::readdir(dir))
+      if (e->d_name[0] != '.') ++open;
+    ::closedir(dir);
+    --open;  // the directory's own descriptor
+  }
+  return static_cast<long>(std::min<rlim_t>(rl.rlim_cur, LONG_MAX)) - open;
+}
+
+/// The numeric address of a socket's end (getsockname or getpeername).
+void socket_address(int fd, bool peer, std::string& ip, int& port) {
+  sockaddr_storage a{};
+  socklen_t len = sizeof a;
+  const int rc = peer ? ::getpeername(fd, reinterpret_cast<sockaddr*>(&a), &len)
+                      : ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  char host[NI_MAXHOST] = "", serv[NI_MAXSERV] = "";
+  if (rc != 0 || ::getnameinfo(reinterpret_cast<sockaddr*>(&a), len, host, sizeof host, serv, sizeof serv,
+                               NI_NUMERICHOST | NI_NUMERICSERV) != 0) {
+    ip.clear();
+    port = -1;
+    return;
+  }
+  ip = host;
+  port = std::atoi(serv);
+}
+
+/// A connection's socket for httplib, that first hands out the bytes the poller has
+/// already read (ConnectionPool): the request head, perhaps more.
+class PendingSocketStream final : public httplib::Stream {
+ public:
+  PendingSocketStream(int fd, std::string& pending, int read_timeout_ms, int write_timeout_ms)
+      : fd_(fd), pending_(pending), read_ms_(read_timeout_ms), write_ms_(write_timeout_ms) {}
+  bool is_readable() const override { return at_ < pending_.size() || wait_for(POLLIN, read_ms_); }
+  bool is_writable() const override { return wait_for(POLLOUT, write_ms_); }
+  ssize_t read(char* ptr, size_t size) override {
+    if (at_ < pending_.size()) {
+      const std::size_t n = std::min(size, pending_.size() - at_);
+      std::memcpy(ptr, pending_.data() + at_, n);
+      at_ += n;
+      return static_cast<ssize_t>(n);
+    }
+    if (!wait_for(POLLIN, read_ms_)) return -1;
+    ssize_t n;
+    do n = ::recv(fd_, ptr, size, 0);
+    while (n < 0 && errno == EINTR);
+    return n;
+  }
+  ssize_t write(const char* ptr, size_t size) override {
+    if (!wait_for(POLLOUT, write_ms_)) return -1;
+    ssize_t n;
+    do n = ::send(fd_, ptr, size, MSG_NOSIGNAL);
+    while (n < 0 && errno == EINTR);
+    return n;
+  }
+  void get_remote_ip_and_port(std::string& ip, int& port) const override { socket_address(fd_, true, ip, port); }
+  void get_local_ip_and_port(std::string& ip, int& port) const override { socket_address(fd_, false, ip, port); }
+  socket_t socket() const override { return fd_; }
+
+  std::string_view unread() const { return std::string_view(pending_).substr(at_); }
+  /// Drops what was consumed: `pending` keeps only what a next request may start with.
+  void keep_unread() {
+    pending_.erase(0, at_);
+    at_ = 0;
+  }
+
+ private:
+  bool wait_for(short events, int timeout_ms) const {
+    pollfd p{fd_, events, 0};
+    int n;
+    do n = ::poll(&p, 1, timeout_ms);
+    while (n < 0 && errno == EINTR);
+    return n > 0 && (p.revents & (events | POLLHUP | POLLERR)) != 0;
+  }
+  int fd_;
+  std::string& pending_;
+  std::size_t at_ = 0;
+  int read_ms_, write_ms_;
+};
+
+/// httplib's server with its connections handed to a ConnectionPool instead of a worker
+/// each: httplib accepts, `accepted` takes the socket, `serve` answers its requests.
+class PooledServer final : public httplib::Server {
+ public:
+  std::function<void(int)> accepted;
+
+  /// The requests whose heads are in `pending` (ConnectionPool::Serve).
+  bool serve(int fd, std::string& pending, int read_timeout_ms, int write_timeout_ms,
+             const std::atomic<bool>& stopping) {
+    PendingSocketStream stream(fd, pending, read_timeout_ms, write_timeout_ms);
+    for (;;) {
+      bool closed = false;
+      if (!process_request(stream, false, closed, nullptr) || closed || stopping.load()) return false;
+      if (!has_request_head(stream.unread())) break;  // a pipelined request: answer it now
+    }
+    stream.keep_unread();
+    return true;
+  }
+
+ private:
+  bool process_and_close_socket(socket_t sock) override {
+    accepted(sock);
+    return true;
+  }
+};
+
+/// httplib's task queue, made a hand-over: each accepted socket goes to the pool at
+/// once (in the accepting thread); shutting the queue down shuts the pool down.
+class HandOverQueue final : public httplib::TaskQueue {
+ public:
+  explicit HandOverQueue(std::function<void()> on_shutdown) : on_shutdown_(std::move(on_shutdown)) {}
+  void enqueue(std::function<void()> fn) override { fn(); }
+  void shutdown() override { on_shutdown_(); }
+
+ private:
+  std::function<void()> on_shutdown_;
+};
+
 }  // namespace
 
 struct LiveServer::Impl {
@@ -98,7 +228,11 @@ struct LiveServer::Impl {
   const TickRing* ring = nullptr;
   CountersFn counters;
 
-  httplib::Server server;
+  PooledServer server;
+  std::mutex pool_mutex;  // `pool`: made and shut down in the listening thread, read by the getters
+  std::unique_ptr<ConnectionPool> pool;
+  int connection_limit = 0;
+  int listen_fd = -1;  // httplib's listening socket (set_socket_options sees it)
   std::thread thread;
   std::atomic<bool> stopping{false};
   std::atomic<bool> listen_done{false};
@@ -171,6 +305,14 @@ struct LiveServer::Impl {
                                 {"Content-Security-Policy",
                                  "default-src 'self'; style-src 'self' 'unsafe-inline'; connect-src 'self'"}});
     server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+      if (req.get_header_value_count("Host") != 1 ||
+          !host_header_names_us(req.get_header_value("Host"), options.endpoint.host, port, req.local_addr)) {
+        res.status = 403;
+        res.set_content("403: the Host header is not this live view's address (open it as http://" +
+                            options.endpoint.host + ":" + std::to_string(port) + "/)\n",
+                        "text/plain");
+        return httplib::Server::HandlerResponse::Handled;
+      }
       if (authorized(req)) return httplib::Server::HandlerResponse::Unhandled;
       res.status = 401;
       res.set_header("WWW-Authenticate", "Bearer");
@@ -246,10 +388,33 @@ struct LiveServer::Impl {
   }
 };
 
+void LiveServerOptions::validate() const {
+  const auto need = [](bool ok, const std::string& field, const std::string& what) {
+    if (!ok) throw InputError("live view: " + field, what);
+  };
+  need(workers >= 2, "workers", "expected >= 2, got " + std::to_string(workers));
+  need(max_streams >= 1 && max_streams < workers, "max_streams",
+       "expected 1 .. workers - 1 (" + std::to_string(workers - 1) + "): a stream holds a worker and a page needs one; got " +
+           std::to_string(max_streams));
+  need(max_connections > workers, "max_connections",
+       "expected > workers (" + std::to_string(workers) + "), got " + std::to_string(max_connections));
+  need(fd_reserve >= 0, "fd_reserve", "expected >= 0, got " + std::to_string(fd_reserve));
+  need(idle_timeout_s > 0.0 && idle_timeout_s <= 3600.0, "idle_timeout_s", "expected 0 .. 3600 s");
+  need(write_timeout_s >= 1, "write_timeout_s", "expected >= 1 s");
+  need(frame_period_s > 0.0, "frame_period_s", "expected > 0 s");
+}
+
 LiveServer::LiveServer(LiveServerOptions options) : impl_(std::make_unique<Impl>()) {
+  options.validate();
   impl_->options = std::move(options);
   impl_->index_html = read_whole(impl_->options.page_dir / "index.html");
-  for (const auto& a : assets()) impl_->files.emplace_back(a, read_whole(impl_->options.page_dir / a.file));
+  for (const auto& a : assets()) {
+    const std::filesystem::path file = impl_->options.page_dir / a.file;
+    if (a.file.rfind("uPlot", 0) == 0 && !std::filesystem::exists(file))
+      throw std::runtime_error("live view: " + file.string() +
+                               " is missing (uPlot, the page's plots, comes from npm: run scripts/setup, then scripts/build)");
+    impl_->files.emplace_back(a, read_whole(file));
+  }
 }
 
 LiveServer::~LiveServer() { stop(); }
@@ -277,14 +442,53 @@ void LiveServer::start() {
   m.routes();
   // SO_REUSEADDR only: httplib's default adds SO_REUSEPORT, which would let a second
   // view share (and split) a port in use instead of failing to bind it.
-  m.server.set_socket_options([](int sock) {
+  m.server.set_socket_options([&m](int sock) {
     int one = 1;
     ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    m.listen_fd = sock;
   });
   m.server.set_tcp_nodelay(true);  // headers and body go in two writes: no 40 ms delayed-ACK stall
   m.server.set_write_timeout(m.options.write_timeout_s, 0);
-  m.server.set_read_timeout(5, 0);
-  m.server.set_keep_alive_max_count(100);
+  m.server.set_read_timeout(2, 0);
+  // Every connection is a poller's until its request is whole (live_connections.hpp); the
+  // descriptors it may hold leave fd_reserve free for the rest of the process.
+  const long free = free_descriptors();
+  m.connection_limit = static_cast<int>(std::min<long>(m.options.max_connections, free - m.options.fd_reserve));
+  if (m.connection_limit < m.options.workers + 1)
+    throw InputError(m.options.endpoint.text(),
+                     "cannot listen: only " + std::to_string(free) + " file descriptors free (ulimit -n), " +
+                         std::to_string(m.options.fd_reserve) + " of them kept for the robot's drivers and logs: raise ulimit -n");
+  m.server.accepted = [&m](int fd) {
+    std::lock_guard<std::mutex> lock(m.pool_mutex);
+    if (m.pool) {
+      m.pool->add(fd);
+    } else {
+      ::shutdown(fd, SHUT_RDWR);
+      ::close(fd);
+    }
+  };
+  m.server.new_task_queue = [&m]() -> httplib::TaskQueue* {
+    ConnectionLimits limits;
+    limits.workers = m.options.workers;
+    limits.max_connections = m.connection_limit;
+    limits.idle_timeout_s = m.options.idle_timeout_s;
+    const int write_ms = m.options.write_timeout_s * 1000;
+    {
+      // In the listening thread, which has lowered itself: the pool's threads inherit it.
+      std::lock_guard<std::mutex> lock(m.pool_mutex);
+      m.pool = std::make_unique<ConnectionPool>(limits, [&m, write_ms](int fd, std::string& pending) {
+        try {
+          return m.server.serve(fd, pending, 2000, write_ms, m.stopping);
+        } catch (...) {  // std::bad_alloc: this connection ends, the server goes on
+          return false;
+        }
+      });
+    }
+    return new HandOverQueue([&m] {
+      std::lock_guard<std::mutex> lock(m.pool_mutex);
+      if (m.pool) m.pool->shutdown();
+    });
+  };
   const std::string host = m.options.endpoint.host == "localhost" ? "127.0.0.1" : m.options.endpoint.host;
   if (m.options.endpoint.port == 0) {
     m.port = m.server.bind_to_any_port(host);
@@ -294,6 +498,10 @@ void LiveServer::start() {
       throw InputError(m.options.endpoint.text(), "cannot listen: " + bind_error(host, m.options.endpoint.port));
     m.port = m.options.endpoint.port;
   }
+  // httplib listens with a backlog of 5: a burst of connections (a flood, or many tabs)
+  // would make the next one wait for a SYN retransmit (1 s). The accept loop hands each
+  // over at once, so a longer queue costs nothing.
+  if (m.listen_fd >= 0) ::listen(m.listen_fd, 512);
   m.thread = std::thread([&m] {
     // Before httplib makes its worker pool in this thread: the workers inherit it.
     m.priority = lower_this_thread();
@@ -309,6 +517,13 @@ void LiveServer::start() {
 }
 
 int LiveServer::port() const { return impl_->port; }
+
+int LiveServer::connection_limit() const { return impl_->connection_limit; }
+
+int LiveServer::open_connections() const {
+  std::lock_guard<std::mutex> lock(impl_->pool_mutex);
+  return impl_->pool ? impl_->pool->open() : 0;
+}
 
 const ThreadPriority& LiveServer::thread_priority() const { return impl_->priority; }
 

@@ -12,6 +12,14 @@
 // copies) and counters that are lock-free to read, its threads run at SCHED_IDLE
 // (live_thread_priority.hpp), and a slow client stalls only its own connection, which
 // a write timeout ends.
+// Bounded (live_connections.hpp): a connection waits for its request in a poller, not
+// in a worker, so idle or slow clients hold no worker; at most max_connections sockets,
+// fewer than the descriptors the process has free minus fd_reserve (the robot's drivers
+// must still be able to reconnect); /events streams fewer than the workers, so a page
+// is always served.
+// A request whose Host header is not the bound address, the address the client
+// connected to or localhost, with the port, gets 403: a page of another site whose name
+// an attacker resolves to this address (DNS rebinding) cannot read the view.
 // With a token every request needs `?token=` or `Authorization: Bearer` (else 401).
 
 #include <filesystem>
@@ -36,8 +44,15 @@ struct LiveServerOptions {
   double history_s = 30.0;              ///< a new client first gets up to this much of the ring's past
   double tick_period_s = 0.02;          ///< the control period (to turn history_s into records)
   std::size_t lateness_window = 500;    ///< records the lateness p99 is taken over
-  int max_streams = 8;                  ///< concurrent /events clients (more: 503)
+  int max_streams = 6;                  ///< concurrent /events clients (more: 503); below `workers`
+  int workers = 8;                      ///< threads serving complete requests; a stream holds one
+  int max_connections = 256;            ///< sockets open at most (a new one closes the longest-waiting)
+  int fd_reserve = 64;                  ///< descriptors left free for the rest of the process (drivers, logs)
+  double idle_timeout_s = 5.0;          ///< a request must be complete this long after connect / the last response
   int write_timeout_s = 2;              ///< a client that takes no data for this long is dropped
+
+  /// Throws InputError naming the field of a value out of range (e.g. max_streams >= workers).
+  void validate() const;
 };
 
 /// Fills the counters the ring does not know (F/T dropped, haptic lost); runs on a
@@ -47,7 +62,8 @@ using CountersFn = std::function<void(LiveCounters&)>;
 
 class LiveServer {
  public:
-  /// Reads the page's files (std::runtime_error naming a missing one). Does not bind yet.
+  /// Checks the options (validate()), reads the page's files (std::runtime_error naming a
+  /// missing one). Does not bind yet.
   explicit LiveServer(LiveServerOptions options);
   ~LiveServer();
   LiveServer(const LiveServer&) = delete;
@@ -62,8 +78,13 @@ class LiveServer {
   void set_log(std::string records_json);
 
   /// Binds and starts serving. Throws InputError "ADDR:PORT: cannot listen: why" if the
-  /// address cannot be bound.
+  /// address cannot be bound or too few file descriptors are free (fd_reserve + a few).
   void start();
+  /// Sockets the server keeps open at most: max_connections, or fewer when the process
+  /// has fewer descriptors free than that plus fd_reserve. After start().
+  int connection_limit() const;
+  /// Client sockets open now. After start().
+  int open_connections() const;
   /// The port bound (the chosen one for port 0). After start().
   int port() const;
   /// What the server's threads got (SCHED_IDLE, or the fallback and why). After start().

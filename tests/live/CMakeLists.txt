@@ -4,6 +4,10 @@
 # is a different program's timing). Without Chromium: a failure in CI (CI=true), else skipped.
 hrcscan_add_test(NAME hrcscan_live_tests LABEL live
   SOURCES test_live_frame.cpp test_live_server.cpp LIBS hrcscan_live PkgConfig::CPP_HTTPLIB nlohmann_json::nlohmann_json)
+# Issue 23 item 5, also `ctest -L security`: the Host check (DNS rebinding), idle and slow
+# clients, the bounded connections and the descriptors left to the rest of the process.
+hrcscan_add_test(NAME hrcscan_live_security_tests LABEL "live;security"
+  SOURCES test_live_security.cpp LIBS hrcscan_live)
 
 add_test(NAME live.cli_bad_input
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_live_cli.sh $<TARGET_FILE:hrcscan> ${CMAKE_CURRENT_SOURCE_DIR}/data

@@ -19,6 +19,7 @@
 
 #include "core/io/input_error.hpp"
 #include "experiments/live/live_server.hpp"
+#include "tests/live/live_test_options.hpp"
 // After Eigen: httplib.h brings <resolv.h>, whose `_res` macro breaks Eigen's parameter names.
 #include <httplib.h>
 
@@ -27,13 +28,7 @@ namespace {
 
 const char* kToken = "0123456789abcdef-token";
 
-LiveServerOptions options() {
-  LiveServerOptions o;
-  o.endpoint.host = "127.0.0.1";
-  o.endpoint.port = 0;
-  o.page_dir = std::filesystem::path(HRCSCAN_BINARY_DIR) / "share" / "hrcscan" / "live";
-  return o;
-}
+LiveServerOptions options() { return live_test_options(); }
 
 void push(TickRing& ring, std::uint64_t i) {
   ControllerInput in;
@@ -222,7 +217,8 @@ TEST(LiveServer, AStalledClientNeverHoldsTheProducerBack) {
   a.sin_port = htons(static_cast<std::uint16_t>(server.port()));
   ::inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
   ASSERT_EQ(::connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a), 0);
-  const std::string request = "GET /events HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  const std::string request =
+      "GET /events HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(server.port()) + "\r\n\r\n";
   ASSERT_EQ(::send(fd, request.data(), request.size(), 0), static_cast<ssize_t>(request.size()));
   // The producer pushes for a while, as a control thread would; every push succeeds.
   const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(1500);
