@@ -11,6 +11,12 @@ namespace hrcscan::experiments {
 
 std::vector<RunOutcome> run_jobs(const std::vector<RunJob>& jobs, int threads,
                                  const std::function<void(std::size_t)>& on_done) {
+  if (!on_done) return run_jobs_each(jobs, threads, {});
+  return run_jobs_each(jobs, threads, [&on_done](std::size_t i, const RunOutcome&) { on_done(i); });
+}
+
+std::vector<RunOutcome> run_jobs_each(const std::vector<RunJob>& jobs, int threads,
+                                      const std::function<void(std::size_t, const RunOutcome&)>& on_outcome) {
   std::vector<RunOutcome> out(jobs.size());
   std::mutex mutex;
   std::exception_ptr error;
@@ -21,9 +27,9 @@ std::vector<RunOutcome> run_jobs(const std::vector<RunJob>& jobs, int threads,
         try {
           const RunJob& job = jobs[i];
           out[i] = run_scenario(job.scenario, nullptr, job.override_gains ? &job.gains : nullptr);
-          if (on_done) {
+          if (on_outcome) {
             std::lock_guard<std::mutex> lock(mutex);
-            on_done(i);
+            on_outcome(i, out[i]);
           }
         } catch (...) {
           std::lock_guard<std::mutex> lock(mutex);

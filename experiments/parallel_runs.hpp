@@ -25,4 +25,10 @@ struct RunJob {
 std::vector<RunOutcome> run_jobs(const std::vector<RunJob>& jobs, int threads = 0,
                                  const std::function<void(std::size_t)>& on_done = {});
 
+/// run_jobs(), with each job's outcome handed to `on_outcome` (called from worker
+/// threads, serialised) as soon as that job ends: what a cluster task writes out at
+/// once, so a task killed later loses only the runs it had not finished.
+std::vector<RunOutcome> run_jobs_each(const std::vector<RunJob>& jobs, int threads,
+                                      const std::function<void(std::size_t, const RunOutcome&)>& on_outcome);
+
 }  // namespace hrcscan::experiments

@@ -10,7 +10,7 @@
 #include "core/io/atomic_file.hpp"
 #include "core/io/input_error.hpp"
 #include "experiments/cli/verb.hpp"
-#include "experiments/run_executor.hpp"
+#include "experiments/parallel_runs.hpp"
 #include "experiments/run_recipe.hpp"
 #include "experiments/run_trace_file.hpp"
 
@@ -51,10 +51,12 @@ class RunTaskVerb final : public Verb {
       index.push_back(i);
     }
     const char* cpus = std::getenv("SLURM_CPUS_PER_TASK");
-    experiments::LocalExecutor local(cpus != nullptr ? std::atoi(cpus) : 1);
-    const auto outcomes = local.run(jobs);
-    for (std::size_t j = 0; j < outcomes.size(); ++j)
-      write_file_atomically(trace_path(step, index[j]), experiments::run_trace_bytes(outcomes[j].trace));
+    // Each trace as soon as its run ends: a task killed (or timed out) later keeps what it finished.
+    experiments::run_jobs_each(jobs, cpus != nullptr ? std::atoi(cpus) : 1,
+                               [&](std::size_t j, const experiments::RunOutcome& outcome) {
+                                 write_file_atomically(trace_path(step, index[j]),
+                                                       experiments::run_trace_bytes(outcome.trace));
+                               });
     std::printf("run-task %ld: runs %ld-%ld of %ld (%zu ran)\n", task_, first, last - 1, n, jobs.size());
     return 0;
   }
