@@ -10,7 +10,8 @@ namespace hrcscan::experiments {
 struct CommandResult {
   int exit_code = -1;      ///< the program's exit code; -1 if it could not start, was killed or timed out
   bool timed_out = false;  ///< killed after the timeout
-  std::string output;      ///< stdout and stderr, interleaved
+  std::string output;      ///< stdout and stderr, interleaved (for messages)
+  std::string out;         ///< stdout alone (for what a program answers: sbatch's job id)
 };
 
 /// Runs argv[0] (searched in PATH) with argv, stdin from /dev/null; kills it

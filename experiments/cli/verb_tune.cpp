@@ -7,7 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -93,6 +96,12 @@ class TuneVerb final : public Verb {
         ->check(CLI::Range(0.0, 1e6));
     app.add_option("--slurm-attempts", slurm_.max_attempts, "slurm: submissions per task before giving up (default 3)")
         ->check(CLI::Range(1, 100));
+    app.add_option("--slurm-queue-poll", slurm_.queue_poll_s,
+                   "slurm: s between two squeue calls at least (default 15: the controller is shared)")
+        ->check(CLI::Range(1.0, 3600.0));
+    app.add_option("--slurm-submit-timeout", slurm_.submit_timeout_s,
+                   "slurm: s one sbatch call may take before the queue is asked whether it queued (default 60)")
+        ->check(CLI::Range(1.0, 3600.0));
     app.add_option("--seed", seed_, "NLopt's random seed");
     app.add_flag("--json", json_, "print the gains as JSON on stdout (instead of YAML)");
   }
@@ -104,6 +113,9 @@ class TuneVerb final : public Verb {
     std::unique_ptr<experiments::RunExecutor> executor;
     experiments::SlurmExecutor* slurm = nullptr;
     if (executor_ == "slurm") {
+      // The session folder is named from the command (and the folder it runs in): the same
+      // command, e.g. a requeued master job, resumes it (slurm_executor.hpp).
+      slurm_.session_key = std::filesystem::current_path().string() + "\n" + command_line();
       auto s = std::make_unique<experiments::SlurmExecutor>(slurm_);
       slurm = s.get();
       executor = std::move(s);
@@ -360,15 +372,21 @@ class TuneVerb final : public Verb {
     if (slurm != nullptr) {
       const auto& st = slurm->stats();
       std::fprintf(stderr,
-                   "slurm: %ld steps, %ld array tasks (%ld resubmitted); %.1f s in steps, %.1f s of it simulating "
-                   "(summed over tasks): %.2f s per step\n",
-                   st.steps, st.tasks, st.resubmitted, st.wall_s, st.run_s,
+                   "slurm: %ld steps, %ld array tasks (%ld resubmitted, %ld adopted), %ld runs resumed, %ld squeue "
+                   "calls; %.1f s in steps, %.1f s of it simulating (summed over tasks): %.2f s per step\n",
+                   st.steps, st.tasks, st.resubmitted, st.adopted, st.resumed_runs, st.queue_polls, st.wall_s, st.run_s,
                    st.steps > 0 ? st.wall_s / static_cast<double>(st.steps) : 0.0);
     }
     return 0;
   }
 
  private:
+  /// This process's arguments, NUL-separated (/proc/self/cmdline).
+  static std::string command_line() {
+    std::ifstream in("/proc/self/cmdline", std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+
   std::vector<std::string> scenarios_;
   long seeds_ = 1;
   int budget_ = 120;

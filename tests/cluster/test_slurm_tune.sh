@@ -8,6 +8,7 @@
 #   2. The tasks write only below the shared folder, and leave it empty.
 #   3. Bad input: a missing shared folder (exit 2), an unreachable controller
 #      (exit 1), --shared without the slurm executor (exit 2): one line, no gains file.
+#   4. scancel of the master job cancels its arrays (SIGTERM), keeps its session folder.
 #   tests/cluster/test_slurm_tune.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
 SRC="$(realpath "$1")" BUILD="$(realpath "$2")"
@@ -28,7 +29,7 @@ t_local=$(awk -v a="$(date +%s.%N)" -v b="$t0" 'BEGIN {printf "%.1f", a - b}')
 t0=$(date +%s.%N)
 master="$(cd "$SRC" && sbatch --parsable --partition "$P" --output="$W/master.out" --error="$W/master.err" \
    scripts/slurm-tune.sh --partition "$P" --time 00:05:00 --mem 1G "$W/shared" -- "${TUNE[@]}" \
-   --slurm-lost-grace 1 --out "$W/slurm.yaml")"
+   --slurm-lost-grace 1 --slurm-queue-poll 1 --out "$W/slurm.yaml")"
 master="${master%%;*}"
 # Cancel one step's array while it is queued; if it had already finished, the next one.
 (
@@ -74,4 +75,27 @@ expect_one_line_error 2 "sbatch refuses them" \
   "$HRCSCAN" tune "${TUNE[@]}" --executor slurm --shared "$W/shared" --slurm-partition nosuch --out "$W/bad4.yaml"
 for f in bad1 bad2 bad3 bad4; do [ ! -e "$W/$f.yaml" ] || fail "$f.yaml was written"; done
 [ -z "$(ls -A "$W/shared")" ] || fail "bad input wrote into the shared folder"
+# 4. scancel of the master job (SIGTERM to hrcscan) cancels the master's arrays at once,
+#    and leaves its session folder for a restart.
+mkdir -p "$W/shared2"
+master2="$(cd "$SRC" && sbatch --parsable --partition "$P" --output="$W/master2.out" --error="$W/master2.err" \
+   scripts/slurm-tune.sh --partition "$P" --time 00:05:00 --mem 1G "$W/shared2" -- "${TUNE[@]}" \
+   --slurm-queue-poll 1 --out "$W/slurm2.yaml")"
+master2="${master2%%;*}"
+start=$SECONDS
+until [ -n "$(squeue -h --name=hrcscan-tune -o %F 2>/dev/null)" ]; do
+  [ $((SECONDS - start)) -lt 60 ] || fail "no array of the second master after 60 s"
+  sleep 0.05
+done
+scancel "$master2"
+wait_job "$master2" 60
+start=$SECONDS
+while [ -n "$(squeue -h --name=hrcscan-tune -o %i 2>/dev/null)" ]; do
+  [ $((SECONDS - start)) -lt 20 ] || fail "the arrays of a cancelled master are still queued"
+  sleep 0.2
+done
+grep "slurm: SIGTERM" "$W/master2.err" || { tail -5 "$W/master2.err"; fail "the master did not report the SIGTERM"; }
+[ -n "$(ls -A "$W/shared2")" ] || fail "the session folder of the cancelled master is gone"
+[ ! -e "$W/slurm2.yaml" ] || fail "a cancelled master wrote its gains file"
+pass "scancel of the master cancelled its arrays and kept its session"
 echo "all slurm tune checks passed"

@@ -9,3 +9,7 @@ hrcscan_add_test(NAME test_batch LABEL experiments SOURCES test_batch.cpp LIBS h
 hrcscan_add_test(NAME test_run_output LABEL experiments SOURCES test_run_output.cpp LIBS hrcscan_experiments)
 hrcscan_add_test(NAME test_tuned_gains LABEL experiments SOURCES test_tuned_gains.cpp LIBS hrcscan_experiments)
 hrcscan_add_test(NAME test_run_executor LABEL experiments SOURCES test_run_executor.cpp LIBS hrcscan_experiments)
+# Issue 23 item 6, also `ctest -L security`: the Slurm executor against a fake Slurm on
+# PATH (fake_slurm/), one test per failure mode; the real Slurm is tests/cluster's.
+hrcscan_add_test(NAME test_slurm_executor LABEL "experiments;security" SOURCES test_slurm_executor.cpp
+  LIBS hrcscan_experiments)
