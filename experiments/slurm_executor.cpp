@@ -139,6 +139,14 @@ struct TaskState {
   bool done = false;
 };
 
+/// scancel of these job ids (nothing to do: exit code 0).
+CommandResult cancel_jobs(const std::set<std::string>& jobs) {
+  if (jobs.empty()) return CommandResult{0, false, "", ""};
+  std::vector<std::string> argv = {"scancel"};
+  argv.insert(argv.end(), jobs.begin(), jobs.end());
+  return run_command(argv, 30.0);
+}
+
 }  // namespace
 
 struct SlurmExecutor::Step {
@@ -331,10 +339,7 @@ std::string SlurmExecutor::submit(Step& step, const std::vector<int>& which) {
 
 void SlurmExecutor::interrupted(Step& step, int sig) {
   const std::set<std::string> jobs = step.open_jobs();
-  std::vector<std::string> argv = {"scancel"};
-  argv.insert(argv.end(), jobs.begin(), jobs.end());
-  if (jobs.empty()) argv.clear();
-  const CommandResult r = argv.empty() ? CommandResult{0, false, "", ""} : run_command(argv, 30.0);
+  const CommandResult r = cancel_jobs(jobs);
   std::string ids;
   for (const auto& j : jobs) ids += (ids.empty() ? "" : ",") + j;
   std::cerr << "slurm: " << signal_name(sig) << ": "
@@ -443,12 +448,7 @@ std::vector<RunOutcome> SlurmExecutor::run(const std::vector<RunJob>& jobs,
     }
   } catch (...) {
     // Nothing of this step keeps running: cancel what is still queued (its folder stays, for the logs).
-    const std::set<std::string> open = step.open_jobs();
-    if (!open.empty()) {
-      std::vector<std::string> argv = {"scancel"};
-      argv.insert(argv.end(), open.begin(), open.end());
-      run_command(argv, 30.0);
-    }
+    cancel_jobs(step.open_jobs());
     throw;
   }
 
