@@ -124,14 +124,29 @@ void socket_address(int fd, bool peer, std::string& ip, int& port) {
   port = std::atoi(serv);
 }
 
+// Raised by /events' handler on the worker that serves it: that answer is a stream, which
+// only max_streams and the write timeout bound, not the response deadline.
+thread_local bool t_streaming = false;
+
 /// A connection's socket for httplib, that first hands out the bytes the poller has
-/// already read (ConnectionPool): the request head, perhaps more.
+/// already read (ConnectionPool): the request head, perhaps more. Every answer but a
+/// stream must be taken by its deadline: a client that reads a byte now and then holds
+/// its worker that long at most.
 class PendingSocketStream final : public httplib::Stream {
  public:
+  using Clock = std::chrono::steady_clock;
   PendingSocketStream(int fd, std::string& pending, int read_timeout_ms, int write_timeout_ms)
       : fd_(fd), pending_(pending), read_ms_(read_timeout_ms), write_ms_(write_timeout_ms) {}
+  /// A new request: its answer is due `seconds` from now.
+  void start_request(double seconds) {
+    t_streaming = false;
+    deadline_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  }
   bool is_readable() const override { return at_ < pending_.size() || wait_for(POLLIN, read_ms_); }
-  bool is_writable() const override { return wait_for(POLLOUT, write_ms_); }
+  bool is_writable() const override {
+    const int budget = write_budget_ms();
+    return budget >= 0 && wait_for(POLLOUT, budget);
+  }
   ssize_t read(char* ptr, size_t size) override {
     if (at_ < pending_.size()) {
       const std::size_t n = std::min(size, pending_.size() - at_);
@@ -146,7 +161,8 @@ class PendingSocketStream final : public httplib::Stream {
     return n;
   }
   ssize_t write(const char* ptr, size_t size) override {
-    if (!wait_for(POLLOUT, write_ms_)) return -1;
+    const int budget = write_budget_ms();
+    if (budget < 0 || !wait_for(POLLOUT, budget)) return -1;
     ssize_t n;
     do n = ::send(fd_, ptr, size, MSG_NOSIGNAL);
     while (n < 0 && errno == EINTR);
@@ -164,6 +180,12 @@ class PendingSocketStream final : public httplib::Stream {
   }
 
  private:
+  /// The write timeout, or what is left of the answer's deadline if less (-1: past it).
+  int write_budget_ms() const {
+    if (t_streaming) return write_ms_;
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline_ - Clock::now()).count();
+    return left <= 0 ? -1 : static_cast<int>(std::min<long long>(left, write_ms_));
+  }
   bool wait_for(short events, int timeout_ms) const {
     pollfd p{fd_, events, 0};
     int n;
@@ -175,6 +197,7 @@ class PendingSocketStream final : public httplib::Stream {
   std::string& pending_;
   std::size_t at_ = 0;
   int read_ms_, write_ms_;
+  Clock::time_point deadline_ = Clock::time_point::max();
 };
 
 /// httplib's server with its connections handed to a ConnectionPool instead of a worker
@@ -184,11 +207,12 @@ class PooledServer final : public httplib::Server {
   std::function<void(int)> accepted;
 
   /// The requests whose heads are in `pending` (ConnectionPool::Serve).
-  bool serve(int fd, std::string& pending, int read_timeout_ms, int write_timeout_ms,
+  bool serve(int fd, std::string& pending, int read_timeout_ms, int write_timeout_ms, double response_timeout_s,
              const std::atomic<bool>& stopping) {
     PendingSocketStream stream(fd, pending, read_timeout_ms, write_timeout_ms);
     for (;;) {
       bool closed = false;
+      stream.start_request(response_timeout_s);
       if (!process_request(stream, false, closed, nullptr) || closed || stopping.load()) return false;
       if (!has_request_head(stream.unread())) break;  // a pipelined request: answer it now
     }
@@ -362,6 +386,7 @@ struct LiveServer::Impl {
         res.set_content("503: too many live clients\n", "text/plain");
         return;
       }
+      t_streaming = true;  // this worker's answer is the stream: no response deadline
       auto st = std::make_shared<Stream>(options.lateness_window);
       bool first = true;
       res.set_header("X-Accel-Buffering", "no");
@@ -401,6 +426,7 @@ void LiveServerOptions::validate() const {
   need(fd_reserve >= 0, "fd_reserve", "expected >= 0, got " + std::to_string(fd_reserve));
   need(idle_timeout_s > 0.0 && idle_timeout_s <= 3600.0, "idle_timeout_s", "expected 0 .. 3600 s");
   need(write_timeout_s >= 1, "write_timeout_s", "expected >= 1 s");
+  need(response_timeout_s > 0.0 && response_timeout_s <= 3600.0, "response_timeout_s", "expected 0 .. 3600 s");
   need(frame_period_s > 0.0, "frame_period_s", "expected > 0 s");
 }
 
@@ -478,7 +504,7 @@ void LiveServer::start() {
       std::lock_guard<std::mutex> lock(m.pool_mutex);
       m.pool = std::make_unique<ConnectionPool>(limits, [&m, write_ms](int fd, std::string& pending) {
         try {
-          return m.server.serve(fd, pending, 2000, write_ms, m.stopping);
+          return m.server.serve(fd, pending, 2000, write_ms, m.options.response_timeout_s, m.stopping);
         } catch (...) {  // std::bad_alloc: this connection ends, the server goes on
           return false;
         }

@@ -15,8 +15,9 @@
 // Bounded (live_connections.hpp): a connection waits for its request in a poller, not
 // in a worker, so idle or slow clients hold no worker; at most max_connections sockets,
 // fewer than the descriptors the process has free minus fd_reserve (the robot's drivers
-// must still be able to reconnect); /events streams fewer than the workers, so a page
-// is always served.
+// must still be able to reconnect); an answer must be taken within response_timeout_s
+// (a client reading a byte now and then cannot keep a worker); /events streams fewer
+// than the workers, so a page is always served.
 // A request whose Host header is not the bound address, the address the client
 // connected to or localhost, with the port, gets 403: a page of another site whose name
 // an attacker resolves to this address (DNS rebinding) cannot read the view.
@@ -50,6 +51,7 @@ struct LiveServerOptions {
   int fd_reserve = 64;                  ///< descriptors left free for the rest of the process (drivers, logs)
   double idle_timeout_s = 5.0;          ///< a request must be complete this long after connect / the last response
   int write_timeout_s = 2;              ///< a client that takes no data for this long is dropped
+  double response_timeout_s = 10.0;     ///< an answer (not /events) must be taken within this, or it is dropped
 
   /// Throws InputError naming the field of a value out of range (e.g. max_streams >= workers).
   void validate() const;

@@ -152,6 +152,9 @@ TEST(LiveServerOptions, StreamsBelowTheWorkersAndEveryBoundChecked) {
   o = LiveServerOptions();
   o.idle_timeout_s = 0.0;
   EXPECT_THROW(o.validate(), InputError);
+  o = LiveServerOptions();
+  o.response_timeout_s = -1.0;
+  EXPECT_THROW(o.validate(), InputError);
   o = options();
   o.max_streams = 8;
   o.workers = 8;
@@ -222,6 +225,45 @@ TEST(LiveServer, IdleAndSlowClientsAreClosedAfterTheIdleTimeout) {
   EXPECT_EQ(server.open_connections(), 0);
   EXPECT_EQ(get_page(port), 200);
   for (const int fd : {idle, slow, served}) ::close(fd);
+}
+
+// A client that asks for a large answer and reads it a little at a time (its window
+// kept small) is dropped at response_timeout_s: it cannot keep a worker.
+TEST(LiveServer, AClientThatReadsAnAnswerSlowlyIsDroppedAtTheResponseDeadline) {
+  LiveServerOptions o = options();
+  o.response_timeout_s = 1.0;
+  LiveServer server(o);
+  server.set_log("{\"records\":[" + std::string(16 << 20, ' ') + "],\"counters\":{}}");  // more than any socket buffer
+  server.start();
+  const int port = server.port();
+  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(fd, 0);
+  int small = 2048;
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  ::inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
+  ASSERT_EQ(::connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a), 0);
+  const std::string request = "GET /log HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) + "\r\n\r\n";
+  ::send(fd, request.data(), request.size(), MSG_NOSIGNAL);
+  timeval tv{0, 100000};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  std::size_t got = 0;
+  char buf[256];
+  const auto until = Clock::now() + std::chrono::seconds(15);
+  bool dropped = false;
+  while (Clock::now() < until && !dropped) {
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);  // 256 bytes every 100 ms: 2.5 kB/s
+    if (n > 0) got += static_cast<std::size_t>(n);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    dropped = server.open_connections() == 0;
+  }
+  EXPECT_TRUE(dropped) << "the slow reader still holds its connection after 15 s";
+  EXPECT_GT(got, 0u);
+  EXPECT_LT(got, std::size_t{16} << 20);
+  EXPECT_EQ(get_page(port), 200);
+  ::close(fd);
 }
 
 TEST(LiveServer, AtMostMaxConnectionsAreKeptAndTheNewestIsServed) {
