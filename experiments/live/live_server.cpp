@@ -127,6 +127,9 @@ void socket_address(int fd, bool peer, std::string& ip, int& port) {
 // Raised by /events' handler on the worker that serves it: that answer is a stream, which
 // only max_streams and the write timeout bound, not the response deadline.
 thread_local bool t_streaming = false;
+// Raised by /log's handler: a long log may take longer than the deadline at a slow but
+// honest rate, so its deadline grows by its size at LiveServerOptions::min_rate_bytes_per_s.
+thread_local double t_answer_extra_s = 0.0;
 
 /// A connection's socket for httplib, that first hands out the bytes the poller has
 /// already read (ConnectionPool): the request head, perhaps more. Every answer but a
@@ -140,7 +143,9 @@ class PendingSocketStream final : public httplib::Stream {
   /// A new request: its answer is due `seconds` from now.
   void start_request(double seconds) {
     t_streaming = false;
-    deadline_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+    t_answer_extra_s = 0.0;
+    start_ = Clock::now();
+    seconds_ = seconds;
   }
   bool is_readable() const override { return at_ < pending_.size() || wait_for(POLLIN, read_ms_); }
   bool is_writable() const override {
@@ -183,7 +188,8 @@ class PendingSocketStream final : public httplib::Stream {
   /// The write timeout, or what is left of the answer's deadline if less (-1: past it).
   int write_budget_ms() const {
     if (t_streaming) return write_ms_;
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline_ - Clock::now()).count();
+    const double left_s = seconds_ + t_answer_extra_s - std::chrono::duration<double>(Clock::now() - start_).count();
+    const auto left = static_cast<long long>(left_s * 1e3);
     return left <= 0 ? -1 : static_cast<int>(std::min<long long>(left, write_ms_));
   }
   bool wait_for(short events, int timeout_ms) const {
@@ -197,7 +203,8 @@ class PendingSocketStream final : public httplib::Stream {
   std::string& pending_;
   std::size_t at_ = 0;
   int read_ms_, write_ms_;
-  Clock::time_point deadline_ = Clock::time_point::max();
+  Clock::time_point start_ = Clock::now();
+  double seconds_ = 1e9;  ///< until start_request(): no deadline
 };
 
 /// httplib's server with its connections handed to a ConnectionPool instead of a worker
@@ -372,6 +379,7 @@ struct LiveServer::Impl {
         res.set_content("404: no log (this is a live view: /events)\n", "text/plain");
         return;
       }
+      t_answer_extra_s = static_cast<double>(log_json.size()) / options.min_rate_bytes_per_s;
       res.set_content(log_json, "application/json");
     });
     server.Get("/events", [this](const httplib::Request&, httplib::Response& res) {
@@ -427,6 +435,7 @@ void LiveServerOptions::validate() const {
   need(idle_timeout_s > 0.0 && idle_timeout_s <= 3600.0, "idle_timeout_s", "expected 0 .. 3600 s");
   need(write_timeout_s >= 1, "write_timeout_s", "expected >= 1 s");
   need(response_timeout_s > 0.0 && response_timeout_s <= 3600.0, "response_timeout_s", "expected 0 .. 3600 s");
+  need(min_rate_bytes_per_s >= 1.0, "min_rate_bytes_per_s", "expected >= 1 byte/s");
   need(frame_period_s > 0.0, "frame_period_s", "expected > 0 s");
 }
 

@@ -51,7 +51,8 @@ struct LiveServerOptions {
   int fd_reserve = 64;                  ///< descriptors left free for the rest of the process (drivers, logs)
   double idle_timeout_s = 5.0;          ///< a request must be complete this long after connect / the last response
   int write_timeout_s = 2;              ///< a client that takes no data for this long is dropped
-  double response_timeout_s = 10.0;     ///< an answer (not /events) must be taken within this, or it is dropped
+  double response_timeout_s = 10.0;     ///< an answer (not /events) must be taken within this ...
+  double min_rate_bytes_per_s = 100e3;  ///< ... plus, for /log, its size at this rate (an honest slow link)
 
   /// Throws InputError naming the field of a value out of range (e.g. max_streams >= workers).
   void validate() const;

@@ -155,6 +155,9 @@ TEST(LiveServerOptions, StreamsBelowTheWorkersAndEveryBoundChecked) {
   o = LiveServerOptions();
   o.response_timeout_s = -1.0;
   EXPECT_THROW(o.validate(), InputError);
+  o = LiveServerOptions();
+  o.min_rate_bytes_per_s = 0.0;
+  EXPECT_THROW(o.validate(), InputError);
   o = options();
   o.max_streams = 8;
   o.workers = 8;
@@ -228,12 +231,14 @@ TEST(LiveServer, IdleAndSlowClientsAreClosedAfterTheIdleTimeout) {
 }
 
 // A client that asks for a large answer and reads it a little at a time (its window
-// kept small) is dropped at response_timeout_s: it cannot keep a worker.
+// kept small) is dropped at its deadline: it cannot keep a worker.
 TEST(LiveServer, AClientThatReadsAnAnswerSlowlyIsDroppedAtTheResponseDeadline) {
   LiveServerOptions o = options();
   o.response_timeout_s = 1.0;
+  o.min_rate_bytes_per_s = 16e6;  // /log's deadline: 1 s more for its 16 MB
+  o.idle_timeout_s = 120.0;       // a connection closed in time was closed by the deadline
   LiveServer server(o);
-  server.set_log("{\"records\":[" + std::string(16 << 20, ' ') + "],\"counters\":{}}");  // more than any socket buffer
+  server.set_log("{\"records\":[" + std::string(16000000, ' ') + "],\"counters\":{}}");  // more than socket buffers hold
   server.start();
   const int port = server.port();
   const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
@@ -251,7 +256,7 @@ TEST(LiveServer, AClientThatReadsAnAnswerSlowlyIsDroppedAtTheResponseDeadline) {
   ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
   std::size_t got = 0;
   char buf[256];
-  const auto until = Clock::now() + std::chrono::seconds(15);
+  const auto until = Clock::now() + std::chrono::seconds(30);
   bool dropped = false;
   while (Clock::now() < until && !dropped) {
     const ssize_t n = ::recv(fd, buf, sizeof buf, 0);  // 256 bytes every 100 ms: 2.5 kB/s
@@ -259,9 +264,9 @@ TEST(LiveServer, AClientThatReadsAnAnswerSlowlyIsDroppedAtTheResponseDeadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     dropped = server.open_connections() == 0;
   }
-  EXPECT_TRUE(dropped) << "the slow reader still holds its connection after 15 s";
+  EXPECT_TRUE(dropped) << "the slow reader still holds its connection after 30 s";
   EXPECT_GT(got, 0u);
-  EXPECT_LT(got, std::size_t{16} << 20);
+  EXPECT_LT(got, std::size_t{16000000});
   EXPECT_EQ(get_page(port), 200);
   ::close(fd);
 }
