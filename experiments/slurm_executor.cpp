@@ -178,6 +178,37 @@ struct SlurmExecutor::Step {
       t.done = all_there;
     }
   }
+  /// What a queue listing says of the tasks still to finish: those to submit again (why
+  /// in `why`), a task over its time cancelled first. A task in the queue is timed from
+  /// when it is seen to run (pending again, requeued: it starts over); one missing from
+  /// two listings lost_grace_s apart is lost, a single odd listing is not enough.
+  std::vector<int> to_resubmit(const std::map<std::string, QueueEntry>& queue, const SlurmOptions& o,
+                               std::string& why) {
+    std::vector<int> again;
+    for (int k = 0; k < n_tasks; ++k) {
+      TaskState& t = tasks[static_cast<std::size_t>(k)];
+      if (t.done) continue;
+      if (const auto it = queue.find(t.key); it != queue.end()) {
+        t.absent_listings = 0;
+        const bool running = it->second.state == "RUNNING" || it->second.state == "COMPLETING";
+        if (running && !t.running) t.running_since = Clock::now();
+        t.running = running;
+        if (t.running && since(t.running_since) > o.task_timeout_s) {
+          run_command({"scancel", t.key}, 30.0);
+          again.push_back(k);
+          why = "ran over " + std::to_string(static_cast<int>(o.task_timeout_s)) + " s (--slurm-task-timeout)";
+        }
+        continue;
+      }
+      if (t.absent_listings++ == 0) t.absent_since = Clock::now();
+      if (t.absent_listings >= 2 && since(t.absent_since) >= o.lost_grace_s) {
+        again.push_back(k);
+        why = "left the queue without its results (" + std::to_string(static_cast<int>(o.lost_grace_s)) +
+              " s, --slurm-lost-grace)";
+      }
+    }
+    return again;
+  }
   /// The array jobs with a task still to finish.
   std::set<std::string> open_jobs() const {
     std::set<std::string> ids;
@@ -404,34 +435,9 @@ std::vector<RunOutcome> SlurmExecutor::run(const std::vector<RunJob>& jobs,
         continue;
       }
       last_queue_ok = Clock::now();
-      const auto queue = parse_queue(text);
       step.collect(on_done);  // what ended between the look at the files and the listing
-      std::vector<int> again;
       std::string why;
-      for (int k = 0; k < step.n_tasks; ++k) {
-        TaskState& t = step.tasks[static_cast<std::size_t>(k)];
-        if (t.done) continue;
-        const auto it = queue.find(t.key);
-        if (it != queue.end()) {
-          t.absent_listings = 0;
-          const bool running = it->second.state == "RUNNING" || it->second.state == "COMPLETING";
-          if (running && !t.running) t.running_since = Clock::now();
-          t.running = running;  // pending again (requeued): its time starts over when it runs
-          if (t.running && since(t.running_since) > o_.task_timeout_s) {
-            run_command({"scancel", t.key}, 30.0);
-            again.push_back(k);
-            why = "ran over " + std::to_string(static_cast<int>(o_.task_timeout_s)) + " s (--slurm-task-timeout)";
-          }
-          continue;
-        }
-        if (t.absent_listings++ == 0) t.absent_since = Clock::now();
-        // Lost only when two listings lost_grace_s apart miss it: one odd listing is not enough.
-        if (t.absent_listings >= 2 && since(t.absent_since) >= o_.lost_grace_s) {
-          again.push_back(k);
-          why = "left the queue without its results (" + std::to_string(static_cast<int>(o_.lost_grace_s)) +
-                " s, --slurm-lost-grace)";
-        }
-      }
+      std::vector<int> again = step.to_resubmit(parse_queue(text), o_, why);
       step.collect(on_done);  // confirmed: still no results
       std::erase_if(again, [&](int k) { return step.tasks[static_cast<std::size_t>(k)].done; });
       if (again.empty()) continue;
