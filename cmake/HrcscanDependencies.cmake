@@ -68,3 +68,21 @@ find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 
 # TBB: the config is fine.
 find_package(TBB REQUIRED)
+
+# MuJoCo 2.2.2 (libmujoco-dev), optional: the second physics engine of the simulator
+# (sim/mujoco_physics.cpp, the verify-physics cross checks). HRCSCAN_HAVE_MUJOCO says
+# whether it was found; nothing else needs it.
+if(NOT TARGET hrcscan_dep::mujoco)
+  find_path(HRCSCAN_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+  find_library(HRCSCAN_MUJOCO_LIBRARY NAMES mujoco)
+  if(HRCSCAN_MUJOCO_INCLUDE_DIR AND HRCSCAN_MUJOCO_LIBRARY)
+    add_library(hrcscan_dep::mujoco INTERFACE IMPORTED GLOBAL)
+    target_link_libraries(hrcscan_dep::mujoco INTERFACE ${HRCSCAN_MUJOCO_LIBRARY})
+    target_include_directories(hrcscan_dep::mujoco SYSTEM INTERFACE ${HRCSCAN_MUJOCO_INCLUDE_DIR})
+  endif()
+endif()
+if(TARGET hrcscan_dep::mujoco)
+  set(HRCSCAN_HAVE_MUJOCO ON)
+else()
+  set(HRCSCAN_HAVE_MUJOCO OFF)
+endif()

@@ -12,92 +12,49 @@
 
 #include <memory>
 
-#include "core/control/types.hpp"
-#include "core/robot/interfaces.hpp"
-#include "sim/arm_model.hpp"
-#include "sim/phantom.hpp"
+#include "sim/physics_engine.hpp"
 
 namespace hrcscan::sim {
 
-struct PhysicsOptions {
-  double dt_s = 0.001;          ///< physics step (the paper's sensor rate: 1 kHz)
-  double gravity_m_s2 = 9.81;   ///< along −Z of RB
-  int solver_iterations = 5;    ///< sequential-impulse iterations per step
-  /// The joint servos: a PD loop on each joint with velocity feed-forward,
-  /// q̈ = ω²(q_d − q) + 2ζω(q̇_d − q̇), within the URDF's effort (as the
-  /// motor's impulse bound) and velocity limits. Bullet's motor gains are set
-  /// to kp = (ω·dt)², kd = 2ζω·dt, so the servo — and the forces the sensor
-  /// sees — do not depend on the physics step.
-  double servo_frequency_hz = 30.0;   ///< ω / 2π
-  double servo_damping_ratio = 1.0;   ///< ζ
-  /// Integral action of the servos (s): the position target is offset by
-  /// ∫(q_d − q)dt / T_i, so gravity and contact loads leave no steady error, as
-  /// on a real robot's position loop. 0: no integral action.
-  double servo_integral_time_s = 0.05;
-  /// The reference path, for cross-checks only (about 3x slower): Bullet's
-  /// own btMultiBodyJointMotor servos, contact rows and articulated-body
-  /// pass, and the F/T wrench from Bullet's joint feedback (a second
-  /// articulated-body pass per step; it counts the velocity-product terms
-  /// twice, off by ~half the probe's inertial force when the tool turns at
-  /// ~2 rad/s). false (default): the same servo rows on the child link only,
-  /// the same contact rows, both with their response from one M⁻¹ per step,
-  /// the unconstrained step q̈ = M⁻¹(τ − b) with b by recursive Newton–Euler,
-  /// and the wrench from the probe's Newton–Euler equations. The motion
-  /// agrees to rounding (tests/physics/test_arm_physics_paths.cpp).
-  bool bullet_joint_feedback = false;
-};
-
-/// The true contact between the probe tip and the skin.
-struct ContactState {
-  bool in_contact = false;
-  Vec3 point_RB = Vec3::Zero();        ///< the skin point (foot of the tip centre)
-  Vec3 normal_RB = Vec3::UnitZ();      ///< outward skin normal there
-  double penetration_m = 0.0;          ///< tip depth below the skin along the normal (>= 0)
-  double normal_force_n = 0.0;         ///< >= 0: the skin pushes the tool along the normal
-  Vec3 tangential_force_RB = Vec3::Zero();  ///< friction on the tool
-  /// Total force of the skin on the tool (normal + friction), RB.
-  Vec3 force_RB() const { return normal_force_n * normal_RB + tangential_force_RB; }
-};
-
-class ArmPhysics {
+class ArmPhysics final : public PhysicsEngine {
  public:
   /// \param[in] model    the arm (copied)
   /// \param[in] phantom  the skin to touch, borrowed (must outlive this); nullptr: free space
   /// \param[in] options  step and solver settings
   ArmPhysics(const ArmModel& model, const Phantom* phantom, const PhysicsOptions& options);
-  ~ArmPhysics();
+  ~ArmPhysics() override;
   ArmPhysics(const ArmPhysics&) = delete;
   ArmPhysics& operator=(const ArmPhysics&) = delete;
 
   /// Puts the arm at joint positions q (rad) at rest; motor targets = q.
-  void reset(const JointVector& q);
+  void reset(const JointVector& q) override;
   /// Servo targets for the next steps: position (rad) and feed-forward velocity (rad/s).
   /// Positions are clamped to the joint limits.
-  void set_motor_targets(const JointVector& q, const JointVector& qd);
+  void set_motor_targets(const JointVector& q, const JointVector& qd) override;
   /// One physics step of dt.
-  void step();
+  void step() override;
 
-  JointVector q() const;
-  JointVector qd() const;
+  JointVector q() const override;
+  JointVector qd() const override;
   /// Motor torques of the last step (N·m): applied impulse / dt.
-  JointVector motor_torques() const;
+  JointVector motor_torques() const override;
   /// The wrench the environment applies to the tool at the sensor (SS axes,
   /// torque about the sensor origin) during the last step, N, N·m: the
   /// probe's Newton–Euler equations, F_sensor = F_contact + m·g − m·a_com and
   /// the moment equation about the sensor joint, from the accelerations and
   /// the contact impulses of that step (or, with bullet_joint_feedback, the
   /// fixed joint's feedback).
-  Wrench sensor_wrench_SS() const;
+  Wrench sensor_wrench_SS() const override;
   /// The true contact of the last step.
-  ContactState contact() const;
+  ContactState contact() const override;
   /// Pose of the probe body (sensor joint frame) in RB, and of the tip centre.
-  Pose probe_pose_RB() const;
-  Vec3 tip_center_RB() const;
+  Pose probe_pose_RB() const override;
+  Vec3 tip_center_RB() const override;
   /// Pose of RE in RB from the simulated bodies.
-  Pose tcp_pose_RB() const;
+  Pose tcp_pose_RB() const override;
 
-  const ArmModel& model() const;
-  double dt() const;
+  const ArmModel& model() const override;
+  double dt() const override;
 
  private:
   struct Impl;

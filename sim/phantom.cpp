@@ -101,6 +101,18 @@ double Phantom::stiffness_PH(double u, double v) const {
   return k;
 }
 
+double hertz_force_n(double modulus_pa, double radius_m, double depth_m) {
+  if (!(depth_m > 0.0)) return 0.0;
+  return 4.0 / 3.0 * modulus_pa * std::sqrt(radius_m) * std::pow(depth_m, 1.5);
+}
+
+double Phantom::contact_stiffness_PH(double u, double v, double depth_m, double tip_radius_m) const {
+  if (spec_.contact_law == ContactLaw::kLinear) return stiffness_PH(u, v);
+  // The pattern of stiffness_PH, applied to E*: k(δ) = F_Hertz(δ)/δ = 4/3·E*·√(R·δ).
+  const double pattern = stiffness_PH(u, v) / spec_.stiffness_n_per_m;
+  return 4.0 / 3.0 * spec_.elastic_modulus_pa * pattern * std::sqrt(tip_radius_m * std::max(depth_m, 0.0));
+}
+
 SurfacePoint Phantom::surface_at_RB(double x, double y) const {
   // Find (u, v) with [T_RB_PH · (u, v, h(u, v))].xy = (x, y) by Newton's method.
   Vec3 local = to_PH(Vec3(x, y, pose_RB_.p.z()));

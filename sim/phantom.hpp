@@ -38,6 +38,16 @@ struct RibRidges {
   double phase_m = 0.0;      ///< v of one rib centre
 };
 
+/// How the skin's normal force grows with the tip's depth δ.
+enum class ContactLaw {
+  kLinear,  ///< Hooke: F = k(u, v)·δ
+  kHertz,   ///< a sphere of radius R on an elastic half-space: F = 4/3·E*(u, v)·√R·δ^{3/2}
+};
+
+/// Hertz's normal force (N) of a rigid sphere of radius `radius_m` pressed `depth_m`
+/// into an elastic half-space of effective modulus `modulus_pa` (E* = E/(1 − ν²)).
+double hertz_force_n(double modulus_pa, double radius_m, double depth_m);
+
 /// Everything a phantom file says (data/phantoms/*.yaml).
 struct PhantomSpec {
   std::string name = "phantom";
@@ -57,6 +67,10 @@ struct PhantomSpec {
   double stiffness_wavelength_m = 0.1;  ///< λ of the stiffness pattern
   double damping_ns_per_m = 50.0;     ///< normal contact damping
   double friction_mu = 0.6;           ///< Coulomb μ (the paper's phantom: 0.6)
+  ContactLaw contact_law = ContactLaw::kLinear;
+  /// E* (Pa) of the Hertz law; its stiffness pattern and scale multiply it as they do k_0.
+  /// With the Hertz law k_0 is not the contact's (the contact's stiffness grows with depth).
+  double elastic_modulus_pa = 0.0;
   // Pose uncertainty (standard deviations of the seeded perturbation).
   Vec3 position_sigma_m = Vec3::Zero();
   double tilt_sigma_rad = 0.0;  ///< about the PH x and y axes, each
@@ -96,6 +110,11 @@ class Phantom {
   Vec3 normal_PH(double u, double v) const;
   /// Contact stiffness (N/m) at (u, v), the stiffness scale included.
   double stiffness_PH(double u, double v) const;
+  /// The contact's secant stiffness F(δ)/δ (N/m) at (u, v) for a tip of radius
+  /// `tip_radius_m` pressed `depth_m`: the linear law's stiffness_PH(u, v) (exactly),
+  /// or Hertz's 4/3·E*·√(R·δ) scaled like it. An engine whose compliant contact is
+  /// F = k·δ and is given this k at the current depth produces the law's force.
+  double contact_stiffness_PH(double u, double v, double depth_m, double tip_radius_m) const;
   double damping_ns_per_m() const { return spec_.damping_ns_per_m; }
   double friction_mu() const { return spec_.friction_mu; }
 

@@ -101,7 +101,7 @@ class SpherePhantomAlgorithm final : public btActivatingCollisionAlgorithm {
     pt.m_combinedRestitution = 0;
     pt.m_combinedRollingFriction = 0;
     pt.m_combinedSpinningFriction = 0;
-    pt.m_combinedContactStiffness1 = phantom.stiffness_PH(pr.foot_PH.x(), pr.foot_PH.y());
+    pt.m_combinedContactStiffness1 = phantom.contact_stiffness_PH(pr.foot_PH.x(), pr.foot_PH.y(), -depth, r);
     pt.m_combinedContactDamping1 = phantom.damping_ns_per_m();
     pt.m_contactPointFlags |= BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING;
   }

@@ -52,9 +52,21 @@ PhantomSpec read(const YamlReader& doc) {
   }
 
   const YamlReader contact = doc.child("contact");
-  contact.reject_unknown({"stiffness_n_per_m", "stiffness_variation", "stiffness_wavelength_m",
-                          "damping_ns_per_m", "friction_mu"});
-  s.stiffness_n_per_m = contact.number("stiffness_n_per_m", 10.0, 1e6);
+  contact.reject_unknown({"contact_law", "stiffness_n_per_m", "elastic_modulus_pa", "stiffness_variation",
+                          "stiffness_wavelength_m", "damping_ns_per_m", "friction_mu"});
+  const std::string law = contact.string_or("contact_law", "linear");
+  if (law == "linear") {
+    s.contact_law = ContactLaw::kLinear;
+    if (contact.has("elastic_modulus_pa")) contact.fail("elastic_modulus_pa", "only with contact_law: hertz");
+    s.stiffness_n_per_m = contact.number("stiffness_n_per_m", 10.0, 1e6);
+  } else if (law == "hertz") {
+    s.contact_law = ContactLaw::kHertz;
+    if (contact.has("stiffness_n_per_m"))
+      contact.fail("stiffness_n_per_m", "not with contact_law: hertz (its stiffness grows with depth: give elastic_modulus_pa)");
+    s.elastic_modulus_pa = contact.number("elastic_modulus_pa", 100.0, 1e9);
+  } else {
+    contact.fail("contact_law", "expected linear or hertz, got '" + law + "'");
+  }
   s.stiffness_variation = contact.number_or("stiffness_variation", 0.0, 0.0, 0.9);
   s.stiffness_wavelength_m = contact.number_or("stiffness_wavelength_m", 0.1, 0.01, 10.0);
   s.damping_ns_per_m = contact.number("damping_ns_per_m", 0.0, 1e5);

@@ -12,6 +12,7 @@
 //   contact:
 //     stiffness_n_per_m: 600   stiffness_variation: 0.2   stiffness_wavelength_m: 0.12
 //     damping_ns_per_m: 60     friction_mu: 0.6
+//     contact_law: linear      # or hertz, with elastic_modulus_pa (E*) instead of stiffness_n_per_m
 //   uncertainty: {position_sigma_m: [sx, sy, sz], tilt_sigma_deg: 1, yaw_sigma_deg: 2}
 
 #include <filesystem>

@@ -11,6 +11,9 @@
 #include "core/io/input_error.hpp"
 #include "core/robot/kinematics.hpp"
 #include "sim/arm_physics.hpp"
+#ifdef HRCSCAN_HAVE_MUJOCO
+#include "sim/mujoco_physics.hpp"
+#endif
 #include "sim/ft_sensor_model.hpp"
 #include "sim/phantom_file.hpp"
 #include "sim/world.hpp"
@@ -56,7 +59,7 @@ PhantomSpec flat_skin(const Vec3& centre, double k, double damping, double mu) {
 /// not the World's 20 ms interpolation), calling `each` after every step.
 class TcpDriver {
  public:
-  TcpDriver(ArmPhysics& arm, const SerialChain& chain) : arm_(arm), chain_(chain), q_(6), out_(6) {
+  TcpDriver(PhysicsEngine& arm, const SerialChain& chain) : arm_(arm), chain_(chain), q_(6), out_(6) {
     const JointVector q = arm.q();
     for (int i = 0; i < 6; ++i) q_[i] = q[i];
   }
@@ -81,7 +84,7 @@ class TcpDriver {
   }
 
  private:
-  ArmPhysics& arm_;
+  PhysicsEngine& arm_;
   const SerialChain& chain_;
   Eigen::VectorXd q_, out_;
 };
@@ -97,7 +100,7 @@ Pose lerp_pose(const Pose& a, const Pose& b, double s) {
 
 /// The contact force on the tool in RB from the sensor's wrench: the reading
 /// minus the load's weight (the load mass is the URDF's, not the simulation's).
-Vec3 contact_from_sensor(const ArmPhysics& arm) {
+Vec3 contact_from_sensor(const PhysicsEngine& arm) {
   const Pose probe = arm.probe_pose_RB();
   const Mat3 R_RB_SS = probe.q.toRotationMatrix() * arm.model().R_probe_SS();
   return R_RB_SS * arm.sensor_wrench_SS().force - Vec3(0, 0, -arm.model().load_mass_kg() * kG);
@@ -118,59 +121,82 @@ Rig make_rig(const std::filesystem::path& urdf) {
 }
 
 // ---- hooke_contact ----------------------------------------------------------
-CheckResult hooke_contact(const std::filesystem::path& urdf) {
-  const Rig rig = make_rig(urdf);
-  const double k = 1000.0;
-  const Vec3 skin_top = rig.home.p - Vec3(0, 0, 0.01);  // 10 mm below the tip
-  const Phantom skin(flat_skin(skin_top, k, 30.0, 0.6), 0);
-  ArmPhysics arm(rig.model, &skin, PhysicsOptions{});
-  TcpDriver drive(arm, rig.chain);
-  double worst = 0.0, k_sum = 0.0;
+struct PressResult {
+  bool ok = false;
+  double depth_m[3] = {}, force_n[3] = {};
+  double k_mean = 0.0, worst_k_dev = 0.0;
   std::string detail;
+};
+
+/// Static presses on a flat skin at three depths on `engine`: F_n (from the F/T
+/// sensor) and the sphere's geometric depth at each.
+PressResult press(const Rig& rig, PhysicsEngineKind engine, const PhantomSpec& spec, const double (&depths)[3]) {
+  const Vec3 skin_top = rig.home.p - Vec3(0, 0, 0.01);  // 10 mm below the tip
+  PhantomSpec s = spec;
+  s.position_RB = skin_top;
+  const Phantom skin(s, 0);
+  const auto arm = make_physics_engine(engine, rig.model, &skin, PhysicsOptions{});
+  TcpDriver drive(*arm, rig.chain);
+  PressResult out;
   Pose from = rig.home;
-  for (double depth : {0.003, 0.006, 0.009}) {
+  for (int i = 0; i < 3; ++i) {
     Pose to = rig.home;
-    to.p.z() = skin_top.z() - depth;
-    if (!drive.follow([&](double t) { return lerp_pose(from, to, t / 0.8); }, 1.5, nullptr))
-      return row("hooke_contact", NAN, k, 0.02 * k, "IK failed");
+    to.p.z() = skin_top.z() - depths[i];
+    if (!drive.follow([&](double t) { return lerp_pose(from, to, t / 0.8); }, 1.5, nullptr)) {
+      out.detail = "IK failed";
+      return out;
+    }
     from = to;
     double f = 0.0, pen = 0.0;
     const int n = 200;
-    drive.follow([&](double) { return to; }, n * arm.dt(), [&](double) {
+    drive.follow([&](double) { return to; }, n * arm->dt(), [&](double) {
       double sd = 0.0;
-      const SurfacePoint s = skin.project_RB(arm.tip_center_RB(), &sd);
-      f += contact_from_sensor(arm).dot(s.normal_RB);
-      pen += arm.model().tip_radius_m - sd;  // geometric depth of the sphere
+      const SurfacePoint sp = skin.project_RB(arm->tip_center_RB(), &sd);
+      f += contact_from_sensor(*arm).dot(sp.normal_RB);
+      pen += arm->model().tip_radius_m - sd;  // geometric depth of the sphere
     });
-    f /= n;
-    pen /= n;
-    const double k_eff = f / pen;
-    k_sum += k_eff;
-    worst = std::max(worst, std::abs(k_eff - k));
-    detail += "depth " + fmt(pen * 1e3, 4) + " mm: F_n " + fmt(f, 5) + " N; ";
+    out.force_n[i] = f / n;
+    out.depth_m[i] = pen / n;
+    const double k_eff = out.force_n[i] / out.depth_m[i];
+    out.k_mean += k_eff / 3.0;
+    out.worst_k_dev = std::max(out.worst_k_dev, std::abs(k_eff - spec.stiffness_n_per_m));
+    out.detail += "depth " + fmt(out.depth_m[i] * 1e3, 4) + " mm: F_n " + fmt(out.force_n[i], 5) + " N; ";
   }
-  const double k_mean = k_sum / 3.0;
-  return row("hooke_contact", k_mean, k, 0.02 * k,
-             detail + "F_n/depth (N/m) from the F/T sensor, worst deviation " + fmt(worst, 4) + " N/m",
-             worst <= 0.02 * k);
+  out.ok = true;
+  return out;
+}
+
+CheckResult hooke_contact(const std::filesystem::path& urdf) {
+  const Rig rig = make_rig(urdf);
+  const double k = 1000.0;
+  const PressResult r = press(rig, PhysicsEngineKind::kBullet, flat_skin(Vec3::Zero(), k, 30.0, 0.6), {0.003, 0.006, 0.009});
+  if (!r.ok) return row("hooke_contact", NAN, k, 0.02 * k, r.detail);
+  return row("hooke_contact", r.k_mean, k, 0.02 * k,
+             r.detail + "F_n/depth (N/m) from the F/T sensor, worst deviation " + fmt(r.worst_k_dev, 4) + " N/m",
+             r.worst_k_dev <= 0.02 * k);
 }
 
 // ---- coulomb_friction -------------------------------------------------------
-CheckResult coulomb_friction(const std::filesystem::path& urdf) {
-  const Rig rig = make_rig(urdf);
-  const double k = 1000.0, mu = 0.6, speed = 0.02;
+struct SlideResult {
+  bool ok = false;
+  double ratio = 0.0, mean_fn = 0.0;
+};
+
+/// Sliding at constant speed under a 6 mm press on a flat skin on `engine`:
+/// the mean |F_t|/|F_n| from the F/T sensor, past the stick-slip transient.
+SlideResult slide(const Rig& rig, PhysicsEngineKind engine, double k, double mu, double speed) {
   const Vec3 skin_top = rig.home.p - Vec3(0, 0, 0.01);
   const Phantom skin(flat_skin(skin_top, k, 30.0, mu), 0);
-  ArmPhysics arm(rig.model, &skin, PhysicsOptions{});
-  TcpDriver drive(arm, rig.chain);
+  const auto arm = make_physics_engine(engine, rig.model, &skin, PhysicsOptions{});
+  TcpDriver drive(*arm, rig.chain);
   Pose pressed = rig.home;
   pressed.p.z() = skin_top.z() - 0.006;
-  if (!drive.follow([&](double t) { return lerp_pose(rig.home, pressed, t / 0.8); }, 1.2, nullptr))
-    return row("coulomb_friction", NAN, mu, 0.03 * mu, "IK failed");
+  SlideResult out;
+  if (!drive.follow([&](double t) { return lerp_pose(rig.home, pressed, t / 0.8); }, 1.2, nullptr)) return out;
   double ratio_sum = 0.0, fn_sum = 0.0;
   long n = 0;
   const Vec3 dir = Vec3(1, 1, 0).normalized();
-  const bool ok = drive.follow(
+  out.ok = drive.follow(
       [&](double t) {
         Pose p = pressed;
         p.p += dir * speed * t;
@@ -178,18 +204,26 @@ CheckResult coulomb_friction(const std::filesystem::path& urdf) {
       },
       2.0, [&](double t) {
         if (t < 0.5) return;  // past the stick-slip transient
-        const Vec3 f = contact_from_sensor(arm);
+        const Vec3 f = contact_from_sensor(*arm);
         const double fn = f.z();
         const double ft = Vec3(f.x(), f.y(), 0).norm();
         ratio_sum += ft / fn;
         fn_sum += fn;
         ++n;
       });
-  if (!ok) return row("coulomb_friction", NAN, mu, 0.03 * mu, "IK failed");
-  const double ratio = ratio_sum / n;
-  return row("coulomb_friction", ratio, mu, 0.03 * mu,
+  out.ratio = ratio_sum / n;
+  out.mean_fn = fn_sum / n;
+  return out;
+}
+
+CheckResult coulomb_friction(const std::filesystem::path& urdf) {
+  const Rig rig = make_rig(urdf);
+  const double k = 1000.0, mu = 0.6, speed = 0.02;
+  const SlideResult r = slide(rig, PhysicsEngineKind::kBullet, k, mu, speed);
+  if (!r.ok) return row("coulomb_friction", NAN, mu, 0.03 * mu, "IK failed");
+  return row("coulomb_friction", r.ratio, mu, 0.03 * mu,
              "|F_t|/|F_n| from the F/T sensor sliding at " + fmt(speed * 1e3, 3) + " mm/s under F_n " +
-                 fmt(fn_sum / n, 4) + " N");
+                 fmt(r.mean_fn, 4) + " N");
 }
 
 // ---- ft_gravity -------------------------------------------------------------
@@ -238,6 +272,8 @@ CheckResult ft_gravity(const std::filesystem::path& urdf) {
 struct ScanStats {
   double mean_normal_n = 0.0;
   double rms_error_n = 0.0;
+  double mean_angle_rad = 0.0;  ///< tool axis to the true skin normal
+  double rms_true_error_n = 0.0;  ///< RMS of the true normal force (tick mean) − |f_d|
   long ticks = 0;
   std::vector<double> log;
 };
@@ -261,6 +297,9 @@ class Recorder final : public TickSink {
       s_.mean_normal_n += world_.last_tick_truth().normal_force_n;
       const double e = out.external_SS.force.z() - fd_;
       s_.rms_error_n += e * e;
+      s_.mean_angle_rad += world_.tool_normal_angle_rad();
+      const double et = world_.last_tick_truth().normal_force_n + fd_;
+      s_.rms_true_error_n += et * et;
       ++s_.ticks;
     }
   }
@@ -273,8 +312,9 @@ class Recorder final : public TickSink {
 };
 
 ScanStats run_scan(const std::filesystem::path& urdf, double dt, double seconds, std::uint64_t seed,
-                   bool orientation) {
+                   bool orientation, PhysicsEngineKind engine = PhysicsEngineKind::kBullet) {
   WorldConfig wc = make_world_config("belly", "volunteer_a", ScanMode::kHybrid, seed);
+  wc.engine = engine;
   wc.urdf = urdf;
   wc.physics_dt_s = dt;
   wc.start_height_m = 0.005;
@@ -303,6 +343,8 @@ ScanStats run_scan(const std::filesystem::path& urdf, double dt, double seconds,
   if (stats.ticks > 0) {
     stats.mean_normal_n /= stats.ticks;
     stats.rms_error_n = std::sqrt(stats.rms_error_n / stats.ticks);
+    stats.mean_angle_rad /= stats.ticks;
+    stats.rms_true_error_n = std::sqrt(stats.rms_true_error_n / stats.ticks);
   }
   return stats;
 }
@@ -366,34 +408,182 @@ CheckResult ik_roundtrip(const std::filesystem::path& urdf) {
 }
 
 // ---- motor_tracking ---------------------------------------------------------
-CheckResult motor_tracking(const std::filesystem::path& urdf) {
-  const Rig rig = make_rig(urdf);
-  ArmPhysics arm(rig.model, nullptr, PhysicsOptions{});
+struct TrackResult {
   double worst_err = 0.0, worst_speed = 0.0, worst_torque = 0.0;
+  std::vector<double> q;  ///< every joint after every step
+
+};
+
+/// A 0.4 rad step of each joint in turn, 1.2 s each, in free space on `engine`.
+TrackResult track_steps(const Rig& rig, PhysicsEngineKind engine) {
+  const auto arm = make_physics_engine(engine, rig.model, nullptr, PhysicsOptions{});
+  TrackResult out;
   JointVector q0 = rig.model.home_q;
   for (int j = 0; j < 6; ++j) {
     JointVector target = q0;
     target[j] += 0.4;
-    arm.set_motor_targets(target, JointVector::Zero());
-    const long n = std::lround(1.2 / arm.dt());
+    arm->set_motor_targets(target, JointVector::Zero());
+    const long n = std::lround(1.2 / arm->dt());
     for (long k = 0; k < n; ++k) {
-      arm.step();
-      const JointVector qd = arm.qd(), tau = arm.motor_torques();
+      arm->step();
+      const JointVector q = arm->q(), qd = arm->qd(), tau = arm->motor_torques();
       for (int i = 0; i < 6; ++i) {
-        worst_speed = std::max(worst_speed, std::abs(qd[i]) / rig.model.bodies[i].velocity_rad_s);
-        worst_torque = std::max(worst_torque, std::abs(tau[i]) / rig.model.bodies[i].effort_nm);
+        out.q.push_back(q[i]);
+        out.worst_speed = std::max(out.worst_speed, std::abs(qd[i]) / rig.model.bodies[i].velocity_rad_s);
+        out.worst_torque = std::max(out.worst_torque, std::abs(tau[i]) / rig.model.bodies[i].effort_nm);
       }
     }
-    worst_err = std::max(worst_err, (arm.q() - target).cwiseAbs().maxCoeff());
+    out.worst_err = std::max(out.worst_err, (arm->q() - target).cwiseAbs().maxCoeff());
     q0 = target;
   }
-  const bool ok = worst_speed <= 1.02 && worst_torque <= 1.0 + 1e-9;
-  return row("motor_tracking", worst_err, 0.0, 1e-3,
+  return out;
+}
+
+CheckResult motor_tracking(const std::filesystem::path& urdf) {
+  const Rig rig = make_rig(urdf);
+  const TrackResult r = track_steps(rig, PhysicsEngineKind::kBullet);
+  const bool ok = r.worst_speed <= 1.02 && r.worst_torque <= 1.0 + 1e-9;
+  return row("motor_tracking", r.worst_err, 0.0, 1e-3,
              "max joint error (rad) 1.2 s after a 0.4 rad step of each joint; peak speed " +
-                 fmt(worst_speed * 100, 4) + " % and peak torque " + fmt(worst_torque * 100, 4) +
+                 fmt(r.worst_speed * 100, 4) + " % and peak torque " + fmt(r.worst_torque * 100, 4) +
                  " % of the URDF limits",
              ok);
 }
+
+// ---- cross checks: MuJoCo against Bullet, both against Hertz -----------------
+// Each runs the same rig on both engines (the scene built from the same URDF and
+// phantom). The tolerances are argued in README.md ("Physics cross-validation").
+
+/// Static presses on a flat Hertz skin: F_n from the F/T sensor against
+/// 4/3·E*·√R·δ^{3/2} at the measured geometric depth; the worst relative deviation.
+CheckResult hertz_press(const std::filesystem::path& urdf, PhysicsEngineKind engine, const std::string& name) {
+  const Rig rig = make_rig(urdf);
+  // Frictionless: the normal law alone (MuJoCo couples a locked-in tangential load into
+  // the normal force; cross_mujoco_friction measures that coupling).
+  PhantomSpec spec = flat_skin(Vec3::Zero(), 1000.0, 30.0, 0.0);
+  spec.contact_law = ContactLaw::kHertz;
+  spec.elastic_modulus_pa = 60e3;  // soft tissue's order; about 5 N at 6 mm with the 15 mm tip
+  const PressResult r = press(rig, engine, spec, {0.002, 0.004, 0.006});
+  if (!r.ok) return row(name, NAN, 0.0, 0.02, r.detail);
+  double worst = 0.0;
+  std::string detail;
+  for (int i = 0; i < 3; ++i) {
+    const double expected = hertz_force_n(spec.elastic_modulus_pa, rig.model.tip_radius_m, r.depth_m[i]);
+    worst = std::max(worst, std::abs(r.force_n[i] / expected - 1.0));
+    detail += fmt(r.depth_m[i] * 1e3, 4) + " mm: " + fmt(r.force_n[i], 5) + " N vs Hertz " + fmt(expected, 5) + " N; ";
+  }
+  return row(name, worst, 0.0, 0.02,
+             std::string(engine_name(engine)) + ", E* 60 kPa, R " + fmt(rig.model.tip_radius_m * 1e3, 3) + " mm: " +
+                 detail + "max |F/F_Hertz - 1|");
+}
+
+CheckResult cross_hertz_bullet(const std::filesystem::path& urdf) {
+  return hertz_press(urdf, PhysicsEngineKind::kBullet, "cross_hertz_bullet");
+}
+
+#ifdef HRCSCAN_HAVE_MUJOCO
+CheckResult cross_hertz_mujoco(const std::filesystem::path& urdf) {
+  return hertz_press(urdf, PhysicsEngineKind::kMujoco, "cross_hertz_mujoco");
+}
+
+CheckResult cross_mujoco_press(const std::filesystem::path& urdf) {
+  const Rig rig = make_rig(urdf);
+  const double k = 1000.0;
+  const PhantomSpec spec = flat_skin(Vec3::Zero(), k, 30.0, 0.0);  // frictionless, as hertz_press
+  const PressResult b = press(rig, PhysicsEngineKind::kBullet, spec, {0.003, 0.006, 0.009});
+  const PressResult m = press(rig, PhysicsEngineKind::kMujoco, spec, {0.003, 0.006, 0.009});
+  if (!b.ok || !m.ok) return row("cross_mujoco_press", NAN, k, 0.02 * k, "IK failed");
+  return row("cross_mujoco_press", m.k_mean, b.k_mean, 0.02 * k,
+             "mean F_n/depth (N/m), MuJoCo vs Bullet, flat skin k " + fmt(k, 5) + " N/m; MuJoCo " + m.detail +
+                 "Bullet " + b.detail + "MuJoCo's worst deviation from k " + fmt(m.worst_k_dev, 4) + " N/m",
+             m.worst_k_dev <= 0.02 * k);
+}
+
+CheckResult cross_mujoco_friction(const std::filesystem::path& urdf) {
+  const Rig rig = make_rig(urdf);
+  const double k = 1000.0, mu = 0.6, speed = 0.02;
+  const SlideResult b = slide(rig, PhysicsEngineKind::kBullet, k, mu, speed);
+  const SlideResult m = slide(rig, PhysicsEngineKind::kMujoco, k, mu, speed);
+  if (!b.ok || !m.ok) return row("cross_mujoco_friction", NAN, mu, 0.03 * mu, "IK failed");
+  return row("cross_mujoco_friction", m.ratio, b.ratio, 0.03 * mu,
+             "|F_t|/|F_n| sliding at " + fmt(speed * 1e3, 3) + " mm/s, MuJoCo vs Bullet (mu " + fmt(mu, 3) +
+                 "); F_n " + fmt(m.mean_fn, 4) + " vs " + fmt(b.mean_fn, 4) + " N; MuJoCo vs mu: " +
+                 fmt(m.ratio - mu, 3),
+             std::abs(m.ratio - mu) <= 0.03 * mu);
+}
+
+CheckResult cross_mujoco_tracking(const std::filesystem::path& urdf) {
+  const Rig rig = make_rig(urdf);
+  const TrackResult b = track_steps(rig, PhysicsEngineKind::kBullet);
+  const TrackResult m = track_steps(rig, PhysicsEngineKind::kMujoco);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < std::min(b.q.size(), m.q.size()); ++i) worst = std::max(worst, std::abs(b.q[i] - m.q[i]));
+  const bool ok = b.q.size() == m.q.size() && m.worst_speed <= 1.02 && m.worst_torque <= 1.0 + 1e-9;
+  return row("cross_mujoco_tracking", worst, 0.0, 0.002,
+             "max |q_MuJoCo(t) - q_Bullet(t)| (rad) over a 0.4 rad step of each joint (1.2 s each, free space); "
+             "MuJoCo's final error " +
+                 fmt(m.worst_err, 3) + " rad, peak speed " + fmt(m.worst_speed * 100, 4) + " % and torque " +
+                 fmt(m.worst_torque * 100, 4) + " % of the limits",
+             ok);
+}
+
+/// The 10 s belly scan (the timestep check's rig, orientation loop on) on both engines.
+struct ScanPair {
+  ScanStats bullet, mujoco;
+};
+const ScanPair& belly_scans(const std::filesystem::path& urdf) {
+  static std::filesystem::path cached_urdf;
+  static ScanPair cached;
+  static bool have = false;
+  if (!have || cached_urdf != urdf) {
+    cached.bullet = run_scan(urdf, 0.001, 10.0, 11, true, PhysicsEngineKind::kBullet);
+    cached.mujoco = run_scan(urdf, 0.001, 10.0, 11, true, PhysicsEngineKind::kMujoco);
+    cached_urdf = urdf;
+    have = true;
+  }
+  return cached;
+}
+
+CheckResult cross_mujoco_scan_rms(const std::filesystem::path& urdf) {
+  const ScanPair& s = belly_scans(urdf);
+  return row("cross_mujoco_scan_rms", s.mujoco.rms_error_n, s.bullet.rms_error_n, 0.15,
+             "belly scan 10 s (seed 11, from 4 s): RMS of f_ez - f_d (N), MuJoCo vs Bullet; mean true F_n " +
+                 fmt(s.mujoco.mean_normal_n, 4) + " vs " + fmt(s.bullet.mean_normal_n, 4) + " N, RMS of the true F_n - |f_d| " +
+                 fmt(s.mujoco.rms_true_error_n, 3) + " vs " + fmt(s.bullet.rms_true_error_n, 3) + " N");
+}
+
+CheckResult cross_mujoco_scan_angle(const std::filesystem::path& urdf) {
+  const ScanPair& s = belly_scans(urdf);
+  return row("cross_mujoco_scan_angle", s.mujoco.mean_angle_rad * 180.0 / kPi, s.bullet.mean_angle_rad * 180.0 / kPi,
+             1.0, "belly scan 10 s (seed 11, from 4 s): mean angle tool axis to the true skin normal (deg), MuJoCo vs Bullet");
+}
+
+/// MuJoCo's height field (ray cast) against the analytic skin it was sampled from.
+CheckResult cross_mujoco_hfield(const std::filesystem::path& urdf) {
+  const Rig rig = make_rig(urdf);
+  const Phantom belly(load_shipped_phantom("belly"), 11);
+  MujocoPhysics arm(rig.model, &belly, PhysicsOptions{});
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-0.9, 0.9);
+  double worst = 0.0;
+  int missed = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Vec3 p_PH(u(rng) * belly.spec().half_length_u_m, u(rng) * belly.spec().half_length_v_m, 0.0);
+    const Vec3 c = belly.to_RB(p_PH);
+    const SurfacePoint truth = belly.surface_at_RB(c.x(), c.y());
+    const double h = arm.skin_height_RB(c.x(), c.y());
+    if (std::isnan(h)) {
+      ++missed;
+      continue;
+    }
+    worst = std::max(worst, std::abs(h - truth.point_RB.z()));
+  }
+  return row("cross_mujoco_hfield", worst, 0.0, 2e-4,
+             "max |MuJoCo height field - analytic skin| (m) at 400 points of the belly (seed 11), ray cast; misses " +
+                 std::to_string(missed),
+             missed == 0);
+}
+#endif
 
 using CheckFn = CheckResult (*)(const std::filesystem::path&);
 struct Entry {
@@ -403,7 +593,16 @@ struct Entry {
 const Entry kChecks[] = {{"hooke_contact", hooke_contact},     {"coulomb_friction", coulomb_friction},
                          {"ft_gravity", ft_gravity},           {"timestep_convergence", timestep_convergence},
                          {"determinism", determinism},         {"ik_roundtrip", ik_roundtrip},
-                         {"motor_tracking", motor_tracking}};
+                         {"motor_tracking", motor_tracking},   {"cross_hertz_bullet", cross_hertz_bullet},
+#ifdef HRCSCAN_HAVE_MUJOCO
+                         {"cross_hertz_mujoco", cross_hertz_mujoco},   {"cross_mujoco_press", cross_mujoco_press},
+                         {"cross_mujoco_friction", cross_mujoco_friction},
+                         {"cross_mujoco_tracking", cross_mujoco_tracking},
+                         {"cross_mujoco_hfield", cross_mujoco_hfield},
+                         {"cross_mujoco_scan_rms", cross_mujoco_scan_rms},
+                         {"cross_mujoco_scan_angle", cross_mujoco_scan_angle},
+#endif
+};
 
 }  // namespace
 

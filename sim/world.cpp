@@ -58,7 +58,7 @@ World::World(const WorldConfig& config) : config_(config) {
   opt.dt_s = config.physics_dt_s;
   opt.solver_iterations = config.solver_iterations;
   opt.servo_frequency_hz = config.servo_frequency_hz;
-  physics_ = std::make_unique<ArmPhysics>(model, phantom_.get(), opt);
+  physics_ = make_physics_engine(config.engine, model, phantom_.get(), opt);
   sensor_ = std::make_unique<FtSensorModel>(config.ft, derive_seed(config.seed, kSensorNoise));
   operator_ = std::make_unique<OperatorModel>(config.operator_profile, config.mode, config.teleoperation,
                                               config.stroke_start_s, config.physics_dt_s,

@@ -9,7 +9,8 @@
 // The ground truth (true contact force, skin normal, tool-to-normal angle) is
 // there for the metrics.
 //
-// Bullet stays behind ArmPhysics. Not thread-safe: one World per thread.
+// The engine (WorldConfig::engine: Bullet, or MuJoCo where built) stays behind
+// PhysicsEngine. Not thread-safe: one World per thread.
 //
 //   sim::WorldConfig cfg = sim::make_world_config("belly", "volunteer_a", sim::ScanMode::kHybrid, seed);
 //   cfg.start_height_m = 0.01;          // tip above the true skin at t = 0
@@ -28,7 +29,7 @@
 #include "core/robot/kinematics.hpp"
 #include "core/robot/session.hpp"
 #include "sim/arm_model.hpp"
-#include "sim/arm_physics.hpp"
+#include "sim/physics_engine.hpp"
 #include "sim/ft_sensor_model.hpp"
 #include "sim/monitor_frames.hpp"
 #include "sim/operator_model.hpp"
@@ -105,7 +106,7 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
   const Phantom& phantom() const { return *phantom_; }
   const ArmModel& arm() const { return physics_->model(); }
   const SerialChain& chain() const { return *chain_; }
-  ArmPhysics& physics() { return *physics_; }
+  PhysicsEngine& physics() { return *physics_; }
   OperatorModel& operator_model() { return *operator_; }
   long physics_steps() const { return steps_; }
   /// The joint positions at time 0 (the start pose).
@@ -119,7 +120,7 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
   WorldConfig config_;
   std::unique_ptr<Phantom> phantom_;
   std::unique_ptr<SerialChain> chain_;
-  std::unique_ptr<ArmPhysics> physics_;
+  std::unique_ptr<PhysicsEngine> physics_;
   std::unique_ptr<FtSensorModel> sensor_;
   std::unique_ptr<OperatorModel> operator_;
   std::string error_;

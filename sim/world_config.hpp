@@ -14,6 +14,7 @@
 #include "sim/operator_model.hpp"
 #include "sim/operator_profile.hpp"
 #include "sim/phantom.hpp"
+#include "sim/physics_engine.hpp"
 
 namespace hrcscan::sim {
 
@@ -47,6 +48,8 @@ struct WorldConfig {
   double control_period_s = 0.02;   ///< the controller's tick; a multiple of physics_dt_s
   double stroke_start_s = 2.0;      ///< the operator starts stroking at this time
   double settle_s = 0.3;            ///< physics run at the start pose before time 0
+  /// The engine that steps the arm (sim/physics_engine.hpp); MuJoCo only where built.
+  PhysicsEngineKind engine = PhysicsEngineKind::kBullet;
   int solver_iterations = 5;   ///< see PhysicsOptions
   double servo_frequency_hz = 30.0;  ///< the joint servos' bandwidth, see PhysicsOptions
   FtSensorConfig ft;
