@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "core/io/input_error.hpp"
+#include "sim/physics_engine.hpp"
 
 namespace hrcscan::experiments {
 namespace {
@@ -60,6 +61,7 @@ nlohmann::json run_recipe(const RunJob& job) {
       {"start_height_m", s.world.start_height_m},
       {"stroke_start_s", s.world.stroke_start_s},
       {"duration_s", s.duration_s},
+      {"engine", sim::engine_name(s.world.engine)},
   };
   if (job.override_gains) j["gains"] = gains_json(job.gains);
   return j;
@@ -87,6 +89,11 @@ RunJob job_from_recipe(const nlohmann::json& j) {
   s.world.start_height_m = number(j, "start_height_m");
   s.world.stroke_start_s = number(j, "stroke_start_s");
   s.duration_s = number(j, "duration_s");
+  // Absent in recipes written before the MuJoCo engine: Bullet, as they ran.
+  if (j.contains("engine")) {
+    if (!j["engine"].is_string()) throw InputError("run recipe: key engine", "expected bullet or mujoco");
+    s.world.engine = sim::parse_engine_kind(j["engine"].get<std::string>(), "run recipe: key engine");
+  }
   if (j.contains("gains")) {
     const auto& g = j["gains"];
     job.override_gains = true;

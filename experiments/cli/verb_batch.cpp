@@ -6,6 +6,7 @@
 #include "core/io/input_error.hpp"
 #include "experiments/batch_runner.hpp"
 #include "experiments/cli/verb.hpp"
+#include "sim/physics_engine.hpp"
 
 namespace hrcscan::cli {
 
@@ -18,6 +19,8 @@ class BatchVerb final : public Verb {
     app.add_option("--out", out_, "output folder: runs/<id>/summary.json, batch.csv, batch.png")->required();
     app.add_flag("--aggregate-only", options_.aggregate_only, "run nothing; rebuild batch.csv and the plot");
     app.add_flag("--no-plot", no_plot_, "skip batch.png");
+    app.add_option("--engine", engine_, "physics engine of every run: bullet (default) or mujoco (where built)")
+        ->check(CLI::IsMember({"bullet", "mujoco"}));
     app.add_flag("--require-complete", require_complete_,
                  "exit 1, naming the missing runs, unless every run of the batch has finished (a job array's last job)");
   }
@@ -31,7 +34,9 @@ class BatchVerb final : public Verb {
       options_.shard_m = m;
     }
     options_.plot = !no_plot_;
-    const auto spec = experiments::load_batch_spec(batch_);
+    auto spec = experiments::load_batch_spec(batch_);
+    const sim::PhysicsEngineKind engine = sim::parse_engine_kind(engine_);
+    for (auto& run : spec.runs) run.scenario.world.engine = engine;
     const auto r = experiments::run_batch(spec, out_, options_);
     std::printf("batch %s: %zu runs in all; shard %d/%d has %ld: %ld ran, %ld already done, %ld failed\n",
                 spec.name.c_str(), spec.runs.size(), options_.shard_k, options_.shard_m, r.in_shard, r.ran, r.skipped,
@@ -57,6 +62,7 @@ class BatchVerb final : public Verb {
  private:
   std::string batch_, out_, shard_;
   experiments::BatchOptions options_;
+  std::string engine_ = "bullet";
   bool no_plot_ = false;
   bool require_complete_ = false;
 };

@@ -6,6 +6,7 @@
 #include "core/config/parameters_file.hpp"
 #include "experiments/cli/verb.hpp"
 #include "experiments/gain_comparison.hpp"
+#include "sim/physics_engine.hpp"
 
 namespace hrcscan::cli {
 
@@ -25,10 +26,13 @@ class CompareGainsVerb final : public Verb {
                    "simulated seconds after the expected first contact (default: the scenario's duration)")
         ->check(CLI::Range(5.0, 3600.0));
     app.add_option("-j,--jobs", jobs_, "parallel runs (default: all cores)");
+    app.add_option("--engine", engine_, "physics engine: bullet (default) or mujoco (where built)")
+        ->check(CLI::IsMember({"bullet", "mujoco"}));
   }
   int run() override {
     std::vector<experiments::Scenario> scenarios;
     for (const auto& p : scenarios_) scenarios.push_back(experiments::load_scenario(p));
+    for (auto& s : scenarios) s.world.engine = sim::parse_engine_kind(engine_);
     std::vector<experiments::NamedGains> sets;
     for (const auto& g : gains_)
       sets.push_back({std::filesystem::path(g).stem().string(), load_parameters(g).gains});
@@ -49,6 +53,7 @@ class CompareGainsVerb final : public Verb {
   std::string stiff_ = "0,3000", latency_, heights_;
   double duration_ = 0.0;
   int jobs_ = 0;
+  std::string engine_ = "bullet";
 };
 
 HRCSCAN_REGISTER_VERB(CompareGainsVerb, "compare-gains", "Gain sets side by side on the same simulated runs")

@@ -11,6 +11,7 @@
 #include "experiments/live/sim_live_feed.hpp"
 #include "experiments/run_output.hpp"
 #include "experiments/scenario.hpp"
+#include "sim/physics_engine.hpp"
 
 namespace hrcscan::cli {
 
@@ -22,6 +23,8 @@ class RunVerb final : public Verb {
         ->check(CLI::ExistingFile);
     app.add_option("--out", out_, "output folder: log.csv, summary.json, force.png")->required();
     app.add_flag("--no-plot", no_plot_, "skip force.png");
+    app.add_option("--engine", engine_, "physics engine: bullet (default) or mujoco (where built)")
+        ->check(CLI::IsMember({"bullet", "mujoco"}));
     live_.add(app);
     rtf_ = app.add_option("--realtime-factor", realtime_factor_,
                           "pace the simulation at X times real time (default with --live: 1, real time; "
@@ -31,6 +34,7 @@ class RunVerb final : public Verb {
   int run() override {
     experiments::Scenario scenario = experiments::load_scenario(scenario_);
     for (const auto& p : params_) merge_parameters(p, scenario.params);
+    scenario.world.engine = sim::parse_engine_kind(engine_);
     experiments::RunOutcome outcome;
     // The live view (and the pacing) read a ring the simulation thread fills; the
     // server is started, and a bad address refused, before the simulation starts.
@@ -60,6 +64,7 @@ class RunVerb final : public Verb {
 
  private:
   std::string scenario_, out_;
+  std::string engine_ = "bullet";
   std::vector<std::string> params_;
   bool no_plot_ = false;
   LiveOptions live_;
