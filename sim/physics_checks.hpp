@@ -11,6 +11,17 @@
 //   ik_roundtrip          FK∘IK within 0.1 mm and 0.1° over 100 reachable poses
 //   motor_tracking        a step of each joint is reached within the URDF's velocity
 //                         and effort limits
+//   cross_hertz_bullet    static presses on a frictionless Hertz skin (E* 60 kPa):
+//                         F vs 4/3·E*·√R·δ^{3/2} (2 %)
+// Where MuJoCo is built (the same rigs on the second engine, README "Physics cross-validation"):
+//   cross_hertz_mujoco    the same on MuJoCo (2 %)
+//   cross_mujoco_press    F_n/depth on a frictionless flat skin, MuJoCo vs Bullet (2 % of k)
+//   cross_mujoco_friction |F_t|/|F_n| sliding, MuJoCo vs Bullet (3 % of μ; MuJoCo vs μ too)
+//   cross_mujoco_tracking joint steps in free space: max |q_MuJoCo − q_Bullet| (2 mrad)
+//   cross_mujoco_hfield   the height field against the analytic skin (0.2 mm)
+//   cross_mujoco_scan_rms, cross_mujoco_scan_angle
+//                         a 10 s belly scan: steady RMS force error (0.15 N) and mean
+//                         tool-to-normal angle (1°), MuJoCo vs Bullet
 // Forces are taken from the F/T sensor's wrench (the physics' joint feedback),
 // never from the contact solver's own numbers, so the sensor path is checked too.
 
