@@ -443,19 +443,6 @@ Pose ArmPhysics::probe_pose_RB() const {
   return p;
 }
 
-Vec3 ArmPhysics::tip_center_RB() const {
-  const Pose p = probe_pose_RB();
-  return p.p + p.q * impl_->model.tip_center_in_probe;
-}
-
-Pose ArmPhysics::tcp_pose_RB() const {
-  const Pose p = probe_pose_RB();
-  Pose out;
-  out.p = p.p + p.q * impl_->model.tcp_in_probe.p;
-  out.q = (p.q * impl_->model.tcp_in_probe.q).normalized();
-  return out;
-}
-
 const ArmModel& ArmPhysics::model() const { return impl_->model; }
 double ArmPhysics::dt() const { return impl_->options.dt_s; }
 

@@ -47,11 +47,8 @@ class ArmPhysics final : public PhysicsEngine {
   Wrench sensor_wrench_SS() const override;
   /// The true contact of the last step.
   ContactState contact() const override;
-  /// Pose of the probe body (sensor joint frame) in RB, and of the tip centre.
+  /// Pose of the probe body (sensor joint frame) in RB (tip and RE: PhysicsEngine's).
   Pose probe_pose_RB() const override;
-  Vec3 tip_center_RB() const override;
-  /// Pose of RE in RB from the simulated bodies.
-  Pose tcp_pose_RB() const override;
 
   const ArmModel& model() const override;
   double dt() const override;

@@ -310,19 +310,6 @@ Pose MujocoPhysics::probe_pose_RB() const {
   return out;
 }
 
-Vec3 MujocoPhysics::tip_center_RB() const {
-  const Pose p = probe_pose_RB();
-  return p.p + p.q * impl_->model.tip_center_in_probe;
-}
-
-Pose MujocoPhysics::tcp_pose_RB() const {
-  const Pose p = probe_pose_RB();
-  Pose out;
-  out.p = p.p + p.q * impl_->model.tcp_in_probe.p;
-  out.q = (p.q * impl_->model.tcp_in_probe.q).normalized();
-  return out;
-}
-
 const ArmModel& MujocoPhysics::model() const { return impl_->model; }
 double MujocoPhysics::dt() const { return impl_->options.dt_s; }
 

@@ -46,8 +46,6 @@ class MujocoPhysics final : public PhysicsEngine {
   Wrench sensor_wrench_SS() const override;
   ContactState contact() const override;
   Pose probe_pose_RB() const override;
-  Vec3 tip_center_RB() const override;
-  Pose tcp_pose_RB() const override;
   const ArmModel& model() const override;
   double dt() const override;
 

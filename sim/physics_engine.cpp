@@ -24,6 +24,19 @@ bool mujoco_available() {
 #endif
 }
 
+Vec3 PhysicsEngine::tip_center_RB() const {
+  const Pose p = probe_pose_RB();
+  return p.p + p.q * model().tip_center_in_probe;
+}
+
+Pose PhysicsEngine::tcp_pose_RB() const {
+  const Pose p = probe_pose_RB();
+  Pose out;
+  out.p = p.p + p.q * model().tcp_in_probe.p;
+  out.q = (p.q * model().tcp_in_probe.q).normalized();
+  return out;
+}
+
 std::unique_ptr<PhysicsEngine> make_physics_engine(PhysicsEngineKind kind, const ArmModel& model,
                                                    const Phantom* phantom, const PhysicsOptions& options) {
   if (kind == PhysicsEngineKind::kMujoco) {

@@ -92,11 +92,12 @@ class PhysicsEngine {
   virtual Wrench sensor_wrench_SS() const = 0;
   /// The true contact of the last step.
   virtual ContactState contact() const = 0;
-  /// Pose of the probe body (sensor joint frame) in RB, and of the tip centre.
+  /// Pose of the probe body (sensor joint frame) in RB.
   virtual Pose probe_pose_RB() const = 0;
-  virtual Vec3 tip_center_RB() const = 0;
-  /// Pose of RE in RB from the simulated bodies.
-  virtual Pose tcp_pose_RB() const = 0;
+  /// The tip centre in RB, from probe_pose_RB() and the model.
+  Vec3 tip_center_RB() const;
+  /// Pose of RE in RB from the simulated bodies (probe_pose_RB() and the model).
+  Pose tcp_pose_RB() const;
 
   virtual const ArmModel& model() const = 0;
   virtual double dt() const = 0;
