@@ -14,6 +14,7 @@
 #include "experiments/run_executor.hpp"
 #include "experiments/run_recipe.hpp"
 #include "experiments/run_trace_file.hpp"
+#include "sim/physics_engine.hpp"
 
 namespace hrcscan::experiments {
 namespace {
@@ -126,6 +127,25 @@ TEST(RunRecipe, ScenarioWithoutAFileCannotBeSentAndABadRecipeNamesItsKey) {
     FAIL() << "a recipe without start_height_m was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("start_height_m"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RunRecipe, CarriesTheEngine) {
+  RunJob job;
+  job.scenario = load_scenario(kData + "/scenarios/tune_belly.yaml");
+  job.scenario.world.engine = sim::PhysicsEngineKind::kMujoco;
+  nlohmann::json r = run_recipe(job);
+  EXPECT_EQ(r["engine"], "mujoco");
+  EXPECT_EQ(job_from_recipe(r).scenario.world.engine, sim::PhysicsEngineKind::kMujoco);
+  r.erase("engine");  // a recipe written before the engine travelled: Bullet, as it ran
+  EXPECT_EQ(job_from_recipe(r).scenario.world.engine, sim::PhysicsEngineKind::kBullet);
+  r["engine"] = "ode";
+  try {
+    job_from_recipe(r);
+    FAIL() << "engine 'ode' was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("engine"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("ode"), std::string::npos) << e.what();
   }
 }
 
