@@ -8,6 +8,7 @@ add_library(hrcscan_drivers STATIC
   elite_rpc_client.cpp
   elite_rpc_reply_scan.cpp
   haptic_key_file.cpp
+  haptic_mac.cpp
   haptic_packet.cpp
   haptic_send_thread.cpp
   haptic_udp.cpp
@@ -25,7 +26,7 @@ target_link_libraries(hrcscan_drivers
 install(TARGETS hrcscan_drivers EXPORT hrcscanTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES
   byte_order.hpp elite_monitor_frame.hpp elite_monitor_stream.hpp elite_robot.hpp elite_rpc_client.hpp
-  haptic_key_file.hpp haptic_packet.hpp haptic_send_thread.hpp haptic_udp.hpp json_object_framer.hpp netft_config_page.hpp netft_sensor.hpp posix_socket.hpp wall_clock.hpp
+  haptic_key_file.hpp haptic_mac.hpp haptic_packet.hpp haptic_send_thread.hpp haptic_udp.hpp json_object_framer.hpp netft_config_page.hpp netft_sensor.hpp posix_socket.hpp wall_clock.hpp
   HAPTIC_PACKET.md
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hrcscan/core/drivers)
 

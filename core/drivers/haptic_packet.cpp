@@ -1,13 +1,13 @@
 #include "core/drivers/haptic_packet.hpp"
 
-#include <openssl/crypto.h>
-#include <openssl/evp.h>
-#include <openssl/hmac.h>
+#include <time.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "core/drivers/byte_order.hpp"
+#include "core/drivers/haptic_mac.hpp"
 
 namespace hrcscan::drivers {
 
@@ -15,8 +15,11 @@ namespace {
 
 using namespace haptic_packet;
 
-void set_error(std::string* error, const std::string& why) {
-  if (error != nullptr) *error = why;
+/// Sets *error to the text `why()` makes, only if there is an error to set: without one,
+/// a rejected datagram costs no allocation.
+template <class Why>
+void set_error(std::string* error, Why&& why) {
+  if (error != nullptr) *error = why();
 }
 
 /// The pose and buttons at `at` (v1: 24, v2: 32); false for a non-finite value or a non-unit quaternion.
@@ -26,11 +29,12 @@ bool decode_body(const std::uint8_t* at, HapticPacket& packet, std::string* erro
   for (int i = 0; i < 3; ++i) p[i] = load_le_f64(at + 8 + 8 * i);
   Quat q(load_le_f64(at + 32), load_le_f64(at + 40), load_le_f64(at + 48), load_le_f64(at + 56));
   if (!p.allFinite() || !q.coeffs().allFinite() || !std::isfinite(packet.time_s)) {
-    set_error(error, "haptic packet: non-finite value");
+    set_error(error, [&] { return std::string("haptic packet: non-finite value"); });
     return false;
   }
   if (std::fabs(q.norm() - 1.0) > kQuaternionTolerance) {
-    set_error(error, "haptic packet: quaternion norm " + std::to_string(q.norm()) + " is not 1");
+    set_error(error,
+              [&] { return std::string("haptic packet: quaternion norm " + std::to_string(q.norm()) + " is not 1"); });
     return false;
   }
   packet.sample.p_TB = p;
@@ -64,7 +68,9 @@ bool retired(const HapticReceiverState& state, std::uint64_t session) {
 HapticVerdict decode_v1(const std::uint8_t* data, std::size_t size, HapticReceiverState& state, HapticPacket& packet,
                         std::uint64_t& lost, std::string* error) {
   if (size < kBytes) {
-    set_error(error, "haptic packet of " + std::to_string(size) + " bytes, expected " + std::to_string(kBytes));
+    set_error(error, [&] {
+      return std::string("haptic packet of " + std::to_string(size) + " bytes, expected " + std::to_string(kBytes));
+    });
     return HapticVerdict::kMalformed;
   }
   HapticPacket p;
@@ -75,9 +81,18 @@ HapticVerdict decode_v1(const std::uint8_t* data, std::size_t size, HapticReceiv
   if (state.have_packet && state.version == kVersion) {
     if (p.sequence <= state.sequence) {
       if (state.sequence - p.sequence <= kV1RestartJump) {
-        set_error(error, "haptic packet: sequence " + std::to_string(p.sequence) + " does not advance past " +
+        set_error(error, [&] {
+          return std::string("haptic packet: sequence " + std::to_string(p.sequence) + " does not advance past " +
                              std::to_string(state.sequence));
+        });
         return HapticVerdict::kOutOfOrder;
+      }
+      if (state.session_locked) {
+        set_error(error, [&] {
+          return std::string("haptic packet: sequence " + std::to_string(p.sequence) + " jumps back from " +
+                             std::to_string(state.sequence) + ": a restart refused once the run has started");
+        });
+        return HapticVerdict::kSessionRefused;
       }
       verdict = HapticVerdict::kRestart;
     } else {
@@ -92,22 +107,40 @@ HapticVerdict decode_v1(const std::uint8_t* data, std::size_t size, HapticReceiv
   return verdict;
 }
 
-HapticVerdict decode_v2(const std::uint8_t* data, std::size_t size, const HapticKey& key, HapticReceiverState& state,
-                        HapticPacket& packet, std::uint64_t& lost, std::string* error) {
+/// Why a v2 session with time `t` cannot be adopted now ("" if it can).
+const char* session_refusal(const HapticReceiverState& state, const HapticPacket& p, double now_unix_s) {
+  if (state.session_locked) return "refused: no new session once the run has started";
+  if (retired(state, p.session_id)) return "was already replaced";
+  if (p.sample.button || (state.have_packet && state.clutch)) return "refused: a new session needs the clutch released";
+  // Written so that a NaN clock (or time) refuses too.
+  static_assert(kSessionClockTolerance_s == 5.0, "the text below says 5 s");
+  if (!(std::fabs(p.time_s - now_unix_s) <= kSessionClockTolerance_s)) {
+    return "refused: its time_s is not within 5 s of this receiver's clock (an old recording, or the clocks "
+           "of sender and receiver differ: synchronise them, e.g. NTP)";
+  }
+  return "";
+}
+
+HapticVerdict decode_v2(const std::uint8_t* data, std::size_t size, const HapticMacKey& key, HapticReceiverState& state,
+                        double now_unix_s, HapticPacket& packet, std::uint64_t& lost, std::string* error) {
   if (size < kV2Bytes) {
-    set_error(error, "haptic packet v2 of " + std::to_string(size) + " bytes, expected " + std::to_string(kV2Bytes) +
-                         " (MAC cut short)");
+    set_error(error, [&] {
+      return std::string("haptic packet v2 of " + std::to_string(size) + " bytes, expected " +
+                         std::to_string(kV2Bytes) + " (MAC cut short)");
+    });
     return HapticVerdict::kTruncated;
   }
   if (size > kV2Bytes) {
-    set_error(error, "haptic packet v2 of " + std::to_string(size) + " bytes, expected exactly " +
+    set_error(error, [&] {
+      return std::string("haptic packet v2 of " + std::to_string(size) + " bytes, expected exactly " +
                          std::to_string(kV2Bytes));
+    });
     return HapticVerdict::kMalformed;
   }
-  std::uint8_t mac[kMacBytes];
-  haptic_mac(key, data, kV2MacOffset, mac);
-  if (CRYPTO_memcmp(mac, data + kV2MacOffset, kMacBytes) != 0) {
-    set_error(error, "haptic packet v2: the MAC does not verify (forged, altered, or another key)");
+  if (!key.verify(data, kV2MacOffset, data + kV2MacOffset)) {  // fails closed: a MAC that cannot be computed
+    set_error(error, [&] {
+      return std::string("haptic packet v2: the MAC does not verify (forged, altered, or another key)");
+    });
     return HapticVerdict::kBadMac;
   }
   HapticPacket p;
@@ -119,22 +152,30 @@ HapticVerdict decode_v2(const std::uint8_t* data, std::size_t size, const Haptic
   HapticVerdict verdict = HapticVerdict::kAccepted;
   if (same_session) {
     if (p.sequence == state.sequence) {
-      set_error(error, "haptic packet v2: sequence " + std::to_string(p.sequence) + " again (replayed)");
+      set_error(error, [&] {
+        return std::string("haptic packet v2: sequence " + std::to_string(p.sequence) + " again (replayed)");
+      });
       return HapticVerdict::kReplayed;
     }
     if (p.sequence < state.sequence) {
-      set_error(error, "haptic packet v2: sequence " + std::to_string(p.sequence) + " is below " +
+      set_error(error, [&] {
+        return std::string("haptic packet v2: sequence " + std::to_string(p.sequence) + " is below " +
                            std::to_string(state.sequence) + " (reordered or replayed)");
+      });
       return HapticVerdict::kOutOfOrder;
     }
     lost = p.sequence - state.sequence - 1;
   } else {
-    // A session is adopted only while the clutch is released, in the new packet and in the
-    // stream it replaces, and never one that was already replaced.
-    if (p.sample.button || (state.have_packet && state.clutch) || retired(state, p.session_id)) {
-      set_error(error, "haptic packet v2: session " + std::to_string(p.session_id) +
-                           (retired(state, p.session_id) ? " was already replaced"
-                                                         : " refused: a new session needs the clutch released"));
+    // A session is adopted only before the run starts, while the clutch is released in the
+    // new packet and in the stream it replaces, never one that was already replaced, and only
+    // with a time_s near the receiver's clock (not an old recording).
+    const char* refusal = session_refusal(state, p, now_unix_s);
+    if (*refusal != '\0') {
+      if (error != nullptr) {
+        char delta[64];
+        std::snprintf(delta, sizeof delta, " (time_s %.3f s, receiver %.3f s)", p.time_s, now_unix_s);
+        *error = "haptic packet v2: session " + std::to_string(p.session_id) + " " + refusal + delta;
+      }
       return HapticVerdict::kSessionRefused;
     }
     if (state.have_packet && state.version == kVersion2) {
@@ -154,12 +195,14 @@ HapticVerdict decode_v2(const std::uint8_t* data, std::size_t size, const Haptic
 
 }  // namespace
 
-void haptic_mac(const HapticKey& key, const std::uint8_t* data, std::size_t size, std::uint8_t mac[kMacBytes]) {
-  unsigned int length = 0;
-  if (HMAC(EVP_sha256(), key.data(), static_cast<int>(key.size()), data, size, mac, &length) == nullptr ||
-      length != kMacBytes) {
-    std::memset(mac, 0, kMacBytes);  // never verifies against a real MAC by chance: 2^-256
-  }
+bool haptic_mac(const HapticKey& key, const std::uint8_t* data, std::size_t size, std::uint8_t mac[kMacBytes]) {
+  return HapticMacKey(key).compute(data, size, mac);
+}
+
+double haptic_unix_time_s() noexcept {
+  timespec ts{};
+  if (::clock_gettime(CLOCK_REALTIME, &ts) != 0) return std::nan("");  // refuses every new session
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 void encode_haptic_packet(const HapticPacket& packet, std::uint8_t out[kBytes]) {
@@ -170,14 +213,19 @@ void encode_haptic_packet(const HapticPacket& packet, std::uint8_t out[kBytes]) 
   encode_body(packet, out + 16);
 }
 
-void encode_haptic_packet_v2(const HapticPacket& packet, const HapticKey& key, std::uint8_t out[kV2Bytes]) {
+void encode_haptic_packet_v2(const HapticPacket& packet, const HapticMacKey& key, std::uint8_t out[kV2Bytes]) {
   std::memset(out, 0, kV2Bytes);
   std::memcpy(out, kMagic, 4);
   store_le<std::uint16_t>(out + 4, kVersion2);
   store_le<std::uint64_t>(out + 8, packet.session_id);
   store_le<std::uint64_t>(out + 16, packet.sequence);
   encode_body(packet, out + 24);
-  haptic_mac(key, out, kV2MacOffset, out + kV2MacOffset);
+  // A MAC that cannot be computed stays zero: the receiver drops the packet (kBadMac).
+  (void)key.compute(out, kV2MacOffset, out + kV2MacOffset);
+}
+
+void encode_haptic_packet_v2(const HapticPacket& packet, const HapticKey& key, std::uint8_t out[kV2Bytes]) {
+  encode_haptic_packet_v2(packet, HapticMacKey(key), out);
 }
 
 bool decode_haptic_packet(const std::uint8_t* data, std::size_t size, HapticPacket& packet, std::string& error) {
@@ -220,29 +268,43 @@ const char* haptic_verdict_name(HapticVerdict verdict) noexcept {
 }
 
 HapticVerdict decode_haptic_datagram(const std::uint8_t* data, std::size_t size, const HapticKey* key,
-                                     HapticReceiverState& state, HapticPacket& packet, std::uint64_t& lost,
-                                     std::string* error) {
+                                     HapticReceiverState& state, double now_unix_s, HapticPacket& packet,
+                                     std::uint64_t& lost, std::string* error) {
+  if (key == nullptr)
+    return decode_haptic_datagram(data, size, static_cast<const HapticMacKey*>(nullptr), state, now_unix_s, packet,
+                                  lost, error);
+  const HapticMacKey keyed(*key);
+  return decode_haptic_datagram(data, size, &keyed, state, now_unix_s, packet, lost, error);
+}
+
+HapticVerdict decode_haptic_datagram(const std::uint8_t* data, std::size_t size, const HapticMacKey* key,
+                                     HapticReceiverState& state, double now_unix_s, HapticPacket& packet,
+                                     std::uint64_t& lost, std::string* error) {
   lost = 0;
   if (data == nullptr || size < 6 || std::memcmp(data, kMagic, 4) != 0) {
-    set_error(error, "haptic packet: wrong magic (expected \"HRCH\") or shorter than 6 bytes");
+    set_error(error,
+              [&] { return std::string("haptic packet: wrong magic (expected \"HRCH\") or shorter than 6 bytes"); });
     return HapticVerdict::kMalformed;
   }
   const std::uint16_t version = load_le<std::uint16_t>(data + 4);
   if (version == kVersion) {
     if (key != nullptr) {
-      set_error(error, "haptic packet: version 1 (unauthenticated) refused: this receiver has a key");
+      set_error(error, [&] {
+        return std::string("haptic packet: version 1 (unauthenticated) refused: this receiver has a key");
+      });
       return HapticVerdict::kUnauthenticated;
     }
     return decode_v1(data, size, state, packet, lost, error);
   }
   if (version == kVersion2) {
     if (key == nullptr) {
-      set_error(error, "haptic packet: version 2 but no haptic.key_file configured");
+      set_error(error, [&] { return std::string("haptic packet: version 2 but no haptic.key_file configured"); });
       return HapticVerdict::kNoKey;
     }
-    return decode_v2(data, size, *key, state, packet, lost, error);
+    return decode_v2(data, size, *key, state, now_unix_s, packet, lost, error);
   }
-  set_error(error, "haptic packet: version " + std::to_string(version) + ", expected 1 or 2");
+  set_error(error,
+            [&] { return std::string("haptic packet: version " + std::to_string(version) + ", expected 1 or 2"); });
   return HapticVerdict::kMalformed;
 }
 

@@ -20,7 +20,7 @@
 //   6  uint16     reserved (0)
 //   8  uint64     session id: drawn at random when the sender starts
 //   16 uint64     sequence: strictly increasing within the session
-//   24 float64    time_s
+//   24 float64    time_s: the sender's wall clock at send (Unix time, s)
 //   32 float64[3] p_TB (m)
 //   56 float64[4] qw, qx, qy, qz
 //   88 uint32     buttons
@@ -28,8 +28,9 @@
 //   96 byte[32]   HMAC-SHA256(key, bytes 0..95)
 //
 // decode_haptic_datagram() is the whole receiver policy as a pure function of
-// (bytes, key, receiver state): no I/O, no clock, no allocation on the accept
-// path, so a fuzz harness can call it directly.
+// (bytes, key, receiver state, the receiver's wall-clock time): no I/O, no clock
+// of its own, no allocation (unless an error text is asked for), so a fuzz
+// harness can call it directly.
 
 #include <array>
 #include <cstddef>
@@ -40,6 +41,8 @@
 #include "core/control/types.hpp"
 
 namespace hrcscan::drivers {
+
+class HapticMacKey;  // haptic_mac.hpp
 
 namespace haptic_packet {
 inline constexpr char kMagic[4] = {'H', 'R', 'C', 'H'};
@@ -55,6 +58,9 @@ inline constexpr std::uint32_t kClutchBit = 1u;
 inline constexpr double kQuaternionTolerance = 1e-3;
 /// Session ids the receiver remembers as replaced (never accepted again).
 inline constexpr std::size_t kRetiredSessions = 16;
+/// A new v2 session is adopted only if its packet's time_s (the sender's Unix time) is
+/// within this of the receiver's clock: an old recording cannot start a session.
+inline constexpr double kSessionClockTolerance_s = 5.0;
 }  // namespace haptic_packet
 
 /// The shared HMAC-SHA256 key (32 bytes; file format in HAPTIC_PACKET.md).
@@ -74,9 +80,13 @@ void encode_haptic_packet(const HapticPacket& packet, std::uint8_t out[haptic_pa
 /// Writes the 128 bytes of version 2 (session id, sequence, MAC under `key`).
 void encode_haptic_packet_v2(const HapticPacket& packet, const HapticKey& key,
                              std::uint8_t out[haptic_packet::kV2Bytes]);
-/// HMAC-SHA256 of `size` bytes under `key` (OpenSSL libcrypto).
-void haptic_mac(const HapticKey& key, const std::uint8_t* data, std::size_t size,
-                std::uint8_t mac[haptic_packet::kMacBytes]);
+/// The same under a key keyed once (no allocation per packet).
+void encode_haptic_packet_v2(const HapticPacket& packet, const HapticMacKey& key,
+                             std::uint8_t out[haptic_packet::kV2Bytes]);
+/// HMAC-SHA256 of `size` bytes under `key` (HapticMacKey, keyed for this call). False
+/// (and `mac` zeroed) if it could not be computed.
+[[nodiscard]] bool haptic_mac(const HapticKey& key, const std::uint8_t* data, std::size_t size,
+                              std::uint8_t mac[haptic_packet::kMacBytes]);
 
 /// Reads a version 1 datagram (>= 88 bytes; trailing bytes are ignored). Returns false
 /// with `error` for a wrong magic or version, a short datagram, a non-finite
@@ -92,6 +102,11 @@ struct HapticReceiverState {
   bool clutch = false;            ///< the last accepted packet's clutch bit
   std::array<std::uint64_t, haptic_packet::kRetiredSessions> retired{};  ///< replaced session ids (a ring)
   std::size_t retired_count = 0;  ///< how many were ever retired (the ring holds the newest)
+  /// Set once the control loop has read the device: from then on no new session (v2) or
+  /// restart (v1) is adopted, whatever the clutch (kSessionRefused).
+  bool session_locked = false;
+
+  bool operator==(const HapticReceiverState&) const = default;
 };
 
 enum class HapticVerdict {
@@ -105,7 +120,9 @@ enum class HapticVerdict {
   kBadMac,           ///< the MAC does not verify: forged, altered, or another key
   kReplayed,         ///< v2: the sequence equals the last accepted (the same packet again)
   kOutOfOrder,       ///< the sequence is below the last accepted (reordered, or an old packet replayed)
-  kSessionRefused,   ///< v2: a new session while the clutch is held, or a replaced session id
+  kSessionRefused,   ///< v2: a new session while the clutch is held, a replaced session id, or a
+                     ///< session whose time_s is not within kSessionClockTolerance_s of the receiver's
+                     ///< clock; v1 or v2: a new session or restart once `session_locked`
 };
 
 const char* haptic_verdict_name(HapticVerdict verdict) noexcept;
@@ -115,11 +132,21 @@ inline constexpr std::uint64_t kV1RestartJump = 1000;
 
 /// The receiver's rules, for one datagram. With `key` set only version 2 is accepted;
 /// without it only version 1 (the caller allows that on a loopback bind only).
+/// `now_unix_s` is the receiver's wall clock (CLOCK_REALTIME, s): a new v2 session's
+/// time_s must be within kSessionClockTolerance_s of it.
 /// On kAccepted / kNewSession / kRestart `packet` is filled and `state` advanced;
 /// otherwise `state` is unchanged and `error` (if not null) says why (may allocate).
 /// `lost` is the count of skipped sequence numbers (0 unless kAccepted).
+/// Without `error` nothing is allocated, whatever the datagram.
+HapticVerdict decode_haptic_datagram(const std::uint8_t* data, std::size_t size, const HapticMacKey* key,
+                                     HapticReceiverState& state, double now_unix_s, HapticPacket& packet,
+                                     std::uint64_t& lost, std::string* error = nullptr);
+/// The same with a raw key (keyed for this call: allocates; for tests and tools).
 HapticVerdict decode_haptic_datagram(const std::uint8_t* data, std::size_t size, const HapticKey* key,
-                                     HapticReceiverState& state, HapticPacket& packet, std::uint64_t& lost,
-                                     std::string* error = nullptr);
+                                     HapticReceiverState& state, double now_unix_s, HapticPacket& packet,
+                                     std::uint64_t& lost, std::string* error = nullptr);
+
+/// The wall clock the receiver compares a new session's time_s with (CLOCK_REALTIME, s).
+double haptic_unix_time_s() noexcept;
 
 }  // namespace hrcscan::drivers

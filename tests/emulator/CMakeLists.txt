@@ -19,11 +19,26 @@ endif()
 # The fault reflexes (ctest -L faults): each fault injected into an emulator, through the
 # driver or the `hrcscan deploy` process, must stop with its reason and send `stop`.
 file(GLOB HRCSCAN_FAULT_TESTS CONFIGURE_DEPENDS faults_*.cpp)
+list(FILTER HRCSCAN_FAULT_TESTS EXCLUDE REGEX "/faults_haptic_auth\\.cpp$")  # with the security tests, below
 hrcscan_add_test(NAME hrcscan_emulator_fault_tests LABEL "emulator;faults" TIMEOUT 180
   SOURCES ${HRCSCAN_FAULT_TESTS} LIBS hrcscan_emulators)
 if(TARGET hrcscan)
   add_dependencies(hrcscan_emulator_fault_tests hrcscan)
 endif()
+
+# ctest -L security: the attacks on the deploy runtime and their failure modes (issues 12
+# and 23): the haptic link's attacks (faults_haptic_auth.cpp, also `faults`), one session
+# per run and a fresh one, the MAC, the key file, the keyless flood, the signals.
+file(GLOB HRCSCAN_SECURITY_TESTS CONFIGURE_DEPENDS security_*.cpp)
+list(FILTER HRCSCAN_SECURITY_TESTS EXCLUDE REGEX "/security_no_alloc_test\\.cpp$")  # its own binary, below
+hrcscan_add_test(NAME hrcscan_emulator_security_tests LABEL "emulator;faults;security" TIMEOUT 180
+  SOURCES faults_haptic_auth.cpp ${HRCSCAN_SECURITY_TESTS} LIBS hrcscan_emulators OpenSSL::Crypto)
+if(TARGET hrcscan)
+  add_dependencies(hrcscan_emulator_security_tests hrcscan)
+endif()
+# Verifying and receiving haptic datagrams allocates nothing (it replaces operator new).
+hrcscan_add_test(NAME hrcscan_haptic_no_alloc_test LABEL "emulator;security" TIMEOUT 120
+  SOURCES security_no_alloc_test.cpp LIBS hrcscan_drivers OpenSSL::Crypto)
 
 # Integration: deploy against the emulators with the simulator behind them.
 if(TARGET hrcscan_sim AND TARGET hrcscan)

@@ -45,11 +45,7 @@ HapticKey other_key() {
   return k;
 }
 
-bool same_state(const HapticReceiverState& a, const HapticReceiverState& b) {
-  return a.have_packet == b.have_packet && a.version == b.version && a.session_id == b.session_id &&
-         a.sequence == b.sequence && a.clutch == b.clutch && a.retired == b.retired &&
-         a.retired_count == b.retired_count;
-}
+bool same_state(const HapticReceiverState& a, const HapticReceiverState& b) { return a == b; }
 
 /// Feeds one datagram; expects `verdict` and, unless accepted, an untouched state.
 void expect_verdict(const std::uint8_t* data, std::size_t size, const HapticKey* key, HapticReceiverState& state,
@@ -58,7 +54,8 @@ void expect_verdict(const std::uint8_t* data, std::size_t size, const HapticKey*
   drivers::HapticPacket p;
   std::uint64_t lost = 0;
   std::string why;
-  const HapticVerdict got = drivers::decode_haptic_datagram(data, size, key, state, p, lost, &why);
+  const HapticVerdict got =
+      drivers::decode_haptic_datagram(data, size, key, state, drivers::haptic_unix_time_s(), p, lost, &why);
   EXPECT_EQ(drivers::haptic_verdict_name(got), std::string(drivers::haptic_verdict_name(verdict))) << why;
   if (verdict != HapticVerdict::kAccepted && verdict != HapticVerdict::kNewSession) {
     EXPECT_TRUE(same_state(before, state)) << "a dropped datagram changed the receiver state";
@@ -72,10 +69,11 @@ HapticReceiverState running(const HapticKey& key, bool clutch) {
   const Datagram d = signed_packet(key, 7, 100, at(0.0, false));
   drivers::HapticPacket p;
   std::uint64_t lost = 0;
-  EXPECT_EQ(drivers::decode_haptic_datagram(d.data(), d.size(), &key, s, p, lost), HapticVerdict::kAccepted);
+  const double now = drivers::haptic_unix_time_s();
+  EXPECT_EQ(drivers::decode_haptic_datagram(d.data(), d.size(), &key, s, now, p, lost), HapticVerdict::kAccepted);
   if (clutch) {
     const Datagram h = signed_packet(key, 7, 101, at(0.0, true));
-    EXPECT_EQ(drivers::decode_haptic_datagram(h.data(), h.size(), &key, s, p, lost), HapticVerdict::kAccepted);
+    EXPECT_EQ(drivers::decode_haptic_datagram(h.data(), h.size(), &key, s, now, p, lost), HapticVerdict::kAccepted);
   }
   return s;
 }

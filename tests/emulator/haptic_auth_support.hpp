@@ -11,6 +11,7 @@
 #include "core/drivers/haptic_key_file.hpp"
 #include "core/drivers/haptic_packet.hpp"
 #include "core/drivers/posix_socket.hpp"
+#include "core/io/input_error.hpp"
 
 namespace hrcscan::emulator::testing {
 
@@ -50,6 +51,16 @@ inline void write_key(const std::filesystem::path& path, const drivers::HapticKe
   drivers::write_haptic_key_file(path, key, true);
 }
 
+/// What load_haptic_key_file says about `path` ("" if it loads).
+inline std::string key_file_error(const std::filesystem::path& path) {
+  try {
+    drivers::load_haptic_key_file(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 /// Sends raw bytes to 127.0.0.1:port from a fresh socket.
 inline void send_raw(std::uint16_t port, const std::uint8_t* data, std::size_t size) {
   drivers::Socket s(::socket(AF_INET, SOCK_DGRAM, 0));
@@ -57,15 +68,16 @@ inline void send_raw(std::uint16_t port, const std::uint8_t* data, std::size_t s
   ::sendto(s.fd(), data, size, 0, reinterpret_cast<const sockaddr*>(&to), sizeof(to));
 }
 
-/// A v2 datagram of `sample` (clutch from sample.button) under `key`.
-inline std::array<std::uint8_t, drivers::haptic_packet::kV2Bytes> signed_packet(const drivers::HapticKey& key,
-                                                                                 std::uint64_t session,
-                                                                                 std::uint64_t sequence,
-                                                                                 const HapticSample& sample) {
+/// A v2 datagram of `sample` (clutch from sample.button) under `key`, stamped `time_s`
+/// (the sender's Unix time; by default this machine's clock now, as HapticUdpSender does).
+inline std::array<std::uint8_t, drivers::haptic_packet::kV2Bytes> signed_packet(
+    const drivers::HapticKey& key, std::uint64_t session, std::uint64_t sequence, const HapticSample& sample,
+    double time_s = drivers::haptic_unix_time_s()) {
   drivers::HapticPacket p;
   p.version = 2;
   p.session_id = session;
   p.sequence = sequence;
+  p.time_s = time_s;
   p.sample = sample;
   std::array<std::uint8_t, drivers::haptic_packet::kV2Bytes> b{};
   drivers::encode_haptic_packet_v2(p, key, b.data());

@@ -57,7 +57,7 @@ TEST(HapticPacketV2, EncodesTheDocumentedTestVector) {
   EXPECT_EQ(to_hex(b, sizeof(b)), expected);
   EXPECT_EQ(to_hex(b + 96, 32), kVectorMac);
   std::uint8_t mac[32];
-  drivers::haptic_mac(vector_key(), b, 96, mac);
+  ASSERT_TRUE(drivers::haptic_mac(vector_key(), b, 96, mac));
   EXPECT_EQ(to_hex(mac, 32), kVectorMac);
 
   std::uint8_t v1[drivers::haptic_packet::kBytes];
@@ -86,7 +86,7 @@ TEST(HapticPacketV2, DecodesTheDocumentedTestVector) {
   state.sequence = 41;
   drivers::HapticPacket p;
   std::uint64_t lost = 99;
-  ASSERT_EQ(drivers::decode_haptic_datagram(b, sizeof(b), &key, state, p, lost), HapticVerdict::kAccepted);
+  ASSERT_EQ(drivers::decode_haptic_datagram(b, sizeof(b), &key, state, 0.0, p, lost), HapticVerdict::kAccepted);
   EXPECT_EQ(lost, 0u);
   EXPECT_EQ(p.session_id, 0x0123456789abcdefull);
   EXPECT_EQ(p.sequence, 42u);
@@ -193,15 +193,6 @@ TEST(HapticUdpDevice, RefusesNoKeyOffLoopbackAndAnAnySenderFilter) {
 
 // --- the key file ---
 
-std::string load_error(const fs::path& path) {
-  try {
-    drivers::load_haptic_key_file(path);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(HapticKeyFile, RoundTripsAndNamesEveryProblem) {
   const fs::path dir = fresh_test_dir("hrcscan_haptic_auth", "keyfile");
   const drivers::HapticKey key = drivers::random_haptic_key();
@@ -220,27 +211,27 @@ TEST(HapticKeyFile, RoundTripsAndNamesEveryProblem) {
   EXPECT_EQ(drivers::load_haptic_key_file(write_mode("upper", std::string(64, 'A'), 0400))[0], 0xAA);
   EXPECT_EQ(drivers::load_haptic_key_file(write_mode("crlf", std::string(64, '0') + "\r\n", 0600))[31], 0);
 
-  std::string e = load_error(dir / "missing");
+  std::string e = key_file_error(dir / "missing");
   EXPECT_NE(e.find((dir / "missing").string()), std::string::npos) << e;
   EXPECT_NE(e.find("No such file"), std::string::npos) << e;
-  e = load_error(write_mode("open", drivers::haptic_key_hex(key), 0644));
+  e = key_file_error(write_mode("open", drivers::haptic_key_hex(key), 0644));
   EXPECT_NE(e.find("mode 0644"), std::string::npos) << e;
   EXPECT_NE(e.find("chmod 600"), std::string::npos) << e;
-  e = load_error(write_mode("group", drivers::haptic_key_hex(key), 0640));
+  e = key_file_error(write_mode("group", drivers::haptic_key_hex(key), 0640));
   EXPECT_NE(e.find("mode 0640"), std::string::npos) << e;
-  e = load_error(write_mode("short", std::string(63, 'a'), 0600));
+  e = key_file_error(write_mode("short", std::string(63, 'a'), 0600));
   EXPECT_NE(e.find("63 hex digits, expected 64"), std::string::npos) << e;
-  e = load_error(write_mode("long", std::string(66, 'a'), 0600));
+  e = key_file_error(write_mode("long", std::string(66, 'a'), 0600));
   EXPECT_NE(e.find("66 hex digits"), std::string::npos) << e;
-  e = load_error(write_mode("nonhex", std::string(10, 'a') + "x" + std::string(53, 'a'), 0600));
+  e = key_file_error(write_mode("nonhex", std::string(10, 'a') + "x" + std::string(53, 'a'), 0600));
   EXPECT_NE(e.find("character 11 is not a hexadecimal digit"), std::string::npos) << e;
-  e = load_error(write_mode("twolines", std::string(64, 'a') + "\n\n", 0600));
+  e = key_file_error(write_mode("twolines", std::string(64, 'a') + "\n\n", 0600));
   EXPECT_NE(e.find("malformed key"), std::string::npos) << e;
-  e = load_error(write_mode("empty", "", 0600));
+  e = key_file_error(write_mode("empty", "", 0600));
   EXPECT_NE(e.find("0 hex digits"), std::string::npos) << e;
   fs::create_directories(dir / "adir");
   ::chmod((dir / "adir").c_str(), 0700);
-  e = load_error(dir / "adir");
+  e = key_file_error(dir / "adir");
   EXPECT_NE(e.find("not a regular file"), std::string::npos) << e;
   fs::remove_all(dir);
 }

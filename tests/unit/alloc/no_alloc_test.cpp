@@ -11,23 +11,11 @@
 
 #include "core/control/hybrid_controller.hpp"
 
+#include "tests/lib/counting_operator_new.hpp"
+
 namespace {
-std::atomic<long> g_allocations{0};
+std::atomic<long>& g_allocations = hrcscan::testing_support::g_operator_new_calls;
 }
-
-// Our operator new is malloc-backed, so free() is the matching release; GCC cannot see that.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace hrcscan {
 namespace {
