@@ -8,8 +8,6 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "core/io/input_error.hpp"
@@ -56,24 +54,49 @@ HapticKey parse_haptic_key(const std::string& text, const std::string& name) {
   return key;
 }
 
+std::string check_haptic_key_file_stat(const struct stat& st, uid_t euid, const std::string& name) {
+  if (!S_ISREG(st.st_mode)) return "the haptic key file is not a regular file";
+  if ((st.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
+    return "the haptic key file has mode " + octal_mode(st.st_mode) + ": group or others may access it; run `chmod 600 " + name + "`";
+  }
+  if (st.st_uid != euid) {
+    return "the haptic key file is owned by uid " + std::to_string(st.st_uid) + ", not by uid " +
+           std::to_string(euid) + " who runs hrcscan: another user could replace the key; use a key file of your own";
+  }
+  return "";
+}
+
 HapticKey load_haptic_key_file(const std::filesystem::path& path) {
   const std::string name = path.string();
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) {
-    throw InputError(name, std::string("cannot read the haptic key file: ") + std::strerror(errno) +
+  // O_NOFOLLOW: the file itself, not where a link points; O_NONBLOCK: a FIFO does not hang
+  // the open (fstat then refuses it); every check is on the descriptor that is read.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
+  if (fd < 0) {
+    const int e = errno;
+    if (e == ELOOP) {
+      throw InputError(name, "the haptic key file is a symbolic link: refused (name the key file itself)");
+    }
+    throw InputError(name, std::string("cannot read the haptic key file: ") + std::strerror(e) +
                                " (create one with `hrcscan keygen --out " + name + "`)");
   }
-  if (!S_ISREG(st.st_mode)) throw InputError(name, "the haptic key file is not a regular file");
-  if ((st.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
-    throw InputError(name, "the haptic key file has mode " + octal_mode(st.st_mode) +
-                               ": group or others may access it; run `chmod 600 " + name + "`");
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    throw InputError(name, std::string("cannot stat the haptic key file: ") + std::strerror(errno));
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(name, std::string("cannot open the haptic key file: ") + std::strerror(errno));
+  const std::string problem = check_haptic_key_file_stat(st, ::geteuid(), name);
+  if (!problem.empty()) throw InputError(name, problem);
   std::string text;
   char buffer[256];
-  while (in.read(buffer, sizeof(buffer)) || in.gcount() > 0) {
-    text.append(buffer, static_cast<std::size_t>(in.gcount()));
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw InputError(name, std::string("cannot read the haptic key file: ") + std::strerror(errno));
+    if (n == 0) break;
+    text.append(buffer, static_cast<std::size_t>(n));
     if (text.size() > 1024) throw InputError(name, "malformed key: the file is longer than one 64-digit line");
   }
   return parse_haptic_key(text, name);

@@ -1,7 +1,11 @@
 #pragma once
 // The haptic packet's shared key on disk (HAPTIC_PACKET.md, "The key file"):
 // one line of 64 hexadecimal digits (32 bytes), an optional final newline,
-// mode 0600 (no group or other access). Written by `hrcscan keygen`.
+// mode 0600 (no group or other access), owned by the user who runs hrcscan.
+// Written by `hrcscan keygen`.
+
+#include <sys/stat.h>
+#include <sys/types.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -12,9 +16,15 @@
 namespace hrcscan::drivers {
 
 /// Reads and checks a key file. Throws InputError naming the file and the problem:
-/// missing or unreadable, not a regular file, readable or writable by group or
-/// others, not exactly 64 hex digits on one line.
+/// missing or unreadable, a symbolic link, not a regular file, readable or writable by
+/// group or others, owned by another user than the effective one, not exactly 64 hex
+/// digits on one line. The checks are made on the open descriptor (fstat) that is read:
+/// no swap between check and read.
 HapticKey load_haptic_key_file(const std::filesystem::path& path);
+
+/// What load_haptic_key_file refuses in the file's status ("" if nothing): not a regular
+/// file, group or other access, an owner other than `euid`. `name` is the file's, for the advice.
+std::string check_haptic_key_file_stat(const struct stat& st, uid_t euid, const std::string& name);
 
 /// Parses the file's text (what load_haptic_key_file checks after the mode). Throws InputError naming `name`.
 HapticKey parse_haptic_key(const std::string& text, const std::string& name);
