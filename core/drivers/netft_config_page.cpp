@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "core/drivers/posix_socket.hpp"
+#include "core/io/printable_text.hpp"
 
 namespace hrcscan::drivers {
 
@@ -38,7 +39,7 @@ bool positive_number(const std::string& xml, const char* tag, double& value, std
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, value);
   if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(value) || !(value > 0.0)) {
-    error = std::string("<") + tag + "> is '" + text.substr(0, 40) + "', expected a positive number";
+    error = std::string("<") + tag + "> is '" + printable_excerpt(text, 40) + "', expected a positive number";
     return false;
   }
   return true;
@@ -58,14 +59,15 @@ bool parse_netft_configuration(const std::string& xml, NetFtConfiguration& out, 
 
 ConfigPageResult parse_netft_config_reply(const std::string& reply, NetFtConfiguration& out, std::string& error) {
   if (reply.rfind("HTTP/1.", 0) != 0 || reply.size() < 12) {
-    error = "not an HTTP reply: '" + reply.substr(0, 40) + "'";
+    error = "not an HTTP reply: '" + printable_excerpt(reply, 40) + "'";
     return ConfigPageResult::kMalformed;
   }
   const std::string code = reply.substr(9, 3);
   if (code != "200") {
     // The status line up to its end, at most 80 characters of it.
     const std::size_t eol = reply.find_first_of("\r\n", 9);
-    error = "HTTP status " + reply.substr(9, std::min<std::size_t>(eol == std::string::npos ? 3 : eol - 9, 80));
+    const std::size_t length = std::min<std::size_t>(eol == std::string::npos ? 3 : eol - 9, 80);
+    error = "HTTP status " + printable_excerpt(std::string_view(reply).substr(9), length);
     return ConfigPageResult::kMalformed;
   }
   const std::size_t body = reply.find("\r\n\r\n");

@@ -9,6 +9,7 @@
 
 #include "core/drivers/byte_order.hpp"
 #include "core/drivers/netft_config_page.hpp"
+#include "core/io/printable_text.hpp"
 
 namespace hrcscan::drivers {
 
@@ -43,11 +44,13 @@ void NetFtSensor::check_configuration() {
     case ConfigPageResult::kOk: break;
   }
   if (!c.force_unit.empty() && c.force_unit != "N") {
-    throw DriverError("Net F/T: the sensor's configuration page " + where + " gives forces in '" + c.force_unit +
+    throw DriverError("Net F/T: the sensor's configuration page " + where + " gives forces in '" +
+                      printable_excerpt(c.force_unit, 40) +
                       "' (scfgfu); hrcscan needs N: select a configuration in N and N·m on the sensor");
   }
   if (!c.torque_unit.empty() && c.torque_unit != "Nm" && c.torque_unit != "N-m") {
-    throw DriverError("Net F/T: the sensor's configuration page " + where + " gives torques in '" + c.torque_unit +
+    throw DriverError("Net F/T: the sensor's configuration page " + where + " gives torques in '" +
+                      printable_excerpt(c.torque_unit, 40) +
                       "' (scfgtu); hrcscan needs Nm: select a configuration in N and N·m on the sensor");
   }
   const auto differs = [&](double mine, double theirs) {

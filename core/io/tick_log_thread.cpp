@@ -19,13 +19,6 @@ namespace {
 constexpr std::size_t kFlushBytes = 64 * 1024;                 // one write() per this much, or per wake-up
 constexpr auto kPoll = std::chrono::milliseconds(5);           // the writer's wake-up period
 
-double percentile(std::vector<double>& v, double q) {
-  if (v.empty()) return std::nan("");
-  const auto k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - (q > 0.0 ? 1 : 0);
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(std::min(k, v.size() - 1)), v.end());
-  return v[std::min(k, v.size() - 1)];
-}
-
 }  // namespace
 
 TickLogThread::TickLogThread(int fd, std::string name, std::size_t ring_ticks,
@@ -39,7 +32,6 @@ TickLogThread::TickLogThread(int fd, std::string name, std::size_t ring_ticks,
     fd_ = -1;
     throw std::runtime_error(error_);
   }
-  lateness_s_.reserve(1 << 16);
   thread_ = std::thread([this] { writer_loop(); });
 }
 
@@ -94,7 +86,7 @@ void TickLogThread::writer_loop() {
   for (;;) {
     const bool quit = quit_.load(std::memory_order_acquire);  // before draining: every push before finish() is seen
     while (ring_.try_pop(record)) {
-      lateness_s_.push_back(record.timing.lateness_s);
+      lateness_.add(record.timing.lateness_s);
       if (on_record_) on_record_(record);
       append_tick_row(buffer, record.in, record.out, record.timing, nullptr, 0);
       ++rows_in_buffer;
@@ -121,9 +113,9 @@ const TickLogStats& TickLogThread::finish() {
   stats_.rows_dropped = dropped_full_ + dropped_after_error_;
   if (full_) stats_.error = full_message_;
   else if (failed_.load(std::memory_order_acquire)) stats_.error = error_;
-  stats_.lateness_max_s = lateness_s_.empty() ? std::nan("") : *std::max_element(lateness_s_.begin(), lateness_s_.end());
-  stats_.lateness_p99_s = percentile(lateness_s_, 0.99);
-  stats_.lateness_p50_s = percentile(lateness_s_, 0.50);
+  stats_.lateness_max_s = lateness_.max();
+  stats_.lateness_p99_s = lateness_.percentile(0.99);
+  stats_.lateness_p50_s = lateness_.percentile(0.50);
   return stats_;
 }
 

@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/io/lateness_histogram.hpp"
 #include "core/io/tick_ring.hpp"
 #include "core/robot/session.hpp"
 
@@ -28,7 +29,8 @@ struct TickLogStats {
   long rows_written = 0;   ///< rows handed to the file without an error
   long rows_dropped = 0;   ///< ticks never written: the ring was full, or after a write error
   std::string error;       ///< the first failure ("" if none): a full ring, a failed write, fsync or close
-  // Tick start lateness over the rows the writer saw (s; NaN without rows).
+  // Tick start lateness over the rows the writer saw (s; NaN without rows): p50 and p99 to
+  // 1 µs below 10 ms (LatenessHistogram, bounded memory), the maximum exact.
   double lateness_p50_s = 0.0, lateness_p99_s = 0.0, lateness_max_s = 0.0;
 };
 
@@ -76,7 +78,7 @@ class TickLogThread final : public TickSink {
   std::atomic<bool> failed_{false};
   long rows_written_ = 0;
   long dropped_after_error_ = 0;
-  std::vector<double> lateness_s_;
+  LatenessHistogram lateness_;  ///< fixed size, allocated here
   std::atomic<bool> quit_{false};
   std::thread thread_;
   bool finished_ = false;

@@ -7,13 +7,19 @@
 // and any number of lossy readers (a live view: read / read_latest), which copy a
 // record under its per-slot version (a seqlock) and are told when the producer
 // has lapped them: they never hold the producer back and may miss records.
+// A slot holds its record as atomic words (relaxed stores and loads, ordered by the
+// version), so a reader overlapping the producer reads a torn copy it then discards,
+// never racing on plain memory (no data race in the C++ sense; ThreadSanitizer-clean).
 // All storage is allocated in the constructor.
 
+#include <array>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
+#include <type_traits>
 
 #include "core/control/controller_io.hpp"
 #include "core/robot/session.hpp"
@@ -52,14 +58,18 @@ class TickRing {
                 double normal_angle_rad = std::numeric_limits<double>::quiet_NaN()) noexcept {
     const std::uint64_t h = head_.load(std::memory_order_relaxed);
     if (h - tail_.load(std::memory_order_acquire) >= capacity_) return false;
+    TickRecord record;
+    record.index = h;
+    record.in = in;
+    record.out = out;
+    record.timing = timing;
+    record.normal_angle_rad = normal_angle_rad;
+    Words w{};
+    std::memcpy(w.data(), static_cast<const void*>(&record), sizeof(TickRecord));
     Slot& s = slots_[h % capacity_];
     s.version.store(2 * h + 1, std::memory_order_relaxed);  // odd: being written
     std::atomic_thread_fence(std::memory_order_release);
-    s.record.index = h;
-    s.record.in = in;
-    s.record.out = out;
-    s.record.timing = timing;
-    s.record.normal_angle_rad = normal_angle_rad;
+    for (std::size_t i = 0; i < kWords; ++i) s.words[i].store(w[i], std::memory_order_relaxed);
     s.version.store(2 * h + 2, std::memory_order_release);  // even: record h complete
     head_.store(h + 1, std::memory_order_release);
     return true;
@@ -68,8 +78,8 @@ class TickRing {
   /// Primary consumer only: takes the oldest record. False when there is none.
   bool try_pop(TickRecord& record) noexcept {
     const std::uint64_t t = tail_.load(std::memory_order_relaxed);
-    if (t == head_.load(std::memory_order_acquire)) return false;
-    record = slots_[t % capacity_].record;
+    if (t == head_.load(std::memory_order_acquire)) return false;  // acquire: record t is complete
+    copy_out(slots_[t % capacity_], record);
     tail_.store(t + 1, std::memory_order_release);
     return true;
   }
@@ -80,9 +90,12 @@ class TickRing {
     const Slot& s = slots_[index % capacity_];
     const std::uint64_t v1 = s.version.load(std::memory_order_acquire);
     if (v1 != 2 * index + 2) return false;
-    record = s.record;
+    Words w;
+    for (std::size_t i = 0; i < kWords; ++i) w[i] = s.words[i].load(std::memory_order_relaxed);
     std::atomic_thread_fence(std::memory_order_acquire);
-    return s.version.load(std::memory_order_relaxed) == v1;
+    if (s.version.load(std::memory_order_relaxed) != v1) return false;  // overwritten meanwhile: torn, discarded
+    std::memcpy(static_cast<void*>(&record), w.data(), sizeof(TickRecord));
+    return true;
   }
   /// A lossy reader: the newest record. False when there is none (or it was being replaced).
   bool read_latest(TickRecord& record) const noexcept {
@@ -91,10 +104,20 @@ class TickRing {
   }
 
  private:
+  // A record is copied as its bytes: it owns nothing (fixed-size Eigen types, numbers, enums).
+  static_assert(std::is_trivially_destructible_v<TickRecord> && std::is_standard_layout_v<TickRecord>,
+                "TickRecord is copied through atomic words: it must own no resource");
+  static constexpr std::size_t kWords = (sizeof(TickRecord) + sizeof(std::uint64_t) - 1) / sizeof(std::uint64_t);
+  using Words = std::array<std::uint64_t, kWords>;
   struct Slot {
     std::atomic<std::uint64_t> version{0};  ///< 2i+1 while record i is written, 2i+2 once it is complete
-    TickRecord record;
+    std::array<std::atomic<std::uint64_t>, kWords> words{};
   };
+  static void copy_out(const Slot& s, TickRecord& record) noexcept {
+    Words w;
+    for (std::size_t i = 0; i < kWords; ++i) w[i] = s.words[i].load(std::memory_order_relaxed);
+    std::memcpy(static_cast<void*>(&record), w.data(), sizeof(TickRecord));
+  }
   std::size_t capacity_;
   std::unique_ptr<Slot[]> slots_;
   alignas(64) std::atomic<std::uint64_t> head_{0};  ///< records pushed (producer)
