@@ -6,15 +6,27 @@
 
 #include <atomic>
 #include <csignal>
+#include <functional>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "core/robot/interfaces.hpp"
 
 namespace hrcscan::cli {
 
 /// SIGINT (Ctrl-C), SIGTERM and SIGHUP (a closed terminal or SSH session) raise flag()
-/// for the lifetime of the guard (then the old handlers return).
+/// for the lifetime of the guard (then the old handlers and signal mask return).
+///
+/// The guard blocks the three signals in the thread that makes it, so every thread that
+/// thread starts afterwards (the control loop's helpers, the drivers' receivers, the log
+/// writer) inherits the block and is never interrupted by them (no EINTR in a driver);
+/// a thread of the guard's own takes them (sigtimedwait). The first raises the flag. A
+/// second one, while the first is being handled, runs the on_second_interrupt() action
+/// (e.g. the robot's hold: `stop`), says so on stderr and exits at once with 128 + the
+/// signal's number. Make the guard before starting any thread: a thread started earlier
+/// keeps the signals unblocked, and its handler only raises the flag.
 class InterruptGuard {
  public:
   InterruptGuard();
@@ -26,11 +38,21 @@ class InterruptGuard {
   bool interrupted() const { return flag().load(); }
   /// The first signal caught: "SIGINT", "SIGTERM", "SIGHUP" ("" if none).
   const char* signal_name() const;
+  /// What a second signal does before the process exits (runs on the guard's thread; it
+  /// must not wait for the thread that is stopping). Replaces the previous action.
+  void on_second_interrupt(std::function<void()> action);
 
  private:
+  void wait_loop();
+
   struct sigaction old_int_ {};
   struct sigaction old_term_ {};
   struct sigaction old_hup_ {};
+  sigset_t old_mask_{};
+  std::atomic<bool> stop_{false};
+  std::mutex action_mutex_;
+  std::function<void()> second_action_;
+  std::thread thread_;
 };
 
 /// `robot`, except that once `stop` is raised send_target() holds the robot and

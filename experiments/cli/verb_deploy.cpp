@@ -5,13 +5,16 @@
 // mlockall, CPU affinity). The tick log and the live status line are written by
 // a thread of their own from a ring of preallocated records, never by the
 // control thread; `--live` serves a browser view that reads the same ring
-// (experiments/live/). Ctrl-C, SIGTERM and SIGHUP stop safely (exit 0); SIGPIPE is
+// (experiments/live/). Ctrl-C, SIGTERM and SIGHUP stop safely (exit 0), taken by a
+// thread of their own (blocked in every other thread); a second one while stopping
+// holds the robot (`stop`) and exits at once (128 + the signal); SIGPIPE is
 // ignored; a fault, a protective stop, an overrun, the watchdog or a log that
 // cannot be written stop with the reason (exit 1); bad input exits 2.
 
 #include <fcntl.h>
 
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -26,6 +29,7 @@
 #include "core/drivers/haptic_udp.hpp"
 #include "core/io/input_error.hpp"
 #include "core/io/tick_log_thread.hpp"
+#include "core/io/tick_status_thread.hpp"
 #include "core/robot/session.hpp"
 #include "experiments/cli/interrupt_guard.hpp"
 #include "experiments/cli/live_options.hpp"
@@ -73,6 +77,9 @@ class DeployVerb final : public Verb {
     // A closed pipe on stderr (`| tee` gone, an SSH session dropped) must not kill the run:
     // the write fails instead, and the stop, the log and the summary still happen.
     std::signal(SIGPIPE, SIG_IGN);
+    // From here SIGINT / SIGTERM / SIGHUP raise the flag (a signal during start-up ends the
+    // run at its first tick, holding), and are blocked in every thread started below.
+    InterruptGuard guard;
     DeployConfig cfg = load_deploy_config(config_, params_);
     if (!log_.empty()) cfg.log_path = log_;
     if (duration_s_ >= 0.0) cfg.duration_s = duration_s_;
@@ -100,11 +107,15 @@ class DeployVerb final : public Verb {
     // state; a bad address, a port in use or a missing token file is bad input (exit 2).
     std::unique_ptr<live::LiveServer> live_server;
     if (live_.enabled()) live_server = live_.start("deploy", config_, cfg.period_s);
-    // From here SIGINT / SIGTERM / SIGHUP raise the flag: a signal during start-up ends
-    // the run at its first tick, holding.
-    InterruptGuard guard;
 
     DeployDevices devices(cfg);  // reads the URDF: InputError on a bad file
+    // A second Ctrl-C while the first one's stop is under way: `stop` now, then exit
+    // (never after `devices` is gone: the action is cleared first).
+    guard.on_second_interrupt([&devices] { devices.robot().hold(); });
+    struct ClearSecondInterrupt {
+      InterruptGuard& guard;
+      ~ClearSecondInterrupt() { guard.on_second_interrupt({}); }
+    } clear_second_interrupt{guard};
     HybridController controller(cfg.controller, cfg.params);
 
     std::unique_ptr<drivers::HapticUdpDevice> haptic;
@@ -135,24 +146,27 @@ class DeployVerb final : public Verb {
       std::cerr << "hrcscan deploy: cannot write the tick log " << cfg.log_path << ": " << std::strerror(errno) << "\n";
       return 1;
     }
-    // The status line is printed by the log's writer thread, from the records it takes.
-    const bool tty = isatty(STDERR_FILENO) != 0;
-    const char* mode = cfg.controller.mode == ControlMode::kHybrid ? "hybrid" : "teleop";
-    const bool quiet = quiet_;
     std::unique_ptr<TickLogThread> log;
     try {
-      log = std::make_unique<TickLogThread>(
-          log_fd, cfg.log_path.string(), static_cast<std::size_t>(cfg.realtime.log_ring_ticks),
-          [tty, mode, quiet](const TickRecord& r) {
-            if (quiet || (r.index + 1) % (tty ? 5 : 50) != 0) return;
-            std::fprintf(stderr, "%st %8.2f s  Fz %7.2f N (fd %5.1f)  mode %s %s%s  safety %s  late %.2f ms%s",
-                         tty ? "\r" : "", r.in.t, r.out.external_SS.force.z(), r.out.desired_force_n, mode,
-                         r.out.in_contact ? "contact" : "free", r.in.haptic.button ? " clutch" : "",
-                         safety_reason_name(r.out.safety), r.timing.lateness_s * 1e3, tty ? "   " : "\n");
-          });
+      log = std::make_unique<TickLogThread>(log_fd, cfg.log_path.string(),
+                                            static_cast<std::size_t>(cfg.realtime.log_ring_ticks));
     } catch (const std::runtime_error& e) {
       std::cerr << "hrcscan deploy: tick log: " << e.what() << "\n";
       return 1;
+    }
+    // The status line: a lossy reader of the log's ring on a thread of its own, so that a
+    // paused terminal (Ctrl-S) or a stalled pipe blocks it alone, never the log writer.
+    const bool tty = isatty(STDERR_FILENO) != 0;
+    const char* mode = cfg.controller.mode == ControlMode::kHybrid ? "hybrid" : "teleop";
+    std::unique_ptr<TickStatusThread> status_line;
+    if (!quiet_) {
+      const auto every = std::chrono::milliseconds(static_cast<long>((tty ? 5 : 50) * cfg.period_s * 1e3));
+      status_line = std::make_unique<TickStatusThread>(log->ring(), every, [tty, mode](const TickRecord& r) {
+        std::fprintf(stderr, "%st %8.2f s  Fz %7.2f N (fd %5.1f)  mode %s %s%s  safety %s  late %.2f ms%s",
+                     tty ? "\r" : "", r.in.t, r.out.external_SS.force.z(), r.out.desired_force_n, mode,
+                     r.out.in_contact ? "contact" : "free", r.in.haptic.button ? " clutch" : "",
+                     safety_reason_name(r.out.safety), r.timing.lateness_s * 1e3, tty ? "   " : "\n");
+      });
     }
 
     // Stopped before the ring (in `log`) and the drivers it reads go away.
@@ -178,6 +192,7 @@ class DeployVerb final : public Verb {
     options.watchdog_periods = cfg.realtime.watchdog_periods;
     if (cfg.realtime.enabled) {
       // One above the control thread: a control thread spinning at its priority cannot starve it.
+      // (It inherits this thread's blocked signals like every other.)
       const int watchdog_priority = cfg.realtime.priority + 1;
       options.watchdog_thread_init = [watchdog_priority] { set_thread_fifo(watchdog_priority); };
     }
@@ -191,6 +206,7 @@ class DeployVerb final : public Verb {
     } catch (const RealtimeError& e) {
       std::cerr << "hrcscan deploy: " << e.what() << "\n";
       devices.close();
+      if (status_line) status_line->stop();
       log->finish();
       return 2;
     }
@@ -203,6 +219,7 @@ class DeployVerb final : public Verb {
              "--realtime keeps the loop ahead of it (or watch from another machine, --live-token)");
     const SessionResult result = session.run(&guard.flag());
     devices.close();
+    if (status_line) status_line->stop();  // its last line before the summary
     const TickLogStats& log_stats = log->finish();
     if (!robot.hold_report().empty()) status("robot hold: " + robot.hold_report());
     const drivers::NetFtStats fs = ft.stats();

@@ -96,6 +96,7 @@ class ChildProcess {
   void interrupt() { signal(SIGINT); }
   std::string stderr_text() const { return read_text(err_); }
   bool started() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }
 
  private:
   pid_t pid_ = -1;
