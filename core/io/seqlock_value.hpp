@@ -32,8 +32,9 @@ class SeqlockValue {
     std::memcpy(w.data(), &value, sizeof(T));
     const std::uint64_t s = seq_.load(std::memory_order_relaxed);
     seq_.store(s + 1, std::memory_order_relaxed);  // odd: being written
-    std::atomic_thread_fence(std::memory_order_release);
-    for (std::size_t i = 0; i < kWords; ++i) words_[i].store(w[i], std::memory_order_relaxed);
+    // Release stores (no fence: ThreadSanitizer models these): a reader that loads a new word
+    // also sees the odd count above, and retries.
+    for (std::size_t i = 0; i < kWords; ++i) words_[i].store(w[i], std::memory_order_release);
     seq_.store(s + 2, std::memory_order_release);  // even: complete
   }
 
@@ -43,8 +44,9 @@ class SeqlockValue {
     for (int attempt = 0;; ++attempt) {
       const std::uint64_t s1 = seq_.load(std::memory_order_acquire);
       if ((s1 & 1u) == 0) {
-        for (std::size_t i = 0; i < kWords; ++i) w[i] = words_[i].load(std::memory_order_relaxed);
-        std::atomic_thread_fence(std::memory_order_acquire);
+        // Acquire loads: the count's second load stays after them, and sees the writer's odd
+        // count if any word came from a store in flight.
+        for (std::size_t i = 0; i < kWords; ++i) w[i] = words_[i].load(std::memory_order_acquire);
         if (seq_.load(std::memory_order_relaxed) == s1) break;
       }
       if (attempt >= 64) std::this_thread::yield();  // the writer was preempted mid-store

@@ -7,8 +7,8 @@
 // and any number of lossy readers (a live view: read / read_latest), which copy a
 // record under its per-slot version (a seqlock) and are told when the producer
 // has lapped them: they never hold the producer back and may miss records.
-// A slot holds its record as atomic words (relaxed stores and loads, ordered by the
-// version), so a reader overlapping the producer reads a torn copy it then discards,
+// A slot holds its record as atomic words (release stores, acquire loads, checked
+// against the version; no fences, which ThreadSanitizer does not model), so a reader overlapping the producer reads a torn copy it then discards,
 // never racing on plain memory (no data race in the C++ sense; ThreadSanitizer-clean).
 // All storage is allocated in the constructor.
 
@@ -68,8 +68,8 @@ class TickRing {
     std::memcpy(w.data(), static_cast<const void*>(&record), sizeof(TickRecord));
     Slot& s = slots_[h % capacity_];
     s.version.store(2 * h + 1, std::memory_order_relaxed);  // odd: being written
-    std::atomic_thread_fence(std::memory_order_release);
-    for (std::size_t i = 0; i < kWords; ++i) s.words[i].store(w[i], std::memory_order_relaxed);
+    // Release stores (as SeqlockValue): a reader that loads a new word also sees the odd version.
+    for (std::size_t i = 0; i < kWords; ++i) s.words[i].store(w[i], std::memory_order_release);
     s.version.store(2 * h + 2, std::memory_order_release);  // even: record h complete
     head_.store(h + 1, std::memory_order_release);
     return true;
@@ -91,8 +91,7 @@ class TickRing {
     const std::uint64_t v1 = s.version.load(std::memory_order_acquire);
     if (v1 != 2 * index + 2) return false;
     Words w;
-    for (std::size_t i = 0; i < kWords; ++i) w[i] = s.words[i].load(std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_acquire);
+    for (std::size_t i = 0; i < kWords; ++i) w[i] = s.words[i].load(std::memory_order_acquire);
     if (s.version.load(std::memory_order_relaxed) != v1) return false;  // overwritten meanwhile: torn, discarded
     std::memcpy(static_cast<void*>(&record), w.data(), sizeof(TickRecord));
     return true;
