@@ -12,6 +12,7 @@ endif()
 
 option(HRCSCAN_WERROR "Treat warnings as errors" OFF)
 option(HRCSCAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HRCSCAN_TSAN "Build with ThreadSanitizer (scripts/build --tsan; not with HRCSCAN_SANITIZE)" OFF)
 option(HRCSCAN_BUILD_TESTS "Build tests and benchmarks" ON)
 
 find_program(CCACHE_PROGRAM ccache)
@@ -32,6 +33,13 @@ target_compile_options(hrcscan_warnings INTERFACE -Wall -Wextra -Wpedantic
 if(HRCSCAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(HRCSCAN_TSAN)
+  if(HRCSCAN_SANITIZE)
+    message(FATAL_ERROR "HRCSCAN_TSAN and HRCSCAN_SANITIZE cannot be combined (ThreadSanitizer excludes ASan)")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

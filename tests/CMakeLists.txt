@@ -34,12 +34,15 @@ foreach(dir IN LISTS HRCSCAN_TEST_DIRS)
 endforeach()
 
 # ctest -L live: the live view (experiments/live) — its frames, token and server, the CLI's
-# bad input, and the page in headless Chromium — whatever HRCSCAN_TEST_DIRS an older cache holds.
-add_subdirectory(live)
+# bad input, and the page in headless Chromium — whatever HRCSCAN_TEST_DIRS an older cache holds
+# (but for the ThreadSanitizer build: the unit and emulator folders only, scripts/build --tsan).
+if(NOT HRCSCAN_TSAN)
+  add_subdirectory(live)
+endif()
 
 # The cluster tests run scripts against a real Slurm, not GoogleTest binaries: in every
 # build but the sanitizer one (whose hrcscan is several times slower and not what a
 # cluster runs), whatever HRCSCAN_TEST_DIRS an older cache holds.
-if(NOT HRCSCAN_SANITIZE)
+if(NOT HRCSCAN_SANITIZE AND NOT HRCSCAN_TSAN)
   add_subdirectory(cluster)
 endif()
