@@ -121,43 +121,69 @@ TEST(DeploySessionTakeover, ASecondSessionWithTheKeyIsNeverFollowed) {
   EXPECT_EQ(count_before(err, "restarts"), 0) << err;
 }
 
-TEST(DeployKeylessFlood, AFloodIsCountedAndMovesNothing) {
-  DeployRig rig("flood");
+/// The deploy's "tick lateness p50 …, p99 …, max …" figures ("" if absent).
+std::string lateness_line(const std::string& err) {
+  const std::size_t at = err.find("tick lateness");
+  return at == std::string::npos ? "" : err.substr(at, err.find(';', at) - at);
+}
+
+struct FloodRun {
+  int code = -1;
+  std::string err;
+  long sent = 0;
+  double max_change_deg = 0.0;
+};
+
+/// A 5 s teleoperation deploy at rest; with `flood`, 3 s of v2-shaped datagrams without the
+/// key (random MACs), as fast as one thread sends them, from the first target on.
+FloodRun deploy_under_flood(const std::string& name, bool flood) {
+  FloodRun run;
+  DeployRig rig(name);
   auto operate = std::make_shared<std::atomic<long long>>(-1);
   teleop_rig(rig, operate);
   const fs::path config = rig.write_config(0.05);
   DeployProcess deploy({"--config", config.string(), kUnvalidated, "--duration", "5"}, rig.dir());
-  ASSERT_TRUE(deploy.started());
-  ASSERT_TRUE(rig.wait_streaming(deploy, 10)) << deploy.stderr_text();
+  if (!deploy.started() || !rig.wait_streaming(deploy, 10)) {
+    run.err = deploy.stderr_text();
+    return run;
+  }
   const std::size_t first = rig.ec().tt_targets_deg().size();
-  // v2-shaped datagrams without the key (random MACs), as fast as one thread sends them, for 3 s.
-  std::atomic<long> sent{0};
-  {
-    drivers::Socket s(::socket(AF_INET, SOCK_DGRAM, 0));
-    const sockaddr_in to = drivers::ipv4_endpoint("127.0.0.1", rig.haptic_port());
-    HapticSample evil;
-    evil.button = true;
-    evil.p_TB = Vec3(0.3, 0, 0);
-    Datagram d = signed_packet(drivers::random_haptic_key(), 99, 0, evil);
-    const auto end = SteadyClock::now() + std::chrono::seconds(3);
-    for (std::uint64_t k = 0; SteadyClock::now() < end; ++k) {
-      std::memcpy(d.data() + 16, &k, sizeof k);
-      std::memcpy(d.data() + 96, &k, sizeof k);
-      if (::sendto(s.fd(), d.data(), d.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) > 0) ++sent;
+  drivers::Socket s(::socket(AF_INET, SOCK_DGRAM, 0));
+  const sockaddr_in to = drivers::ipv4_endpoint("127.0.0.1", rig.haptic_port());
+  HapticSample evil;
+  evil.button = true;
+  evil.p_TB = Vec3(0.3, 0, 0);
+  Datagram d = signed_packet(drivers::random_haptic_key(), 99, 0, evil);
+  const auto end = SteadyClock::now() + std::chrono::seconds(3);
+  for (std::uint64_t k = 0; SteadyClock::now() < end; ++k) {
+    if (!flood) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      continue;
     }
+    std::memcpy(d.data() + 16, &k, sizeof k);
+    std::memcpy(d.data() + 96, &k, sizeof k);
+    if (::sendto(s.fd(), d.data(), d.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) > 0) ++run.sent;
   }
   const std::size_t during = rig.ec().tt_targets_deg().size();
-  const int code = deploy.wait(20.0);
-  const std::string err = deploy.stderr_text();
-  ASSERT_EQ(code, 0) << err;
-  const auto targets = rig.ec().tt_targets_deg();
-  const std::size_t lateness = err.find("tick lateness");
-  std::printf("keyless flood: %ld datagrams sent in 3 s, %ld counted as bad MAC; %s\n", sent.load(),
-              count_before(err, "bad MAC"),
-              lateness == std::string::npos ? "" : err.substr(lateness, err.find(';', lateness) - lateness).c_str());
-  EXPECT_LT(max_joint_change_deg(targets, first, during), 1e-9) << err;
-  EXPECT_GT(count_before(err, "bad MAC"), 1000) << err;
-  EXPECT_EQ(count_before(err, "restarts"), 0) << err;
+  run.code = deploy.wait(20.0);
+  run.err = deploy.stderr_text();
+  run.max_change_deg = max_joint_change_deg(rig.ec().tt_targets_deg(), first, during);
+  return run;
+}
+
+TEST(DeployKeylessFlood, AFloodIsCountedAndMovesNothing) {
+  // The same deploy without the flood first: the machine's own lateness, to read the figure against.
+  const FloodRun quiet = deploy_under_flood("flood_baseline", false);
+  ASSERT_EQ(quiet.code, 0) << quiet.err;
+  const FloodRun run = deploy_under_flood("flood", true);
+  ASSERT_EQ(run.code, 0) << run.err;
+  std::printf("keyless flood: without it %s; with %ld datagrams in 3 s (%ld counted as bad MAC) %s\n",
+              lateness_line(quiet.err).c_str(), run.sent, count_before(run.err, "bad MAC"),
+              lateness_line(run.err).c_str());
+  EXPECT_LT(run.max_change_deg, 1e-9) << run.err;
+  EXPECT_GT(count_before(run.err, "bad MAC"), 1000) << run.err;
+  EXPECT_EQ(count_before(run.err, "restarts"), 0) << run.err;
+  EXPECT_EQ(count_before(quiet.err, "bad MAC"), 0) << quiet.err;
 }
 
 /// The blocked-signal mask (SigBlk) of every thread of `pid`.

@@ -105,6 +105,7 @@ TEST(HapticNoAlloc, TheReceiverThreadAllocatesNothingPerDatagram) {
     good.push_back(signed_packet(key, 9, k, at(0.0, false), now));
     bad.push_back(signed_packet(drivers::random_haptic_key(), 9, k, at(0.3, true), now));
   }
+  const Datagram last = signed_packet(key, 9, 200, at(0.01, false), now);  // marks the end
   drivers::Socket s(::socket(AF_INET, SOCK_DGRAM, 0));
   const sockaddr_in to = drivers::ipv4_endpoint("127.0.0.1", rx.port());
   const auto send = [&](const Datagram& d) {
@@ -121,13 +122,18 @@ TEST(HapticNoAlloc, TheReceiverThreadAllocatesNothingPerDatagram) {
     if (k % 20 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));  // not the socket buffer's limit
     (void)rx.read(r);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-  while (rx.counts().packets + rx.counts().lost < 200 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  // The end marker, sent until it is taken (a datagram the socket dropped under load counts as
+  // lost once a later one arrives; repeats of the marker count as replayed).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (std::chrono::steady_clock::now() < deadline) {
+    send(last);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    if (rx.read(r) && r.sample.p_TB.x() == 0.01) break;
   }
   const long during = allocations() - before;
   const drivers::HapticUdpCounts c = rx.counts();
-  EXPECT_EQ(c.packets + c.lost, 200);
+  EXPECT_EQ(r.sample.p_TB.x(), 0.01) << "the end marker never arrived";
+  EXPECT_EQ(c.packets + c.lost, 201);
   EXPECT_GT(c.bad_mac, 0);
   EXPECT_EQ(during, 0) << "allocations while receiving " << c.packets + c.bad_mac << " datagrams";
   EXPECT_NE(rx.stats().last_rejected.find("MAC"), std::string::npos);  // the text, made here
