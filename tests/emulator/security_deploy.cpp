@@ -135,14 +135,17 @@ struct FloodRun {
 };
 
 /// A 5 s teleoperation deploy at rest; with `flood`, 3 s of v2-shaped datagrams without the
-/// key (random MACs), as fast as one thread sends them, from the first target on.
-FloodRun deploy_under_flood(const std::string& name, bool flood) {
+/// key (random MACs), as fast as one thread sends them, from the first target on; with
+/// `realtime`, deploy --realtime (best effort: where the OS refuses SCHED_FIFO it warns and runs).
+FloodRun deploy_under_flood(const std::string& name, bool flood, bool realtime = false) {
   FloodRun run;
   DeployRig rig(name);
   auto operate = std::make_shared<std::atomic<long long>>(-1);
   teleop_rig(rig, operate);
-  const fs::path config = rig.write_config(0.05);
-  DeployProcess deploy({"--config", config.string(), kUnvalidated, "--duration", "5"}, rig.dir());
+  const fs::path config = rig.write_config(0.05, "", "", realtime ? "realtime:\n  best_effort: true\n" : "");
+  std::vector<std::string> args = {"--config", config.string(), kUnvalidated, "--duration", "5"};
+  if (realtime) args.push_back("--realtime");
+  DeployProcess deploy(args, rig.dir());
   if (!deploy.started() || !rig.wait_streaming(deploy, 10)) {
     run.err = deploy.stderr_text();
     return run;
@@ -177,9 +180,14 @@ TEST(DeployKeylessFlood, AFloodIsCountedAndMovesNothing) {
   ASSERT_EQ(quiet.code, 0) << quiet.err;
   const FloodRun run = deploy_under_flood("flood", true);
   ASSERT_EQ(run.code, 0) << run.err;
-  std::printf("keyless flood: without it %s; with %ld datagrams in 3 s (%ld counted as bad MAC) %s\n",
+  // And as a robot deploy runs: the control thread SCHED_FIFO (best effort).
+  const FloodRun rt = deploy_under_flood("flood_rt", true, true);
+  ASSERT_EQ(rt.code, 0) << rt.err;
+  std::printf("keyless flood: without it %s; with %ld datagrams in 3 s (%ld counted as bad MAC) %s; "
+              "--realtime with %ld datagrams (%ld bad MAC) %s\n",
               lateness_line(quiet.err).c_str(), run.sent, count_before(run.err, "bad MAC"),
-              lateness_line(run.err).c_str());
+              lateness_line(run.err).c_str(), rt.sent, count_before(rt.err, "bad MAC"), lateness_line(rt.err).c_str());
+  EXPECT_LT(rt.max_change_deg, 1e-9) << rt.err;
   EXPECT_LT(run.max_change_deg, 1e-9) << run.err;
   EXPECT_GT(count_before(run.err, "bad MAC"), 1000) << run.err;
   EXPECT_EQ(count_before(run.err, "restarts"), 0) << run.err;

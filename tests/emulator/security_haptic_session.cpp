@@ -124,13 +124,22 @@ drivers::HapticUdpOptions keyed(const HapticKey& key) {
   return o;
 }
 
+/// A keyed receiver that has taken the operator's first packet (at x = 0, clutch released).
+struct OperatorLink {
+  explicit OperatorLink(const HapticKey& key) : rx(keyed(key)), tx("127.0.0.1", rx.port(), key) {
+    std::string error;
+    EXPECT_TRUE(tx.send(at(0.0, false), 0.0, 0, error)) << error;
+    rx.wait_for_first();
+  }
+  drivers::HapticUdpDevice rx;
+  drivers::HapticUdpSender tx;
+};
+
 TEST(HapticSessionLock, TheReceiverFollowsOneSessionFromItsFirstRead) {
   const HapticKey key = drivers::random_haptic_key();
-  drivers::HapticUdpDevice rx(keyed(key));
-  drivers::HapticUdpSender operator_tx("127.0.0.1", rx.port(), key);
+  OperatorLink link(key);
+  drivers::HapticUdpDevice& rx = link.rx;
   std::string error;
-  ASSERT_TRUE(operator_tx.send(at(0.0, false), 0.0, 0, error));
-  rx.wait_for_first();
   HapticReading r;
   ASSERT_TRUE(rx.read(r)) << rx.last_error();  // the run starts: the session is locked
   EXPECT_EQ(r.sample.p_TB.x(), 0.0);
@@ -148,7 +157,7 @@ TEST(HapticSessionLock, TheReceiverFollowsOneSessionFromItsFirstRead) {
   EXPECT_EQ(s.packets, 1);
   EXPECT_NE(s.last_rejected.find("once the run has started"), std::string::npos) << s.last_rejected;
   // The operator's own stream goes on.
-  ASSERT_TRUE(operator_tx.send(at(0.01, true), 0.001, 0, error));
+  ASSERT_TRUE(link.tx.send(at(0.01, true), 0.001, 0, error));
   ASSERT_TRUE(wait_until([&] { return rx.counts().packets >= 2; }));
   ASSERT_TRUE(rx.read(r)) << rx.last_error();
   EXPECT_EQ(r.sample.p_TB.x(), 0.01);
@@ -193,12 +202,8 @@ TEST(HapticSessionFreshness, AnOldRecordingCannotStartARun) {
 }
 
 TEST(HapticFlood, AKeylessFloodLeavesReadWithTheOperatorsSampleAndIsCounted) {
-  const HapticKey key = drivers::random_haptic_key();
-  drivers::HapticUdpDevice rx(keyed(key));
-  drivers::HapticUdpSender operator_tx("127.0.0.1", rx.port(), key);
-  std::string error;
-  ASSERT_TRUE(operator_tx.send(at(0.0, false), 0.0, 0, error));
-  rx.wait_for_first();
+  OperatorLink link(drivers::random_haptic_key());
+  drivers::HapticUdpDevice& rx = link.rx;
   std::atomic<bool> stop{false};
   std::atomic<long> sent{0};
   std::thread flood([&] {
@@ -232,12 +237,10 @@ TEST(HapticFlood, AKeylessFloodLeavesReadWithTheOperatorsSampleAndIsCounted) {
 }
 
 TEST(HapticLostCount, SaturatesInsteadOfOverflowing) {
-  const HapticKey key = drivers::random_haptic_key();
-  drivers::HapticUdpDevice rx(keyed(key));
-  drivers::HapticUdpSender tx("127.0.0.1", rx.port(), key);
+  OperatorLink link(drivers::random_haptic_key());
+  drivers::HapticUdpDevice& rx = link.rx;
+  drivers::HapticUdpSender& tx = link.tx;
   std::string error;
-  ASSERT_TRUE(tx.send(at(0.0, false), 0.0, 0, error));
-  rx.wait_for_first();
   tx.set_next_sequence(std::uint64_t{1} << 63);  // 2^63 − 1 skipped: LONG_MAX
   ASSERT_TRUE(tx.send(at(0.0, false), 0.0, 0, error));
   tx.set_next_sequence(~std::uint64_t{0} - 1);  // another 2^63 − 2: would overflow

@@ -136,7 +136,10 @@ TEST(HapticNoAlloc, TheReceiverThreadAllocatesNothingPerDatagram) {
   EXPECT_EQ(c.packets + c.lost, 201);
   EXPECT_GT(c.bad_mac, 0);
   EXPECT_EQ(during, 0) << "allocations while receiving " << c.packets + c.bad_mac << " datagrams";
-  EXPECT_NE(rx.stats().last_rejected.find("MAC"), std::string::npos);  // the text, made here
+  // The reason's text is made here, from the kept bytes (the last drop: a bad MAC or a repeat of the marker).
+  const std::string why = rx.stats().last_rejected;
+  EXPECT_TRUE(why.find("MAC does not verify") != std::string::npos || why.find("(replayed)") != std::string::npos)
+      << why;
 }
 
 }  // namespace
