@@ -67,7 +67,7 @@ ConfigPageResult parse_netft_config_reply(const std::string& reply, NetFtConfigu
     // The status line up to its end, at most 80 characters of it.
     const std::size_t eol = reply.find_first_of("\r\n", 9);
     const std::size_t length = std::min<std::size_t>(eol == std::string::npos ? 3 : eol - 9, 80);
-    error = "HTTP status " + printable_excerpt(std::string_view(reply).substr(9), length);
+    error = "HTTP status " + printable_excerpt(std::string_view(reply).substr(9, length), length);
     return ConfigPageResult::kMalformed;
   }
   const std::size_t body = reply.find("\r\n\r\n");
