@@ -11,8 +11,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
+#include <limits>
 
 #include "core/drivers/elite_rpc_reply_scan.hpp"
+#include "core/io/printable_text.hpp"
 
 namespace hrcscan::drivers {
 
@@ -33,7 +36,7 @@ bool parse_rpc_reply(const std::string& text, RpcReply& reply, std::string& erro
   if (scan_simple_rpc_reply(text, reply)) return true;  // the per-tick replies, without allocating
   nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded() || !j.is_object()) {
-    error = "malformed JSON reply: " + text.substr(0, 120);
+    error = "malformed JSON reply: " + printable_excerpt(text, 120);
     return false;
   }
   reply = RpcReply{};
@@ -41,9 +44,10 @@ bool parse_rpc_reply(const std::string& text, RpcReply& reply, std::string& erro
   if (auto e = j.find("error"); e != j.end()) {
     reply.ok = false;
     if (e->is_object() && e->contains("message") && (*e)["message"].is_string()) {
-      reply.error = (*e)["message"].get<std::string>();
+      // The peer's text, escaped: it reaches one line of an error message on a terminal.
+      reply.error = printable_excerpt((*e)["message"].get<std::string>(), 200);
     } else {
-      reply.error = e->dump();
+      reply.error = printable_excerpt(e->dump(), 200);
     }
     return true;
   }
@@ -163,9 +167,16 @@ bool rpc_bool(const nlohmann::json& result, const std::string& method) {
 }
 
 long rpc_int(const nlohmann::json& result, const std::string& method) {
-  if (result.is_number_integer()) return result.get<long>();
-  if (result.is_number_float() && std::floor(result.get<double>()) == result.get<double>()) {
-    return static_cast<long>(result.get<double>());
+  if (result.is_number_unsigned()) {
+    if (result.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<long>::max()))
+      return static_cast<long>(result.get<std::uint64_t>());
+  } else if (result.is_number_integer()) {
+    return result.get<long>();
+  } else if (result.is_number_float()) {
+    // A whole number within long's range: casting a larger one (4.4e52, found by the
+    // scanner-vs-parser fuzz harness) is undefined behaviour.
+    const double v = result.get<double>();
+    if (std::floor(v) == v && v >= -9.2e18 && v <= 9.2e18) return static_cast<long>(v);
   }
   throw DriverError(method + ": expected an integer result, got " + result.dump());
 }

@@ -76,6 +76,16 @@ TEST(EliteRpc, DecodesStringResultsAndErrors) {
                                        error));
   EXPECT_FALSE(reply.ok);
   EXPECT_EQ(reply.error, "no");
+  // The peer's text is escaped (it ends up in one line on a terminal).
+  ASSERT_TRUE(drivers::parse_rpc_reply(
+      "{\"jsonrpc\":\"2.0\",\"error\":{\"code\":-1,\"message\":\"no\\n\\u001b[2Jway\"},\"id\":4}", reply, error));
+  EXPECT_EQ(reply.error.find('\n'), std::string::npos) << reply.error;
+  EXPECT_EQ(reply.error.find('\x1b'), std::string::npos) << reply.error;
+  EXPECT_NE(reply.error.find("way"), std::string::npos) << reply.error;
+  // A whole float beyond long's range is not an integer result (its cast would be UB).
+  EXPECT_THROW(drivers::rpc_int(nlohmann::json(4.4e52), "m"), drivers::DriverError);
+  EXPECT_THROW(drivers::rpc_int(nlohmann::json(18446744073709551615ull), "m"), drivers::DriverError);
+  EXPECT_EQ(drivers::rpc_int(nlohmann::json(-3.0), "m"), -3);
   EXPECT_FALSE(drivers::parse_rpc_reply("{\"jsonrpc\":\"2.0\",\"id\":3}", reply, error));
   EXPECT_FALSE(drivers::parse_rpc_reply("{\"result\":\"1\"\"id\":3}", reply, error));
 }

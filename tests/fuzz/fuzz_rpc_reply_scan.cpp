@@ -39,14 +39,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (full.ok != scanned.ok || full.id != scanned.id || !scanned.ok) std::abort();
   if (outcome([&] { return rpc_bool(scanned.result, "m"); }) != outcome([&] { return rpc_bool(full.result, "m"); }))
     std::abort();
-  // rpc_int casts a whole float to long unchecked (UB beyond ±2^63, e.g. {"id":1,"jsonrpc":"2.0",
-  // "result":4.4e52}: found by this harness, reported, elite_rpc_client.cpp is not ours to change
-  // here): compared within long's range only until it is fixed.
-  const auto in_long_range = [](const nlohmann::json& r) {
-    return !r.is_number_float() || std::fabs(r.get<double>()) < 9.2e18;
-  };
-  if (in_long_range(scanned.result) && in_long_range(full.result) &&
-      outcome([&] { return rpc_int(scanned.result, "m"); }) != outcome([&] { return rpc_int(full.result, "m"); }))
+  // rpc_int refuses a whole float beyond long's range (found by this harness: 4.4e52).
+  if (outcome([&] { return rpc_int(scanned.result, "m"); }) != outcome([&] { return rpc_int(full.result, "m"); }))
     std::abort();
   return 0;
 }
