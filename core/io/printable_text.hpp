@@ -10,7 +10,8 @@
 
 namespace hrcscan {
 
-/// At most `max_bytes` of `text`, escaped as above; "..." is appended when cut.
+/// `text` escaped as above, at most `max_bytes` bytes of output (escapes count at their printed
+/// size, so an error line stays short whatever the peer sent); "..." is appended when cut.
 std::string printable_excerpt(std::string_view text, std::size_t max_bytes);
 
 }  // namespace hrcscan

@@ -25,6 +25,20 @@ TEST(PrintableExcerpt, EscapesControlsAndNonAsciiAndCuts) {
   EXPECT_EQ(printable_excerpt(std::string("a\0b", 3), 40), "a\\x00b");
   EXPECT_EQ(printable_excerpt("0123456789", 4), "0123...");
   EXPECT_EQ(printable_excerpt("", 4), "");
+  // The bound is on the output: escapes count at their printed size.
+  EXPECT_EQ(printable_excerpt("\x1f\x1f\x1f", 9), "\\x1f\\x1f...");
+  EXPECT_EQ(printable_excerpt(std::string(300, '\x1f'), 200).size(), 200u + 3u);
+}
+
+// scripts/fuzz (netft_config_page) found it: an 80-byte status line of control characters
+// escaped to 320 bytes made a 332-byte error line (corpus regress-escaped-status-line).
+TEST(PrintableExcerpt, AStatusLineOfControlCharactersStaysAShortLine) {
+  drivers::NetFtConfiguration c;
+  std::string error;
+  const std::string reply = "HTTP/1.0 404" + std::string(120, '\x1f') + "Not Found\r\n\r\n";
+  EXPECT_EQ(drivers::parse_netft_config_reply(reply, c, error), drivers::ConfigPageResult::kMalformed);
+  EXPECT_LE(error.size(), 200u) << error;
+  EXPECT_TRUE(printable_line(error)) << error;
 }
 
 TEST(PrintableExcerpt, TheNetFtConfigPageErrorsCarryNoControlCharacter) {
