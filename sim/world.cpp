@@ -149,7 +149,9 @@ void World::finish_window() {
   truth_contact_steps_ = 0;
 }
 
-double World::now() { return static_cast<double>(steps_) * config_.physics_dt_s; }
+double World::time_s() const { return static_cast<double>(steps_) * config_.physics_dt_s; }
+
+double World::now() { return time_s(); }
 
 void World::sleep_until(double t_s) {
   const double half = 0.5 * config_.physics_dt_s;
@@ -202,7 +204,7 @@ bool World::send_target(const Pose& tcp_RB) {
 
 void World::hold() { tt_->clear(now()); }
 
-bool World::taking_targets() const { return tt_->taking(static_cast<double>(steps_) * config_.physics_dt_s); }
+bool World::taking_targets() const { return tt_->taking(time_s()); }
 
 bool World::brake() {
   tt_->brake(now());  // the arm goes on taking targets (after tt_reinit_s if the clear ends TT)

@@ -76,6 +76,8 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
   bool read(HapticReading& reading) override;
   // Clock: simulated time; sleep_until steps the physics.
   double now() override;
+  /// The simulated time (s): now() without Clock's non-const signature.
+  double time_s() const;
   void sleep_until(double t_s) override;
   const std::string& last_error() const override { return error_; }
 

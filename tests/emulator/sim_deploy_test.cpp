@@ -155,18 +155,17 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
         if (took > 0.015) ++late_advances;
         max_advance_s = std::max(max_advance_s, took);
         sum_advance_s += took;
-      } else if (ec.tt_active() == false && ec.calls("tt_clear_servo_joint_buf") > clears_seen &&
-                 Clock::now() - last > std::chrono::milliseconds(22)) {
+      } else if (!ec.tt_active() && Clock::now() - last > std::chrono::milliseconds(22) &&
+                 Clock::now() - last < std::chrono::milliseconds(100) &&
+                 (clears_seen > 0 || ec.calls("tt_clear_servo_joint_buf") > 0)) {
         // A clear that ended TT (the EC model's): no target comes while the driver sets TT up
         // again, but the world goes on, the arm resting where the clear stopped it, as the pure
         // run's timing (tt_clear_ends) has it. One period per missed target, 2 ms after it was due.
-        world.brake();
-        clears_seen = ec.calls("tt_clear_servo_joint_buf");
-        world.sleep_until(world.now() + scenario.world.control_period_s);
-        publish();
-        last += std::chrono::milliseconds(20);
-      } else if (clears_seen > 0 && !ec.tt_active() && Clock::now() - last > std::chrono::milliseconds(22) &&
-                 Clock::now() - last < std::chrono::milliseconds(100)) {
+        const long clears = ec.calls("tt_clear_servo_joint_buf");
+        if (clears > clears_seen) {
+          world.brake();
+          clears_seen = clears;
+        }
         world.sleep_until(world.now() + scenario.world.control_period_s);
         publish();
         last += std::chrono::milliseconds(20);
