@@ -29,7 +29,10 @@ add_library(hrcscan_warnings INTERFACE)
 target_compile_options(hrcscan_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${HRCSCAN_WERROR}>:-Werror>
   # GCC 12's -Wrestrict fires falsely inside libstdc++'s std::string operator+ (GCC bug 105329).
-  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>
+  # GCC's manual: sanitizer instrumentation makes -Wmaybe-uninitialized report false positives
+  # (at -O1 it fired inside libstdc++'s std::regex, CI stop 26). Printed there, not fatal.
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<OR:$<BOOL:${HRCSCAN_SANITIZE}>,$<BOOL:${HRCSCAN_TSAN}>>>:-Wno-error=maybe-uninitialized>)
 if(HRCSCAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

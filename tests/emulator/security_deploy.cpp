@@ -12,6 +12,7 @@
 //   thread of the guard's takes them), Ctrl-C still stops safely; a second Ctrl-C while
 //   the first is handled exits at once (128 + SIGINT).
 
+#include <cctype>
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -20,7 +21,6 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <regex>
 #include <thread>
 
 #include "core/drivers/haptic_udp.hpp"
@@ -69,9 +69,13 @@ double max_joint_change_deg(const std::vector<std::vector<double>>& targets, std
 
 /// "haptic N packets, ..., N new session refused), ..." — the count before `what`.
 long count_before(const std::string& err, const std::string& what) {
-  const std::regex re("([0-9]+) " + what);
-  std::smatch m;
-  return std::regex_search(err, m, re) ? std::stol(m[1]) : -1;
+  const std::string key = " " + what;
+  for (std::size_t at = err.find(key); at != std::string::npos; at = err.find(key, at + 1)) {
+    std::size_t digits = at;
+    while (digits > 0 && std::isdigit(static_cast<unsigned char>(err[digits - 1])) != 0) --digits;
+    if (digits < at) return std::stol(err.substr(digits, at - digits));
+  }
+  return -1;
 }
 
 TEST(DeploySessionTakeover, ASecondSessionWithTheKeyIsNeverFollowed) {
