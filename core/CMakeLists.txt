@@ -21,9 +21,8 @@ install(TARGETS hrcscan_core EXPORT hrcscanTargets ARCHIVE DESTINATION ${CMAKE_I
 install(DIRECTORY control config io robot DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hrcscan/core
   FILES_MATCHING PATTERN "*.hpp")
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/drivers/CMakeLists.txt)
-  add_subdirectory(drivers)
-endif()
+add_subdirectory(drivers)
+add_subdirectory(deploy)
 
 # A sanitized library must be compiled against and linked with the same flags
 # everywhere, including projects that find the installed package: Eigen picks its

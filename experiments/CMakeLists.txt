@@ -4,7 +4,7 @@ file(GLOB HRCSCAN_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS *.cpp)
 file(GLOB HRCSCAN_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 
 set(HRCSCAN_UPPER_LIBS "")
-foreach(lib hrcscan_sim hrcscan_identification hrcscan_drivers)
+foreach(lib hrcscan_sim hrcscan_identification hrcscan_deploy hrcscan_drivers)
   if(TARGET ${lib})
     list(APPEND HRCSCAN_UPPER_LIBS ${lib})
   endif()

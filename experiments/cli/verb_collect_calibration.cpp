@@ -1,7 +1,7 @@
 // hrcscan collect-calibration: drive the robot through well-conditioned static
 // orientations, average the settled F/T reading at each, write the samples CSV.
 // --robot sim: the simulated EC66; --robot DEPLOY.yaml: the Elite robot and the
-// Net F/T of that deploy file (experiments/deploy_devices.hpp), turning about
+// Net F/T of that deploy file (core/deploy/deploy_devices.hpp), turning about
 // the sensor's position at the start.
 
 #include <algorithm>
@@ -15,7 +15,7 @@
 #include "core/io/input_error.hpp"
 #include "experiments/cli/interrupt_guard.hpp"
 #include "experiments/cli/verb.hpp"
-#include "experiments/deploy_devices.hpp"
+#include "core/deploy/deploy_devices.hpp"
 #include "identification/calibration_collection.hpp"
 #include "identification/calibration_poses.hpp"
 #include "sim/world.hpp"
@@ -122,8 +122,8 @@ class CollectCalibrationVerb final : public Verb {
 
   int run_deploy() {
     using namespace identification;
-    DeployConfig cfg = load_robot_option_config(robot_);
-    DeployDevices devices(cfg);
+    deploy::DeployConfig cfg = deploy::load_robot_option_config(robot_);
+    deploy::DeployDevices devices(cfg);
     devices.connect([](const std::string& text) { std::cerr << "hrcscan collect-calibration: " << text << "\n"; });
     drivers::EliteRobot& robot = devices.robot();
     const RobotState state = devices.read_robot_state();

@@ -2,7 +2,7 @@
 // constant velocity in the XY plane of RE heading by heading, record the rows.
 // --robot sim: the simulated EC66 on a phantom (the simulator knows the normal);
 // --robot DEPLOY.yaml: the Elite robot and the Net F/T of that deploy file
-// (experiments/deploy_devices.hpp); the normal is unknown there, so the tool Z
+// (core/deploy/deploy_devices.hpp); the normal is unknown there, so the tool Z
 // at the start is held: the operator puts the probe normal to the surface first.
 
 #include <cstdio>
@@ -14,7 +14,7 @@
 #include "core/io/input_error.hpp"
 #include "experiments/cli/interrupt_guard.hpp"
 #include "experiments/cli/verb.hpp"
-#include "experiments/deploy_devices.hpp"
+#include "core/deploy/deploy_devices.hpp"
 #include "identification/friction_collection.hpp"
 #include "sim/phantom_file.hpp"
 #include "sim/world.hpp"
@@ -95,8 +95,8 @@ class CollectFrictionVerb final : public Verb {
     if (load_.empty()) throw InputError("--load", "required with a deploy YAML (the robot does not know its load): identify "
                                                   "it with `hrcscan collect-calibration` and `hrcscan calibrate`");
     const LoadParameters load = read_load();
-    DeployConfig cfg = load_robot_option_config(robot_);
-    DeployDevices devices(cfg);
+    deploy::DeployConfig cfg = deploy::load_robot_option_config(robot_);
+    deploy::DeployDevices devices(cfg);
     devices.connect([](const std::string& text) { std::cerr << "hrcscan collect-friction: " << text << "\n"; });
     drivers::EliteRobot& robot = devices.robot();
     const RobotState state = devices.read_robot_state();

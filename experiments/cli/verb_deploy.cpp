@@ -34,12 +34,12 @@
 #include "experiments/cli/interrupt_guard.hpp"
 #include "experiments/cli/live_options.hpp"
 #include "experiments/cli/verb.hpp"
-#include "experiments/deploy_config.hpp"
-#include "experiments/deploy_devices.hpp"
-#include "experiments/ft_free_space_check.hpp"
-#include "experiments/deploy_preflight.hpp"
-#include "experiments/deploy_summary.hpp"
-#include "experiments/realtime_setup.hpp"
+#include "core/deploy/deploy_config.hpp"
+#include "core/deploy/deploy_devices.hpp"
+#include "core/deploy/ft_free_space_check.hpp"
+#include "core/deploy/deploy_preflight.hpp"
+#include "core/deploy/deploy_summary.hpp"
+#include "core/deploy/realtime_setup.hpp"
 
 namespace hrcscan::cli {
 
@@ -80,13 +80,13 @@ class DeployVerb final : public Verb {
     // From here SIGINT / SIGTERM / SIGHUP raise the flag (a signal during start-up ends the
     // run at its first tick, holding), and are blocked in every thread started below.
     InterruptGuard guard;
-    DeployConfig cfg = load_deploy_config(config_, params_);
+    deploy::DeployConfig cfg = deploy::load_deploy_config(config_, params_);
     if (!log_.empty()) cfg.log_path = log_;
     if (duration_s_ >= 0.0) cfg.duration_s = duration_s_;
     if (realtime_) cfg.realtime.enabled = true;
     cfg.robot.clear_alarm = clear_alarm_;
     // No silent defaults on the robot: the load, μ and validated gains, or the user's explicit choice.
-    const std::vector<std::string> notes = apply_deploy_preflight(cfg, load_deploy_timing(config_), choices_, config_);
+    const std::vector<std::string> notes = deploy::apply_deploy_preflight(cfg, load_deploy_timing(config_), choices_, config_);
     std::string overrides;
     for (const auto& note : notes) {
       std::cerr << "hrcscan deploy: " << note << "\n";
@@ -95,20 +95,20 @@ class DeployVerb final : public Verb {
 
     // Before any device is touched: the OS's refusal is bad input (exit 2).
     try {
-      for (const auto& w : check_realtime(cfg.realtime)) std::cerr << "hrcscan deploy: " << w << "\n";
-    } catch (const RealtimeError& e) {
+      for (const auto& w : deploy::check_realtime(cfg.realtime)) std::cerr << "hrcscan deploy: " << w << "\n";
+    } catch (const deploy::RealtimeError& e) {
       std::cerr << "hrcscan deploy: " << e.what() << "\n";
       return 2;
     }
     // Which gains run, whatever --quiet says: with a latency schedule, the set for this latency.
-    const std::string gains_line = gains_in_use(cfg);
+    const std::string gains_line = deploy::gains_in_use(cfg);
     std::cerr << "hrcscan deploy: " << gains_line << "\n";
     // The live view reads the tick log's ring (attached below), never the control thread's
     // state; a bad address, a port in use or a missing token file is bad input (exit 2).
     std::unique_ptr<live::LiveServer> live_server;
     if (live_.enabled()) live_server = live_.start("deploy", config_, cfg.period_s);
 
-    DeployDevices devices(cfg);  // reads the URDF: InputError on a bad file
+    deploy::DeployDevices devices(cfg);  // reads the URDF: InputError on a bad file
     // A second Ctrl-C while the first one's stop is under way: `stop` now, then exit
     // (never after `devices` is gone: the action is cleared first).
     guard.on_second_interrupt([&devices] { devices.robot().hold(); });
@@ -131,7 +131,7 @@ class DeployVerb final : public Verb {
       if (!devices.robot().cleared_alarm().empty()) {  // always logged, --quiet or not
         std::cerr << "hrcscan deploy: --clear-alarm: the operator cleared " << devices.robot().cleared_alarm() << "\n";
       }
-      check_free_space_force(devices, cfg);
+      deploy::check_free_space_force(devices, cfg);
     } catch (const drivers::DriverError& e) {
       std::cerr << "hrcscan deploy: " << step << e.what() << "\n";
       return 1;
@@ -194,7 +194,7 @@ class DeployVerb final : public Verb {
       // One above the control thread: a control thread spinning at its priority cannot starve it.
       // (It inherits this thread's blocked signals like every other.)
       const int watchdog_priority = cfg.realtime.priority + 1;
-      options.watchdog_thread_init = [watchdog_priority] { set_thread_fifo(watchdog_priority); };
+      options.watchdog_thread_init = [watchdog_priority] { deploy::set_thread_fifo(watchdog_priority); };
     }
     Session session(robot, ft, *haptic, clock, controller, options);
     session.set_sink(log.get());
@@ -202,8 +202,8 @@ class DeployVerb final : public Verb {
     // This (the control) thread takes its priority last: the writer and the drivers'
     // threads, started above, stay SCHED_OTHER.
     try {
-      for (const auto& w : enter_realtime(cfg.realtime)) std::cerr << "hrcscan deploy: " << w << "\n";
-    } catch (const RealtimeError& e) {
+      for (const auto& w : deploy::enter_realtime(cfg.realtime)) std::cerr << "hrcscan deploy: " << w << "\n";
+    } catch (const deploy::RealtimeError& e) {
       std::cerr << "hrcscan deploy: " << e.what() << "\n";
       devices.close();
       if (status_line) status_line->stop();
@@ -224,16 +224,16 @@ class DeployVerb final : public Verb {
     if (!robot.hold_report().empty()) status("robot hold: " + robot.hold_report());
     const drivers::NetFtStats fs = ft.stats();
     const drivers::HapticUdpStats hs = haptic->stats();
-    DeployRunExtras extras;
+    deploy::DeployRunExtras extras;
     extras.interrupted_by = result.interrupted ? guard.signal_name() : "";
     extras.realtime = cfg.realtime.enabled;
     extras.gains = gains_line;
     extras.log = &log_stats;
     extras.ft = &fs;
     extras.haptic = &hs;
-    const std::filesystem::path summary_path = deploy_summary_path(cfg.log_path);
+    const std::filesystem::path summary_path = deploy::deploy_summary_path(cfg.log_path);
     try {
-      write_deploy_summary(summary_path, result, cfg.period_s, cfg.log_path, extras);
+      deploy::write_deploy_summary(summary_path, result, cfg.period_s, cfg.log_path, extras);
     } catch (const std::exception& e) {
       std::cerr << "hrcscan deploy: cannot write the summary " << summary_path << ": " << e.what() << "\n";
     }
@@ -282,7 +282,7 @@ class DeployVerb final : public Verb {
   bool quiet_ = false;
   bool realtime_ = false;
   bool clear_alarm_ = false;
-  DeployChoices choices_;
+  deploy::DeployChoices choices_;
   LiveOptions live_;
 };
 

@@ -20,7 +20,7 @@
 #include "core/io/input_error.hpp"
 #include "experiments/cli/interrupt_guard.hpp"
 #include "experiments/cli/verb.hpp"
-#include "experiments/deploy_devices.hpp"
+#include "core/deploy/deploy_devices.hpp"
 #include "identification/latency_fit.hpp"
 
 namespace hrcscan::cli {
@@ -120,7 +120,7 @@ class IdentifyLatencyVerb final : public Verb {
   }
 
   int run() override {
-    DeployConfig cfg = load_robot_option_config(robot_);
+    deploy::DeployConfig cfg = deploy::load_robot_option_config(robot_);
     PlanOptions po;
     po.period_s = cfg.period_s;
     po.step_rad = step_deg_ * kDeg;
@@ -136,7 +136,7 @@ class IdentifyLatencyVerb final : public Verb {
       po.joints.push_back(j - 1);
     }
 
-    DeployDevices devices(cfg);  // reads the URDF: InputError on a bad file
+    deploy::DeployDevices devices(cfg);  // reads the URDF: InputError on a bad file
     drivers::EliteRobot& robot = devices.robot();
     // Half the speed the driver allows (it refuses a faster IK step and stops).
     for (const int j : po.joints) {

@@ -11,15 +11,15 @@
 
 #include "core/control/hybrid_controller.hpp"
 #include "core/drivers/haptic_udp.hpp"
-#include "experiments/deploy_config.hpp"
-#include "experiments/deploy_devices.hpp"
+#include "core/deploy/deploy_config.hpp"
+#include "core/deploy/deploy_devices.hpp"
 #include "tests/emulator/deploy_rig.hpp"
 
 namespace hrcscan::emulator::testing {
 
 struct InProcessDeploy {
-  explicit InProcessDeploy(const std::filesystem::path& config) : cfg(load_deploy_config(config)) {
-    devices = std::make_unique<DeployDevices>(cfg);  // stamps the haptic epoch in cfg too
+  explicit InProcessDeploy(const std::filesystem::path& config) : cfg(deploy::load_deploy_config(config)) {
+    devices = std::make_unique<deploy::DeployDevices>(cfg);  // stamps the haptic epoch in cfg too
     haptic = std::make_unique<drivers::HapticUdpDevice>(cfg.haptic);
     haptic->wait_for_first();
     devices->connect();
@@ -27,8 +27,8 @@ struct InProcessDeploy {
   }
   ~InProcessDeploy() { devices->close(); }
 
-  DeployConfig cfg;
-  std::unique_ptr<DeployDevices> devices;
+  deploy::DeployConfig cfg;
+  std::unique_ptr<deploy::DeployDevices> devices;
   std::unique_ptr<drivers::HapticUdpDevice> haptic;
   std::unique_ptr<HybridController> controller;
 };

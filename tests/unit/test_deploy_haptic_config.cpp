@@ -12,7 +12,7 @@
 
 #include "core/drivers/haptic_key_file.hpp"
 #include "core/io/input_error.hpp"
-#include "experiments/deploy_config.hpp"
+#include "core/deploy/deploy_config.hpp"
 
 namespace hrcscan {
 namespace {
@@ -32,7 +32,7 @@ TEST(DeployHapticConfig, KeyFileIsReadRelativeToTheYaml) {
   const fs::path dir = fresh_dir("key");
   const drivers::HapticKey key = drivers::random_haptic_key();
   drivers::write_haptic_key_file(dir / "haptic.key", key, false);
-  const DeployConfig c = parse_deploy_config(
+  const deploy::DeployConfig c = deploy::parse_deploy_config(
       controller() + "haptic:\n  bind_address: 0.0.0.0\n  key_file: haptic.key\n", "deploy.yaml", dir);
   ASSERT_TRUE(c.haptic.key.has_value());
   EXPECT_EQ(*c.haptic.key, key);
@@ -41,9 +41,9 @@ TEST(DeployHapticConfig, KeyFileIsReadRelativeToTheYaml) {
 }
 
 TEST(DeployHapticConfig, LoopbackWithoutAKeyStaysVersionOne) {
-  const DeployConfig c = parse_deploy_config(controller(), "deploy.yaml", ".");
+  const deploy::DeployConfig c = deploy::parse_deploy_config(controller(), "deploy.yaml", ".");
   EXPECT_FALSE(c.haptic.key.has_value());
-  const DeployConfig d = parse_deploy_config(controller() + "haptic:\n  bind_address: 127.0.0.5\n", "deploy.yaml", ".");
+  const deploy::DeployConfig d = deploy::parse_deploy_config(controller() + "haptic:\n  bind_address: 127.0.0.5\n", "deploy.yaml", ".");
   EXPECT_FALSE(d.haptic.key.has_value());
 }
 
@@ -53,7 +53,7 @@ TEST(DeployHapticConfig, ErrorsNameTheFileTheKeyAndTheProblem) {
   ::chmod((dir / "open.key").c_str(), 0604);
   const auto error = [&](const std::string& haptic) -> std::string {
     try {
-      parse_deploy_config(controller() + "haptic:\n" + haptic, "deploy.yaml", dir);
+      deploy::parse_deploy_config(controller() + "haptic:\n" + haptic, "deploy.yaml", dir);
     } catch (const InputError& e) {
       return e.what();
     }

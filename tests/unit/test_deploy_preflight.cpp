@@ -1,27 +1,27 @@
-// deploy's preflight (experiments/deploy_preflight.hpp): provenance, not values,
+// deploy's preflight (core/deploy/deploy_preflight.hpp): provenance, not values,
 // decides; each explicit choice takes effect and is reported; the gains' validated
 // latency range is compared with the timing's command latency (lookahead + jitter/2).
 
 #include <gtest/gtest.h>
 
 #include "core/io/input_error.hpp"
-#include "experiments/deploy_preflight.hpp"
+#include "core/deploy/deploy_preflight.hpp"
 
 namespace hrcscan {
 namespace {
 
 /// A deploy config whose load, friction and gains (validated for [lo, hi] s) came from files.
-DeployConfig from_files(double lo = 0.02, double hi = 0.12) {
-  DeployConfig c;
+deploy::DeployConfig from_files(double lo = 0.02, double hi = 0.12) {
+  deploy::DeployConfig c;
   c.params.load.gravity_n = 3.0;
   c.params.from_file = {"load.yaml", "friction.yaml", "gains.yaml"};
   c.params.gains_validated.latency_s = ValidatedRange{lo, hi};
   return c;
 }
 
-std::string refusal(DeployConfig c, const RobotTiming& t, const DeployChoices& ch = {}) {
+std::string refusal(deploy::DeployConfig c, const RobotTiming& t, const deploy::DeployChoices& ch = {}) {
   try {
-    apply_deploy_preflight(c, t, ch, "deploy.yaml");
+    deploy::apply_deploy_preflight(c, t, ch, "deploy.yaml");
   } catch (const InputError& e) {
     return e.what();
   }
@@ -29,15 +29,15 @@ std::string refusal(DeployConfig c, const RobotTiming& t, const DeployChoices& c
 }
 
 TEST(DeployPreflight, EverythingFromFilesAndCoveredRunsWithoutNotes) {
-  DeployConfig c = from_files();
-  const auto notes = apply_deploy_preflight(c, RobotTiming{}, {}, "deploy.yaml");
+  deploy::DeployConfig c = from_files();
+  const auto notes = deploy::apply_deploy_preflight(c, RobotTiming{}, {}, "deploy.yaml");
   EXPECT_TRUE(notes.empty());
   EXPECT_EQ(c.params.load.gravity_n, 3.0);
   EXPECT_TRUE(c.controller.friction.enabled);
 }
 
 TEST(DeployPreflight, DefaultValuesThatCameFromNoFileAreRefused) {
-  DeployConfig c = from_files();
+  deploy::DeployConfig c = from_files();
   c.params.from_file.friction.clear();  // μ = 0.6 is the default's value: still not from a file
   const std::string err = refusal(c, RobotTiming{});
   EXPECT_EQ(err.find("deploy.yaml: refused to run on the robot: no friction section"), 0u) << err;
@@ -46,19 +46,19 @@ TEST(DeployPreflight, DefaultValuesThatCameFromNoFileAreRefused) {
 }
 
 TEST(DeployPreflight, ExplicitChoicesTakeEffectAndAreReported) {
-  DeployConfig c = from_files();
+  deploy::DeployConfig c = from_files();
   c.params.from_file.friction.clear();
-  const auto notes = apply_deploy_preflight(c, RobotTiming{}, {.no_load_compensation = true,
+  const auto notes = deploy::apply_deploy_preflight(c, RobotTiming{}, {.no_load_compensation = true,
                                                                .no_friction_compensation = true},
                                             "deploy.yaml");
   ASSERT_EQ(notes.size(), 2u);
   EXPECT_EQ(c.params.load.gravity_n, 0.0);  // the file's load is not used
   EXPECT_FALSE(c.controller.friction.enabled);
   // Friction switched off in the controller configuration needs no μ either, and is reported.
-  DeployConfig d = from_files();
+  deploy::DeployConfig d = from_files();
   d.params.from_file.friction.clear();
   d.controller.friction.enabled = false;
-  const auto n = apply_deploy_preflight(d, RobotTiming{}, {}, "deploy.yaml");
+  const auto n = deploy::apply_deploy_preflight(d, RobotTiming{}, {}, "deploy.yaml");
   ASSERT_EQ(n.size(), 1u);
   EXPECT_NE(n[0].find("friction.enabled: false"), std::string::npos);
 }
@@ -73,8 +73,8 @@ TEST(DeployPreflight, TheCommandLatencyIncludesHalfTheJitter) {
                      "0.125 s"),
             std::string::npos)
       << err;
-  DeployConfig c = from_files(0.02, 0.12);
-  const auto notes = apply_deploy_preflight(c, t, {.allow_unvalidated_gains = true}, "deploy.yaml");
+  deploy::DeployConfig c = from_files(0.02, 0.12);
+  const auto notes = deploy::apply_deploy_preflight(c, t, {.allow_unvalidated_gains = true}, "deploy.yaml");
   ASSERT_EQ(notes.size(), 1u);
   EXPECT_NE(notes[0].find("--allow-unvalidated-gains"), std::string::npos);
 }

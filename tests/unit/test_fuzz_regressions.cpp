@@ -17,7 +17,7 @@
 #include "core/io/csv_table.hpp"
 #include "core/io/input_error.hpp"
 #include "core/robot/kinematics.hpp"
-#include "experiments/deploy_config.hpp"
+#include "core/deploy/deploy_config.hpp"
 
 namespace hrcscan {
 namespace {
@@ -69,7 +69,7 @@ std::string input_error_of(const std::function<void()>& load) {
 TEST(FuzzRegression, AFileThatIsADirectoryIsAnInputErrorNamingIt) {
   const std::filesystem::path deploy_dir = std::filesystem::path(HRCSCAN_DATA_DIR) / "deploy";
   const std::string err = input_error_of([&] {
-    (void)parse_deploy_config("period_s: 0.02\ncontroller: {file: ../config/}\n", "d.yaml", deploy_dir);
+    (void)deploy::parse_deploy_config("period_s: 0.02\ncontroller: {file: ../config/}\n", "d.yaml", deploy_dir);
   });
   EXPECT_NE(err.find("../config/: is a directory, expected a YAML file"), std::string::npos) << err;
   // Every loader that reads a file by path says the same.
@@ -97,7 +97,7 @@ TEST(FuzzRegression, AKeyThatIsAListIsAnInputErrorNamingThePlace) {
   // The same through an overlay (a deploy file's inline controller keys on controller.yaml).
   const std::filesystem::path deploy_dir = std::filesystem::path(HRCSCAN_DATA_DIR) / "deploy";
   const std::string overlay = input_error_of([&] {
-    (void)parse_deploy_config("controller: {file: ../config/controller.yaml, {x: 1}: 2}\n", "d.yaml", deploy_dir);
+    (void)deploy::parse_deploy_config("controller: {file: ../config/controller.yaml, {x: 1}: 2}\n", "d.yaml", deploy_dir);
   });
   EXPECT_NE(overlay.find("expected a key name, got a mapping"), std::string::npos) << overlay;
 }

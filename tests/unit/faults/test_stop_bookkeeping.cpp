@@ -16,7 +16,7 @@
 #include "core/config/controller_config_file.hpp"
 #include "core/io/input_error.hpp"
 #include "core/io/tick_log.hpp"
-#include "experiments/deploy_summary.hpp"
+#include "core/deploy/deploy_summary.hpp"
 
 namespace hrcscan {
 namespace {
@@ -224,9 +224,9 @@ TEST(DeploySummary, NamesTheReflexAndItsFigureAndIsWrittenAtomically) {
   const auto dir = std::filesystem::temp_directory_path() / "hrcscan_deploy_summary";
   std::filesystem::create_directories(dir);
   const auto log = dir / "deploy.csv";
-  const auto path = deploy_summary_path(log);
+  const auto path = deploy::deploy_summary_path(log);
   EXPECT_EQ(path, dir / "deploy.summary.json");
-  write_deploy_summary(path, r, 0.02, log);
+  deploy::write_deploy_summary(path, r, 0.02, log);
   std::ifstream f(path);
   const nlohmann::json j = nlohmann::json::parse(f);
   EXPECT_EQ(j["ended"], "stopped");
@@ -241,7 +241,7 @@ TEST(DeploySummary, NamesTheReflexAndItsFigureAndIsWrittenAtomically) {
   for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.is_regular_file();
   EXPECT_EQ(files, 1);  // no temp file left behind
   // A clean run: no figure, nulls.
-  const nlohmann::json clean = nlohmann::json::parse(deploy_summary_json(SessionResult{}, 0.02, log));
+  const nlohmann::json clean = nlohmann::json::parse(deploy::deploy_summary_json(SessionResult{}, 0.02, log));
   EXPECT_EQ(clean["ended"], "done");
   EXPECT_TRUE(clean["stop_value"].is_null());
   EXPECT_TRUE(clean["ft"].is_null());  // no stream figures given
@@ -254,17 +254,17 @@ TEST(DeploySummary, NamesTheReflexAndItsFigureAndIsWrittenAtomically) {
   haptic.packets = 40;
   haptic.bad_mac = 3;
   haptic.replayed = 1;
-  DeployRunExtras extras;
+  deploy::DeployRunExtras extras;
   extras.ft = &ft;
   extras.haptic = &haptic;
-  const nlohmann::json streams = nlohmann::json::parse(deploy_summary_json(SessionResult{}, 0.02, log, extras));
+  const nlohmann::json streams = nlohmann::json::parse(deploy::deploy_summary_json(SessionResult{}, 0.02, log, extras));
   EXPECT_EQ(streams["ft"]["records"], 500);
   EXPECT_EQ(streams["ft"]["dropped"], 2);
   EXPECT_EQ(streams["haptic"]["packets"], 40);
   EXPECT_EQ(streams["haptic"]["rejected"], 4);  // bad MAC + replayed
   EXPECT_EQ(streams["haptic"]["bad_mac"], 3);
   extras.gains = "the set for 0.12 s of the 4 in the latency schedule of tuned.yaml";
-  EXPECT_EQ(nlohmann::json::parse(deploy_summary_json(SessionResult{}, 0.02, log, extras))["gains"], extras.gains);
+  EXPECT_EQ(nlohmann::json::parse(deploy::deploy_summary_json(SessionResult{}, 0.02, log, extras))["gains"], extras.gains);
   std::filesystem::remove_all(dir);
 }
 

@@ -1,4 +1,4 @@
-#include "experiments/deploy_config.hpp"
+#include "core/deploy/deploy_config.hpp"
 
 #include <cmath>
 
@@ -9,7 +9,7 @@
 #include "core/drivers/posix_socket.hpp"
 #include "core/io/input_error.hpp"
 
-namespace hrcscan {
+namespace hrcscan::deploy {
 
 namespace {
 
@@ -223,4 +223,4 @@ DeployConfig parse_deploy_config(const std::string& text, const std::string& nam
   return read(YamlReader::parse(text, name), base_dir, extra_params);
 }
 
-}  // namespace hrcscan
+}  // namespace hrcscan::deploy

@@ -1,11 +1,11 @@
-#include "experiments/deploy_devices.hpp"
+#include "core/deploy/deploy_devices.hpp"
 
 #include <filesystem>
 #include <stdexcept>
 
 #include "core/io/input_error.hpp"
 
-namespace hrcscan {
+namespace hrcscan::deploy {
 
 namespace {
 
@@ -66,4 +66,4 @@ void DeployDevices::close() {
   ft_.stop();
 }
 
-}  // namespace hrcscan
+}  // namespace hrcscan::deploy

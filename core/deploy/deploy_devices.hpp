@@ -10,9 +10,9 @@
 #include "core/drivers/elite_robot.hpp"
 #include "core/drivers/netft_sensor.hpp"
 #include "core/drivers/wall_clock.hpp"
-#include "experiments/deploy_config.hpp"
+#include "core/deploy/deploy_config.hpp"
 
-namespace hrcscan {
+namespace hrcscan::deploy {
 
 /// The deploy.yaml a collection verb's `--robot` names (any value but `sim`).
 /// Throws InputError naming it if there is no such file, or naming its key if it is malformed.
@@ -52,4 +52,4 @@ class DeployDevices {
   std::string ft_where_, robot_where_;
 };
 
-}  // namespace hrcscan
+}  // namespace hrcscan::deploy

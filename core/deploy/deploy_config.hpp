@@ -15,10 +15,10 @@
 #include "core/drivers/haptic_udp.hpp"
 #include "core/drivers/netft_sensor.hpp"
 
-namespace hrcscan {
+namespace hrcscan::deploy {
 
 /// deploy.yaml's `realtime:` section: the loop's real-time behaviour (core/robot/session.hpp)
-/// and what `--realtime` asks of the OS (experiments/realtime_setup.hpp).
+/// and what `--realtime` asks of the OS (core/deploy/realtime_setup.hpp).
 struct DeployRealtime {
   bool enabled = false;          ///< also `--realtime`: SCHED_FIFO, mlockall, CPU affinity
   int priority = 80;             ///< SCHED_FIFO priority of the control thread, 1–98 (the watchdog runs one above)
@@ -54,4 +54,4 @@ DeployConfig parse_deploy_config(const std::string& text, const std::string& nam
                                  const std::filesystem::path& base_dir,
                                  const std::vector<std::string>& extra_params = {});
 
-}  // namespace hrcscan
+}  // namespace hrcscan::deploy

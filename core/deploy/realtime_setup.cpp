@@ -1,4 +1,4 @@
-#include "experiments/realtime_setup.hpp"
+#include "core/deploy/realtime_setup.hpp"
 
 #include <pthread.h>
 #include <sched.h>
@@ -7,7 +7,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace hrcscan {
+namespace hrcscan::deploy {
 namespace {
 
 std::string errno_text(int err) { return std::string(std::strerror(err)) + " (errno " + std::to_string(err) + ")"; }
@@ -82,4 +82,4 @@ std::vector<std::string> enter_realtime(const DeployRealtime& rt) {
 
 bool set_thread_fifo(int priority) noexcept { return fifo(priority) == 0; }
 
-}  // namespace hrcscan
+}  // namespace hrcscan::deploy

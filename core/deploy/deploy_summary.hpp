@@ -11,7 +11,7 @@
 #include "core/io/tick_log_thread.hpp"
 #include "core/robot/session.hpp"
 
-namespace hrcscan {
+namespace hrcscan::deploy {
 
 /// What deploy adds to the session's result: the signal that ended it, the log
 /// writer's figures, whether --realtime was in force.
@@ -46,4 +46,4 @@ std::filesystem::path deploy_summary_path(const std::filesystem::path& log);
 void write_deploy_summary(const std::filesystem::path& path, const SessionResult& result, double period_s,
                           const std::filesystem::path& log, const DeployRunExtras& extras = {});
 
-}  // namespace hrcscan
+}  // namespace hrcscan::deploy

@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "experiments/deploy_config.hpp"
+#include "core/deploy/deploy_config.hpp"
 
-namespace hrcscan {
+namespace hrcscan::deploy {
 
 class RealtimeError : public std::runtime_error {
  public:
@@ -37,4 +37,4 @@ std::vector<std::string> enter_realtime(const DeployRealtime& rt);
 /// The calling thread to SCHED_FIFO at `priority` (the watchdog's); false if refused.
 bool set_thread_fifo(int priority) noexcept;
 
-}  // namespace hrcscan
+}  // namespace hrcscan::deploy

@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "core/robot/robot_timing.hpp"
-#include "experiments/deploy_config.hpp"
+#include "core/deploy/deploy_config.hpp"
 
-namespace hrcscan {
+namespace hrcscan::deploy {
 
 /// The user's explicit choices on the command line.
 struct DeployChoices {
@@ -36,4 +36,4 @@ std::vector<std::string> apply_deploy_preflight(DeployConfig& config, const Robo
 /// apply_deploy_preflight) — which set of a latency schedule, and how it is scaled.
 std::string gains_in_use(const DeployConfig& config);
 
-}  // namespace hrcscan
+}  // namespace hrcscan::deploy

@@ -5,10 +5,10 @@
 // counts_per_force scales every force and every force limit; a wrong load
 // offsets them; either shows here as a compensated force of newtons at rest.
 
-#include "experiments/deploy_config.hpp"
-#include "experiments/deploy_devices.hpp"
+#include "core/deploy/deploy_config.hpp"
+#include "core/deploy/deploy_devices.hpp"
 
-namespace hrcscan {
+namespace hrcscan::deploy {
 
 /// What the check saw.
 struct FreeSpaceCheck {
@@ -25,4 +25,4 @@ struct FreeSpaceCheck {
 /// device fails meanwhile.
 FreeSpaceCheck check_free_space_force(DeployDevices& devices, const DeployConfig& config, int ticks = 5);
 
-}  // namespace hrcscan
+}  // namespace hrcscan::deploy

@@ -1,4 +1,4 @@
-#include "experiments/deploy_summary.hpp"
+#include "core/deploy/deploy_summary.hpp"
 
 #include <cmath>
 
@@ -6,7 +6,7 @@
 
 #include "core/io/atomic_file.hpp"
 
-namespace hrcscan {
+namespace hrcscan::deploy {
 namespace {
 
 nlohmann::ordered_json number_or_null(double v) {
@@ -80,4 +80,4 @@ void write_deploy_summary(const std::filesystem::path& path, const SessionResult
   write_file_atomically(path, deploy_summary_json(result, period_s, log, extras));
 }
 
-}  // namespace hrcscan
+}  // namespace hrcscan::deploy

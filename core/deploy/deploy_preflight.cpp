@@ -1,11 +1,11 @@
-#include "experiments/deploy_preflight.hpp"
+#include "core/deploy/deploy_preflight.hpp"
 
 #include <cstdio>
 
 #include "core/control/latency_schedule.hpp"
 #include "core/io/input_error.hpp"
 
-namespace hrcscan {
+namespace hrcscan::deploy {
 
 namespace {
 
@@ -102,4 +102,4 @@ std::string gains_in_use(const DeployConfig& c) {
   return text;
 }
 
-}  // namespace hrcscan
+}  // namespace hrcscan::deploy

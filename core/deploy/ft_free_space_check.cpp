@@ -1,4 +1,4 @@
-#include "experiments/ft_free_space_check.hpp"
+#include "core/deploy/ft_free_space_check.hpp"
 
 #include <cstdio>
 #include <stdexcept>
@@ -6,7 +6,7 @@
 
 #include "core/control/load_compensation.hpp"
 
-namespace hrcscan {
+namespace hrcscan::deploy {
 
 FreeSpaceCheck check_free_space_force(DeployDevices& devices, const DeployConfig& config, int ticks) {
   FreeSpaceCheck c;
@@ -51,4 +51,4 @@ FreeSpaceCheck check_free_space_force(DeployDevices& devices, const DeployConfig
   return c;
 }
 
-}  // namespace hrcscan
+}  // namespace hrcscan::deploy
