@@ -1,36 +1,39 @@
 #pragma once
 // The real drivers of a DeployRig's deploy.yaml in this process — EliteRobot,
 // NetFtSensor and the haptic UDP receiver against the three emulators — ready for
-// a Session, as `hrcscan deploy` opens them; and a robot wrapper that stalls the
-// control thread once (the test hook for the watchdog and skip tests).
+// a Session, opened by deploy::DeployRun as `hrcscan deploy` opens them; and a robot
+// wrapper that stalls the control thread once (the test hook for the watchdog and skip tests).
 
 #include <atomic>
 #include <chrono>
 #include <memory>
 #include <thread>
 
-#include "core/control/hybrid_controller.hpp"
-#include "core/drivers/haptic_udp.hpp"
-#include "core/deploy/deploy_config.hpp"
-#include "core/deploy/deploy_devices.hpp"
+#include "core/deploy/deploy_run.hpp"
 #include "tests/emulator/deploy_rig.hpp"
 
 namespace hrcscan::emulator::testing {
 
-struct InProcessDeploy {
-  explicit InProcessDeploy(const std::filesystem::path& config) : cfg(deploy::load_deploy_config(config)) {
-    devices = std::make_unique<deploy::DeployDevices>(cfg);  // stamps the haptic epoch in cfg too
-    haptic = std::make_unique<drivers::HapticUdpDevice>(cfg.haptic);
-    haptic->wait_for_first();
-    devices->connect();
-    controller = std::make_unique<HybridController>(cfg.controller, cfg.params);
-  }
-  ~InProcessDeploy() { devices->close(); }
+/// `hrcscan deploy`'s stages 1 and 2 (deploy::DeployRun: config, preflight with the driver
+/// tests' --allow-unvalidated-gains, devices, haptic, connect, free-space check) in this
+/// process; the test drives its own Session on them.
+inline deploy::DeployRequest in_process_request(const std::filesystem::path& config) {
+  deploy::DeployRequest request;
+  request.config = config;
+  request.quiet = true;
+  request.choices.allow_unvalidated_gains = true;  // kUnvalidated: the driver tests test the drivers
+  return request;
+}
 
-  deploy::DeployConfig cfg;
-  std::unique_ptr<deploy::DeployDevices> devices;
-  std::unique_ptr<drivers::HapticUdpDevice> haptic;
-  std::unique_ptr<HybridController> controller;
+struct InProcessDeploy {
+  explicit InProcessDeploy(const std::filesystem::path& config) : run(in_process_request(config)) {}
+
+  deploy::DeployRun run;
+  bool opened = (run.open(), true);  // before the members below, which read the opened run
+  const deploy::DeployConfig& cfg = run.config();
+  deploy::DeployDevices* devices = &run.devices();
+  drivers::HapticUdpDevice* haptic = &run.haptic();
+  HybridController* controller = &run.controller();
 };
 
 /// `robot`, except that the `stall_at`-th read_state (1-based) first sleeps `stall_s`.
