@@ -14,6 +14,15 @@ option(HRCSCAN_WERROR "Treat warnings as errors" OFF)
 option(HRCSCAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HRCSCAN_TSAN "Build with ThreadSanitizer (scripts/build --tsan; not with HRCSCAN_SANITIZE)" OFF)
 option(HRCSCAN_BUILD_TESTS "Build tests and benchmarks" ON)
+# The PC beside the robot: `hrcscan` with the robot verbs only (deploy, identify-latency,
+# collect-calibration, calibrate, collect-friction, identify-friction, keygen, view) on core
+# (with drivers and deploy), identification without gain tuning and the live view; no
+# simulator, studies or tests, and none of Bullet, NLopt, TBB or MuJoCo found or linked.
+option(HRCSCAN_ROBOT_ONLY "Build only what runs beside the real robot (no Bullet, NLopt, TBB)" OFF)
+if(HRCSCAN_ROBOT_ONLY AND HRCSCAN_BUILD_TESTS)
+  message(STATUS "hrcscan: HRCSCAN_ROBOT_ONLY: the tests are not built (they need the simulator)")
+  set(HRCSCAN_BUILD_TESTS OFF CACHE BOOL "Build tests and benchmarks" FORCE)
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -70,6 +79,9 @@ endif()
 # Arrows point down only: experiments -> {sim, identification} -> core.
 add_subdirectory(core)
 set(HRCSCAN_PARTS "sim;identification" CACHE STRING "Optional parts to build (experiments always builds)")
+if(HRCSCAN_ROBOT_ONLY)
+  set(HRCSCAN_PARTS identification)
+endif()
 foreach(part IN LISTS HRCSCAN_PARTS ITEMS experiments)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})

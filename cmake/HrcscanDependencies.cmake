@@ -50,21 +50,29 @@ _hrcscan_dep_library(hrcscan_dep::kdl NAMES orocos-kdl LINKS Eigen3::Eigen)
 # nlohmann-json: header only.
 find_package(nlohmann_json 3 REQUIRED)
 
+# Ceres: the exported target points at the static archive; use libceres.so.
+_hrcscan_dep_library(hrcscan_dep::ceres NAMES ceres glog gflags LINKS Eigen3::Eigen Threads::Threads)
+
+# OpenSSL libcrypto (libssl-dev): HMAC-SHA256 and RAND_bytes for the haptic packet v2.
+# CMake's FindOpenSSL gives OpenSSL::Crypto.
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
+
+
+# The simulator's and the studies' dependencies: not on a robot-only build
+# (HRCSCAN_ROBOT_ONLY, the PC beside the robot), nor in its installed package.
+if(HRCSCAN_ROBOT_ONLY)
+  set(HRCSCAN_HAVE_MUJOCO OFF)
+  return()
+endif()
+
 # Bullet, double precision: the config has relative paths and no targets.
 _hrcscan_dep_library(hrcscan_dep::bullet
   NAMES BulletDynamics-float64 BulletCollision-float64 LinearMath-float64
   INCLUDES /usr/include/bullet
   DEFINES BT_USE_DOUBLE_PRECISION)
 
-# Ceres: the exported target points at the static archive; use libceres.so.
-_hrcscan_dep_library(hrcscan_dep::ceres NAMES ceres glog gflags LINKS Eigen3::Eigen Threads::Threads)
-
 # NLopt: the C++ flavour lives in cmake/nlopt_cxx.
 _hrcscan_dep_library(hrcscan_dep::nlopt NAMES nlopt_cxx)
-
-# OpenSSL libcrypto (libssl-dev): HMAC-SHA256 and RAND_bytes for the haptic packet v2.
-# CMake's FindOpenSSL gives OpenSSL::Crypto.
-find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 
 # TBB: the config is fine.
 find_package(TBB REQUIRED)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Tunes the force gains with every optimiser step's runs as a Slurm job array
-# (`hrcscan tune --executor slurm`, experiments/slurm_executor.hpp). This script is the
+# (`hrcscan tune --executor slurm`, experiments/exec/slurm_executor.hpp). This script is the
 # optimiser (it only waits while the arrays run): start it on a login node, or submit it.
 #
 #   scripts/slurm-tune.sh [--partition P] [--time HH:MM:SS] [--mem 1G] [--runs-per-task N]

@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "core/io/input_error.hpp"
-#include "experiments/batch_runner.hpp"
+#include "experiments/study/batch_runner.hpp"
 #include "experiments/cli/verb.hpp"
 #include "sim/physics_engine.hpp"
 

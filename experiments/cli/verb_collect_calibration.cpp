@@ -18,7 +18,9 @@
 #include "core/deploy/deploy_devices.hpp"
 #include "identification/calibration_collection.hpp"
 #include "identification/calibration_poses.hpp"
+#ifndef HRCSCAN_ROBOT_ONLY
 #include "sim/world.hpp"
+#endif
 
 namespace hrcscan::cli {
 
@@ -88,6 +90,10 @@ class CollectCalibrationVerb final : public Verb {
 
  private:
   int run_sim() {
+#ifdef HRCSCAN_ROBOT_ONLY
+    throw InputError("--robot", "sim: this hrcscan is a robot-only build (HRCSCAN_ROBOT_ONLY, no simulator): name a "
+                                "deploy YAML");
+#else
     using namespace identification;
     sim::WorldConfig config = sim::make_world_config("belly", "volunteer_a", sim::ScanMode::kHybrid, seed_);
     config.start_height_m = height_m_;
@@ -118,6 +124,7 @@ class CollectCalibrationVerb final : public Verb {
                  c.y(), c.z(), ft.force_bias_n.x(), ft.force_bias_n.y(), ft.force_bias_n.z(), ft.torque_bias_nm.x(),
                  ft.torque_bias_nm.y(), ft.torque_bias_nm.z(), world.now(), out_.c_str());
     return 0;
+#endif
   }
 
   int run_deploy() {

@@ -16,8 +16,10 @@
 #include "experiments/cli/verb.hpp"
 #include "core/deploy/deploy_devices.hpp"
 #include "identification/friction_collection.hpp"
+#ifndef HRCSCAN_ROBOT_ONLY
 #include "sim/phantom_file.hpp"
 #include "sim/world.hpp"
+#endif
 
 namespace hrcscan::cli {
 
@@ -62,6 +64,10 @@ class CollectFrictionVerb final : public Verb {
   }
 
   int run_sim() {
+#ifdef HRCSCAN_ROBOT_ONLY
+    throw InputError("--robot", "sim: this hrcscan is a robot-only build (HRCSCAN_ROBOT_ONLY, no simulator): name a "
+                                "deploy YAML");
+#else
     using namespace identification;
     if (phantom_.empty()) throw InputError("--phantom", "required with --robot sim");
     sim::WorldConfig config = sim::make_world_config("belly", "volunteer_a", sim::ScanMode::kHybrid, seed_);
@@ -88,6 +94,7 @@ class CollectFrictionVerb final : public Verb {
                  samples.samples.size(), options_.headings_rad.size(), options_.speed_mps, options_.desired_force_n,
                  phantom_.c_str(), config.phantom.friction_mu, world.now(), out_.c_str());
     return 0;
+#endif
   }
 
   int run_deploy() {

@@ -5,7 +5,7 @@
 
 #include "core/config/parameters_file.hpp"
 #include "experiments/cli/verb.hpp"
-#include "experiments/gain_comparison.hpp"
+#include "experiments/study/gain_comparison.hpp"
 #include "sim/physics_engine.hpp"
 
 namespace hrcscan::cli {

@@ -6,7 +6,7 @@
 
 #include "experiments/cli/common_options.hpp"
 #include "experiments/cli/verb.hpp"
-#include "experiments/replay.hpp"
+#include "experiments/run/replay.hpp"
 
 namespace hrcscan::cli {
 

@@ -7,8 +7,8 @@
 #include "core/io/input_error.hpp"
 #include "experiments/cli/common_options.hpp"
 #include "experiments/cli/verb.hpp"
-#include "experiments/mode_comparison.hpp"
-#include "experiments/plot_script.hpp"
+#include "experiments/study/mode_comparison.hpp"
+#include "experiments/report/plot_script.hpp"
 
 namespace hrcscan::cli {
 

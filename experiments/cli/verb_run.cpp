@@ -8,9 +8,9 @@
 #include "core/config/parameters_file.hpp"
 #include "experiments/cli/live_options.hpp"
 #include "experiments/cli/verb.hpp"
-#include "experiments/live/sim_live_feed.hpp"
-#include "experiments/run_output.hpp"
-#include "experiments/scenario.hpp"
+#include "experiments/run/sim_live_feed.hpp"
+#include "experiments/run/run_output.hpp"
+#include "experiments/run/scenario.hpp"
 #include "sim/physics_engine.hpp"
 
 namespace hrcscan::cli {

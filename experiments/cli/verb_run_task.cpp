@@ -1,4 +1,4 @@
-// hrcscan run-task: one array task of a cluster step (experiments/slurm_executor.hpp):
+// hrcscan run-task: one array task of a cluster step (experiments/exec/slurm_executor.hpp):
 // runs its share of STEP/jobs.json and writes each run's trace atomically. What
 // `hrcscan tune --executor slurm` submits; not meant to be typed.
 
@@ -10,9 +10,9 @@
 #include "core/io/atomic_file.hpp"
 #include "core/io/input_error.hpp"
 #include "experiments/cli/verb.hpp"
-#include "experiments/parallel_runs.hpp"
-#include "experiments/run_recipe.hpp"
-#include "experiments/run_trace_file.hpp"
+#include "experiments/exec/parallel_runs.hpp"
+#include "experiments/exec/run_recipe.hpp"
+#include "experiments/run/run_trace_file.hpp"
 
 namespace hrcscan::cli {
 

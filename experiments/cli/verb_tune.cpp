@@ -20,13 +20,13 @@
 #include "core/io/atomic_file.hpp"
 #include "core/io/input_error.hpp"
 #include "experiments/cli/verb.hpp"
-#include "experiments/gain_comparison.hpp"
-#include "experiments/plot_script.hpp"
-#include "experiments/progress_bar.hpp"
-#include "experiments/run_conditions.hpp"
-#include "experiments/run_executor.hpp"
-#include "experiments/slurm_executor.hpp"
-#include "experiments/tuning_cost.hpp"
+#include "experiments/study/gain_comparison.hpp"
+#include "experiments/report/plot_script.hpp"
+#include "experiments/report/progress_bar.hpp"
+#include "experiments/study/run_conditions.hpp"
+#include "experiments/exec/run_executor.hpp"
+#include "experiments/exec/slurm_executor.hpp"
+#include "experiments/study/tuning_cost.hpp"
 
 namespace hrcscan::cli {
 
@@ -76,7 +76,7 @@ class TuneVerb final : public Verb {
     app.add_option("-j,--jobs", jobs_, "parallel runs (default: all cores; --executor local)");
     app.add_option("--executor", executor_,
                    "who runs each step's runs: local (this machine's cores) | slurm (one job array per step, "
-                   "experiments/slurm_executor.hpp)")
+                   "experiments/exec/slurm_executor.hpp)")
         ->check(CLI::IsMember({"local", "slurm"}));
     app.add_option("--shared", slurm_.shared_dir,
                    "slurm: an existing folder every node sees; the tasks' files go only below it");

@@ -7,7 +7,8 @@ pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)  # GL
 
 file(GLOB HRCSCAN_LIVE_SOURCES CONFIGURE_DEPENDS *.cpp)
 add_library(hrcscan_live STATIC ${HRCSCAN_LIVE_SOURCES})
-target_link_libraries(hrcscan_live PUBLIC hrcscan_experiments PRIVATE PkgConfig::CPP_HTTPLIB hrcscan_warnings)
+# On core only: `deploy --live` and `view` need no simulator (the simulator's feed is run/sim_live_feed).
+target_link_libraries(hrcscan_live PUBLIC hrcscan_core PRIVATE PkgConfig::CPP_HTTPLIB hrcscan_warnings)
 
 # The page (source files here) and uPlot (npm's `uplot`, installed by scripts/setup into
 # third_party/, not committed) are copied into the build tree at configure time (a change

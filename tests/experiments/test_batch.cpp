@@ -6,7 +6,7 @@
 #include <set>
 
 #include "core/io/input_error.hpp"
-#include "experiments/batch_runner.hpp"
+#include "experiments/study/batch_runner.hpp"
 
 namespace hrcscan::experiments {
 namespace {

@@ -12,9 +12,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "experiments/mode_comparison.hpp"
-#include "experiments/parallel_runs.hpp"
-#include "experiments/scenario.hpp"
+#include "experiments/study/mode_comparison.hpp"
+#include "experiments/exec/parallel_runs.hpp"
+#include "experiments/run/scenario.hpp"
 
 namespace hrcscan::experiments {
 namespace {

@@ -10,10 +10,10 @@
 
 #include "core/io/atomic_file.hpp"
 #include "core/io/input_error.hpp"
-#include "experiments/run_conditions.hpp"
-#include "experiments/run_executor.hpp"
-#include "experiments/run_recipe.hpp"
-#include "experiments/run_trace_file.hpp"
+#include "experiments/study/run_conditions.hpp"
+#include "experiments/exec/run_executor.hpp"
+#include "experiments/exec/run_recipe.hpp"
+#include "experiments/run/run_trace_file.hpp"
 #include "sim/physics_engine.hpp"
 
 namespace hrcscan::experiments {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "experiments/run_metrics.hpp"
+#include "experiments/run/run_metrics.hpp"
 
 namespace hrcscan::experiments {
 namespace {

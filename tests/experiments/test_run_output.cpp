@@ -7,7 +7,7 @@
 
 #include "core/io/csv_table.hpp"
 #include "core/io/tick_log.hpp"
-#include "experiments/run_output.hpp"
+#include "experiments/run/run_output.hpp"
 
 namespace hrcscan::experiments {
 namespace {

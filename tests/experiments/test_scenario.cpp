@@ -5,7 +5,7 @@
 #include <string>
 
 #include "core/io/input_error.hpp"
-#include "experiments/scenario.hpp"
+#include "experiments/run/scenario.hpp"
 
 namespace hrcscan::experiments {
 namespace {

@@ -23,10 +23,10 @@
 #include <thread>
 
 #include "core/io/atomic_file.hpp"
-#include "experiments/parallel_runs.hpp"
-#include "experiments/run_trace_file.hpp"
-#include "experiments/scenario.hpp"
-#include "experiments/slurm_executor.hpp"
+#include "experiments/exec/parallel_runs.hpp"
+#include "experiments/run/run_trace_file.hpp"
+#include "experiments/run/scenario.hpp"
+#include "experiments/exec/slurm_executor.hpp"
 
 namespace hrcscan::experiments {
 namespace {

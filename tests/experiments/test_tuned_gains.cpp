@@ -11,7 +11,7 @@
 #include <cmath>
 
 #include "core/config/parameters_file.hpp"
-#include "experiments/gain_comparison.hpp"
+#include "experiments/study/gain_comparison.hpp"
 
 namespace hrcscan::experiments {
 namespace {

@@ -13,7 +13,7 @@
 #include "core/io/csv_table.hpp"
 #include "core/io/input_error.hpp"
 #include "core/io/tick_log.hpp"
-#include "experiments/replay.hpp"
+#include "experiments/run/replay.hpp"
 
 namespace hrcscan {
 namespace {

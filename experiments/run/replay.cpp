@@ -1,0 +1,32 @@
+#include "experiments/run/replay.hpp"
+
+#include "core/control/hybrid_controller.hpp"
+#include "core/io/atomic_file.hpp"
+#include "core/io/tick_log.hpp"
+
+namespace hrcscan {
+
+std::vector<ControllerOutput> replay(const std::vector<ControllerInput>& inputs, const ControllerConfig& config,
+                                     const Parameters& params) {
+  HybridController controller(config, params);
+  std::vector<ControllerOutput> outputs;
+  outputs.reserve(inputs.size());
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const double dt = i == 0 ? config.period_s : inputs[i].t - inputs[i - 1].t;
+    outputs.push_back(controller.step(inputs[i], dt));
+  }
+  return outputs;
+}
+
+std::size_t replay_file(const std::filesystem::path& input, const std::filesystem::path& output,
+                        const ControllerConfig& config, const Parameters& params) {
+  const std::vector<ControllerInput> inputs = read_tick_log_inputs(input);
+  const std::vector<ControllerOutput> outputs = replay(inputs, config, params);
+  AtomicFile file(output);
+  TickLogWriter writer(file.stream());
+  for (std::size_t i = 0; i < inputs.size(); ++i) writer.write(inputs[i], outputs[i]);
+  file.commit();
+  return inputs.size();
+}
+
+}  // namespace hrcscan
