@@ -1,11 +1,11 @@
-# hrcscan::core — what runs on the real robot: control laws, interfaces,
+# hrcscan::core — what runs on the real robot: control laws, interfaces, the tick log (log/),
 # kinematics, configuration and file I/O. Depends on Eigen, KDL, urdfdom,
 # yaml-cpp and nlohmann-json only (never Bullet, Ceres or NLopt).
 #
 # Sources are globbed per folder (CONFIGURE_DEPENDS): each folder is one part of
 # the design and every .cpp in it belongs to that part.
 file(GLOB HRCSCAN_CORE_SOURCES CONFIGURE_DEPENDS
-  control/*.cpp config/*.cpp io/*.cpp robot/*.cpp)
+  control/*.cpp config/*.cpp io/*.cpp log/*.cpp robot/*.cpp)
 
 add_library(hrcscan_core STATIC ${HRCSCAN_CORE_SOURCES})
 add_library(hrcscan::core ALIAS hrcscan_core)
@@ -18,7 +18,7 @@ target_link_libraries(hrcscan_core
   Threads::Threads PRIVATE $<BUILD_INTERFACE:hrcscan_warnings>)
 
 install(TARGETS hrcscan_core EXPORT hrcscanTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY control config io robot DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hrcscan/core
+install(DIRECTORY control config io log robot DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hrcscan/core
   FILES_MATCHING PATTERN "*.hpp")
 
 add_subdirectory(drivers)

@@ -13,8 +13,8 @@
 #include "core/deploy/deploy_summary.hpp"
 #include "core/deploy/ft_free_space_check.hpp"
 #include "core/deploy/realtime_setup.hpp"
-#include "core/io/tick_log_thread.hpp"
-#include "core/io/tick_status_thread.hpp"
+#include "core/log/tick_log_thread.hpp"
+#include "core/log/tick_status_thread.hpp"
 
 namespace hrcscan::deploy {
 namespace {

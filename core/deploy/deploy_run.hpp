@@ -32,7 +32,7 @@
 #include "core/deploy/deploy_devices.hpp"
 #include "core/deploy/deploy_preflight.hpp"
 #include "core/drivers/haptic_udp.hpp"
-#include "core/io/tick_ring.hpp"
+#include "core/log/tick_ring.hpp"
 #include "core/robot/session.hpp"
 
 namespace hrcscan::deploy {

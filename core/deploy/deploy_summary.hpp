@@ -8,7 +8,7 @@
 
 #include "core/drivers/haptic_udp.hpp"
 #include "core/drivers/netft_sensor.hpp"
-#include "core/io/tick_log_thread.hpp"
+#include "core/log/tick_log_thread.hpp"
 #include "core/robot/session.hpp"
 
 namespace hrcscan::deploy {

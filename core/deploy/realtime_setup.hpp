@@ -17,13 +17,11 @@
 #include <vector>
 
 #include "core/deploy/deploy_config.hpp"
+#include "core/io/errors.hpp"
 
 namespace hrcscan::deploy {
 
-class RealtimeError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// RealtimeError (the OS's refusal, exit 2): core/io/errors.hpp, with the rest of the error family.
 
 /// Checks, before any device is touched, that the OS grants `rt` (SCHED_FIFO is tried
 /// on the calling thread and given back; memory is locked now, for the whole run).

@@ -10,14 +10,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/io/errors.hpp"
+
 namespace hrcscan::drivers {
 
-/// A failure while setting up a device (connect, start-up handshake). Not
-/// thrown inside the control loop: there the drivers return false.
-class DriverError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// DriverError (a device at set-up): core/io/errors.hpp, with the rest of the error family.
 
 /// Owns one file descriptor; closes it on destruction. Move-only.
 class Socket {

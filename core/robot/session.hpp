@@ -37,7 +37,7 @@ struct TickTiming {
 };
 
 /// Receives every tick (the tick log writer implements this). Called on the control
-/// thread: write() must not block, allocate or do I/O in deploy (core/io/tick_log_thread.hpp).
+/// thread: write() must not block, allocate or do I/O in deploy (core/log/tick_log_thread.hpp).
 class TickSink {
  public:
   virtual ~TickSink() = default;

@@ -4,7 +4,7 @@
 #include <exception>
 #include <iostream>
 
-#include "core/io/input_error.hpp"
+#include "core/io/errors.hpp"
 #include "experiments/cli/verb.hpp"
 
 namespace hrcscan::cli {
@@ -44,12 +44,10 @@ int main(int argc, char** argv) {
     if (!subs[i]->parsed()) continue;
     try {
       return verbs[i]->run();
-    } catch (const hrcscan::InputError& e) {
-      std::cerr << "hrcscan " << registry[i].name << ": " << e.what() << "\n";
-      return 2;
-    } catch (const std::exception& e) {
-      std::cerr << "hrcscan " << registry[i].name << ": error: " << e.what() << "\n";
-      return 1;
+    } catch (const std::exception& e) {  // the error family and its exit codes: core/io/errors.hpp
+      std::cerr << "hrcscan " << registry[i].name << ": " << (hrcscan::is_named_error(e) ? "" : "error: ") << e.what()
+                << "\n";
+      return hrcscan::exit_code(e);
     }
   }
   return 2;

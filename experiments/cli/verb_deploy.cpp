@@ -19,7 +19,6 @@
 #include <vector>
 
 #include "core/deploy/deploy_run.hpp"
-#include "core/deploy/realtime_setup.hpp"
 #include "experiments/cli/interrupt_guard.hpp"
 #include "experiments/cli/live_options.hpp"
 #include "experiments/cli/verb.hpp"
@@ -86,13 +85,9 @@ class DeployVerb final : public Verb {
       };
       reporter.detach = [&live_server] { live_server->stop(); };
     }
-    std::unique_ptr<deploy::DeployRun> run;
-    try {
-      run = std::make_unique<deploy::DeployRun>(request_, reporter);  // InputError: exit 2 (main)
-    } catch (const deploy::RealtimeError& e) {  // the OS's refusal, before any device is touched
-      std::cerr << "hrcscan deploy: " << e.what() << "\n";
-      return 2;
-    }
+    // InputError or the OS's RealtimeError, before any device is touched: exit 2; a device's
+    // DriverError from open(): exit 1 (main, core/io/errors.hpp).
+    auto run = std::make_unique<deploy::DeployRun>(request_, reporter);
     // A bad address, a port in use or a missing token file is bad input (exit 2).
     if (live_.enabled()) live_server = live_.start("deploy", request_.config.string(), run->config().period_s);
     // A second Ctrl-C while the first one's stop is under way: `stop` now, then exit
@@ -102,12 +97,7 @@ class DeployVerb final : public Verb {
       InterruptGuard& guard;
       ~ClearSecondInterrupt() { guard.on_second_interrupt({}); }
     } clear_second_interrupt{guard};
-    try {
-      run->open();
-    } catch (const drivers::DriverError& e) {
-      std::cerr << "hrcscan deploy: " << e.what() << "\n";
-      return 1;
-    }
+    run->open();
     run->set_interrupted_by([&guard] { return std::string(guard.signal_name()); });
     return run->run(&guard.flag());
   }

@@ -7,7 +7,7 @@
 #include <limits>
 #include <string>
 
-#include "core/io/tick_ring.hpp"
+#include "core/log/tick_ring.hpp"
 
 namespace hrcscan::live {
 

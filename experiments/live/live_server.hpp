@@ -29,7 +29,7 @@
 #include <optional>
 #include <string>
 
-#include "core/io/tick_ring.hpp"
+#include "core/log/tick_ring.hpp"
 #include "experiments/live/live_counters.hpp"
 #include "experiments/live/live_endpoint.hpp"
 #include "experiments/live/live_thread_priority.hpp"

@@ -2,7 +2,7 @@
 
 #include "core/control/hybrid_controller.hpp"
 #include "core/io/atomic_file.hpp"
-#include "core/io/tick_log.hpp"
+#include "core/log/tick_log.hpp"
 
 namespace hrcscan {
 

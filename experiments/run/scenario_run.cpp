@@ -5,7 +5,7 @@
 #include <optional>
 
 #include "core/control/hybrid_controller.hpp"
-#include "core/io/tick_log.hpp"
+#include "core/log/tick_log.hpp"
 #include "sim/world.hpp"
 
 namespace hrcscan::experiments {

@@ -8,7 +8,7 @@
 #include <chrono>
 #include <cstddef>
 
-#include "core/io/tick_ring.hpp"
+#include "core/log/tick_ring.hpp"
 #include "experiments/run/scenario_run.hpp"
 
 namespace hrcscan::live {

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "core/drivers/haptic_key_file.hpp"
-#include "core/io/tick_log.hpp"
+#include "core/log/tick_log.hpp"
 #include "core/robot/kinematics.hpp"
 #include "tests/emulator/deploy_process.hpp"
 #include "tests/emulator/ec_controller_emulator.hpp"

@@ -12,7 +12,7 @@
 
 #include <fcntl.h>
 
-#include "core/io/tick_log_thread.hpp"
+#include "core/log/tick_log_thread.hpp"
 #include "tests/emulator/in_process_deploy.hpp"
 
 namespace {

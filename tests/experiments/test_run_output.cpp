@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io/csv_table.hpp"
-#include "core/io/tick_log.hpp"
+#include "core/log/tick_log.hpp"
 #include "experiments/run/run_output.hpp"
 
 namespace hrcscan::experiments {

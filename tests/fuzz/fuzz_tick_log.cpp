@@ -2,7 +2,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "core/io/tick_log.hpp"
+#include "core/log/tick_log.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -14,3 +14,14 @@ target_include_directories(hrcscan_unit_fault_tests PRIVATE ${CMAKE_CURRENT_SOUR
 file(GLOB HRCSCAN_SECURITY_UNIT_TESTS CONFIGURE_DEPENDS security/test_*.cpp)
 hrcscan_add_test(NAME hrcscan_unit_security_tests LABEL "unit;security" SOURCES ${HRCSCAN_SECURITY_UNIT_TESTS}
   LIBS hrcscan_drivers)
+
+# The include graph obeys docs/ARCHITECTURE.md (scripts/check-layers); and the check itself
+# finds a lower part including a higher one (a tree of one offending include).
+add_test(NAME check_layers COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers)
+set_tests_properties(check_layers PROPERTIES LABELS unit)
+set(HRCSCAN_LAYER_FIXTURE ${CMAKE_CURRENT_BINARY_DIR}/layer_fixture)
+file(WRITE ${HRCSCAN_LAYER_FIXTURE}/core/control/upward.hpp "#include \"sim/world.hpp\"\n")
+add_test(NAME check_layers_finds_an_upward_include
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers --root ${HRCSCAN_LAYER_FIXTURE})
+set_tests_properties(check_layers_finds_an_upward_include PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "core/control/upward.hpp:1: core/control includes sim/world.hpp")

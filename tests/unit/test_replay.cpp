@@ -12,7 +12,7 @@
 #include "core/config/parameters_file.hpp"
 #include "core/io/csv_table.hpp"
 #include "core/io/input_error.hpp"
-#include "core/io/tick_log.hpp"
+#include "core/log/tick_log.hpp"
 #include "experiments/run/replay.hpp"
 
 namespace hrcscan {

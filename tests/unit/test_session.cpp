@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "controller_fixture.hpp"
-#include "core/io/tick_log.hpp"
+#include "core/log/tick_log.hpp"
 #include "core/robot/session.hpp"
 
 namespace hrcscan {

@@ -17,8 +17,8 @@
 #include <thread>
 
 #include "controller_fixture.hpp"
-#include "core/io/tick_log.hpp"
-#include "core/io/tick_log_thread.hpp"
+#include "core/log/tick_log.hpp"
+#include "core/log/tick_log_thread.hpp"
 #include "core/robot/session.hpp"
 
 namespace hrcscan {

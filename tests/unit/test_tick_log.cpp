@@ -9,7 +9,7 @@
 #include "core/io/atomic_file.hpp"
 #include "core/io/csv_table.hpp"
 #include "core/io/input_error.hpp"
-#include "core/io/tick_log.hpp"
+#include "core/log/tick_log.hpp"
 
 namespace hrcscan {
 namespace {

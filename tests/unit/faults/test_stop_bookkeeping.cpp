@@ -15,7 +15,7 @@
 #include "controller_fixture.hpp"
 #include "core/config/controller_config_file.hpp"
 #include "core/io/input_error.hpp"
-#include "core/io/tick_log.hpp"
+#include "core/log/tick_log.hpp"
 #include "core/deploy/deploy_summary.hpp"
 
 namespace hrcscan {

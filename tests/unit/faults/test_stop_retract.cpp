@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "core/io/csv_table.hpp"
-#include "core/io/tick_log.hpp"
+#include "core/log/tick_log.hpp"
 #include "core/robot/session.hpp"
 #include "spring_robot.hpp"
 

@@ -16,10 +16,10 @@
 #include <thread>
 #include <vector>
 
-#include "core/io/lateness_histogram.hpp"
-#include "core/io/tick_log_thread.hpp"
-#include "core/io/tick_ring.hpp"
-#include "core/io/tick_status_thread.hpp"
+#include "core/log/lateness_histogram.hpp"
+#include "core/log/tick_log_thread.hpp"
+#include "core/log/tick_ring.hpp"
+#include "core/log/tick_status_thread.hpp"
 
 namespace hrcscan {
 namespace {

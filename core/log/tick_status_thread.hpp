@@ -14,7 +14,7 @@
 #include <mutex>
 #include <thread>
 
-#include "core/io/tick_ring.hpp"
+#include "core/log/tick_ring.hpp"
 
 namespace hrcscan {
 

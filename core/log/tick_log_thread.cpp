@@ -1,4 +1,4 @@
-#include "core/io/tick_log_thread.hpp"
+#include "core/log/tick_log_thread.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "core/io/tick_log.hpp"
+#include "core/log/tick_log.hpp"
 
 namespace hrcscan {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/io/tick_status_thread.hpp"
+#include "core/log/tick_status_thread.hpp"
 
 namespace hrcscan {
 

@@ -1,4 +1,4 @@
-#include "core/io/tick_log.hpp"
+#include "core/log/tick_log.hpp"
 
 #include <charconv>
 #include <cmath>

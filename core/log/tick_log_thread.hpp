@@ -2,7 +2,7 @@
 // The tick log written off the control path: a TickSink whose write() only copies
 // the tick into a TickRing of preallocated records (no formatting, allocation,
 // lock or I/O on the control thread), and a writer thread that formats the rows
-// (core/io/tick_log.hpp, the same bytes as TickLogWriter) and write()s them to
+// (core/log/tick_log.hpp, the same bytes as TickLogWriter) and write()s them to
 // the file as they come, checking every write. A full ring (the writer fell
 // behind) or a failed write makes failure() name it, so the Session stops
 // (kLogFailure). finish() drains the ring, fsyncs and closes the file.
@@ -18,8 +18,8 @@
 #include <thread>
 #include <vector>
 
-#include "core/io/lateness_histogram.hpp"
-#include "core/io/tick_ring.hpp"
+#include "core/log/lateness_histogram.hpp"
+#include "core/log/tick_ring.hpp"
 #include "core/robot/session.hpp"
 
 namespace hrcscan {
