@@ -25,3 +25,9 @@ add_test(NAME check_layers_finds_an_upward_include
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers --root ${HRCSCAN_LAYER_FIXTURE})
 set_tests_properties(check_layers_finds_an_upward_include PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "core/control/upward.hpp:1: core/control includes sim/world.hpp")
+
+# Every tracked C++ source as .clang-format says (scripts/check-format; once, not per sanitizer).
+if(NOT HRCSCAN_SANITIZE AND NOT HRCSCAN_TSAN)
+  add_test(NAME check_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format)
+  set_tests_properties(check_format PROPERTIES LABELS unit)
+endif()
