@@ -253,9 +253,11 @@ TEST(CollectOnEmulators, NothingListeningOnTheRobotPortExitsOneWithTheReason) {
             1);
   // Progress lines, then exactly one error line naming the device and the reason.
   const std::string last = err.substr(err.rfind('\n', err.size() - 2) + 1);
-  EXPECT_NE(last.find("error: robot: "), std::string::npos) << err;
+  // A DriverError names the device and is printed as is (core/io/errors.hpp).
+  EXPECT_EQ(last.rfind("hrcscan collect-friction: robot: ", 0), 0u) << err;
   EXPECT_NE(last.find(std::to_string(closed_port)), std::string::npos) << err;
-  EXPECT_EQ(err.find("error"), err.rfind("error")) << err;
+  EXPECT_EQ(err.find(std::to_string(closed_port)), err.rfind(std::to_string(closed_port))) << err;
+  EXPECT_EQ(err.find("error"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(out));
 }
 
