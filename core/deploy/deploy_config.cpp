@@ -213,14 +213,49 @@ DeployConfig read(const YamlReader& doc, const std::filesystem::path& base, cons
 
 }  // namespace
 
+void DeployRealtime::validate(const std::string& where) const {
+  const auto in = [&where](const char* key, long value, long lo, long hi) {
+    if (value < lo || value > hi)
+      throw InputError(where, std::string("realtime.") + key + ": expected " + std::to_string(lo) + "-" +
+                                  std::to_string(hi) + ", got " + std::to_string(value));
+  };
+  in("priority", priority, 1, 98);
+  in("cpu", cpu, -1, 1023);
+  in("max_consecutive_overruns", max_consecutive_overruns, 1, 1000);
+  in("watchdog_periods", watchdog_periods, 2, 100);
+  in("log_ring_ticks", log_ring_ticks, 16, 1048576);
+}
+
+SessionOptions session_options(const DeployConfig& config) {
+  SessionOptions options;
+  options.period_s = config.period_s;
+  options.duration_s = config.duration_s;
+  options.end_on_stop = true;
+  options.max_consecutive_overruns = config.realtime.max_consecutive_overruns;
+  options.watchdog_periods = config.realtime.watchdog_periods;
+  return options;
+}
+
+void validate(const DeployConfig& config, const std::string& where) {
+  session_options(config).validate(where);
+  config.ft.validate(where);
+  config.haptic.validate(where);
+  config.realtime.validate(where);
+}
+
 DeployConfig load_deploy_config(const std::filesystem::path& path, const std::vector<std::string>& extra_params) {
   const YamlReader doc = YamlReader::load(path);
-  return read(doc, path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path(), extra_params);
+  DeployConfig config =
+      read(doc, path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path(), extra_params);
+  validate(config, path.string());
+  return config;
 }
 
 DeployConfig parse_deploy_config(const std::string& text, const std::string& name,
                                  const std::filesystem::path& base_dir, const std::vector<std::string>& extra_params) {
-  return read(YamlReader::parse(text, name), base_dir, extra_params);
+  DeployConfig config = read(YamlReader::parse(text, name), base_dir, extra_params);
+  validate(config, name);
+  return config;
 }
 
 }  // namespace hrcscan::deploy

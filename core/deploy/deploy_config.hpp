@@ -14,6 +14,7 @@
 #include "core/drivers/elite_robot.hpp"
 #include "core/drivers/haptic_udp.hpp"
 #include "core/drivers/netft_sensor.hpp"
+#include "core/robot/session.hpp"
 
 namespace hrcscan::deploy {
 
@@ -29,6 +30,9 @@ struct DeployRealtime {
   int max_consecutive_overruns = 5;  ///< ticks in a row past their next deadline that stop (1–1000)
   int watchdog_periods = 3;          ///< no tick for this many periods: the watchdog holds (2–100)
   long log_ring_ticks = 4096;        ///< tick records between the control thread and the log writer (16–1048576)
+
+  /// Throws InputError("<where>: realtime.<key>: ...") outside the ranges above.
+  void validate(const std::string& where = "realtime options") const;
 };
 
 struct DeployConfig {
@@ -48,6 +52,14 @@ struct DeployConfig {
 
 /// Reads deploy.yaml; `extra_params` (e.g. --params) are merged after the
 /// file's own `params`. Throws InputError naming the file and key.
+/// Every part's validate() (the session's, the Elite's, the Net F/T's, the haptic's, the real
+/// time's) with `where` (the file): what load_deploy_config and parse_deploy_config end with,
+/// and what a program that builds a DeployConfig itself calls.
+void validate(const DeployConfig& config, const std::string& where);
+
+/// The Session's options of a deploy (period, duration, the real-time stops; end on a stop).
+SessionOptions session_options(const DeployConfig& config);
+
 DeployConfig load_deploy_config(const std::filesystem::path& path, const std::vector<std::string>& extra_params = {});
 /// The same from text; relative paths are taken from `base_dir`.
 DeployConfig parse_deploy_config(const std::string& text, const std::string& name,

@@ -117,12 +117,7 @@ int DeployRun::run(const std::atomic<bool>* stop) {
     detach.attached = true;
   }
 
-  SessionOptions options;
-  options.period_s = cfg_.period_s;
-  options.duration_s = cfg_.duration_s;
-  options.end_on_stop = true;
-  options.max_consecutive_overruns = cfg_.realtime.max_consecutive_overruns;
-  options.watchdog_periods = cfg_.realtime.watchdog_periods;
+  SessionOptions options = session_options(cfg_);
   if (cfg_.realtime.enabled) {
     // One above the control thread: a control thread spinning at its priority cannot starve it.
     // (It inherits this thread's blocked signals like every other.)

@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <vector>
 
 #include "core/drivers/haptic_key_file.hpp"
+#include "core/io/input_error.hpp"
 
 namespace hrcscan::drivers {
 
@@ -22,7 +24,24 @@ bool is_loopback_ipv4(const std::string& address) {
   }
 }
 
+void HapticUdpOptions::validate(const std::string& where) const {
+  const auto require_ipv4 = [&where](const char* key, const std::string& address) {
+    try {
+      (void)ipv4_endpoint(address, 0);
+    } catch (const DriverError&) {
+      throw InputError(where, std::string(key) + ": expected a numeric IPv4 address, got '" + address + "'");
+    }
+  };
+  require_ipv4("haptic.bind_address", bind_address);
+  if (!sender_address.empty()) require_ipv4("haptic.sender_address", sender_address);  // "": any sender
+  if (!(std::isfinite(stale_s) && stale_s > 0.0))
+    throw InputError(where, "haptic.stale_s: expected a silence limit > 0 s, got " + std::to_string(stale_s));
+  if (!(std::isfinite(start_timeout_s) && start_timeout_s > 0.0))
+    throw InputError(where, "haptic.start_timeout_s: expected a timeout > 0 s, got " + std::to_string(start_timeout_s));
+}
+
 HapticUdpDevice::HapticUdpDevice(HapticUdpOptions options) : options_(std::move(options)) {
+  options_.validate("haptic device");
   if (!options_.sender_address.empty()) {
     sender_filter_ = ipv4_endpoint(options_.sender_address, 0).sin_addr.s_addr;
     if (sender_filter_ == 0) {

@@ -68,6 +68,12 @@ struct HapticUdpOptions {
   double stale_s = 0.05;          ///< no packet for this long: the device is silent
   double start_timeout_s = 5.0;   ///< wait_for_first()
   std::chrono::steady_clock::time_point epoch = std::chrono::steady_clock::now();
+
+  /// Throws InputError("<where>: haptic.<key>: ...") for options the receiver cannot run:
+  /// numeric IPv4 addresses, stale_s and start_timeout_s finite and > 0. HapticUdpDevice's
+  /// constructor calls it (its security rules — a key off loopback, no 0.0.0.0 sender filter
+  /// — stay the device's own: DriverError).
+  void validate(const std::string& where = "haptic options") const;
 };
 
 class HapticUdpDevice final : public HapticDevice {

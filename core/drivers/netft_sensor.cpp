@@ -6,9 +6,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "core/drivers/byte_order.hpp"
 #include "core/drivers/netft_config_page.hpp"
+#include "core/io/input_error.hpp"
 #include "core/io/printable_text.hpp"
 
 namespace hrcscan::drivers {
@@ -19,10 +21,38 @@ void encode_rdt_request(std::uint16_t command, std::uint32_t sample_count, std::
   store_be<std::uint32_t>(out + 4, sample_count);
 }
 
-NetFtSensor::NetFtSensor(NetFtOptions options) : options_(std::move(options)) {
-  if (!(options_.counts_per_force > 0.0) || !(options_.counts_per_torque > 0.0)) {
-    throw DriverError("Net F/T: counts per force and per torque must be positive");
+namespace {
+
+void require_positive(const std::string& where, const char* key, double value, const char* what) {
+  if (!(std::isfinite(value) && value > 0.0))
+    throw InputError(where, std::string(key) + ": expected " + what + " > 0, got " + std::to_string(value));
+}
+
+void require_ipv4(const std::string& where, const char* key, const std::string& address) {
+  try {
+    (void)ipv4_endpoint(address, 0);
+  } catch (const DriverError&) {
+    throw InputError(where, std::string(key) + ": expected a numeric IPv4 address, got '" + address + "'");
   }
+}
+
+}  // namespace
+
+void NetFtOptions::validate(const std::string& where) const {
+  require_ipv4(where, "ft.address", address);
+  require_ipv4(where, "ft.local_address", local_address);
+  if (port == 0) throw InputError(where, "ft.port: expected a port in 1-65535, got 0");
+  require_positive(where, "ft.counts_per_force", counts_per_force, "counts per N");
+  require_positive(where, "ft.counts_per_torque", counts_per_torque, "counts per N·m");
+  require_positive(where, "ft.stale_s", stale_s, "a staleness limit in s");
+  require_positive(where, "ft.start_timeout_s", start_timeout_s, "a timeout in s");
+  if (config_port != 0) require_positive(where, "ft.config_timeout_s", config_timeout_s, "a timeout in s");
+  if (!(std::isfinite(config_tolerance) && config_tolerance >= 0.0))
+    throw InputError(where, "ft.config_tolerance: expected >= 0, got " + std::to_string(config_tolerance));
+}
+
+NetFtSensor::NetFtSensor(NetFtOptions options) : options_(std::move(options)) {
+  options_.validate("Net F/T");
   error_.reserve(256);
 }
 

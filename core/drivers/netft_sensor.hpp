@@ -75,6 +75,11 @@ struct NetFtOptions {
   /// Relative disagreement of cfgcpf / cfgcpt with counts_per_force / _torque that refuses to start.
   double config_tolerance = 1e-6;
   std::chrono::steady_clock::time_point epoch = std::chrono::steady_clock::now();
+
+  /// Throws InputError("<where>: ft.<key>: ...") for options the driver cannot run: numeric
+  /// IPv4 addresses, a port, counts per unit and timeouts finite and > 0, a tolerance >= 0.
+  /// NetFtSensor's constructor calls it.
+  void validate(const std::string& where = "Net F/T options") const;
 };
 
 /// Builds the 8-byte RDT request.

@@ -3,12 +3,30 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
+
+#include "core/io/input_error.hpp"
 
 namespace hrcscan {
 
 Session::Session(RobotInterface& robot, ForceTorqueSensor& ft, HapticDevice& haptic, Clock& clock,
                  HybridController& controller, SessionOptions options)
-    : robot_(robot), ft_(ft), haptic_(haptic), clock_(clock), controller_(controller), options_(std::move(options)) {}
+    : robot_(robot), ft_(ft), haptic_(haptic), clock_(clock), controller_(controller), options_(std::move(options)) {
+  options_.validate("Session");
+}
+
+void SessionOptions::validate(const std::string& where) const {
+  if (!(std::isfinite(period_s) && period_s > 0.0))
+    throw InputError(where, "period_s: expected a control period > 0 s, got " + std::to_string(period_s));
+  if (!(std::isfinite(duration_s) && duration_s >= 0.0))
+    throw InputError(where, "duration_s: expected >= 0 s (0: until stopped), got " + std::to_string(duration_s));
+  if (max_consecutive_overruns < 0)
+    throw InputError(where, "realtime.max_consecutive_overruns: expected >= 0 (0: only counted), got " +
+                                std::to_string(max_consecutive_overruns));
+  if (watchdog_periods < 0)
+    throw InputError(where, "realtime.watchdog_periods: expected >= 0 (0: no watchdog), got " +
+                                std::to_string(watchdog_periods));
+}
 
 Session::~Session() { stop_watchdog(); }
 

@@ -63,6 +63,11 @@ struct SessionOptions {
   int watchdog_periods = 3;
   /// Called first on the watchdog thread (e.g. to give it a real-time priority); may be empty.
   std::function<void()> watchdog_thread_init;
+
+  /// Throws InputError("<where>: <key>: ...") for options the loop cannot run: period_s
+  /// finite and > 0, duration_s finite and >= 0, max_consecutive_overruns and
+  /// watchdog_periods >= 0 (keys as deploy.yaml spells them). Session's constructor calls it.
+  void validate(const std::string& where = "session options") const;
 };
 
 struct SessionResult {

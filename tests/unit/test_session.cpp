@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <sstream>
 
 #include "controller_fixture.hpp"
 #include "core/log/tick_log.hpp"
+#include "core/io/input_error.hpp"
 #include "core/robot/session.hpp"
 
 namespace hrcscan {
@@ -135,6 +137,36 @@ TEST(Session, AForceStopInContactIsRelievedByTheRobotsOwnMoveThenHeld) {
   EXPECT_FALSE(world.relieving_);
   EXPECT_EQ(r.stop_action, StopAction::kHold);
   EXPECT_LT(world.stiffness_ * std::max(0.0, world.surface_z_ - world.pose_.p.z()), 1.0);
+}
+
+// Options the loop cannot run never reach it: the constructor throws, naming the key.
+TEST(Session, RefusesOptionsTheLoopCannotRun) {
+  SpringWorld world;
+  HybridController controller(ControllerConfig{}, Parameters{});
+  const auto refusal = [&](SessionOptions opt) {
+    try {
+      Session session(world, world, world, world, controller, std::move(opt));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  SessionOptions opt;
+  opt.period_s = 0.0;
+  EXPECT_EQ(refusal(opt).rfind("Session: period_s: expected a control period > 0 s", 0), 0u) << refusal(opt);
+  opt.period_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(refusal(opt).find("period_s"), std::string::npos);
+  opt = SessionOptions{};
+  opt.duration_s = -1.0;
+  EXPECT_NE(refusal(opt).find("duration_s: expected >= 0 s"), std::string::npos) << refusal(opt);
+  opt = SessionOptions{};
+  opt.watchdog_periods = -1;
+  EXPECT_NE(refusal(opt).find("realtime.watchdog_periods"), std::string::npos) << refusal(opt);
+  opt = SessionOptions{};
+  opt.max_consecutive_overruns = -2;
+  EXPECT_NE(refusal(opt).find("realtime.max_consecutive_overruns"), std::string::npos) << refusal(opt);
+  EXPECT_EQ(refusal(SessionOptions{}), "(accepted)");
+  EXPECT_NO_THROW(SessionOptions{}.validate());
 }
 
 TEST(Session, StopFlagInterrupts) {
