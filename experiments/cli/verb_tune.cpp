@@ -3,6 +3,8 @@
 // the range it was validated for, its stability boundary and a convergence plot.
 // With --latency-points, one set tuned at each latency: a latency schedule
 // (ForceGains::by_latency), validated at the points and halfway between them.
+// The study is experiments/study/tune_study.hpp; this verb parses the flags, picks the
+// executor (local or Slurm), shows the progress and writes the files.
 
 #include <algorithm>
 #include <cmath>
@@ -26,7 +28,7 @@
 #include "experiments/study/run_conditions.hpp"
 #include "experiments/exec/run_executor.hpp"
 #include "experiments/exec/slurm_executor.hpp"
-#include "experiments/study/tuning_cost.hpp"
+#include "experiments/study/tune_study.hpp"
 
 namespace hrcscan::cli {
 
@@ -168,190 +170,53 @@ class TuneVerb final : public Verb {
     conditions.stiffness_n_per_m = experiments::parse_number_list(stiff_, "--stiff");
     conditions.start_height_m = experiments::parse_number_list(heights_, "--heights");
     conditions.duration_after_contact_s = duration_;
-    const std::vector<experiments::ConditionedScenario> variants = experiments::expand_conditions(scenarios, conditions);
-    double k_lo = 1e300, k_hi = 0.0;
-    for (const auto& v : variants) {
-      k_lo = std::min(k_lo, v.stiffness_n_per_m);
-      k_hi = std::max(k_hi, v.stiffness_n_per_m);
-    }
     const double l_lo = conditions.lookahead_s.front(), l_hi = conditions.lookahead_s.back();
-    const double range_reference = latency_reference_ >= 0.0 ? latency_reference_ : (l_hi > l_lo ? l_hi : 0.0);
 
-    const ForceGains start = start_.empty() ? scenarios.front().params.gains : load_parameters(start_).gains;
+    experiments::TuneStudyOptions study;
+    study.scenarios = scenarios;
+    study.seeds = seeds;
+    if (!validate_seeds_.empty()) study.validate_seeds.assign(validate_seeds_.begin(), validate_seeds_.end());
+    study.conditions = conditions;
+    study.latency_points = points;
+    study.latency_reference = latency_reference_ >= 0.0 ? latency_reference_ : (l_hi > l_lo ? l_hi : 0.0);
+    study.schedule_reference = schedule_reference;
+    study.boundary = !no_boundary_;
+    study.start = start_.empty() ? scenarios.front().params.gains : load_parameters(start_).gains;
+    study.global = global_ == "crs2" ? identification::GlobalAlgorithm::kCrs2 : identification::GlobalAlgorithm::kDirectL;
+    study.local = local_ == "cobyla" ? identification::LocalAlgorithm::kCobyla : identification::LocalAlgorithm::kBobyqa;
+    study.global_name = global_;
+    study.local_name = local_;
+    study.heights_text = heights_;
+    study.budget = budget_;
+    study.global_fraction = global_fraction_;
+    study.seed = seed_;
     const double peak_limit_n = 1.5 * std::abs(scenarios.front().controller.force.desired_force_n);
-    std::cerr << "tuning " << n_sets << " gain set(s) on " << variants.size() / n_sets << " variant(s) ("
-              << scenarios.size() << " scenario(s) x " << conditions.stiffness_n_per_m.size() << " stiffness x "
-              << conditions.start_height_m.size() << " start height x "
-              << (points.empty() ? conditions.lookahead_s.size() : 1) << " latency) x " << seeds.size()
-              << " seed(s), budget " << budget_ << " evaluations each, first-contact peak <= " << peak_limit_n
-              << " N\n";
 
-    // One tuned set: over `own` (the variants at its latencies), for `latency_reference`.
-    struct TunedSet {
-      identification::GainTuningResult result;
-      double boundary = std::nan("");
-      double latency_lo = 0.0;  ///< the lowest latency it was tuned at
-    };
-    const auto tune_set = [&](const std::vector<experiments::ConditionedScenario>& own, double latency_lo,
-                              double latency_reference, double stiffness_reference, const std::string& label) {
-      identification::GainTuningOptions options;
-      options.budget = budget_;
-      options.global_fraction = global_fraction_;
-      options.global = global_ == "crs2" ? identification::GlobalAlgorithm::kCrs2 : identification::GlobalAlgorithm::kDirectL;
-      options.local = local_ == "cobyla" ? identification::LocalAlgorithm::kCobyla : identification::LocalAlgorithm::kBobyqa;
-      // b up to 4000 N·s/m: behind 120 ms the contact loop gain k_e·(k_p + 1)/b must stay
-      // near 2 s⁻¹, i.e. b ≈ 500·(k_p + 1) N·s/m per 1000 N/m (DESIGN.md). With b scheduled on
-      // the stiffness the box is the band of loop gains 0.25–10 s⁻¹ at the reference, and
-      // k_d small (a derivative at the 25 Hz Nyquist rate only rings through the probe's m·a).
-      options.bounds.hi.damping_ns_per_m = 4000.0;
-      if (stiffness_reference > 0.0) {
-        options.bounds.lo = ForceGains{{0.0, 0.5, 0.0, 100.0}};
-        options.bounds.hi = ForceGains{{3.0, 20.0, 0.05, 4000.0}};
-      }
-      options.seed = seed_;
-      options.start = start;
-      options.peak_limit_n = peak_limit_n;
-      experiments::ProgressBar bar(budget_, "evals");
-      const auto cost = [&](ForceGains g) {
-        g.reference_stiffness_n_per_m = stiffness_reference;
-        g.reference_latency_s = latency_reference;
-        return experiments::evaluate_gains(g, own, seeds, *executor);
-      };
-      TunedSet t;
-      t.result = identification::tune_gains(cost, options, [&](const identification::TuningStep& s) {
-        char note[128];
-        // Until a set meets the first-contact peak limit there is no best cost to show.
-        if (std::isnan(s.best))
-          std::snprintf(note, sizeof note, "%snone within the %.1f N peak yet (%s)", label.c_str(), options.peak_limit_n,
-                        s.phase.c_str());
-        else
-          std::snprintf(note, sizeof note, "%sbest cost %.4f (%s)", label.c_str(), s.best, s.phase.c_str());
-        bar.update(s.index, note);
-      });
-      bar.finish();
-      if (!t.result.feasible) std::cerr << "warning: " << label << "no evaluated gain set met the peak-force constraint\n";
-      t.result.best.reference_stiffness_n_per_m = stiffness_reference;
-      t.result.best.reference_latency_s = latency_reference;
-      t.latency_lo = latency_lo;
-      // The stability boundary: the largest lookahead at which the tuned gains stay
-      // stable on the stiffest variants, from the short start, with the operator's hand
-      // still — under the stroke the surface's own disturbance (the chest's ribs) leaves more
-      // than the criterion's 1 N RMS behind a long latency whether or not the loop is stable.
-      if (!no_boundary_) {
-        std::vector<experiments::ConditionedScenario> stiffest;
-        for (const auto& v : own)
-          if (v.stiffness_n_per_m >= k_hi && v.lookahead_s == t.latency_lo &&
-              v.scenario.world.start_height_m == conditions.start_height_m.front()) {
-            stiffest.push_back(v);
-            stiffest.back().scenario.world.stroke_start_s = 1e9;
-          }
-        std::cerr << label << "stability boundary: bisecting the lookahead on " << stiffest.size()
-                  << " stiffest variant(s)...\n";
-        t.boundary = experiments::stability_boundary(t.result.best, stiffest, {seeds.front()}, t.latency_lo, 1.0, 6,
-                                                     *executor);
-        std::cerr << label << "stability boundary: stable up to a lookahead of " << t.boundary << " s at " << k_hi
-                  << " N/m\n";
-      }
-      return t;
-    };
-
-    std::vector<TunedSet> sets;
-    if (points.empty()) {
-      sets.push_back(tune_set(variants, l_lo, range_reference, schedule_reference.front(), ""));
-    } else {
-      for (std::size_t i = 0; i < points.size(); ++i) {
-        std::vector<experiments::ConditionedScenario> own;
-        for (const auto& v : variants)
-          if (v.lookahead_s == points[i]) own.push_back(v);
-        char label[64];
-        std::snprintf(label, sizeof label, "set %zu/%zu (%.0f ms): ", i + 1, points.size(), points[i] * 1000);
-        sets.push_back(tune_set(own, points[i], points[i], schedule_reference[i], label));
-      }
-    }
-    // The schedule: the first set, and each further one for its latency.
-    ForceGains tuned = sets.front().result.best;
-    for (std::size_t i = 1; i < sets.size(); ++i)
-      tuned.by_latency[static_cast<std::size_t>(tuned.by_latency_count++)] = sets[i].result.best;
-
-    // The paper's gains and the tuned gains side by side on seeds not used for tuning and on
-    // stiff variants; with --latency-points also halfway between the points (whole ms), where
-    // the set above is sped up to the robot's latency.
-    std::vector<std::uint64_t> vseeds(validate_seeds_.begin(), validate_seeds_.end());
-    if (vseeds.empty()) vseeds = {1001, 1002, 1003};
-    experiments::RunConditions validation = conditions;
-    if (!points.empty()) {
-      validation.lookahead_s.clear();
-      for (std::size_t i = 0; i < points.size(); ++i) {
-        if (i > 0) validation.lookahead_s.push_back(std::round(500.0 * (points[i - 1] + points[i])) / 1000.0);
-        validation.lookahead_s.push_back(points[i]);
-      }
-      validation.lookahead_s.erase(std::unique(validation.lookahead_s.begin(), validation.lookahead_s.end()),
-                                   validation.lookahead_s.end());
-    }
-    std::cerr << "validating on " << vseeds.size() << " unused seed(s) at " << validation.lookahead_s.size()
-              << " latency(ies)...\n";
-    const std::vector<experiments::NamedGains> named = {{"paper", ForceGains{}}, {"tuned", tuned}};
-    const auto rows = experiments::compare_gains(named, scenarios, vseeds, validation, *executor);
-    // Validated for the latencies from the first up to the one before the first where a
-    // validation run stopped (none, if that is the first): what `deploy` then accepts.
-    const std::size_t L = validation.lookahead_s.size();
-    std::size_t clean = L;  // latencies without a stop, from the first
-    std::string stopped_at;
-    for (std::size_t l = 0; l < L && stopped_at.empty(); ++l)
-      for (const auto& row : rows)
-        if (row.per_run[L + l].safety_stops > 0) {
-          clean = l;
-          char b[96];
-          std::snprintf(b, sizeof b, "%.0f ms (%s, seed %llu)", validation.lookahead_s[l] * 1000, row.scenario.c_str(),
-                        static_cast<unsigned long long>(row.seed));
-          stopped_at = b;
-          break;
-        }
-    if (!stopped_at.empty())
-      std::cerr << "warning: a validation run stopped at " << stopped_at << ": "
-                << (clean > 0 ? "validated only up to " + format_double(validation.lookahead_s[clean - 1]) + " s"
-                              : std::string("validated for no latency"))
-                << "\n";
-
-    std::string header;
-    char line[512];
-    const identification::GainTuningResult& first = sets.front().result;
-    std::snprintf(line, sizeof line,
-                  "# Tuned by `hrcscan tune` (NLopt %s then %s, %d evaluations per set) on %zu variant(s) x %zu "
-                  "seed(s):\n# latency %.3g-%.3g s%s, stiffness %.0f-%.0f N/m, start heights %s m%s.\n",
-                  global_.c_str(), local_.c_str(), first.evaluations, variants.size() / n_sets, seeds.size(), l_lo,
-                  l_hi, points.empty() ? "" : " (one set tuned at each)", k_lo, k_hi, heights_.c_str(),
-                  schedule_reference.front() > 0.0 ? ", b scheduled on the estimated stiffness" : "");
-    header += line;
-    for (const TunedSet& t : sets) {
-      const std::string at = points.empty() ? "" : "At " + std::to_string(std::lround(t.latency_lo * 1000)) + " ms: c";
-      std::snprintf(line, sizeof line,
-                    "# %sost (max + mean over runs of RMS error + overshoot and settling penalties) %.6g, "
-                    "first-contact peak %.3f N.\n",
-                    at.empty() ? "C" : at.c_str(), t.result.best_value.cost, t.result.best_value.peak_force_n);
-      header += line;
-      if (no_boundary_)
-        std::snprintf(line, sizeof line, "# Stability boundary: not computed (--no-boundary).\n");
+    // A progress bar per set (experiments/report/progress_bar.hpp) and the study's lines on stderr.
+    std::unique_ptr<experiments::ProgressBar> bar;
+    experiments::TuneObserver observer;
+    observer.set_started = [&](const std::string&) { bar = std::make_unique<experiments::ProgressBar>(budget_, "evals"); };
+    observer.step = [&](const std::string& label, const identification::TuningStep& s) {
+      char note[128];
+      // Until a set meets the first-contact peak limit there is no best cost to show.
+      if (std::isnan(s.best))
+        std::snprintf(note, sizeof note, "%snone within the %.1f N peak yet (%s)", label.c_str(), peak_limit_n,
+                      s.phase.c_str());
       else
-        std::snprintf(line, sizeof line,
-                      "# Stability boundary: stable up to a lookahead of %.3f s at %.0f N/m (the hand still).\n",
-                      t.boundary, k_hi);
-      header += line;
-    }
-    header += "# Validation on seeds not used for tuning (targets met of " + std::to_string(rows.size()) + " runs):";
-    for (std::size_t l = 0; l < L; ++l) {
-      int met = 0;
-      for (const auto& row : rows) met += row.meets[L + l] ? 1 : 0;
-      std::snprintf(line, sizeof line, "%s %d @%ld ms", l ? "," : "", met, std::lround(validation.lookahead_s[l] * 1000));
-      header += line;
-    }
-    header += ".\n";
-    if (!stopped_at.empty()) header += "# A validation run stopped at " + stopped_at + ".\n";
-
-    Parameters p;
-    p.gains = tuned;
-    if (clean > 0) p.gains_validated.latency_s = ValidatedRange{l_lo, validation.lookahead_s[clean - 1]};
-    p.gains_validated.stiffness_n_per_m = ValidatedRange{k_lo, k_hi};
+        std::snprintf(note, sizeof note, "%sbest cost %.4f (%s)", label.c_str(), s.best, s.phase.c_str());
+      bar->update(s.index, note);
+    };
+    observer.set_finished = [&](const std::string&) {
+      bar->finish();
+      bar.reset();
+    };
+    observer.log = [](const std::string& line) { std::cerr << line << "\n"; };
+    const experiments::TuneStudyResult result = experiments::run_tune_study(study, *executor, observer);
+    const Parameters& p = result.params;
+    const std::string& header = result.header;
+    const std::vector<experiments::TunedSet>& sets = result.sets;
+    const auto& named = result.named;
+    const auto& rows = result.rows;
     write_file_atomically(out_, header + parameters_yaml(p, false, false, true));
     for (std::size_t i = 0; i < sets.size(); ++i) {
       const std::string stem =
