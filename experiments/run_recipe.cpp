@@ -14,7 +14,7 @@ static_assert(sizeof(GainSet) == 6 * sizeof(double), "GainSet changed: carry the
 static_assert(sizeof(ForceGains) == (ForceGains::kMaxLatencySets + 1) * sizeof(GainSet) + sizeof(double),
               "ForceGains changed: carry the new field in run_recipe");
 // 6 doubles, 2 bools and an int, padded to 8 doubles.
-static_assert(sizeof(RobotTiming) == 8 * sizeof(double), "RobotTiming changed: carry the new field in run_recipe");
+static_assert(sizeof(RobotTiming) == 13 * sizeof(double), "RobotTiming changed: carry the new field in run_recipe");
 
 nlohmann::json gain_set_json(const GainSet& g) {
   return {{"kp", g.kp}, {"ki", g.ki}, {"kd", g.kd}, {"damping_ns_per_m", g.damping_ns_per_m},
@@ -58,7 +58,9 @@ nlohmann::json run_recipe(const RunJob& job) {
        {{"lookahead_s", t.lookahead_s}, {"monitor_period_s", t.monitor_period_s}, {"monitor_age_s", t.monitor_age_s},
         {"ft_period_s", t.ft_period_s}, {"jitter_s", t.jitter_s}, {"tt_clear_ends", t.tt_clear_ends},
         {"tt_reinit_s", t.tt_reinit_s}, {"tt_state_after_init", t.tt_state_after_init},
-        {"tt_underflow_ends", t.tt_underflow_ends}}},
+        {"tt_underflow_ends", t.tt_underflow_ends}, {"command_channel", command_channel_name(t.command_channel)},
+        {"speed_delay_s", t.speed_delay_s}, {"speed_acc_m_s2", t.speed_acc_m_s2},
+        {"speed_arot_rad_s2", t.speed_arot_rad_s2}, {"speed_t_s", t.speed_t_s}}},
       {"stiffness_scale", s.world.stiffness_scale},
       {"stiffness_override_n_per_m", s.world.stiffness_override_n_per_m},
       {"start_height_m", s.world.start_height_m},
@@ -94,6 +96,17 @@ RunJob job_from_recipe(const nlohmann::json& j) {
   s.world.timing.tt_reinit_s = number(t, "tt_reinit_s");
   s.world.timing.tt_state_after_init = static_cast<int>(number(t, "tt_state_after_init"));
   s.world.timing.tt_underflow_ends = t["tt_underflow_ends"].get<bool>();
+  // The speed channel's keys (absent in recipes written before it: the TT channel).
+  if (t.contains("command_channel")) {
+    const auto& c = t["command_channel"];
+    if (!c.is_string() || (c.get<std::string>() != "tt" && c.get<std::string>() != "speed"))
+      throw InputError("run recipe: key timing.command_channel", "expected \"tt\" or \"speed\"");
+    s.world.timing.command_channel = c.get<std::string>() == "speed" ? CommandChannel::kSpeed : CommandChannel::kTt;
+    s.world.timing.speed_delay_s = number(t, "speed_delay_s");
+    s.world.timing.speed_acc_m_s2 = number(t, "speed_acc_m_s2");
+    s.world.timing.speed_arot_rad_s2 = number(t, "speed_arot_rad_s2");
+    s.world.timing.speed_t_s = number(t, "speed_t_s");
+  }
   s.world.stiffness_scale = number(j, "stiffness_scale");
   s.world.stiffness_override_n_per_m = number(j, "stiffness_override_n_per_m");
   s.world.start_height_m = number(j, "start_height_m");

@@ -9,7 +9,8 @@ namespace hrcscan {
 
 RobotTiming read_robot_timing(const YamlReader& y, RobotTiming t) {
   y.reject_unknown({"lookahead_s", "monitor_period_s", "monitor_age_s", "ft_period_s", "jitter_s", "tt_clear_ends",
-                    "tt_reinit_s", "tt_state_after_init", "tt_underflow_ends"});
+                    "tt_reinit_s", "tt_state_after_init", "tt_underflow_ends", "command_channel", "speed_delay_s",
+                    "speed_acc_m_s2", "speed_arot_rad_s2", "speed_t_s"});
   t.lookahead_s = y.number_or("lookahead_s", t.lookahead_s, kMinLookaheadS, kMaxLookaheadS);
   t.monitor_period_s = y.number_or("monitor_period_s", t.monitor_period_s, 1e-4, 1.0);
   t.monitor_age_s = y.number_or("monitor_age_s", t.monitor_age_s, 0.0, 1.0);
@@ -21,6 +22,13 @@ RobotTiming read_robot_timing(const YamlReader& y, RobotTiming t) {
   if (t.tt_state_after_init != 0 && t.tt_state_after_init != 3)
     y.fail("tt_state_after_init", "expected 0 or 3, got " + std::to_string(t.tt_state_after_init));
   t.tt_underflow_ends = y.boolean_or("tt_underflow_ends", t.tt_underflow_ends);
+  t.command_channel = y.choice_or("command_channel", command_channel_name(t.command_channel), {"tt", "speed"}) == "speed"
+                          ? CommandChannel::kSpeed
+                          : CommandChannel::kTt;
+  t.speed_delay_s = y.number_or("speed_delay_s", t.speed_delay_s, 0.0, 1.0);
+  t.speed_acc_m_s2 = y.number_or("speed_acc_m_s2", t.speed_acc_m_s2, 1e-3, 100.0);
+  t.speed_arot_rad_s2 = y.number_or("speed_arot_rad_s2", t.speed_arot_rad_s2, 1e-3, 1000.0);
+  t.speed_t_s = y.number_or("speed_t_s", t.speed_t_s, 1e-3, 10.0);
   return t;
 }
 
@@ -31,8 +39,12 @@ RobotTiming load_robot_timing(const std::filesystem::path& path) {
 
 RobotTiming read_deploy_timing(const YamlReader& doc, const std::filesystem::path& base_dir) {
   RobotTiming t;
-  if (auto robot = doc.optional_child("robot"))
+  if (auto robot = doc.optional_child("robot")) {
     t.lookahead_s = robot->number_or("lookahead_s", t.lookahead_s, kMinLookaheadS, kMaxLookaheadS);
+    // The channel deploy streams on, and its commands' t (robot.speed_t_s), under the timing's own.
+    if (robot->choice_or("command_channel", "tt", {"tt", "speed"}) == "speed") t.command_channel = CommandChannel::kSpeed;
+    t.speed_t_s = robot->number_or("speed_t_s", t.speed_t_s, 1e-3, 10.0);
+  }
   if (doc.has("timing_file")) {
     if (doc.has("timing")) doc.fail("timing_file", "give a timing section or a timing_file, not both");
     std::filesystem::path file(doc.string("timing_file"));
@@ -58,7 +70,12 @@ std::string robot_timing_yaml(const RobotTiming& t) {
     << "  tt_clear_ends: " << (t.tt_clear_ends ? "true" : "false") << "\n"
     << "  tt_reinit_s: " << format_double(t.tt_reinit_s) << "\n"
     << "  tt_state_after_init: " << t.tt_state_after_init << "\n"
-    << "  tt_underflow_ends: " << (t.tt_underflow_ends ? "true" : "false") << "\n";
+    << "  tt_underflow_ends: " << (t.tt_underflow_ends ? "true" : "false") << "\n"
+    << "  command_channel: " << command_channel_name(t.command_channel) << "\n"
+    << "  speed_delay_s: " << format_double(t.speed_delay_s) << "\n"
+    << "  speed_acc_m_s2: " << format_double(t.speed_acc_m_s2) << "\n"
+    << "  speed_arot_rad_s2: " << format_double(t.speed_arot_rad_s2) << "\n"
+    << "  speed_t_s: " << format_double(t.speed_t_s) << "\n";
   return o.str();
 }
 

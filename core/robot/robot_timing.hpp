@@ -11,8 +11,17 @@
 // every `monitor_period_s`; a frame reaches the controller `monitor_age_s`
 // later. F/T: one record every `ft_period_s`, the tick reading is the mean of
 // the tick's records.
+//
+// Speed channel (timing.command_channel speed; JSON-RPC moveBySpeedl, core/robot/speed_channel.hpp):
+// each tick's TCP twist takes effect `speed_delay_s` after it is sent, is reached at the arm's
+// acceleration limits (`speed_acc_m_s2`, `speed_arot_rad_s2`) and held for `speed_t_s`, then
+// the arm decelerates to rest unless a newer command replaced it. The TT keys do not apply.
 
 namespace hrcscan {
+
+/// How targets reach the arm: transparent-transmission joint targets (TT, the default) or a
+/// TCP speed per tick (moveBySpeedl).
+enum class CommandChannel { kTt, kSpeed };
 
 struct RobotTiming {
   /// TT lookahead (s): the EC accepts 0.01–1.0. The shipped deploy file's 0.1.
@@ -36,14 +45,30 @@ struct RobotTiming {
   /// targets are refused (a driver stops).
   bool tt_underflow_ends = false;
 
+  CommandChannel command_channel = CommandChannel::kTt;
+  /// Speed channel: from a moveBySpeedl leaving the controller to the twist starting to change (s).
+  double speed_delay_s = 0.02;
+  /// Speed channel: the translational / rotational acceleration the arm reaches a new twist with
+  /// (m/s², rad/s²): the smaller of the commanded acc/arot and the arm's limit.
+  double speed_acc_m_s2 = 1.0;
+  double speed_arot_rad_s2 = 5.0;
+  /// Speed channel: each command's `t` (s): how long a twist holds without a newer command.
+  double speed_t_s = 0.06;
+
   /// The delay from a target leaving the controller to the arm reaching it,
   /// on average (s): the lookahead plus half the jitter. What a gain set's
   /// validated latency range is compared with.
-  double command_latency_s() const { return lookahead_s + 0.5 * jitter_s; }
+  /// With the speed channel: its delay plus half the jitter.
+  double command_latency_s() const {
+    return (command_channel == CommandChannel::kSpeed ? speed_delay_s : lookahead_s) + 0.5 * jitter_s;
+  }
 };
 
 /// The EC's accepted lookahead range (s).
 inline constexpr double kMinLookaheadS = 0.01;
 inline constexpr double kMaxLookaheadS = 1.0;
+
+/// "tt" / "speed".
+inline const char* command_channel_name(CommandChannel c) { return c == CommandChannel::kSpeed ? "speed" : "tt"; }
 
 }  // namespace hrcscan

@@ -84,7 +84,9 @@ EcControllerEmulator::EcControllerEmulator(EcEmulatorOptions options)
       chain_(SerialChain::from_urdf_file(options_.urdf, "", options_.tip_link)),
       start_(Clock::now()),
       motors_synced_(options_.motors_synced),
-      servo_on_(options_.servo_on) {
+      servo_on_(options_.servo_on),
+      speed_(SpeedChannelLimits{options_.speed.delay_s, options_.speed.acc_limit_m_s2,
+                                options_.speed.arot_limit_rad_s2}) {
   command_listener_ = drivers::tcp_listen("127.0.0.1", options_.command_port);
   monitor_listener_ = drivers::tcp_listen("127.0.0.1", options_.monitor_port);
   command_port_ = drivers::local_port(command_listener_);
@@ -163,12 +165,30 @@ void EcControllerEmulator::halt_arm(Clock::time_point now) {
   points_.clear();
   last_due_s_ = -1e9;
   moving_ = false;
+  speed_.reset(seconds(now));
+  if (speed_active_) speed_rest_ = now;
+  speed_active_ = false;
 }
 
 void EcControllerEmulator::end_tt(double t_s) {
   tt_active_ = false;
   // The arm comes to rest where its set-point is: robotState 3 until it is "in position".
   settle_until_s_ = t_s + options_.tt.clear_settle_s;
+}
+
+bool EcControllerEmulator::speed_moving() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return speed_active_;
+}
+
+std::vector<std::pair<EcControllerEmulator::Clock::time_point, Twist>> EcControllerEmulator::speed_commands() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return speed_commands_;
+}
+
+std::optional<EcControllerEmulator::Clock::time_point> EcControllerEmulator::speed_rest_time() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return speed_rest_;
 }
 
 bool EcControllerEmulator::moving() const {
@@ -328,6 +348,26 @@ void EcControllerEmulator::update_arm(Clock::time_point now) {
       if (!external_) q_now_ = move_line_ ? q_now_ : move_to_q_;
       q_prev_ = q_now_;
       p_prev_s_ = tau;
+      if (robot_state_ == 3) robot_state_ = 0;
+    }
+    return;
+  }
+  if (speed_active_) {
+    Vec3 dp, dth;
+    speed_.advance(tau, dp, dth);
+    if (!external_) {
+      speed_tcp_.p += dp;
+      const double angle = dth.norm();
+      if (angle > 0.0) speed_tcp_.q = (Quat(Eigen::AngleAxisd(angle, dth / angle)) * speed_tcp_.q).normalized();
+      Eigen::VectorXd q(6);
+      if (chain_.ik(speed_tcp_, Eigen::VectorXd(q_now_), q, IkOptions{100, 1e-9, 1e-9, 1e-3})) q_now_ = q;
+      q_prev_ = q_now_;
+      p_prev_s_ = tau;
+    }
+    if (!speed_.moving()) {
+      speed_active_ = false;
+      // Stamped at the update that found the arm at rest (one comes with every monitor frame).
+      speed_rest_ = now;
       if (robot_state_ == 3) robot_state_ = 0;
     }
     return;
@@ -492,6 +532,47 @@ std::string EcControllerEmulator::handle(const nlohmann::json& request, bool& re
   if (method == "moveByJoint" || method == "moveByLine") {
     const std::string refused = start_move(method, params, now);
     if (!refused.empty()) return error_reply(id, -32000, refused);
+    return result_reply(id, true);
+  }
+  if (method == "moveBySpeedl" || method == "stopl") {
+    const double rot = options_.speed.rotation_in_degrees ? kDeg : 1.0;  // the wire's rotation unit, in rad
+    const auto number = [&](const char* key) {
+      return params.contains(key) && params[key].is_number() ? params[key].get<double>() : -1.0;
+    };
+    if (tt_active_) return error_reply(id, -32000, method + ": the robot is in transparent transmission");
+    if (moving_) return error_reply(id, -32000, method + ": a point-to-point move is under way");
+    if (!servo_on_) return error_reply(id, -32000, method + ": servo is off");
+    if (robot_state_ != 0 && robot_state_ != 3)
+      return error_reply(id, -32000, method + ": the robot is in state " + std::to_string(robot_state_));
+    const double acc = number("acc");
+    if (!(acc > 0.0)) return error_reply(id, -32602, method + ": acc (> 0, mm/s^2) expected");
+    if (!speed_active_) {
+      speed_.reset(seconds(now));
+      speed_tcp_ = chain_.fk(Eigen::VectorXd(q_now_));
+    }
+    if (method == "stopl") {
+      speed_.stop(seconds(now), acc * 1e-3, options_.speed.arot_limit_rad_s2);
+      speed_active_ = true;
+      return result_reply(id, true);
+    }
+    if (!params.contains("v") || !params["v"].is_array() || params["v"].size() != 6)
+      return error_reply(id, -32602, "moveBySpeedl: v (6 numbers: mm/s, then rotation) expected");
+    Twist v;
+    for (int i = 0; i < 6; ++i) {
+      const auto& x = params["v"][static_cast<std::size_t>(i)];
+      if (!x.is_number()) return error_reply(id, -32602, "moveBySpeedl: v holds a non-number");
+      v[i] = x.get<double>() * (i < 3 ? 1e-3 : rot);
+    }
+    const double t = number("t");
+    if (!(t > 0.0)) return error_reply(id, -32602, "moveBySpeedl: t (> 0, s) expected");
+    // arot is optional in the SDK: the arm's own limit without it.
+    const double arot = params.contains("arot") ? number("arot") * rot : options_.speed.arot_limit_rad_s2;
+    if (!(arot > 0.0)) return error_reply(id, -32602, "moveBySpeedl: arot must be > 0");
+    speed_.command(seconds(now), v, acc * 1e-3, arot, t);
+    speed_commands_.emplace_back(now, v);
+    speed_active_ = true;
+    speed_rest_.reset();
+    robot_state_ = 3;
     return result_reply(id, true);
   }
   if (method == "stop") {

@@ -47,6 +47,14 @@
 // robotState 3 while moving, 0 once there. moveByJoint interpolates the joints;
 // moveByLine moves the TCP on the straight line (orientation by slerp) by IK.
 //
+// Speed commands (Elite's JSON-RPC moveBySpeedl / stopl, manual §2.2.3.16–19; the params as
+// Elite's Python SDK sends them, JunJie-zhang-o/eliterobot elite/_move.py: {"v": [6], "acc",
+// "arot", "t"}, stopl {"acc"}): the TCP twist in RB, v[0..2] in mm/s and acc in mm/s²; v[3..5]
+// and arot in rad/s and rad/s² (issue 22, after the manual) or deg/s and deg/s² (the SDK's
+// docstring) as EcSpeedBehaviour chooses. The arm plays them as core/robot/speed_channel.hpp
+// models (a delay, acceleration limits, the hold t, then to rest): robotState 3 while it moves,
+// 0 once at rest. Refused while TT is on or a point-to-point move runs; `stop` halts at once.
+//
 // A second client on the command port while one is served is accepted and closed
 // at once (as a real controller does); the first goes on being served.
 
@@ -68,6 +76,7 @@
 #include "core/drivers/posix_socket.hpp"
 #include "core/robot/interfaces.hpp"
 #include "core/robot/kinematics.hpp"
+#include "core/robot/speed_channel.hpp"
 
 namespace hrcscan::emulator {
 
@@ -99,6 +108,15 @@ EcTtBehaviour ec_tt_model_from_env();
 /// HRCSCAN_EC_MODEL's value, "keeps" when unset (for test output).
 std::string ec_tt_model_name();
 
+/// The speed channel's behaviour (moveBySpeedl): what the arm does, whatever the command asks.
+struct EcSpeedBehaviour {
+  double delay_s = 0.02;             ///< from a command's arrival to the twist starting to change
+  double acc_limit_m_s2 = 2.0;       ///< the arm's translational acceleration limit
+  double arot_limit_rad_s2 = 10.0;   ///< and rotational
+  /// v[3..5] in deg/s and arot in deg/s² (Elite's Python SDK docstring) instead of rad/s, rad/s².
+  bool rotation_in_degrees = false;
+};
+
 struct EcEmulatorOptions {
   std::filesystem::path urdf;
   std::string tip_link;                    ///< "" = the single leaf
@@ -116,6 +134,7 @@ struct EcEmulatorOptions {
   std::uint16_t command_port = 0;  ///< 0: ephemeral (tests); 8055 for a loopback demo
   std::uint16_t monitor_port = 0;  ///< 0: ephemeral; 8056 for a loopback demo
   EcTtBehaviour tt = ec_tt_model_from_env();
+  EcSpeedBehaviour speed;
 };
 
 enum class EcFault {
@@ -162,6 +181,12 @@ class EcControllerEmulator {
   bool tt_active() const;
   /// True while a moveByJoint / moveByLine is under way.
   bool moving() const;
+  /// True while the arm moves under speed commands (moveBySpeedl): not yet at rest.
+  bool speed_moving() const;
+  /// The moveBySpeedl commands received: arrival and the twist in SI (m/s, rad/s), in order.
+  std::vector<std::pair<Clock::time_point, Twist>> speed_commands() const;
+  /// When the arm last came to rest after speed commands (nullopt: not since the last one).
+  std::optional<Clock::time_point> speed_rest_time() const;
   /// Second command-port clients accepted and closed at once so far.
   long refused_clients() const { return refused_clients_.load(); }
 
@@ -237,6 +262,12 @@ class EcControllerEmulator {
   std::deque<std::pair<double, JointVector>> points_;  // (due time s, joints rad)
   double last_due_s_ = -1e9;
   JointVector q_now_;
+  // Speed channel: the model, the TCP it integrates (from where the arm was at the first command).
+  SpeedChannel speed_;
+  bool speed_active_ = false;
+  Pose speed_tcp_;
+  std::vector<std::pair<Clock::time_point, Twist>> speed_commands_;
+  std::optional<Clock::time_point> speed_rest_;
 };
 
 }  // namespace hrcscan::emulator

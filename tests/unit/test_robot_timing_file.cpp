@@ -97,6 +97,49 @@ TEST(RobotTimingFile, EachBadValueNamesFileAndKey) {
   EXPECT_NE(error_of("nottiming: {}\n").find("t.yaml: key timing"), std::string::npos) << error_of("nottiming: {}\n");
 }
 
+TEST(RobotTimingFile, TheSpeedChannelsKeysRoundTripAndOldFilesReadAsTt) {
+  RobotTiming t;
+  t.command_channel = CommandChannel::kSpeed;
+  t.speed_delay_s = 0.037;
+  t.speed_acc_m_s2 = 0.45;
+  t.speed_arot_rad_s2 = 2.5;
+  t.speed_t_s = 0.08;
+  t.jitter_s = 0.004;
+  const RobotTiming u = parse(robot_timing_yaml(t));
+  EXPECT_EQ(u.command_channel, CommandChannel::kSpeed);
+  EXPECT_EQ(u.speed_delay_s, 0.037);
+  EXPECT_EQ(u.speed_acc_m_s2, 0.45);
+  EXPECT_EQ(u.speed_arot_rad_s2, 2.5);
+  EXPECT_EQ(u.speed_t_s, 0.08);
+  // The speed channel's latency is its delay (+ half the jitter), not the TT lookahead.
+  EXPECT_DOUBLE_EQ(u.command_latency_s(), 0.037 + 0.002);
+  // A timing file written before the speed channel: TT, its latency the lookahead.
+  const RobotTiming old = parse("timing: {lookahead_s: 0.2, monitor_period_s: 0.008, monitor_age_s: 0, "
+                                "ft_period_s: 0.001, jitter_s: 0, tt_clear_ends: true}\n");
+  EXPECT_EQ(old.command_channel, CommandChannel::kTt);
+  EXPECT_DOUBLE_EQ(old.command_latency_s(), 0.2);
+  EXPECT_EQ(old.speed_delay_s, RobotTiming{}.speed_delay_s);
+  for (const char* key : {"speed_delay_s", "speed_acc_m_s2", "speed_arot_rad_s2", "speed_t_s"}) {
+    const std::string err = error_of(std::string("timing: {") + key + ": -1}\n");
+    EXPECT_NE(err.find(std::string("t.yaml: key timing.") + key + ":"), std::string::npos) << err;
+  }
+  EXPECT_NE(error_of("timing: {command_channel: velocity}\n").find("t.yaml: key timing.command_channel"),
+            std::string::npos)
+      << error_of("timing: {command_channel: velocity}\n");
+}
+
+TEST(RobotTimingFile, DeployTimingTakesTheRobotsChannel) {
+  const fs::path dir = test_dir("deploy_channel");
+  std::ofstream(dir / "a.yaml") << "robot: {command_channel: speed, speed_t_s: 0.1}\ntiming: {speed_delay_s: 0.03}\n";
+  const RobotTiming a = load_deploy_timing(dir / "a.yaml");
+  EXPECT_EQ(a.command_channel, CommandChannel::kSpeed);
+  EXPECT_EQ(a.speed_t_s, 0.1);
+  EXPECT_EQ(a.speed_delay_s, 0.03);
+  std::ofstream(dir / "b.yaml") << "robot: {lookahead_s: 0.05}\n";
+  EXPECT_EQ(load_deploy_timing(dir / "b.yaml").command_channel, CommandChannel::kTt);
+  fs::remove_all(dir);
+}
+
 TEST(RobotTimingFile, DeployTimingLaysTheSectionOrTheFileOverTheRobotsLookahead) {
   const fs::path dir = test_dir("deploy");
   std::ofstream(dir / "a.yaml") << "robot: {lookahead_s: 0.04}\n";
