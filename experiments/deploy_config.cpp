@@ -40,7 +40,20 @@ void read_robot(const YamlReader& r, const std::filesystem::path& base, drivers:
                     "servo_timeout_s", "lookahead_s", "smoothness", "monitor_stale_s", "state_poll_period_s",
                     "urdf", "base_link", "tip_link", "tool_offset_m", "tool_quat_wxyz", "pose_source", "tcp_check_m",
                     "tcp_check_deg", "max_joint_speed_fraction", "stream_reply_timeout_s", "hold_reply_timeout_s",
-                    "tt_response", "max_tracking_error_deg"});
+                    "tt_response", "max_tracking_error_deg", "command_channel", "speed_t_s", "speed_acc_m_s2",
+                    "speed_arot_rad_s2", "speed_rotation_unit", "speed_max_m_s", "speed_max_rad_s", "speed_delay_s",
+                    "max_tracking_error_m", "speed_track_window_s"});
+  o.command_channel =
+      r.choice_or("command_channel", "tt", {"tt", "speed"}) == "speed" ? CommandChannel::kSpeed : CommandChannel::kTt;
+  o.speed_t_s = r.number_or("speed_t_s", o.speed_t_s, 0.004, 1.0);
+  o.speed_acc_m_s2 = r.number_or("speed_acc_m_s2", o.speed_acc_m_s2, 0.01, 20.0);
+  o.speed_arot_rad_s2 = r.number_or("speed_arot_rad_s2", o.speed_arot_rad_s2, 0.01, 100.0);
+  o.speed_rotation_in_degrees = r.choice_or("speed_rotation_unit", "rad", {"rad", "deg"}) == "deg";
+  o.speed_max_m_s = r.number_or("speed_max_m_s", o.speed_max_m_s, 0.001, 1.0);
+  o.speed_max_rad_s = r.number_or("speed_max_rad_s", o.speed_max_rad_s, 0.001, 3.2);
+  o.speed_delay_s = r.number_or("speed_delay_s", o.speed_delay_s, 0.0, 1.0);
+  o.max_tracking_error_m = r.number_or("max_tracking_error_m", o.max_tracking_error_m, 1e-4, 0.05);
+  o.speed_track_window_s = r.number_or("speed_track_window_s", o.speed_track_window_s, 0.02, 5.0);
   o.address = address(r, "address", o.address);
   o.command_port = port(r, "command_port", o.command_port);
   o.monitor_port = port(r, "monitor_port", o.monitor_port);
@@ -198,6 +211,10 @@ DeployConfig read(const YamlReader& doc, const std::filesystem::path& base, cons
 
   if (auto r = doc.optional_child("robot")) {
     read_robot(*r, base, c.robot);
+    // A twist must outlive the tick that replaces it, or the arm stops between ticks.
+    if (c.robot.command_channel == CommandChannel::kSpeed && c.robot.speed_t_s < c.period_s)
+      r->fail("speed_t_s", "expected at least the control period (" + std::to_string(c.period_s) +
+                               " s): each moveBySpeedl must hold until the next tick's replaces it");
   } else {
     c.robot.urdf = resolve(base, "../robots/elite_ec66.urdf");
   }
@@ -208,6 +225,8 @@ DeployConfig read(const YamlReader& doc, const std::filesystem::path& base, cons
   if (auto h = doc.optional_child("haptic")) read_haptic(*h, base, c.haptic);
   if (auto rt = doc.optional_child("realtime")) read_realtime(*rt, c.realtime);
   c.robot.period_s = c.period_s;
+  // The speed channel's twist is taken from what the controller builds its target on.
+  c.robot.speed_from_measured = c.controller.target_base == TargetBase::kCurrentPose;
   return c;
 }
 

@@ -106,6 +106,10 @@ EliteRobot::EliteRobot(EliteRobotOptions options)
   puts_.id.assign(2 * puts, -1);
   puts_.sent_s.assign(2 * puts, 0.0);
   puts_.target.assign(2 * puts, 0);
+  track_ = SpeedChannel(SpeedChannelLimits{options_.speed_delay_s, options_.speed_acc_m_s2, options_.speed_arot_rad_s2});
+  char text[64];
+  std::snprintf(text, sizeof(text), "{\"acc\":%.6g}", options_.speed_acc_m_s2 * 1e3);  // stopl: mm/s²
+  stopl_params_ = text;
 }
 
 EliteRobot::~EliteRobot() { close(); }
@@ -123,6 +127,10 @@ void EliteRobot::connect() {
   const int t_ms = whole_ms(o.period_s, 2, 100, "the TT sample time (period)");
   const int lookahead_ms = whole_ms(o.lookahead_s, 10, 1000, "the TT lookahead");
   if (!(o.smoothness >= 0.0 && o.smoothness <= 1.0)) throw DriverError("TT smoothness must be in [0, 1]");
+  if (speed() && !(o.speed_t_s > 0.0 && o.speed_acc_m_s2 > 0.0 && o.speed_arot_rad_s2 > 0.0 && o.speed_max_m_s > 0.0 &&
+                   o.speed_max_rad_s > 0.0 && o.max_tracking_error_m > 0.0 && o.speed_track_window_s > 0.0))
+    throw DriverError("speed channel: speed_t_s, the accelerations, the speed limits, max_tracking_error_m and the "
+                      "tracking window must be > 0");
   failed_ = false;
   held_ = false;
   error_.clear();
@@ -196,13 +204,15 @@ void EliteRobot::connect() {
   if (rpc_bool(rpc_.call("get_transparent_transmission_state", none, rt), "get_transparent_transmission_state")) {
     rpc_.call("tt_clear_servo_joint_buf", {{"clear", 0}}, rt);
   }
-  const nlohmann::json init = rpc_.call("transparent_transmission_init",
-                                        {{"lookahead", lookahead_ms}, {"t", t_ms}, {"smoothness", o.smoothness},
-                                         {"response_enable", o.tt_response ? 1 : 0}},
-                                        rt);
-  if (!rpc_bool(init, "transparent_transmission_init")) {
-    throw DriverError("transparent_transmission_init answered " + init.dump() +
-                      ": the controller did not enter transparent transmission");
+  if (!speed()) {
+    const nlohmann::json init = rpc_.call("transparent_transmission_init",
+                                          {{"lookahead", lookahead_ms}, {"t", t_ms}, {"smoothness", o.smoothness},
+                                           {"response_enable", o.tt_response ? 1 : 0}},
+                                          rt);
+    if (!rpc_bool(init, "transparent_transmission_init")) {
+      throw DriverError("transparent_transmission_init answered " + init.dump() +
+                        ": the controller did not enter transparent transmission");
+    }
   }
   streaming_ = true;
   const double init_s = monitor_.now_s();
@@ -219,7 +229,7 @@ void EliteRobot::connect() {
     const char* problem = snap.frames > 0 ? stream_state_problem(snap.frame, text, sizeof(text), true) : "no frame";
     if (problem == nullptr && snap.rx_s > init_s + 2.0 * kMonitorFrameS) break;
     if (std::chrono::steady_clock::now() > deadline) {
-      throw DriverError("after transparent_transmission_init: " +
+      throw DriverError(std::string(speed() ? "speed channel start" : "after transparent_transmission_init") + ": " +
                         std::string(problem ? problem : "no monitor frame received since") + " (waited " +
                         std::to_string(o.connect_timeout_s) + " s)");
     }
@@ -237,6 +247,12 @@ void EliteRobot::connect() {
   state_after_init_ = snap.frame.robot_state;
   running_by_s_ = 1e300;
   first_after_init_ = true;
+  // Speed channel: at rest; the first twist is taken from the measured pose.
+  for (int i = 0; i < 6; ++i) q_measured_[i] = snap.frame.joints_deg[static_cast<std::size_t>(i)] * kDeg;
+  speed_ref_ = tcp_from_joints(q_measured_);
+  speed_ref_measured_ = true;
+  track_.reset(snap.rx_s);
+  anchor_s_ = -1.0;
 }
 
 void EliteRobot::check_alarm_at_start() {
@@ -279,6 +295,16 @@ void EliteRobot::check_alarm_at_start() {
 }
 
 std::string EliteRobot::tt_behaviour_note() const {
+  if (speed()) {
+    char text[320];
+    std::snprintf(text, sizeof(text),
+                  "speed channel (moveBySpeedl, no TT): each twist holds t = %.3f s (the arm decelerates to rest "
+                  "by itself when commands stop), acc %.3f m/s^2, arot %.3f rad/s^2, rotation sent in %s; hold: "
+                  "stopl + stop; a stop in contact is relieved by stop + moveByLine",
+                  options_.speed_t_s, options_.speed_acc_m_s2, options_.speed_arot_rad_s2,
+                  options_.speed_rotation_in_degrees ? "deg/s" : "rad/s");
+    return text;
+  }
   std::string note = "transparent transmission: robot state " + std::to_string(state_after_init_) +
                      " right after init" +
                      (state_after_init_ == 0 ? " (this firmware starts once points are queued: 0 is accepted until "
@@ -303,13 +329,14 @@ bool EliteRobot::fail(const std::string& why) {
 
 bool EliteRobot::handle_reply() {
   char text[200];
-  // A TT target's reply: replies come in request order, so one to a later target
+  const char* put = speed() ? "moveBySpeedl" : "tt_put_servo_joint_to_buf";
+  // A TT target's (or speed command's) reply: replies come in request order, so one to a later target
   // means the earlier ones went unanswered.
   std::size_t k = 0;
   while (k < puts_.size && puts_.id[(puts_.head + k) % puts_.id.size()] != reply_.id) ++k;
   if (k < puts_.size) {
     if (k > 0) {
-      std::snprintf(text, sizeof(text), "no reply to tt_put_servo_joint_to_buf (target #%ld), a later one was answered",
+      std::snprintf(text, sizeof(text), "no reply to %s (target #%ld), a later one was answered", put,
                     puts_.target[puts_.head]);
       return fail(text);
     }
@@ -317,12 +344,15 @@ bool EliteRobot::handle_reply() {
     puts_.head = (puts_.head + 1) % puts_.id.size();
     --puts_.size;
     if (!reply_.ok) {
-      std::snprintf(text, sizeof(text), "controller error reply to tt_put_servo_joint_to_buf (target #%ld rejected): ",
-                    target);
+      std::snprintf(text, sizeof(text), "controller error reply to %s (target #%ld rejected): ", put, target);
       return fail(text + reply_.error);
     }
     if (reply_.result.is_boolean() && !reply_.result.get<bool>()) {
       // Not an error reply, but not taken either (firmware answers so while TT is off).
+      if (speed()) {
+        std::snprintf(text, sizeof(text), "moveBySpeedl answered false (command #%ld rejected)", target);
+        return fail(text);
+      }
       std::snprintf(text, sizeof(text),
                     "tt_put_servo_joint_to_buf answered false (target #%ld rejected: the controller is not in "
                     "transparent transmission)",
@@ -382,8 +412,9 @@ bool EliteRobot::drain_replies(double timeout_margin_s) {
   }
   const double now = monitor_.now_s();
   if (puts_.size > 0 && now - puts_.sent_s[puts_.head] > options_.stream_reply_timeout_s + timeout_margin_s) {
-    std::snprintf(text, sizeof(text), "no reply to tt_put_servo_joint_to_buf (target #%ld) within %.0f ms",
-                  puts_.target[puts_.head], options_.stream_reply_timeout_s * 1e3);
+    std::snprintf(text, sizeof(text), "no reply to %s (target #%ld) within %.0f ms",
+                  speed() ? "moveBySpeedl" : "tt_put_servo_joint_to_buf", puts_.target[puts_.head],
+                  options_.stream_reply_timeout_s * 1e3);
     return fail(text);
   }
   if (pending_poll_id_ >= 0 && now - pending_since_s_ > options_.reply_timeout_s + timeout_margin_s) {
@@ -497,7 +528,7 @@ bool EliteRobot::check_monitor(MonitorSnapshot& snap) {
   }
   const EliteMonitorFrame& f = snap.frame;
   if (streaming_ && !held_) {
-    const bool stopped_ok = link_ != Link::kOn || relief_ != Relief::kNone || snap.rx_s < running_by_s_;
+    const bool stopped_ok = speed() || link_ != Link::kOn || relief_ != Relief::kNone || snap.rx_s < running_by_s_;
     if (const char* problem = stream_state_problem(f, text, sizeof(text), stopped_ok)) return fail(problem);
     return true;
   }
@@ -555,7 +586,9 @@ bool EliteRobot::read_state(RobotState& state) {
   if (!drain_replies()) return false;
   if (streaming_ && !held_ && !advance(snap_.frame)) return false;
   for (int i = 0; i < 6; ++i) q_measured_[i] = snap_.frame.joints_deg[static_cast<std::size_t>(i)] * kDeg;
-  if (streaming_ && !held_ && relief_ == Relief::kNone && !check_tracking(snap_.rx_s)) return false;
+  if (streaming_ && !held_ && relief_ == Relief::kNone &&
+      !(speed() ? check_speed_tracking(snap_.rx_s) : check_tracking(snap_.rx_s)))
+    return false;
   state.q = q_measured_;
   state.tcp_RB = options_.pose_from_controller ? elite_pose_to_si(snap_.frame.tcp_mm_rad.data())
                                                : tcp_from_joints(q_measured_);
@@ -577,6 +610,7 @@ bool EliteRobot::send_target(const Pose& tcp_RB) {
   // the reply timeouts are judged here one period late: read_state() should find them
   // first, so that the failure reaches the controller in its tick (and the tick log's row).
   if (!drain_replies(options_.period_s)) return false;
+  if (speed()) return send_speed(tcp_RB);
   // Target of the URDF tip: T_tip = T_tcp · T_tool⁻¹.
   Pose tip;
   tip.q = (tcp_RB.q * options_.tool_in_tip.q.conjugate()).normalized();
@@ -641,6 +675,12 @@ bool EliteRobot::send_target(const Pose& tcp_RB) {
 
 bool EliteRobot::brake() {
   const std::lock_guard<std::mutex> lock(mutex_);
+  if (speed()) {
+    // No buffer to discard: the twist now is replaced by the next tick's, taken from where the arm is.
+    if (!streaming_ || held_ || failed_ || relief_ != Relief::kNone) return false;
+    speed_ref_measured_ = true;
+    return true;
+  }
   if (!streaming_ || held_ || failed_ || relief_ != Relief::kNone || link_ != Link::kOn) return false;
   // The clear, then TT's state, each awaited here (two round trips in this tick; the replies
   // to targets still owed are handled on the way): whether a clear ends TT differs between
@@ -686,6 +726,96 @@ bool EliteRobot::brake() {
   return true;
 }
 
+bool EliteRobot::send_speed(const Pose& tcp_RB) {
+  const auto& o = options_;
+  // The twist the controller asked for: from its reference to the target in one period, in RB.
+  const Pose ref = o.speed_from_measured || speed_ref_measured_ ? tcp_from_joints(q_measured_) : speed_ref_;
+  Twist v;
+  v.head<3>() = (tcp_RB.p - ref.p) / o.period_s;
+  const Eigen::AngleAxisd turn(tcp_RB.q.normalized() * ref.q.normalized().conjugate());
+  v.tail<3>() = turn.axis() * (turn.angle() / o.period_s);
+  const double lin = v.head<3>().norm(), rot = v.tail<3>().norm();
+  char text[200];
+  if (!(lin <= o.speed_max_m_s) || !(rot <= o.speed_max_rad_s)) {
+    std::snprintf(text, sizeof(text),
+                  "speed command of %.4f m/s, %.4f rad/s exceeds the limits (speed_max %.3f m/s, %.3f rad/s)", lin,
+                  rot, o.speed_max_m_s, o.speed_max_rad_s);
+    return fail(text);
+  }
+  if (puts_.size == puts_.id.size()) return fail("too many moveBySpeedl commands left unanswered");
+  // On the wire: mm/s, mm/s²; the rotation in rad/s (the manual) or deg/s (the SDK's docstring).
+  const double r = o.speed_rotation_in_degrees ? 1.0 / kDeg : 1.0;
+  const long id = rpc_.next_id();
+  const int n = std::snprintf(line_, sizeof(line_),
+                              "{\"jsonrpc\":\"2.0\",\"method\":\"moveBySpeedl\",\"params\":{\"v\":[%.6f,%.6f,%.6f,%.9f,"
+                              "%.9f,%.9f],\"acc\":%.9g,\"arot\":%.9g,\"t\":%.9g},\"id\":%ld}\n",
+                              v[0] * 1e3, v[1] * 1e3, v[2] * 1e3, v[3] * r, v[4] * r, v[5] * r, o.speed_acc_m_s2 * 1e3,
+                              o.speed_arot_rad_s2 * r, o.speed_t_s, id);
+  const double now = monitor_.now_s();
+  if (!rpc_.send_line(line_, static_cast<std::size_t>(n), scratch_)) return fail(scratch_);
+  ++targets_sent_;
+  const std::size_t i = (puts_.head + puts_.size) % puts_.id.size();
+  puts_.id[i] = id;
+  puts_.sent_s[i] = now;
+  puts_.target[i] = targets_sent_;
+  ++puts_.size;
+  if (!track_.command(now, v, o.speed_acc_m_s2, o.speed_arot_rad_s2, o.speed_t_s))
+    return fail("speed channel model: commands pending beyond its capacity");
+  window_speed_m_s_ = std::max(window_speed_m_s_, lin);
+  window_speed_rad_s_ = std::max(window_speed_rad_s_, rot);
+  speed_ref_ = tcp_RB;
+  speed_ref_measured_ = false;
+  return true;
+}
+
+bool EliteRobot::check_speed_tracking(double t_frame_s) {
+  const auto& o = options_;
+  const Pose measured = tcp_from_joints(q_measured_);
+  Vec3 dp, dth;
+  const double t = std::max(t_frame_s, track_.time_s());
+  if (anchor_s_ < 0.0 || t_frame_s - anchor_s_ >= o.speed_track_window_s) {
+    // A new window: the model starts again from the measured pose (its error would otherwise
+    // integrate without bound: nothing here measures the arm's true delay frame by frame).
+    track_.advance(t, dp, dth);
+    anchor_s_ = t_frame_s;
+    anchor_p_ = measured.p;
+    anchor_q_ = measured.q;
+    model_dp_.setZero();
+    model_dq_ = Quat::Identity();
+    window_speed_m_s_ = track_.twist().head<3>().norm();
+    window_speed_rad_s_ = track_.twist().tail<3>().norm();
+    return true;
+  }
+  track_.advance(t, dp, dth);
+  model_dp_ += dp;
+  const double a = dth.norm();
+  if (a > 0.0) model_dq_ = (Quat(Eigen::AngleAxisd(a, dth / a)) * model_dq_).normalized();
+  window_speed_m_s_ = std::max(window_speed_m_s_, track_.twist().head<3>().norm());
+  window_speed_rad_s_ = std::max(window_speed_rad_s_, track_.twist().tail<3>().norm());
+  // One period + one frame at the window's fastest speed: the frame's age, the tick's scheduling.
+  const double slack_s = o.period_s + kMonitorFrameS;
+  const double off = (measured.p - (anchor_p_ + model_dp_)).norm();
+  const double limit = o.max_tracking_error_m + slack_s * window_speed_m_s_;
+  char text[240];
+  if (off > limit) {
+    std::snprintf(text, sizeof(text),
+                  "the TCP does not follow its speed commands: %.3f mm from the speed-channel model (limit %.3f mm: "
+                  "max_tracking_error_m %.3f mm + one period and frame at %.1f mm/s)",
+                  off * 1e3, limit * 1e3, o.max_tracking_error_m * 1e3, window_speed_m_s_ * 1e3);
+    return fail(text);
+  }
+  const double turn_off = measured.q.angularDistance(model_dq_ * anchor_q_);
+  const double turn_limit = o.max_tracking_error_rad.maxCoeff() + slack_s * window_speed_rad_s_;
+  if (turn_off > turn_limit) {
+    std::snprintf(text, sizeof(text),
+                  "the TCP does not turn as its speed commands say: %.3f deg from the speed-channel model (limit "
+                  "%.3f deg)",
+                  turn_off / kDeg, turn_limit / kDeg);
+    return fail(text);
+  }
+  return true;
+}
+
 bool EliteRobot::relieve(const Pose& tcp_RB, double speed_m_s) {
   const std::lock_guard<std::mutex> lock(mutex_);
   if (failed_) return false;
@@ -703,7 +833,9 @@ bool EliteRobot::relieve(const Pose& tcp_RB, double speed_m_s) {
   // once the robot reads state 0 (advance()). The clear's reply is not awaited: an ok one is
   // skipped as stale, an error one is the controller's complaint.
   long clear_id = -1;
-  if (!rpc_.send_request("tt_clear_servo_joint_buf", "{\"clear\":0}", clear_id, scratch_)) return fail(scratch_);
+  if (!rpc_.send_request(speed() ? "stopl" : "tt_clear_servo_joint_buf", speed() ? stopl_params_.c_str() : "{\"clear\":0}",
+                         clear_id, scratch_))
+    return fail(scratch_);
   if (!rpc_.send_request("stop", "{}", relief_stop_id_, scratch_)) return fail(scratch_);
   relief_ = Relief::kStopping;
   relief_stop_ok_ = relief_move_ok_ = relief_seen_moving_ = false;
@@ -751,7 +883,10 @@ void EliteRobot::hold_locked() {
   long clear_id = -1, stop_id = -1;
   std::string clear_outcome, stop_outcome;
   bool resent = false;
-  send_hold_request("tt_clear_servo_joint_buf", "{\"clear\":0}", clear_id, clear_outcome);
+  // The speed channel: stopl (decelerate at speed_acc), then stop.
+  const char* first = speed() ? "stopl" : "tt_clear_servo_joint_buf";
+  const char* first_params = speed() ? stopl_params_.c_str() : "{\"clear\":0}";
+  send_hold_request(first, first_params, clear_id, clear_outcome);
   send_hold_request("stop", "{}", stop_id, stop_outcome);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.hold_reply_timeout_s);
   while ((clear_id >= 0 && clear_outcome.empty()) || (stop_id >= 0 && stop_outcome.empty())) {
@@ -765,7 +900,7 @@ void EliteRobot::hold_locked() {
       // The connection died under the requests: once more on a fresh one.
       resent = true;
       clear_outcome.clear();
-      send_hold_request("tt_clear_servo_joint_buf", "{\"clear\":0}", clear_id, clear_outcome);
+      send_hold_request(first, first_params, clear_id, clear_outcome);
       send_hold_request("stop", "{}", stop_id, stop_outcome);
       continue;
     }
@@ -783,7 +918,7 @@ void EliteRobot::hold_locked() {
   };
   unanswered(clear_outcome);
   unanswered(stop_outcome);
-  hold_report_ = "tt_clear_servo_joint_buf: " + clear_outcome + "; stop: " + stop_outcome;
+  hold_report_ = std::string(first) + ": " + clear_outcome + "; stop: " + stop_outcome;
 }
 
 void EliteRobot::close() {

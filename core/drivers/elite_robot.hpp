@@ -68,6 +68,25 @@
 // pause; the move answered true; state 0 again within distance / speed +
 // move_timeout_margin_s); hold() ends it.
 //
+// Speed channel (command_channel kSpeed; issue 22): no TT. Each send_target() turns the target
+// into the TCP twist the controller asked for, (target − reference) / period in RB (reference:
+// the previous target, or the measured pose with speed_from_measured, as the controller's
+// target_base builds it; the measured pose after a brake), and sends moveBySpeedl {"v": [vx, vy,
+// vz mm/s, wx, wy, wz], "acc": mm/s², "arot", "t": s} without awaiting its reply (matched by id
+// later, like the TT puts: an error or "false" is a rejected command and stops). Elite's
+// manual (§2.2.3.16–19, as issue 22 quotes it) gives the rotation in rad/s; Elite's Python SDK
+// (JunJie-zhang-o/eliterobot, elite/_move.py, move_speed_l) documents deg/s and arot in deg/s²:
+// speed_rotation_in_degrees chooses. A twist holds `speed_t_s` on the robot: if the ticks stop
+// (a killed process) the arm decelerates to rest by itself. hold(): stopl {"acc"} and stop.
+// brake(): nothing to discard (no buffer): the next twist is taken from the measured pose.
+// The whitelist takes state 0 (at rest) as well as 3 (moving). The tracking reflex compares
+// the measured TCP against the speed-channel model (core/robot/speed_channel.hpp: delay
+// speed_delay_s, the commanded acc/arot, t) integrated from the measured pose, anchored again
+// every speed_track_window_s: within max_tracking_error_m (and max_tracking_error_rad's
+// largest entry for the orientation) plus what one period + one frame at the modelled speed moves.
+// Which frame moveBySpeedl's v is in is not documented; RB is assumed (as UR's speedl; the SDK's
+// keyboard example turns its command by a fixed rotation first). Unverified on a real EC.
+//
 // Units on the wire: joints in degrees; get_tcp_pose with unit_type 1 and the
 // monitor's machinePose give x,y,z in mm and rx,ry,rz in rad, where
 // R = Rz(rz)·Ry(ry)·Rx(rx). Everything here is SI with quaternions.
@@ -86,6 +105,8 @@
 #include "core/drivers/elite_rpc_client.hpp"
 #include "core/robot/interfaces.hpp"
 #include "core/robot/kinematics.hpp"
+#include "core/robot/robot_timing.hpp"
+#include "core/robot/speed_channel.hpp"
 
 namespace hrcscan::drivers {
 
@@ -132,6 +153,25 @@ struct EliteRobotOptions {
   IkOptions ik = IkOptions{100, 1e-9, 1e-9, 1e-3};
   /// An IK solution may move no joint faster than this fraction of its URDF velocity limit.
   double max_joint_speed_fraction = 1.0;
+  /// TT (transparent transmission of joint targets) or speed (moveBySpeedl per tick).
+  CommandChannel command_channel = CommandChannel::kTt;
+  /// Speed channel: each command's t (s): the twist holds this long without a newer one.
+  double speed_t_s = 0.06;
+  /// Speed channel: the acc / arot of each moveBySpeedl and of stopl (m/s², rad/s²).
+  double speed_acc_m_s2 = 1.0;
+  double speed_arot_rad_s2 = 5.0;
+  /// Speed channel: rotation on the wire in deg/s, deg/s² (Elite's Python SDK) instead of rad (the manual).
+  bool speed_rotation_in_degrees = false;
+  /// Speed channel: the twist is taken from the measured pose (target_base current_pose), not the previous target.
+  bool speed_from_measured = false;
+  /// Speed channel: a twist faster than these stops (m/s, rad/s).
+  double speed_max_m_s = 0.25;
+  double speed_max_rad_s = 1.0;
+  /// Speed channel, tracking reflex: the model's delay (timing.speed_delay_s, identify-latency),
+  /// the TCP position tolerance (m) and how often the model is anchored on the measured pose (s).
+  double speed_delay_s = 0.02;
+  double max_tracking_error_m = 0.002;
+  double speed_track_window_s = 0.25;
   /// Time origin of the stamps (the session clock's start).
   std::chrono::steady_clock::time_point epoch = std::chrono::steady_clock::now();
 };
@@ -199,6 +239,9 @@ class EliteRobot final : public RobotInterface {
   bool send_init();
   bool check_monitor(MonitorSnapshot& snap);
   bool check_tracking(double t_frame_s);
+  bool check_speed_tracking(double t_frame_s);
+  bool send_speed(const Pose& tcp_RB);
+  bool speed() const { return options_.command_channel == CommandChannel::kSpeed; }
   void check_alarm_at_start();
   void send_hold_request(const char* method, const char* params, long& id, std::string& outcome);
   Pose tcp_from_joints(const Eigen::VectorXd& q_rad) const;
@@ -254,6 +297,17 @@ class EliteRobot final : public RobotInterface {
   double relief_deadline_s_ = 0.0, relief_move_s_ = 0.0, relief_sent_s_ = 0.0;
   double relief_speed_mm_s_ = 0.0;
   Eigen::VectorXd q_relief_;
+
+  /// Speed channel: what the twist is taken from, whether that is the measured pose next, the
+  /// tracking model and its anchor (the measured TCP and the model's motion since).
+  Pose speed_ref_;
+  bool speed_ref_measured_ = true;
+  SpeedChannel track_;
+  double anchor_s_ = -1.0;
+  Vec3 anchor_p_ = Vec3::Zero(), model_dp_ = Vec3::Zero();
+  Quat anchor_q_ = Quat::Identity(), model_dq_ = Quat::Identity();
+  double window_speed_m_s_ = 0.0, window_speed_rad_s_ = 0.0;
+  std::string stopl_params_;
 
   long pending_poll_id_ = -1;
   double pending_since_s_ = 0.0;

@@ -53,6 +53,24 @@ robot:                              # Elite EC63 / EC66 / EC612
   max_tracking_error_deg: 1.0       # per joint (one number, or six), (0, 45]: |commanded - measured| while
                                     #   streaming, "commanded" being what the TT lookahead model says the arm
                                     #   plays at the monitor frame's time (+-one period + one frame)
+  command_channel: tt               # tt: transparent transmission of joint targets (the keys above) |
+                                    #   speed: one moveBySpeedl (TCP twist in the base frame) per tick, no
+                                    #   buffer; the arm decelerates to rest by itself speed_t_s after the
+                                    #   last command (a killed process, a lost link); hold: stopl + stop.
+                                    #   Not yet measured on a real EC: tt stays the default (issue 22)
+  speed_t_s: 0.06                   # speed: each command's t (s), >= the control period (a few periods)
+  speed_acc_m_s2: 1.0               # speed: acc of each moveBySpeedl and of stopl (m/s^2; mm/s^2 on the wire)
+  speed_arot_rad_s2: 5.0            # speed: arot, the rotational acceleration (rad/s^2)
+  speed_rotation_unit: rad          # speed: rad | deg: the rotation on the wire (Elite's manual: rad/s;
+                                    #   Elite's Python SDK docstring: deg/s); check on your firmware
+  speed_max_m_s: 0.25               # speed: a twist faster than this stops (m/s) ...
+  speed_max_rad_s: 1.0              #   ... or turning faster than this (rad/s)
+  speed_delay_s: 0.02               # speed: the tracking model's command delay (identify-latency
+                                    #   --channel speed measures it: its timing block's speed_delay_s)
+  max_tracking_error_m: 0.002       # speed: |measured TCP - the speed-channel model| (m), plus one period
+                                    #   and frame at the commanded speed; the orientation gets
+                                    #   max_tracking_error_deg's largest entry
+  speed_track_window_s: 0.25        # speed: the model starts again from the measured pose this often (s)
 # Also stops while streaming, not configurable: any monitor frame not showing running (3), servo
 # on, remote mode, motors synchronised, no e-stop, no collision; a monitor timestamp that does
 # not advance for monitor_stale_s. At start, a latched alarm or collision refuses to start

@@ -539,6 +539,7 @@ std::string EcControllerEmulator::handle(const nlohmann::json& request, bool& re
     const auto number = [&](const char* key) {
       return params.contains(key) && params[key].is_number() ? params[key].get<double>() : -1.0;
     };
+    if (reject_targets_ && method == "moveBySpeedl") return error_reply(id, -32000, "moveBySpeedl: command rejected");
     if (tt_active_) return error_reply(id, -32000, method + ": the robot is in transparent transmission");
     if (moving_) return error_reply(id, -32000, method + ": a point-to-point move is under way");
     if (!servo_on_) return error_reply(id, -32000, method + ": servo is off");

@@ -28,7 +28,7 @@
 //   kMotorUnsync   can_motor_run 0
 //   kFrozenTimestamp  every later monitor frame repeats the last one, timestamp included
 //   kRejectTargets every later TT target is refused and not played: an error reply
-//                  with response_enable 1, silence with 0
+//                  with response_enable 1, silence with 0; every later moveBySpeedl: an error reply
 //   kNoReply       requests are still carried out (stop too) but never answered
 //   kTtEnds        TT ends while robotState stays 3 (a controller that drops the stream
 //                  without a state change): later puts are refused per EcTtBehaviour
