@@ -46,7 +46,7 @@ std::vector<std::string> apply_deploy_preflight(DeployConfig& c, const RobotTimi
                        "then --params friction.yaml; or choose --no-friction-compensation)");
   }
 
-  const double latency = timing.command_latency_s();
+  const double latency = timing.equivalent_latency_s(c.period_s);
   c.controller.command_latency_s = latency;  // gains that name a reference latency are scaled to it
   std::string gains_problem;
   if (c.params.from_file.gains.empty()) {

@@ -62,6 +62,13 @@ struct RobotTiming {
   double command_latency_s() const {
     return (command_channel == CommandChannel::kSpeed ? speed_delay_s : lookahead_s) + 0.5 * jitter_s;
   }
+  /// The TT lookahead with the same effect, what gains are chosen by (s): TT, command_latency_s();
+  /// speed, one control period more: a tick's twist moves the arm during the period after its
+  /// delay, where a TT point due at lookahead is reached by then (the arm moving during the
+  /// period before it).
+  double equivalent_latency_s(double period_s) const {
+    return command_latency_s() + (command_channel == CommandChannel::kSpeed ? period_s : 0.0);
+  }
 };
 
 /// The EC's accepted lookahead range (s).

@@ -113,11 +113,14 @@ TEST(RobotTimingFile, TheSpeedChannelsKeysRoundTripAndOldFilesReadAsTt) {
   EXPECT_EQ(u.speed_t_s, 0.08);
   // The speed channel's latency is its delay (+ half the jitter), not the TT lookahead.
   EXPECT_DOUBLE_EQ(u.command_latency_s(), 0.037 + 0.002);
+  // Gains are chosen for one period more (a tick's twist moves the arm during the period after it).
+  EXPECT_DOUBLE_EQ(u.equivalent_latency_s(0.02), 0.037 + 0.002 + 0.02);
   // A timing file written before the speed channel: TT, its latency the lookahead.
   const RobotTiming old = parse("timing: {lookahead_s: 0.2, monitor_period_s: 0.008, monitor_age_s: 0, "
                                 "ft_period_s: 0.001, jitter_s: 0, tt_clear_ends: true}\n");
   EXPECT_EQ(old.command_channel, CommandChannel::kTt);
   EXPECT_DOUBLE_EQ(old.command_latency_s(), 0.2);
+  EXPECT_DOUBLE_EQ(old.equivalent_latency_s(0.02), 0.2);
   EXPECT_EQ(old.speed_delay_s, RobotTiming{}.speed_delay_s);
   for (const char* key : {"speed_delay_s", "speed_acc_m_s2", "speed_arot_rad_s2", "speed_t_s"}) {
     const std::string err = error_of(std::string("timing: {") + key + ": -1}\n");
