@@ -18,6 +18,7 @@
 #include "core/config/robot_timing_file.hpp"
 #include "core/io/atomic_file.hpp"
 #include "core/io/input_error.hpp"
+#include "experiments/cli/identify_speed_channel.hpp"
 #include "experiments/cli/interrupt_guard.hpp"
 #include "experiments/cli/verb.hpp"
 #include "experiments/deploy_devices.hpp"
@@ -115,12 +116,31 @@ class IdentifyLatencyVerb final : public Verb {
     app.add_option("--step-deg", step_deg_, "step size (deg; reached in one control period)")->capture_default_str();
     app.add_option("--ramp-deg", ramp_deg_, "ramp amplitude (deg)")->capture_default_str();
     app.add_option("--ramp-speed-deg-s", ramp_speed_deg_s_, "ramp speed (deg/s)")->capture_default_str();
+    app.add_option("--channel", channel_,
+                   "tt: joint steps and a ramp through transparent transmission; speed: TCP speed steps through "
+                   "moveBySpeedl (the speed channel's delay and acceleration limit)")
+        ->check(CLI::IsMember({"tt", "speed"}))
+        ->capture_default_str();
+    app.add_option("--speed-mm-s", speed_mm_s_, "--channel speed: the step's speed (mm/s)")->capture_default_str();
+    app.add_option("--axis", axis_, "--channel speed: the base axis the steps move along")
+        ->check(CLI::IsMember({"x", "y", "z"}))
+        ->capture_default_str();
     app.add_option("--hold", hold_s_, "hold after each move (s; default 2 x robot.lookahead_s + 0.3)")
         ->check(CLI::PositiveNumber);
   }
 
   int run() override {
     DeployConfig cfg = load_robot_option_config(robot_);
+    if (channel_ == "speed") {
+      if (!(speed_mm_s_ > 0.0 && speed_mm_s_ <= 100.0)) throw InputError("--speed-mm-s", "expected a speed in (0, 100] mm/s");
+      SpeedIdentifyOptions so;
+      so.robot_option = robot_;
+      so.out = out_;
+      so.speed_m_s = speed_mm_s_ * 1e-3;
+      if (hold_s_ > 0.0) so.hold_s = hold_s_;
+      so.axis = axis_ == "x" ? 0 : axis_ == "y" ? 1 : 2;
+      return identify_speed_channel(cfg, so);
+    }
     PlanOptions po;
     po.period_s = cfg.period_s;
     po.step_rad = step_deg_ * kDeg;
@@ -329,6 +349,9 @@ class IdentifyLatencyVerb final : public Verb {
   double ramp_deg_ = 3.0;
   double ramp_speed_deg_s_ = 3.0;
   double hold_s_ = -1.0;
+  std::string channel_ = "tt";
+  double speed_mm_s_ = 20.0;
+  std::string axis_ = "z";
 };
 
 HRCSCAN_REGISTER_VERB(IdentifyLatencyVerb, "identify-latency",
