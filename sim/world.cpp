@@ -81,6 +81,8 @@ World::World(const WorldConfig& config) : config_(config) {
   jitter_rng_.seed(derive_seed(config.seed, kTiming));
   tt_ = std::make_unique<TtPlayback>(timing.lookahead_s, config.control_period_s, start_q_, -config.settle_s);
   tt_->set_behaviour(timing.tt_clear_ends, timing.tt_reinit_s, timing.tt_underflow_ends);
+  if (timing.command_channel == CommandChannel::kSpeed)
+    speed_ = std::make_unique<SpeedPlayback>(*chain_, timing, start_q_, -config.settle_s);
   monitor_ = std::make_unique<MonitorFrames>(timing.monitor_period_s, timing.monitor_age_s, config.physics_dt_s);
 
   // Settle at the start pose, then start the clock at 0 with one tick's mean ready.
@@ -93,6 +95,10 @@ World::World(const WorldConfig& config) : config_(config) {
   steps_ = 0;
   tt_ = std::make_unique<TtPlayback>(timing.lookahead_s, config.control_period_s, start_q_, 0.0);
   tt_->set_behaviour(timing.tt_clear_ends, timing.tt_reinit_s, timing.tt_underflow_ends);
+  if (speed_) speed_ = std::make_unique<SpeedPlayback>(*chain_, timing, start_q_, 0.0);
+  speed_ref_measured_ = true;
+  for (int i = 0; i < 6; ++i) ik_seed_[i] = start_q_[i];
+  measured_tcp_ = chain_->fk(ik_seed_);
   monitor_->reset(0.0, physics_->q());
 }
 
@@ -101,7 +107,8 @@ World::~World() = default;
 void World::step_physics() {
   // The set-point at the end of this step, as the EC plays its TT buffer.
   JointVector q_d, qd_d;
-  tt_->setpoint(static_cast<double>(steps_ + 1) * config_.physics_dt_s, q_d, qd_d);
+  if (speed_) speed_->setpoint(static_cast<double>(steps_ + 1) * config_.physics_dt_s, q_d, qd_d);
+  else tt_->setpoint(static_cast<double>(steps_ + 1) * config_.physics_dt_s, q_d, qd_d);
   physics_->set_motor_targets(q_d, qd_d);
   physics_->step();
   ++steps_;
@@ -172,10 +179,28 @@ bool World::read_state(RobotState& state) {
   state.stamp_s = stamp;
   for (int i = 0; i < 6; ++i) ik_seed_[i] = state.q[i];
   state.tcp_RB = chain_->fk(ik_seed_);
+  measured_tcp_ = state.tcp_RB;
   return true;
 }
 
 bool World::send_target(const Pose& tcp_RB) {
+  if (speed_) {
+    // The speed channel (as EliteRobot sends it): the twist from the reference to the target in one period.
+    const Pose& ref = speed_ref_measured_ ? measured_tcp_ : speed_ref_;
+    const double T = config_.control_period_s;
+    Twist v;
+    v.head<3>() = (tcp_RB.p - ref.p) / T;
+    const Eigen::AngleAxisd turn(tcp_RB.q.normalized() * ref.q.normalized().conjugate());
+    v.tail<3>() = turn.axis() * (turn.angle() / T);
+    double arrival = now();
+    if (config_.timing.jitter_s > 0.0)
+      arrival += std::uniform_real_distribution<double>(0.0, config_.timing.jitter_s)(jitter_rng_);
+    speed_->command(arrival, v);
+    speed_ref_ = tcp_RB;
+    speed_ref_measured_ = false;
+    error_.clear();
+    return true;
+  }
   const JointVector& seed = tt_->last_target();
   for (int i = 0; i < 6; ++i) ik_seed_[i] = seed[i];
   if (!chain_->ik(tcp_RB, ik_seed_, ik_out_)) {
@@ -202,11 +227,18 @@ bool World::send_target(const Pose& tcp_RB) {
   return true;
 }
 
-void World::hold() { tt_->clear(now()); }
+void World::hold() {
+  if (speed_) speed_->stop(now());  // stopl
+  tt_->clear(now());
+}
 
 bool World::taking_targets() const { return tt_->taking(time_s()); }
 
 bool World::brake() {
+  if (speed_) {
+    speed_ref_measured_ = true;  // no buffer: the next twist is taken from the measured pose
+    return true;
+  }
   tt_->brake(now());  // the arm goes on taking targets (after tt_reinit_s if the clear ends TT)
   return true;
 }

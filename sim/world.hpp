@@ -34,6 +34,7 @@
 #include "sim/monitor_frames.hpp"
 #include "sim/operator_model.hpp"
 #include "sim/phantom.hpp"
+#include "sim/speed_playback.hpp"
 #include "sim/tt_playback.hpp"
 #include "sim/world_config.hpp"
 
@@ -135,6 +136,11 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
   JointVector start_q_ = JointVector::Zero();
   // The robot's timing: targets through the TT buffer, joints read in monitor frames.
   std::unique_ptr<TtPlayback> tt_;
+  /// timing.command_channel speed: the arm plays twists instead (nullptr with TT). The twist of
+  /// a target is taken from the previous one, or from the measured pose after a brake.
+  std::unique_ptr<SpeedPlayback> speed_;
+  Pose speed_ref_, measured_tcp_;
+  bool speed_ref_measured_ = true;
   std::unique_ptr<MonitorFrames> monitor_;
   std::mt19937_64 jitter_rng_;
   Eigen::VectorXd ik_seed_, ik_out_;
