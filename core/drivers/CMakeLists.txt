@@ -3,6 +3,7 @@
 # UDP packet (HMAC-SHA256 through OpenSSL's libcrypto, linked here only), and the wall clock. Part of core: never Bullet, Ceres or NLopt.
 add_library(hrcscan_drivers STATIC
   elite_monitor_frame.cpp
+  elite_monitor_reassembler.cpp
   elite_monitor_stream.cpp
   elite_robot.cpp
   elite_rpc_client.cpp
@@ -25,7 +26,7 @@ target_link_libraries(hrcscan_drivers
 
 install(TARGETS hrcscan_drivers EXPORT hrcscanTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES
-  byte_order.hpp elite_monitor_frame.hpp elite_monitor_stream.hpp elite_robot.hpp elite_rpc_client.hpp
+  byte_order.hpp elite_monitor_frame.hpp elite_monitor_reassembler.hpp elite_monitor_stream.hpp elite_robot.hpp elite_rpc_client.hpp
   haptic_key_file.hpp haptic_mac.hpp haptic_packet.hpp haptic_send_thread.hpp haptic_udp.hpp json_object_framer.hpp netft_config_page.hpp netft_sensor.hpp posix_socket.hpp wall_clock.hpp
   HAPTIC_PACKET.md
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hrcscan/core/drivers)

@@ -4,7 +4,7 @@
 
 #include <cerrno>
 
-#include "core/drivers/byte_order.hpp"
+#include "core/drivers/elite_monitor_reassembler.hpp"
 
 namespace hrcscan::drivers {
 
@@ -46,11 +46,7 @@ void EliteMonitorStream::fail(const std::string& why) {
 }
 
 void EliteMonitorStream::run() {
-  namespace m = elite_monitor;
-  std::vector<std::uint8_t> frame(m::kMaximumFrameSize);
-  std::size_t have = 0;       // bytes of the current frame received
-  std::size_t need = 4;       // bytes of the current frame expected (4 until the size is known)
-  std::size_t expected = 0;   // the first frame's size: every frame of a connection has it
+  EliteMonitorReassembler reassembler;  // its one buffer, allocated here
   std::uint64_t last_timestamp = 0;
   EliteMonitorFrame parsed;
   std::string error;
@@ -61,43 +57,35 @@ void EliteMonitorStream::run() {
       fail("monitor connection: poll failed");
       return;
     }
-    const ssize_t n = ::recv(socket_.fd(), frame.data() + have, need - have, MSG_DONTWAIT);
+    // Never more than the current frame lacks: a read takes no byte of the next frame.
+    const std::span<std::uint8_t> space = reassembler.space();
+    const ssize_t n = ::recv(socket_.fd(), space.data(), space.size(), MSG_DONTWAIT);
     if (n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) {
-      if (have > 0) {
-        fail("truncated monitor frame: connection closed after " + std::to_string(have) + " of " +
-             std::to_string(need) + " bytes");
+      if (reassembler.received() > 0) {
+        fail("truncated monitor frame: connection closed after " + std::to_string(reassembler.received()) + " of " +
+             std::to_string(reassembler.needed()) + " bytes");
       } else {
         fail(n == 0 ? "monitor connection dropped by the controller" : errno_message("monitor recv"));
       }
       return;
     }
     if (n < 0) continue;
-    have += static_cast<std::size_t>(n);
-    if (have == 4 && need == 4) {
-      const std::size_t size = load_be<std::uint32_t>(frame.data());
-      if (expected != 0 && size != expected) {
-        fail("truncated monitor frame: stream desynchronised (frame size field " + std::to_string(size) +
-             ", the connection's frames are " + std::to_string(expected) + " bytes)");
-        return;
-      }
-      if (size < m::kMinimumFrameSize || size > m::kMaximumFrameSize) {
-        fail("monitor frame size " + std::to_string(size) + " outside [" + std::to_string(m::kMinimumFrameSize) +
-             ", " + std::to_string(m::kMaximumFrameSize) + "]");
-        return;
-      }
-      need = size;
+    const EliteMonitorReassembler::Status status = reassembler.commit(static_cast<std::size_t>(n));
+    if (status == EliteMonitorReassembler::Status::kFailed) {
+      fail(reassembler.error_message());
+      return;
     }
-    {
+    if (status == EliteMonitorReassembler::Status::kNeedMore) {
+      const std::size_t need = reassembler.needed();
       std::lock_guard<std::mutex> lock(mutex_);
-      snap_.partial_bytes = have < need ? have : 0;
-      snap_.expected_bytes = need > 4 ? need : expected;
+      snap_.partial_bytes = reassembler.received();
+      snap_.expected_bytes = need > EliteMonitorReassembler::kHeaderBytes ? need : reassembler.connection_frame_size();
+      continue;
     }
-    if (have < need) continue;
-    if (!parse_elite_monitor_frame(frame.data(), need, parsed, error)) {
+    if (!parse_elite_monitor_frame(reassembler.frame(), reassembler.frame_size(), parsed, error)) {
       fail(error);
       return;
     }
-    if (expected == 0) expected = need;
     const double t = now_s();
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -106,11 +94,9 @@ void EliteMonitorStream::run() {
       if (parsed.timestamp_ms > last_timestamp || snap_.frames == 0) snap_.fresh_rx_s = t;
       ++snap_.frames;
       snap_.partial_bytes = 0;
-      snap_.expected_bytes = expected;
+      snap_.expected_bytes = reassembler.connection_frame_size();
     }
     last_timestamp = parsed.timestamp_ms;
-    have = 0;
-    need = 4;
   }
 }
 

@@ -2,16 +2,20 @@
 // allocates nothing — neither through operator new nor inside OpenSSL (its allocator is
 // replaced by a counting one before its first allocation) — whatever the datagram, and the
 // UDP receiver's thread allocates nothing per datagram under a flood (the reasons' texts are
-// made only when stats() asks). Its own binary: it replaces the global operator new.
+// made only when stats() asks); and reassembling monitor frames (item 7) allocates nothing
+// per frame. Its own binary: it replaces the global operator new.
 
 #include <gtest/gtest.h>
 #include <openssl/crypto.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <thread>
+#include <vector>
 
+#include "core/drivers/elite_monitor_reassembler.hpp"
 #include "core/drivers/haptic_mac.hpp"
 #include "core/drivers/haptic_udp.hpp"
 #include "tests/emulator/haptic_auth_support.hpp"
@@ -140,6 +144,30 @@ TEST(HapticNoAlloc, TheReceiverThreadAllocatesNothingPerDatagram) {
   const std::string why = rx.stats().last_rejected;
   EXPECT_TRUE(why.find("MAC does not verify") != std::string::npos || why.find("(replayed)") != std::string::npos)
       << why;
+}
+
+TEST(MonitorReassemblyNoAlloc, FramesInAnySplitAllocateNothing) {
+  std::vector<std::uint8_t> stream;
+  for (std::uint32_t k = 0; k < 200; ++k) {
+    std::vector<std::uint8_t> f(drivers::elite_monitor::kKnownFrameSize, static_cast<std::uint8_t>(k));
+    for (int i = 0; i < 4; ++i) f[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(f.size() >> (24 - 8 * i));
+    stream.insert(stream.end(), f.begin(), f.end());
+  }
+  drivers::EliteMonitorReassembler r;  // its buffer, allocated here
+  const long before = allocations();
+  long frames = 0;
+  std::size_t at = 0;
+  for (std::size_t k = 0; at < stream.size(); ++k) {
+    const std::size_t end = std::min(stream.size(), at + 1 + (k * 97) % 1400);
+    while (at < end) {
+      std::size_t used = 0;
+      frames += r.feed(stream.data() + at, end - at, used) == drivers::EliteMonitorReassembler::Status::kFrame;
+      at += used;
+    }
+  }
+  const long during = allocations() - before;
+  EXPECT_EQ(frames, 200);
+  EXPECT_EQ(during, 0) << "allocations while reassembling " << frames << " frames";
 }
 
 }  // namespace
