@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "core/control/force_loop_margin.hpp"
 #include "core/control/latency_schedule.hpp"
 #include "core/io/input_error.hpp"
 
@@ -12,6 +13,12 @@ namespace {
 std::string seconds(double s) {
   char text[32];
   std::snprintf(text, sizeof(text), "%.4g s", s);
+  return text;
+}
+
+std::string number(double x) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.4g", x);
   return text;
 }
 
@@ -70,6 +77,21 @@ std::vector<std::string> apply_deploy_preflight(DeployConfig& c, const RobotTimi
     } else {
       problems.push_back(gains_problem + "; or pass --allow-unvalidated-gains");
     }
+  }
+
+  // The computed stability margin of the gains the robot will run, behind its latency, over the
+  // stiffness range they were validated for (printed, not enforced: the linearised model is
+  // conservative against the simulator on the damped phantoms; core/control/force_loop_margin.hpp).
+  if (!c.params.from_file.gains.empty() && c.params.gains_validated.stiffness_n_per_m &&
+      c.params.gains_validated.stiffness_n_per_m->min > 0.0 &&
+      c.controller.target_base == TargetBase::kPreviousTarget && latency > 0.0) {
+    const double dampings[] = {0.0};
+    notes.push_back("stability (undamped contact): " +
+                    force_loop_margin_text(c.params.gains, c.controller, latency, timing.ft_period_s,
+                                           *c.params.gains_validated.stiffness_n_per_m, dampings) +
+                    "; below 1 the loop is expected to ring there: tune a set for this latency, `hrcscan tune "
+                    "--scenarios <phantoms> --latency-points <the file's points>," + number(latency) +
+                    " --stiff 300,0,3000 ... --out gains.yaml`");
   }
 
   if (!problems.empty()) {

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -160,6 +161,11 @@ LoopMargins loop_margins(const DiscreteLoop& loop) {
       if (c.gain > 1.0 && !stable_at(c.gain * (1.0 + 1e-6))) {
         out.gain_margin = c.gain;
         out.phase_crossover_hz = c.hz;
+        break;
+      }
+    for (auto c = candidates.rbegin(); c != candidates.rend(); ++c)  // descending
+      if (c->gain < 1.0 && !stable_at(c->gain * (1.0 - 1e-6))) {
+        out.lower_gain_margin = c->gain;
         break;
       }
     if (std::isinf(out.gain_margin)) {
@@ -339,6 +345,40 @@ WorstMargin worst_force_loop_margin(const ForceGains& gains, const ControllerCon
     }
   }
   return worst;
+}
+
+std::string force_loop_margin_text(const ForceGains& gains, const ControllerConfig& config, double command_latency_s,
+                                   double ft_period_s, const ValidatedRange& stiffness,
+                                   std::span<const double> contact_dampings, WorstMargin* worst_out) {
+  const WorstMargin w =
+      worst_force_loop_margin(gains, config, command_latency_s, ft_period_s, stiffness, contact_dampings, 0.0);
+  if (worst_out != nullptr) *worst_out = w;
+  std::string dampings;
+  for (std::size_t i = 0; i < contact_dampings.size(); ++i) {
+    char d[32];
+    std::snprintf(d, sizeof d, "%s%.4g", i == 0 ? "" : (i + 1 == contact_dampings.size() ? " and " : ", "),
+                  contact_dampings[i]);
+    dampings += d;
+  }
+  char gm[32], pm[48] = "", osc[64] = "";
+  if (std::isinf(w.margins.gain_margin))
+    std::snprintf(gm, sizeof gm, "inf");
+  else
+    std::snprintf(gm, sizeof gm, "%.3g", w.margins.gain_margin);
+  if (!std::isnan(w.min_phase_margin_deg)) std::snprintf(pm, sizeof pm, " (phase margin %.0f deg)", w.min_phase_margin_deg);
+  if (!std::isnan(w.margins.phase_crossover_hz))
+    std::snprintf(osc, sizeof osc, ", where it rings at %.3g Hz", w.margins.phase_crossover_hz);
+  char lower[96] = "";
+  if (w.margins.lower_gain_margin > 0.0)
+    std::snprintf(lower, sizeof lower, "; conditionally stable there: unstable below %.3g of that loop gain",
+                  w.margins.lower_gain_margin);
+  char text[640];
+  std::snprintf(text, sizeof text,
+                "gain margin %s%s behind %.4g s over %.4g-%.4g N/m, contact damping %s N*s/m: the worst at %.4g N/m, "
+                "%.4g N*s/m%s%s (linearised loop, ideal TT playback, k_e known; core/control/force_loop_margin.hpp)",
+                gm, pm, command_latency_s, stiffness.min, stiffness.max, dampings.c_str(), w.stiffness_n_per_m,
+                w.contact_damping_ns_per_m, osc, lower);
+  return text;
 }
 
 }  // namespace hrcscan

@@ -28,6 +28,7 @@
 #include <complex>
 #include <limits>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/control/controller_config.hpp"
@@ -53,6 +54,10 @@ struct LoopMargins {
   /// multiplied by to turn stable (0: no smaller gain is stable).
   double gain_margin = std::numeric_limits<double>::quiet_NaN();
   double phase_crossover_hz = std::numeric_limits<double>::quiet_NaN();  ///< where it is read (NaN: no crossing)
+  /// A stable loop that turns unstable when its gain is *reduced* (conditionally stable: the
+  /// phase below −180° at low frequency, e.g. an integral zero above the filter's pole): the
+  /// factor (< 1) where it does; 0 when every smaller gain is stable.
+  double lower_gain_margin = 0.0;
   /// 180° + arg L at the gain crossover |L| = 1 (the smallest over the crossovers; NaN: none).
   double phase_margin_deg = std::numeric_limits<double>::quiet_NaN();
   double gain_crossover_hz = std::numeric_limits<double>::quiet_NaN();
@@ -120,5 +125,14 @@ struct WorstMargin {
 WorstMargin worst_force_loop_margin(const ForceGains& gains, const ControllerConfig& config, double command_latency_s,
                                     double ft_period_s, const ValidatedRange& stiffness_n_per_m,
                                     std::span<const double> contact_dampings, double load_mass_kg, int samples = 17);
+
+/// One line for a gains file's header or a preflight note: the worst gain margin (and the
+/// phase margin, the point, the oscillation frequency) of `gains` behind `command_latency_s`
+/// over `stiffness_n_per_m` × `contact_dampings`, with the model's caveat. E.g.
+/// "gain margin 1.62 (phase margin 24°) behind 0.12 s over 300-3000 N/m, contact damping 0 and
+///  40 N·s/m: the worst at 300 N/m, 0 N·s/m (the loop rings at 6.1 Hz beyond it)".
+std::string force_loop_margin_text(const ForceGains& gains, const ControllerConfig& config, double command_latency_s,
+                                   double ft_period_s, const ValidatedRange& stiffness_n_per_m,
+                                   std::span<const double> contact_dampings, WorstMargin* worst = nullptr);
 
 }  // namespace hrcscan

@@ -16,6 +16,7 @@
 
 #include "core/config/parameters_file.hpp"
 #include "core/config/robot_timing_file.hpp"
+#include "core/control/force_loop_margin.hpp"
 #include "core/io/csv_table.hpp"
 #include "core/io/atomic_file.hpp"
 #include "core/io/input_error.hpp"
@@ -337,6 +338,17 @@ class TuneVerb final : public Verb {
                       "# Stability boundary: stable up to a lookahead of %.3f s at %.0f N/m (the hand still).\n",
                       t.boundary, k_hi);
       header += line;
+      // The computed stability margin at the set's latency over the tuned stiffness range, on
+      // undamped contact and the phantoms' own damping (core/control/force_loop_margin.hpp).
+      std::vector<double> dampings = {0.0};
+      for (const auto& sc : scenarios)
+        if (std::find(dampings.begin(), dampings.end(), sc.world.phantom.damping_ns_per_m) == dampings.end())
+          dampings.push_back(sc.world.phantom.damping_ns_per_m);
+      header += "# Computed: " +
+                force_loop_margin_text(t.result.best, scenarios.front().controller, t.latency_lo,
+                                       scenarios.front().world.timing.ft_period_s, {std::max(k_lo, 1.0), k_hi},
+                                       dampings) +
+                ".\n";
     }
     header += "# Validation on seeds not used for tuning (targets met of " + std::to_string(rows.size()) + " runs):";
     for (std::size_t l = 0; l < L; ++l) {

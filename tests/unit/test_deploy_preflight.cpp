@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
+#include "core/control/force_loop_margin.hpp"
 #include "core/io/input_error.hpp"
 #include "experiments/deploy_preflight.hpp"
 
@@ -77,6 +80,23 @@ TEST(DeployPreflight, TheCommandLatencyIncludesHalfTheJitter) {
   const auto notes = apply_deploy_preflight(c, t, {.allow_unvalidated_gains = true}, "deploy.yaml");
   ASSERT_EQ(notes.size(), 1u);
   EXPECT_NE(notes[0].find("--allow-unvalidated-gains"), std::string::npos);
+}
+
+TEST(DeployPreflight, PrintsTheComputedMarginOverTheValidatedStiffness) {
+  DeployConfig c = from_files(0.02, 0.12);
+  c.params.gains_validated.stiffness_n_per_m = ValidatedRange{300.0, 3000.0};
+  RobotTiming t;
+  t.lookahead_s = 0.06;
+  const auto notes = apply_deploy_preflight(c, t, {}, "deploy.yaml");
+  ASSERT_EQ(notes.size(), 1u);
+  const double dampings[] = {0.0};
+  const WorstMargin w = worst_force_loop_margin(c.params.gains, c.controller, 0.06, t.ft_period_s, {300.0, 3000.0},
+                                                dampings, 0.0);
+  char figure[64];
+  std::snprintf(figure, sizeof figure, "gain margin %.3g", w.margins.gain_margin);
+  EXPECT_EQ(notes[0].find("stability (undamped contact): "), 0u) << notes[0];
+  EXPECT_NE(notes[0].find(figure), std::string::npos) << notes[0];
+  EXPECT_NE(notes[0].find("hrcscan tune"), std::string::npos) << notes[0];
 }
 
 }  // namespace

@@ -80,6 +80,32 @@ TEST(ForceLoopMargin, AnUnstableIntegratorReportsTheFactorToStability) {
   EXPECT_GT(closed_loop_spectral_radius(loop, 1.001 * m.gain_margin), 1.0);
 }
 
+TEST(ForceLoopMargin, ALoopUnstableAtSmallGainReportsItsLowerMargin) {
+  // PI with its zero k_i/(k_p + 1) above the filter's pole: for a small loop gain g the two
+  // slow roots of s² + gK[(k_p + 1)s + k_i](1 − s(τ_f + τ)) have the damping
+  // gK[(k_p + 1) − k_i(τ_f + τ)], negative here (2.34 − 32.2·(0.080 + 0.02) < 0): unstable
+  // at small g, stable at g = 1 (the spring's damper adds lead), unstable again at large g.
+  ForceLoopModel m;
+  m.kp = 1.34;
+  m.ki = 32.2;
+  m.kd = 0.0;
+  m.damping_ns_per_m = 23.0;
+  m.command_latency_s = 0.02;
+  m.contact_stiffness_n_per_m = 3000.0;
+  m.contact_damping_ns_per_m = 40.0;
+  ASSERT_LT((m.kp + 1.0) - m.ki * (1.0 / (2.0 * M_PI * m.filter.cutoff_hz) + m.command_latency_s), 0.0);
+  const DiscreteLoop loop = force_loop(m);
+  const LoopMargins lm = loop_margins(loop);
+  ASSERT_TRUE(lm.stable);
+  EXPECT_GT(lm.gain_margin, 1.0);
+  ASSERT_GT(lm.lower_gain_margin, 0.0);
+  EXPECT_LT(lm.lower_gain_margin, 1.0);
+  EXPECT_LT(closed_loop_spectral_radius(loop, 1.001 * lm.lower_gain_margin), 1.0);
+  EXPECT_GT(closed_loop_spectral_radius(loop, 0.999 * lm.lower_gain_margin), 1.0);
+  EXPECT_LT(closed_loop_spectral_radius(loop, 0.999 * lm.gain_margin), 1.0);
+  EXPECT_GT(closed_loop_spectral_radius(loop, 1.001 * lm.gain_margin), 1.0);
+}
+
 // The model of a P law (k_i = k_d = 0, no filter) on a spring k behind a whole number of
 // ticks N, read once per tick at its end (ft_period = T): the reading is k·x_c(k − N), so
 // L(z) = k(k_p + 1)/b · T z^−N/(1 − z^−1), the delayed integrator with K = k(k_p + 1)/b.
