@@ -79,21 +79,6 @@ std::vector<std::string> apply_deploy_preflight(DeployConfig& c, const RobotTimi
     }
   }
 
-  // The computed stability margin of the gains the robot will run, behind its latency, over the
-  // stiffness range they were validated for (printed, not enforced: the linearised model is
-  // conservative against the simulator on the damped phantoms; core/control/force_loop_margin.hpp).
-  if (!c.params.from_file.gains.empty() && c.params.gains_validated.stiffness_n_per_m &&
-      c.params.gains_validated.stiffness_n_per_m->min > 0.0 &&
-      c.controller.target_base == TargetBase::kPreviousTarget && latency > 0.0) {
-    const double dampings[] = {0.0};
-    notes.push_back("stability (undamped contact): " +
-                    force_loop_margin_text(c.params.gains, c.controller, latency, timing.ft_period_s,
-                                           *c.params.gains_validated.stiffness_n_per_m, dampings) +
-                    "; below 1 the loop is expected to ring there: tune a set for this latency, `hrcscan tune "
-                    "--scenarios <phantoms> --latency-points <the file's points>," + number(latency) +
-                    " --stiff 300,0,3000 ... --out gains.yaml`");
-  }
-
   if (!problems.empty()) {
     std::string text = "refused to run on the robot: ";
     for (std::size_t i = 0; i < problems.size(); ++i) text += (i ? "; " : "") + problems[i];
@@ -122,6 +107,22 @@ std::string gains_in_use(const DeployConfig& c) {
                 scaled,
                 run.reference_stiffness_n_per_m > 0.0 ? ", b then scheduled on the stiffness measured at the touch" : "");
   return text;
+}
+
+std::string stability_margin_in_use(const DeployConfig& c, const RobotTiming& timing) {
+  // Printed, not enforced: the linearised model is conservative against the simulator on the
+  // damped phantoms at their nominal stiffness (core/control/force_loop_margin.hpp).
+  const double latency = c.controller.command_latency_s;
+  if (c.params.from_file.gains.empty() || !c.params.gains_validated.stiffness_n_per_m ||
+      !(c.params.gains_validated.stiffness_n_per_m->min > 0.0) ||
+      c.controller.target_base != TargetBase::kPreviousTarget || !(latency > 0.0))
+    return "";
+  const double dampings[] = {0.0};
+  return "stability (undamped contact): " +
+         force_loop_margin_text(c.params.gains, c.controller, latency, timing.ft_period_s,
+                                *c.params.gains_validated.stiffness_n_per_m, dampings) +
+         "; below 1 the loop is expected to ring there: tune a set for this latency, `hrcscan tune --scenarios "
+         "<phantoms> --latency-points <the file's points>," + number(latency) + " --stiff 300,0,3000 ... --out gains.yaml`";
 }
 
 }  // namespace hrcscan

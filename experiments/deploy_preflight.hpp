@@ -36,4 +36,10 @@ std::vector<std::string> apply_deploy_preflight(DeployConfig& config, const Robo
 /// apply_deploy_preflight) — which set of a latency schedule, and how it is scaled.
 std::string gains_in_use(const DeployConfig& config);
 
+/// One line: the computed gain margin of the force loop the controller runs (after
+/// apply_deploy_preflight) behind the deploy's command latency, over the gains' validated
+/// stiffness range, on undamped contact (core/control/force_loop_margin.hpp), and the `hrcscan
+/// tune` command that makes a set for this latency; "" when the gains state no stiffness range.
+std::string stability_margin_in_use(const DeployConfig& config, const RobotTiming& timing);
+
 }  // namespace hrcscan

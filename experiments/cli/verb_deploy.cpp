@@ -86,7 +86,8 @@ class DeployVerb final : public Verb {
     if (realtime_) cfg.realtime.enabled = true;
     cfg.robot.clear_alarm = clear_alarm_;
     // No silent defaults on the robot: the load, μ and validated gains, or the user's explicit choice.
-    const std::vector<std::string> notes = apply_deploy_preflight(cfg, load_deploy_timing(config_), choices_, config_);
+    const RobotTiming timing = load_deploy_timing(config_);
+    const std::vector<std::string> notes = apply_deploy_preflight(cfg, timing, choices_, config_);
     std::string overrides;
     for (const auto& note : notes) {
       std::cerr << "hrcscan deploy: " << note << "\n";
@@ -103,6 +104,8 @@ class DeployVerb final : public Verb {
     // Which gains run, whatever --quiet says: with a latency schedule, the set for this latency.
     const std::string gains_line = gains_in_use(cfg);
     std::cerr << "hrcscan deploy: " << gains_line << "\n";
+    if (const std::string margin = stability_margin_in_use(cfg, timing); !margin.empty())
+      std::cerr << "hrcscan deploy: " << margin << "\n";
     // The live view reads the tick log's ring (attached below), never the control thread's
     // state; a bad address, a port in use or a missing token file is bad input (exit 2).
     std::unique_ptr<live::LiveServer> live_server;

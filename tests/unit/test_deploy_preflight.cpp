@@ -84,19 +84,21 @@ TEST(DeployPreflight, TheCommandLatencyIncludesHalfTheJitter) {
 
 TEST(DeployPreflight, PrintsTheComputedMarginOverTheValidatedStiffness) {
   DeployConfig c = from_files(0.02, 0.12);
-  c.params.gains_validated.stiffness_n_per_m = ValidatedRange{300.0, 3000.0};
   RobotTiming t;
   t.lookahead_s = 0.06;
-  const auto notes = apply_deploy_preflight(c, t, {}, "deploy.yaml");
-  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_TRUE(apply_deploy_preflight(c, t, {}, "deploy.yaml").empty());  // a figure, not a choice
+  EXPECT_EQ(stability_margin_in_use(c, t), "");  // no validated stiffness range: nothing to compute over
+  c.params.gains_validated.stiffness_n_per_m = ValidatedRange{300.0, 3000.0};
+  const std::string line = stability_margin_in_use(c, t);
   const double dampings[] = {0.0};
   const WorstMargin w = worst_force_loop_margin(c.params.gains, c.controller, 0.06, t.ft_period_s, {300.0, 3000.0},
                                                 dampings, 0.0);
   char figure[64];
   std::snprintf(figure, sizeof figure, "gain margin %.3g", w.margins.gain_margin);
-  EXPECT_EQ(notes[0].find("stability (undamped contact): "), 0u) << notes[0];
-  EXPECT_NE(notes[0].find(figure), std::string::npos) << notes[0];
-  EXPECT_NE(notes[0].find("hrcscan tune"), std::string::npos) << notes[0];
+  EXPECT_EQ(line.find("stability (undamped contact): "), 0u) << line;
+  EXPECT_NE(line.find(figure), std::string::npos) << line;
+  EXPECT_NE(line.find("behind 0.06 s over 300-3000 N/m"), std::string::npos) << line;
+  EXPECT_NE(line.find("hrcscan tune"), std::string::npos) << line;
 }
 
 }  // namespace
