@@ -176,6 +176,31 @@ TEST(ForceLoopMargin, RejectsAModelOutOfItsDomain) {
   EXPECT_THROW(force_loop_model(ForceGains{}, c, 0.1, 0.001, 1000.0, 0.0, 0.0), std::invalid_argument);
 }
 
+TEST(ForceLoopMargin, AgreesWithThePinnedOneDimensionalSpringVerdicts) {
+  // tests/unit/test_variable_stiffness_admittance.cpp: the paper's gains behind the 2 Hz
+  // filter, the robot tracking x_c exactly (the reading is k·x_c(k − 1): latency 0, one record
+  // a tick), settle on 500 and 2000 N/m at 20 ms and on all three at 1 ms; 10 000 N/m
+  // limit-cycles at 20 ms (DESIGN.md: the derivative at the 25 Hz Nyquist rate).
+  struct Verdict {
+    double k, T;
+    bool stable;
+  };
+  for (const Verdict v : {Verdict{500, 0.02, true}, Verdict{2000, 0.02, true}, Verdict{10000, 0.02, false},
+                          Verdict{500, 0.001, true}, Verdict{2000, 0.001, true}, Verdict{10000, 0.001, true}}) {
+    ForceLoopModel m;  // the paper's gains, the default filter
+    m.period_s = v.T;
+    m.ft_period_s = v.T;
+    m.command_latency_s = 0.0;
+    m.contact_stiffness_n_per_m = v.k;
+    const LoopMargins lm = loop_margins(force_loop(m));
+    EXPECT_EQ(lm.stable, v.stable) << v.k << " N/m at " << v.T << " s: margin " << lm.gain_margin;
+    EXPECT_EQ(lm.gain_margin > 1.0, v.stable) << v.k << " N/m at " << v.T << " s";
+    if (!v.stable) {
+      EXPECT_NEAR(lm.phase_crossover_hz, 0.5 / v.T, 1e-6);  // it rings at Nyquist
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------------------
 // The controller itself in closed loop: VariableStiffnessAdmittance (Eq. 37 as it runs) and
 // FtFilter at T, a TT playback (targets due at their send time + L, each reached linearly
