@@ -14,7 +14,6 @@ namespace {
 
 using Poly = std::vector<double>;  // coefficients of z^0, z^-1, ...
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 Poly multiply(const Poly& a, const Poly& b) {
   if (a.empty() || b.empty()) return {};
