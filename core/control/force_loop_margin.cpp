@@ -88,7 +88,9 @@ std::complex<double> DiscreteLoop::at_hz(double hz) const {
   return evaluate(num, z_inv) / evaluate(den, z_inv);
 }
 
-double closed_loop_spectral_radius(const DiscreteLoop& loop, double g) {
+namespace {
+// The closed loop's pole of largest modulus (0 for a constant characteristic polynomial).
+std::complex<double> dominant_pole(const DiscreteLoop& loop, double g) {
   Poly c = add(loop.den, loop.num, g);
   while (c.size() > 1 && c.back() == 0.0) c.pop_back();
   if (c.empty() || c.front() == 0.0 || !finite(c))
@@ -100,8 +102,13 @@ double closed_loop_spectral_radius(const DiscreteLoop& loop, double g) {
   for (int i = 0; i < n; ++i) companion(0, i) = -c[static_cast<std::size_t>(i + 1)] / c[0];
   for (int i = 1; i < n; ++i) companion(i, i - 1) = 1.0;
   const Eigen::EigenSolver<Eigen::MatrixXd> solver(companion, false);
-  return solver.eigenvalues().cwiseAbs().maxCoeff();
+  Eigen::Index at = 0;
+  solver.eigenvalues().cwiseAbs().maxCoeff(&at);
+  return solver.eigenvalues()(at);
 }
+}  // namespace
+
+double closed_loop_spectral_radius(const DiscreteLoop& loop, double g) { return std::abs(dominant_pole(loop, g)); }
 
 LoopMargins loop_margins(const DiscreteLoop& loop) {
   if (loop.num.empty() || loop.den.empty() || !finite(loop.num) || !finite(loop.den) || !(loop.period_s > 0.0))
@@ -109,7 +116,9 @@ LoopMargins loop_margins(const DiscreteLoop& loop) {
   constexpr double kStableBelow = 1.0 - 1e-10;
   const auto stable_at = [&](double g) { return closed_loop_spectral_radius(loop, g) < kStableBelow; };
   LoopMargins out;
-  out.spectral_radius = closed_loop_spectral_radius(loop, 1.0);
+  const std::complex<double> pole = dominant_pole(loop, 1.0);
+  out.spectral_radius = std::abs(pole);
+  out.dominant_pole_hz = std::abs(std::arg(pole)) / (2.0 * M_PI * loop.period_s);
   out.stable = out.spectral_radius < kStableBelow;
 
   // The frequency response on a log grid over (0, Nyquist], ends included.
@@ -365,8 +374,10 @@ std::string force_loop_margin_text(const ForceGains& gains, const ControllerConf
   else
     std::snprintf(gm, sizeof gm, "%.3g", w.margins.gain_margin);
   if (!std::isnan(w.min_phase_margin_deg)) std::snprintf(pm, sizeof pm, " (phase margin %.0f deg)", w.min_phase_margin_deg);
-  if (!std::isnan(w.margins.phase_crossover_hz))
-    std::snprintf(osc, sizeof osc, ", where it rings at %.3g Hz", w.margins.phase_crossover_hz);
+  if (!w.margins.stable)
+    std::snprintf(osc, sizeof osc, ", unstable: it rings at %.3g Hz", w.margins.dominant_pole_hz);
+  else if (!std::isnan(w.margins.phase_crossover_hz))
+    std::snprintf(osc, sizeof osc, ", where it would ring at %.3g Hz", w.margins.phase_crossover_hz);
   char lower[96] = "";
   if (w.margins.lower_gain_margin > 0.0)
     std::snprintf(lower, sizeof lower, "; conditionally stable there: unstable below %.3g of that loop gain",

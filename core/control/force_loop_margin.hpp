@@ -63,6 +63,9 @@ struct LoopMargins {
   double gain_crossover_hz = std::numeric_limits<double>::quiet_NaN();
   bool stable = false;          ///< every closed-loop pole inside the unit circle
   double spectral_radius = 0.0;  ///< the largest |pole| of the closed loop
+  /// The frequency of that pole, arg z / (2πT) (Hz; 0 for a real pole): what an unstable loop
+  /// rings at, the slowest-decaying mode of a stable one.
+  double dominant_pole_hz = 0.0;
   /// The delay margin (s): the extra pure delay at the gain crossover that costs the phase
   /// margin, PM / ω_gc (NaN without a crossover; continuous-time reading of a discrete loop).
   double delay_margin_s = std::numeric_limits<double>::quiet_NaN();

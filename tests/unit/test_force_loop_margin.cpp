@@ -197,6 +197,7 @@ TEST(ForceLoopMargin, AgreesWithThePinnedOneDimensionalSpringVerdicts) {
     EXPECT_EQ(lm.gain_margin > 1.0, v.stable) << v.k << " N/m at " << v.T << " s";
     if (!v.stable) {
       EXPECT_NEAR(lm.phase_crossover_hz, 0.5 / v.T, 1e-6);  // it rings at Nyquist
+      EXPECT_NEAR(lm.dominant_pole_hz, 0.5 / v.T, 1e-6);
     }
   }
 }
@@ -217,8 +218,18 @@ struct Case {
 struct Trajectory {
   double early_rms_n = 0.0;  ///< |f − f_d| RMS over 5–10 s
   double late_rms_n = 0.0;   ///< over the last 5 s
-  bool blew_up = false;      ///< |f − f_d| passed 1e6 N (the run ended there)
+  bool blew_up = false;      ///< |f − f_d| passed 1e30 N (the run ended there)
+  double ring_hz = 0.0;      ///< sign changes of f − f_d over the later half (at most 5 s), as Hz
+  double ring_window_s = 0.0;  ///< the span they were counted over
 };
+
+double ring_frequency(const std::vector<double>& e, double T) {
+  const std::size_t n = std::min<std::size_t>(e.size() / 2, 250);  // the later half: past the start-up
+  if (n < 3) return 0.0;
+  int changes = 0;
+  for (std::size_t i = e.size() - n + 1; i < e.size(); ++i) changes += (e[i] < 0.0) != (e[i - 1] < 0.0);
+  return changes / 2.0 / (static_cast<double>(n - 1) * T);
+}
 
 Trajectory run_closed_loop(const Case& cs, double duration_s) {
   const double T = 0.02, dt = 0.001, f_d = -5.0;
@@ -240,6 +251,7 @@ Trajectory run_closed_loop(const Case& cs, double duration_s) {
   double early = 0.0, late = 0.0;
   int n_early = 0, n_late = 0;
   double reading = 0.0;  // the last tick's mean (N, as the sensor reads: pressing negative)
+  std::vector<double> history;
   for (long j = 0; j < ticks; ++j) {
     const double t = static_cast<double>(j) * T;
     // The tick: filter the reading, step the law, send the target.
@@ -250,11 +262,14 @@ Trajectory run_closed_loop(const Case& cs, double duration_s) {
     x_c += v * T;
     queue.push_back({t + cs.latency_s, x_c});
     const double e = reading - f_d;
-    if (!(std::abs(e) < 1e6)) {
+    if (!(std::abs(e) < 1e30)) {  // linear: let it grow long enough to count its ring
       Trajectory blown;
       blown.blew_up = true;
+      blown.ring_hz = ring_frequency(history, T);
+      blown.ring_window_s = std::min<std::size_t>(history.size() / 2, 250) * T;
       return blown;
     }
+    history.push_back(e);
     if (t >= 5.0 && t < 10.0) early += e * e, ++n_early;
     if (t >= duration_s - 5.0) late += e * e, ++n_late;
     // The physics until the next tick: the playback's set-point, a record per ms.
@@ -282,10 +297,12 @@ Trajectory run_closed_loop(const Case& cs, double duration_s) {
   Trajectory tr;
   tr.early_rms_n = std::sqrt(early / std::max(1, n_early));
   tr.late_rms_n = std::sqrt(late / std::max(1, n_late));
+  tr.ring_hz = ring_frequency(history, T);
+  tr.ring_window_s = std::min<std::size_t>(history.size() / 2, 250) * T;
   return tr;
 }
 
-double model_margin(const Case& cs) {
+LoopMargins model_margins(const Case& cs) {
   ForceLoopModel m;
   m.period_s = 0.02;
   m.kp = cs.gains.kp;
@@ -297,7 +314,7 @@ double model_margin(const Case& cs) {
   m.ft_period_s = 0.001;
   m.contact_stiffness_n_per_m = cs.k;
   m.contact_damping_ns_per_m = cs.c;
-  return loop_margins(force_loop(m)).gain_margin;
+  return loop_margins(force_loop(m));
 }
 
 TEST(ForceLoopMargin, PredictsWhetherTheControllerDivergesOnADelayedSpring) {
@@ -318,20 +335,27 @@ TEST(ForceLoopMargin, PredictsWhetherTheControllerDivergesOnADelayedSpring) {
       {paper, 0.02, 500.0, 0.0, none}, {paper, 0.02, 250.0, 0.0, none}, {pi, 0.12, 3000.0, 0.0, lp2},
       {pi, 0.10, 3000.0, 0.0, lp2},   {paper, 0.02, 800.0, 0.0, none}, {paper, 0.02, 650.0, 0.0, none},
   };
-  int below = 0, above = 0;
+  int below = 0, above = 0, rings_checked = 0;
   for (const Case& cs : cases) {
-    const double gm = model_margin(cs);
+    const LoopMargins lm = model_margins(cs);
+    const double gm = lm.gain_margin;
     // Clear of the boundary only: within ±10 % of 1 the 60 s run may not yet tell.
     if (std::abs(gm - 1.0) < 0.1) continue;
     const Trajectory tr = run_closed_loop(cs, 60.0);
     std::printf("  kp %.3g ki %.3g kd %.3g b %.4g, L %.3f s, k %.0f N/m, c %.0f N·s/m: margin %.3f, RMS 5-10 s %.3g N, "
-                "last 5 s %.3g N%s\n",
+                "last 5 s %.3g N%s, rings at %.3g Hz (dominant pole %.3g Hz)\n",
                 cs.gains.kp, cs.gains.ki, cs.gains.kd, cs.gains.damping_ns_per_m, cs.latency_s, cs.k, cs.c, gm,
-                tr.early_rms_n, tr.late_rms_n, tr.blew_up ? " (blew up)" : "");
+                tr.early_rms_n, tr.late_rms_n, tr.blew_up ? " (blew up)" : "", tr.ring_hz, lm.dominant_pole_hz);
     if (gm < 1.0) {
       ++below;
       EXPECT_TRUE(tr.blew_up || tr.late_rms_n > 10.0 * tr.early_rms_n) << "margin " << gm << " at " << cs.latency_s << " s, k "
                                                       << cs.k << ": expected to diverge";
+      // ... at the frequency of the closed loop's dominant pole (counted over 5 periods at least).
+      if (tr.ring_window_s * lm.dominant_pole_hz >= 5.0) {
+        ++rings_checked;
+        EXPECT_NEAR(tr.ring_hz, lm.dominant_pole_hz, 0.05 * lm.dominant_pole_hz + 0.1)
+            << "margin " << gm << " at " << cs.latency_s << " s, k " << cs.k;
+      }
     } else {
       ++above;
       EXPECT_FALSE(tr.blew_up);
@@ -342,6 +366,7 @@ TEST(ForceLoopMargin, PredictsWhetherTheControllerDivergesOnADelayedSpring) {
   // Both sides of the boundary are exercised.
   EXPECT_GE(below, 3);
   EXPECT_GE(above, 3);
+  EXPECT_GE(rings_checked, 3);
 }
 
 }  // namespace
