@@ -36,14 +36,16 @@ DeployRun::DeployRun(const DeployRequest& request, DeployReporter reporter)
   if (request_.realtime) cfg_.realtime.enabled = true;
   cfg_.robot.clear_alarm = request_.clear_alarm;
   // No silent defaults on the robot: the load, μ and validated gains, or the user's explicit choice.
-  overrides_ = apply_deploy_preflight(cfg_, load_deploy_timing(request_.config), request_.choices,
-                                      request_.config.string());
+  const RobotTiming timing = load_deploy_timing(request_.config);
+  overrides_ = apply_deploy_preflight(cfg_, timing, request_.choices, request_.config.string());
   for (const auto& note : overrides_) say(note);
   // Before any device is touched: the OS's refusal is bad input (RealtimeError, exit 2).
   for (const auto& w : check_realtime(cfg_.realtime)) say(w);
   // Which gains run, whatever quiet says: with a latency schedule, the set for this latency.
   gains_line_ = gains_in_use(cfg_);
   say(gains_line_);
+  // The computed margin of the force loop behind this latency (printed, not enforced).
+  if (const std::string margin = stability_margin_in_use(cfg_, timing); !margin.empty()) say(margin);
   devices_ = std::make_unique<DeployDevices>(cfg_);  // stamps the drivers' epochs; reads the URDF
   controller_ = std::make_unique<HybridController>(cfg_.controller, cfg_.params);
 }

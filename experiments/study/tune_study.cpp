@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/config/parameters_file.hpp"
+#include "core/control/force_loop_margin.hpp"
 #include "core/io/input_error.hpp"
 #include "experiments/study/tuning_cost.hpp"
 
@@ -189,6 +190,17 @@ TuneStudyResult run_tune_study(const TuneStudyOptions& o, RunExecutor& executor,
                     "# Stability boundary: stable up to a lookahead of %.3f s at %.0f N/m (the hand still).\n",
                     t.boundary, k_hi);
     header += line;
+    // The computed stability margin at the set's latency over the tuned stiffness range, on
+    // undamped contact and the phantoms' own damping (core/control/force_loop_margin.hpp).
+    std::vector<double> dampings = {0.0};
+    for (const auto& sc : o.scenarios)
+      if (std::find(dampings.begin(), dampings.end(), sc.world.phantom.damping_ns_per_m) == dampings.end())
+        dampings.push_back(sc.world.phantom.damping_ns_per_m);
+    header += "# Computed: " +
+              force_loop_margin_text(t.result.best, o.scenarios.front().controller, t.latency_lo,
+                                     o.scenarios.front().world.timing.ft_period_s, {std::max(k_lo, 1.0), k_hi},
+                                     dampings) +
+              ".\n";
   }
   header += "# Validation on seeds not used for tuning (targets met of " + std::to_string(out.rows.size()) + " runs):";
   for (std::size_t l = 0; l < L; ++l) {

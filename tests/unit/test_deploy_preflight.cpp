@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
+#include "core/control/force_loop_margin.hpp"
 #include "core/io/input_error.hpp"
 #include "core/deploy/deploy_preflight.hpp"
 
@@ -77,6 +80,25 @@ TEST(DeployPreflight, TheCommandLatencyIncludesHalfTheJitter) {
   const auto notes = deploy::apply_deploy_preflight(c, t, {.allow_unvalidated_gains = true}, "deploy.yaml");
   ASSERT_EQ(notes.size(), 1u);
   EXPECT_NE(notes[0].find("--allow-unvalidated-gains"), std::string::npos);
+}
+
+TEST(DeployPreflight, PrintsTheComputedMarginOverTheValidatedStiffness) {
+  DeployConfig c = from_files(0.02, 0.12);
+  RobotTiming t;
+  t.lookahead_s = 0.06;
+  EXPECT_TRUE(apply_deploy_preflight(c, t, {}, "deploy.yaml").empty());  // a figure, not a choice
+  EXPECT_EQ(stability_margin_in_use(c, t), "");  // no validated stiffness range: nothing to compute over
+  c.params.gains_validated.stiffness_n_per_m = ValidatedRange{300.0, 3000.0};
+  const std::string line = stability_margin_in_use(c, t);
+  const double dampings[] = {0.0};
+  const WorstMargin w = worst_force_loop_margin(c.params.gains, c.controller, 0.06, t.ft_period_s, {300.0, 3000.0},
+                                                dampings, 0.0);
+  char figure[64];
+  std::snprintf(figure, sizeof figure, "gain margin %.3g", w.margins.gain_margin);
+  EXPECT_EQ(line.find("stability (undamped contact): "), 0u) << line;
+  EXPECT_NE(line.find(figure), std::string::npos) << line;
+  EXPECT_NE(line.find("behind 0.06 s over 300-3000 N/m"), std::string::npos) << line;
+  EXPECT_NE(line.find("hrcscan tune"), std::string::npos) << line;
 }
 
 }  // namespace
