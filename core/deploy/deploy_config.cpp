@@ -257,6 +257,7 @@ SessionOptions session_options(const DeployConfig& config) {
 
 void validate(const DeployConfig& config, const std::string& where) {
   session_options(config).validate(where);
+  config.robot.validate(where);
   config.ft.validate(where);
   config.haptic.validate(where);
   config.realtime.validate(where);

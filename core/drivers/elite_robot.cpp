@@ -83,8 +83,74 @@ void si_pose_to_elite(const Pose& pose, double mm_rad[6]) {
   mm_rad[5] = e.yaw;
 }
 
+void EliteRobotOptions::validate(const std::string& where) const {
+  const auto fail = [&where](const std::string& key, const std::string& what) {
+    throw InputError(where, key + ": " + what);
+  };
+  const auto positive = [&fail](const char* key, double v) {
+    if (!(std::isfinite(v) && v > 0.0)) fail(key, "expected a finite value > 0, got " + std::to_string(v));
+  };
+  const auto whole_ms = [&fail](const char* key, double v, double lo_s, double hi_s) {
+    if (!(std::isfinite(v) && v >= lo_s - 1e-12 && v <= hi_s + 1e-12) ||
+        std::fabs(v * 1000.0 - std::round(v * 1000.0)) > 1e-6)
+      fail(key, "expected whole milliseconds within " + std::to_string(std::lround(lo_s * 1000)) + "-" +
+                    std::to_string(std::lround(hi_s * 1000)) + " ms, got " + std::to_string(v) + " s");
+  };
+  try {
+    (void)ipv4_endpoint(address, 0);
+  } catch (const DriverError&) {
+    fail("robot.address", "expected a numeric IPv4 address, got '" + address + "'");
+  }
+  if (command_port == 0) fail("robot.command_port", "expected a port in 1-65535, got 0");
+  if (monitor_port == 0) fail("robot.monitor_port", "expected a port in 1-65535, got 0");
+  positive("robot.connect_timeout_s", connect_timeout_s);
+  positive("robot.reply_timeout_s", reply_timeout_s);
+  positive("robot.stream_reply_timeout_s", stream_reply_timeout_s);
+  positive("robot.hold_reply_timeout_s", hold_reply_timeout_s);
+  positive("robot.servo_timeout_s", servo_timeout_s);
+  whole_ms("period_s", period_s, 0.002, 0.1);
+  whole_ms("robot.lookahead_s", lookahead_s, 0.01, 1.0);
+  if (!(smoothness >= 0.0 && smoothness <= 1.0)) fail("robot.smoothness", "expected 0-1, got " + std::to_string(smoothness));
+  positive("robot.monitor_stale_s", monitor_stale_s);
+  positive("robot.state_poll_period_s", state_poll_period_s);
+  positive("robot.tt_settle_timeout_s", tt_settle_timeout_s);
+  positive("robot.move_timeout_margin_s", move_timeout_margin_s);
+  if (!(std::isfinite(clear_alarm_wait_s) && clear_alarm_wait_s >= 0.0))
+    fail("robot.clear_alarm_wait_s", "expected >= 0 s, got " + std::to_string(clear_alarm_wait_s));
+  for (Eigen::Index i = 0; i < max_tracking_error_rad.size(); ++i)
+    if (!(std::isfinite(max_tracking_error_rad[i]) && max_tracking_error_rad[i] > 0.0))
+      fail("robot.max_tracking_error_deg", "expected > 0 per joint, got " +
+                                               std::to_string(max_tracking_error_rad[i] * 180.0 / 3.14159265358979323846) +
+                                               " deg for joint " + std::to_string(i + 1));
+  if (!(max_joint_speed_fraction > 0.0 && max_joint_speed_fraction <= 1.0))
+    fail("robot.max_joint_speed_fraction", "expected (0, 1], got " + std::to_string(max_joint_speed_fraction));
+  if (!std::isfinite(tcp_check_m) || !std::isfinite(tcp_check_rad))
+    fail("robot.tcp_check_m/tcp_check_deg", "expected finite tolerances (<= 0: no check)");
+  if (command_channel == CommandChannel::kSpeed) {
+    if (!(std::isfinite(speed_t_s) && speed_t_s >= period_s - 1e-12))
+      fail("robot.speed_t_s", "expected at least the period (" + std::to_string(period_s) + " s), got " +
+                                  std::to_string(speed_t_s));
+    positive("robot.speed_acc_m_s2", speed_acc_m_s2);
+    positive("robot.speed_arot_rad_s2", speed_arot_rad_s2);
+    positive("robot.speed_max_m_s", speed_max_m_s);
+    positive("robot.speed_max_rad_s", speed_max_rad_s);
+    if (!(std::isfinite(speed_delay_s) && speed_delay_s >= 0.0))
+      fail("robot.speed_delay_s", "expected >= 0 s, got " + std::to_string(speed_delay_s));
+    positive("robot.max_tracking_error_m", max_tracking_error_m);
+    positive("robot.speed_track_window_s", speed_track_window_s);
+  }
+}
+
+namespace {
+/// The options, validated (before the URDF is read).
+EliteRobotOptions validated(EliteRobotOptions options) {
+  options.validate("Elite robot");
+  return options;
+}
+}  // namespace
+
 EliteRobot::EliteRobot(EliteRobotOptions options)
-    : options_(std::move(options)), chain_(load_chain(options_)), monitor_(options_.epoch) {
+    : options_(validated(std::move(options))), chain_(load_chain(options_)), monitor_(options_.epoch) {
   q_seed_ = Eigen::VectorXd::Zero(6);
   q_solution_ = Eigen::VectorXd::Zero(6);
   q_measured_ = Eigen::VectorXd::Zero(6);

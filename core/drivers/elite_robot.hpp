@@ -174,6 +174,13 @@ struct EliteRobotOptions {
   double speed_track_window_s = 0.25;
   /// Time origin of the stamps (the session clock's start).
   std::chrono::steady_clock::time_point epoch = std::chrono::steady_clock::now();
+
+  /// Throws InputError("<where>: robot.<key>: ...") for options the driver cannot run (keys as
+  /// deploy.yaml spells them; period_s is the file's own): a numeric IPv4 address and ports;
+  /// timeouts, periods and limits finite and > 0; period and lookahead whole milliseconds within
+  /// the TT's 2-100 ms and 10-1000 ms; smoothness 0-1; the speed channel's t at least a period.
+  /// EliteRobot's constructor calls it.
+  void validate(const std::string& where = "Elite options") const;
 };
 
 /// Elite's pose [x,y,z mm, rx,ry,rz rad] as an SI pose; and back.

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/deploy/deploy_config.hpp"
+#include "core/drivers/elite_robot.hpp"
 #include "core/drivers/haptic_udp.hpp"
 #include "core/drivers/netft_sensor.hpp"
 #include "core/io/errors.hpp"
@@ -78,6 +79,45 @@ TEST(OptionsValidate, HapticNamesTheKey) {
   EXPECT_NO_THROW(o.validate());
   o.port = 0;
   EXPECT_THROW(drivers::HapticUdpDevice{o}, drivers::DriverError);
+}
+
+TEST(OptionsValidate, EliteNamesTheKey) {
+  EXPECT_NO_THROW(drivers::EliteRobotOptions{}.validate());
+  drivers::EliteRobotOptions o;
+  o.lookahead_s = 0.0105;  // the controller takes whole milliseconds
+  EXPECT_NE(input_error_of([&] { o.validate("d.yaml"); }).find("d.yaml: robot.lookahead_s: expected whole milliseconds"),
+            std::string::npos);
+  o = {};
+  o.period_s = 0.0;
+  EXPECT_NE(input_error_of([&] { o.validate(); }).find("period_s: expected whole milliseconds within 2-100 ms"),
+            std::string::npos);
+  o = {};
+  o.reply_timeout_s = kNaN;
+  EXPECT_NE(input_error_of([&] { o.validate(); }).find("robot.reply_timeout_s"), std::string::npos);
+  o = {};
+  o.smoothness = 1.5;
+  EXPECT_NE(input_error_of([&] { o.validate(); }).find("robot.smoothness"), std::string::npos);
+  o = {};
+  o.max_tracking_error_rad[3] = 0.0;
+  EXPECT_NE(input_error_of([&] { o.validate(); }).find("for joint 4"), std::string::npos);
+  o = {};
+  o.address = "ec66";
+  EXPECT_NE(input_error_of([&] { o.validate(); }).find("robot.address"), std::string::npos);
+  // The speed channel's own keys only matter on it.
+  o = {};
+  o.speed_t_s = 0.001;
+  EXPECT_NO_THROW(o.validate());
+  o.command_channel = CommandChannel::kSpeed;
+  EXPECT_NE(input_error_of([&] { o.validate(); }).find("robot.speed_t_s: expected at least the period"),
+            std::string::npos);
+  o.speed_t_s = 0.06;
+  o.speed_acc_m_s2 = 0.0;
+  EXPECT_NE(input_error_of([&] { o.validate(); }).find("robot.speed_acc_m_s2"), std::string::npos);
+  // The constructor refuses before reading the URDF.
+  o = {};
+  o.hold_reply_timeout_s = 0.0;
+  EXPECT_NE(input_error_of([&] { drivers::EliteRobot robot(o); }).find("Elite robot: robot.hold_reply_timeout_s"),
+            std::string::npos);
 }
 
 TEST(OptionsValidate, RealtimeRanges) {
