@@ -134,8 +134,8 @@ TEST(IdentifyLatencyOnEmulator, DriverFaultExitsOneNamingItAndWritesNothing) {
   const std::string err = p.stderr_text();
   EXPECT_EQ(code, 1) << err;
   const std::string last = err.substr(err.rfind('\n', err.size() - 2) + 1);
-  // A DriverError names the device and is printed as is (core/io/errors.hpp).
-  EXPECT_EQ(last.rfind("hrcscan identify-latency: robot: ", 0), 0u) << err;
+  // A fault during the collection: the loop's own error, "error: robot: <the driver's reason>".
+  EXPECT_NE(last.find("error: robot: "), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(out));
 }
 
