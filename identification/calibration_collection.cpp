@@ -42,8 +42,8 @@ CalibrationSamples collect_calibration(RobotInterface& robot, ForceTorqueSensor&
   auto move = [&](const Quat& a, const Quat& b) {
     const double angle = a.angularDistance(b);
     if (angle < 1e-9) return;
-    const int moves = std::max(1, static_cast<int>(std::ceil(
-                                      std::max(options.min_move_s, angle / options.max_angular_speed_rad_s) / dt)));
+    const int moves = std::max(
+        1, static_cast<int>(std::ceil(std::max(options.min_move_s, angle / options.max_angular_speed_rad_s) / dt)));
     for (int k = 1; k <= moves; ++k) {
       // Smooth start and stop: s(τ) = τ²(3 − 2τ).
       const double tau = static_cast<double>(k) / moves;

@@ -13,11 +13,11 @@
 namespace hrcscan::identification {
 
 struct CollectionOptions {
-  double control_period_s = 0.02;       ///< one target per period
-  double max_angular_speed_rad_s = 0.8; ///< slerp speed between orientations
-  double min_move_s = 0.4;              ///< shortest move
-  double settle_s = 0.6;                ///< held still before averaging (servo and sensor transients)
-  double average_s = 0.4;               ///< F/T readings averaged over this window
+  double control_period_s = 0.02;        ///< one target per period
+  double max_angular_speed_rad_s = 0.8;  ///< slerp speed between orientations
+  double min_move_s = 0.4;               ///< shortest move
+  double settle_s = 0.6;                 ///< held still before averaging (servo and sensor transients)
+  double average_s = 0.4;                ///< F/T readings averaged over this window
   /// Return to the start orientation between poses. The planner checks each
   /// pose reachable from the start, so the path start → pose stays on one IK
   /// branch; a direct move between two far poses may not.

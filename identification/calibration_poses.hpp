@@ -18,15 +18,15 @@ struct CalibrationPlanOptions {
   std::size_t poses = 24;  ///< orientations to choose
   /// Candidate tool axes: angle of tool Z from straight down (rad) …
   std::vector<double> tilts_rad = {0.0, 0.45, 0.9, 1.35, 1.8};
-  int azimuths = 8;  ///< … at this many headings of the tilt, …
-  int rolls = 4;     ///< … each turned about the tool axis this many ways.
-  bool tilt = false; ///< also condition the base-tilt regressor
+  int azimuths = 8;   ///< … at this many headings of the tilt, …
+  int rolls = 4;      ///< … each turned about the tool axis this many ways.
+  bool tilt = false;  ///< also condition the base-tilt regressor
 };
 
 struct CalibrationPlan {
-  std::vector<Quat> orientations_RB_SS;     ///< in visiting order (nearest first from the start)
-  std::vector<Eigen::VectorXd> joints;      ///< IK solution of each (rad)
-  double condition_number = 0.0;            ///< 1 / the smallest column-scaled singular-value ratio
+  std::vector<Quat> orientations_RB_SS;  ///< in visiting order (nearest first from the start)
+  std::vector<Eigen::VectorXd> joints;   ///< IK solution of each (rad)
+  double condition_number = 0.0;         ///< 1 / the smallest column-scaled singular-value ratio
   std::size_t candidates = 0;
   std::size_t reachable = 0;
 };

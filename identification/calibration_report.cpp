@@ -90,9 +90,8 @@ std::string calibration_summary(const CalibrationResult& r) {
          D.com_SS.x(), D.com_SS.y(), D.com_SS.z());
     line("  force bias   [%8.4f %8.4f %8.4f] N   ± [%.4f %.4f %.4f]\n", L.force_bias_SS.x(), L.force_bias_SS.y(),
          L.force_bias_SS.z(), D.force_bias_SS.x(), D.force_bias_SS.y(), D.force_bias_SS.z());
-    line("  torque bias  [%8.5f %8.5f %8.5f] N·m ± [%.5f %.5f %.5f]\n", L.torque_bias_SS.x(),
-         L.torque_bias_SS.y(), L.torque_bias_SS.z(), D.torque_bias_SS.x(), D.torque_bias_SS.y(),
-         D.torque_bias_SS.z());
+    line("  torque bias  [%8.5f %8.5f %8.5f] N·m ± [%.5f %.5f %.5f]\n", L.torque_bias_SS.x(), L.torque_bias_SS.y(),
+         L.torque_bias_SS.z(), D.torque_bias_SS.x(), D.torque_bias_SS.y(), D.torque_bias_SS.z());
     if (r.tilt_estimated)
       line("  base tilt    [%9.6f %9.6f] rad ± [%.6f %.6f]\n", L.base_tilt_rad.x(), L.base_tilt_rad.y(),
            D.base_tilt_rad.x(), D.base_tilt_rad.y());
@@ -100,8 +99,7 @@ std::string calibration_summary(const CalibrationResult& r) {
     line("  G            %9.4f N\n", L.gravity_n);
     line("  CoG          [%8.5f %8.5f %8.5f] m\n", L.com_SS.x(), L.com_SS.y(), L.com_SS.z());
     line("  force bias   [%8.4f %8.4f %8.4f] N\n", L.force_bias_SS.x(), L.force_bias_SS.y(), L.force_bias_SS.z());
-    line("  torque bias  [%8.5f %8.5f %8.5f] N·m\n", L.torque_bias_SS.x(), L.torque_bias_SS.y(),
-         L.torque_bias_SS.z());
+    line("  torque bias  [%8.5f %8.5f %8.5f] N·m\n", L.torque_bias_SS.x(), L.torque_bias_SS.y(), L.torque_bias_SS.z());
   }
   line("  residual RMS %.4f N, %.5f N·m over all rows; %.4f N, %.5f N·m over the inliers\n", r.rms_force_n,
        r.rms_torque_nm, r.inlier_rms_force_n, r.inlier_rms_torque_nm);

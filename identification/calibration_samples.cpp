@@ -35,8 +35,8 @@ std::string calibration_samples_csv(const std::vector<CalibrationSample>& sample
   std::ostringstream o;
   o << "qw,qx,qy,qz,fx,fy,fz,tx,ty,tz\n";
   for (const auto& s : samples) {
-    o << format_double(s.q_RB_SS.w()) << ',' << format_double(s.q_RB_SS.x()) << ','
-      << format_double(s.q_RB_SS.y()) << ',' << format_double(s.q_RB_SS.z());
+    o << format_double(s.q_RB_SS.w()) << ',' << format_double(s.q_RB_SS.x()) << ',' << format_double(s.q_RB_SS.y())
+      << ',' << format_double(s.q_RB_SS.z());
     for (int i = 0; i < 3; ++i) o << ',' << format_double(s.ft_SS.force[i]);
     for (int i = 0; i < 3; ++i) o << ',' << format_double(s.ft_SS.torque[i]);
     o << '\n';

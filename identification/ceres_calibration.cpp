@@ -24,9 +24,8 @@ struct Blocks {
   double tilt[2];
 
   explicit Blocks(const LoadParameters& L)
-      : x{L.gravity_n,          L.com_SS.x(),         L.com_SS.y(),         L.com_SS.z(),
-          L.force_bias_SS.x(),  L.force_bias_SS.y(),  L.force_bias_SS.z(),  L.torque_bias_SS.x(),
-          L.torque_bias_SS.y(), L.torque_bias_SS.z()},
+      : x{L.gravity_n,         L.com_SS.x(),        L.com_SS.y(),         L.com_SS.z(),         L.force_bias_SS.x(),
+          L.force_bias_SS.y(), L.force_bias_SS.z(), L.torque_bias_SS.x(), L.torque_bias_SS.y(), L.torque_bias_SS.z()},
         tilt{L.base_tilt_rad.x(), L.base_tilt_rad.y()} {}
 
   LoadParameters load() const {

@@ -22,17 +22,23 @@ using SurfaceNormalSource = std::function<Vec3(const Pose& tcp_RB)>;
 
 struct FrictionCollectionOptions {
   double control_period_s = 0.02;
-  double desired_force_n = -5.0;          ///< normal force to hold (pressing reads negative F_z)
-  double force_gain_m_per_ns = 0.002;     ///< Z admittance: tool-Z speed per newton of force error (m/(N·s))
-  double max_normal_speed_mps = 0.02;     ///< clamp of that speed
-  double orientation_rate_rad_s = 0.5;    ///< how fast the tool turns to the surface normal
-  double speed_mps = 0.01;                ///< sliding speed in the XY plane of RE
+  double desired_force_n = -5.0;        ///< normal force to hold (pressing reads negative F_z)
+  double force_gain_m_per_ns = 0.002;   ///< Z admittance: tool-Z speed per newton of force error (m/(N·s))
+  double max_normal_speed_mps = 0.02;   ///< clamp of that speed
+  double orientation_rate_rad_s = 0.5;  ///< how fast the tool turns to the surface normal
+  double speed_mps = 0.01;              ///< sliding speed in the XY plane of RE
   /// Headings of the slides in RE (rad), alternating so the probe comes back.
-  std::vector<double> headings_rad = {0.0, 3.14159265358979, 1.5707963267949, -1.5707963267949,
-                                      0.785398163397448, -2.35619449019234, 2.35619449019234, -0.785398163397448};
-  double slide_s = 2.0;                   ///< per heading
-  double dwell_s = 0.4;                   ///< at rest between slides (recorded: static rows)
-  double contact_timeout_s = 10.0;        ///< to reach the force from the start height
+  std::vector<double> headings_rad = {0.0,
+                                      3.14159265358979,
+                                      1.5707963267949,
+                                      -1.5707963267949,
+                                      0.785398163397448,
+                                      -2.35619449019234,
+                                      2.35619449019234,
+                                      -0.785398163397448};
+  double slide_s = 2.0;             ///< per heading
+  double dwell_s = 0.4;             ///< at rest between slides (recorded: static rows)
+  double contact_timeout_s = 10.0;  ///< to reach the force from the start height
 };
 
 /// Approaches the surface along tool Z until |F_ez − f_d| ≤ 1 N has held for

@@ -22,17 +22,17 @@ std::vector<Row> sliding_rows(const FrictionSamples& samples, const LoadParamete
   std::vector<Row> rows;
   rows.reserve(samples.samples.size());
   for (const auto& s : samples.samples) {
-    if (s.v_RE.norm() < options.static_speed_mps) continue;  // static: friction not kinetic
+    if (s.v_RE.norm() < options.static_speed_mps) continue;      // static: friction not kinetic
     const Wrench e = compensate_load(load, s.q_RB_SS, s.ft_SS);  // Eqs. (17)–(20)
-    const double fn = std::abs(e.force.z());                    // Eq. (22)
+    const double fn = std::abs(e.force.z());                     // Eq. (22)
     if (fn < options.min_normal_force_n) continue;
     rows.push_back({fn, std::hypot(e.force.x(), e.force.y())});  // Eq. (23)
   }
   if (rows.size() < min_rows)
-    throw InputError(samples.name, std::to_string(rows.size()) + " row(s) slide in contact (|v| >= " +
-                                       format_double(options.static_speed_mps) + " m/s and |F_N| >= " +
-                                       format_double(options.min_normal_force_n) + " N); need at least " +
-                                       std::to_string(min_rows));
+    throw InputError(samples.name, std::to_string(rows.size()) +
+                                       " row(s) slide in contact (|v| >= " + format_double(options.static_speed_mps) +
+                                       " m/s and |F_N| >= " + format_double(options.min_normal_force_n) +
+                                       " N); need at least " + std::to_string(min_rows));
   return rows;
 }
 
@@ -127,8 +127,7 @@ FrictionResult identify_friction_robust(const FrictionSamples& samples, const Lo
     dpsi += (1.0 - u * u) * (1.0 - 5.0 * u * u);
   }
   const double nd = static_cast<double>(n);
-  if (dpsi > 0.0 && n > 1)
-    r.mu_k_std = scale * std::sqrt(psi2 / (nd - 1.0)) / (dpsi / nd) / std::sqrt(xx);
+  if (dpsi > 0.0 && n > 1) r.mu_k_std = scale * std::sqrt(psi2 / (nd - 1.0)) / (dpsi / nd) / std::sqrt(xx);
   r.residual_rms_n = r.rows_used ? std::sqrt(sq / static_cast<double>(r.rows_used)) : 0.0;
   return r;
 }

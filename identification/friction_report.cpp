@@ -27,9 +27,9 @@ nlohmann::json friction_json(const FrictionResult& r) {
   Parameters p;
   p.friction.mu_k = r.mu_k;
   nlohmann::json j = parameters_json(p, false, true, false);
-  j["friction_identification"] = {{"method", r.method},         {"mu_k_std", r.mu_k_std},
-                                  {"rows", r.rows},             {"sliding_rows", r.sliding_rows},
-                                  {"rows_used", r.rows_used},   {"residual_rms_n", r.residual_rms_n}};
+  j["friction_identification"] = {{"method", r.method},       {"mu_k_std", r.mu_k_std},
+                                  {"rows", r.rows},           {"sliding_rows", r.sliding_rows},
+                                  {"rows_used", r.rows_used}, {"residual_rms_n", r.residual_rms_n}};
   return j;
 }
 

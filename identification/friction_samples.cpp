@@ -40,9 +40,8 @@ std::string friction_samples_csv(const std::vector<FrictionSample>& samples) {
   std::ostringstream o;
   o << "qw,qx,qy,qz,vx,vy,fx,fy,fz,tx,ty,tz\n";
   for (const auto& s : samples) {
-    o << format_double(s.q_RB_SS.w()) << ',' << format_double(s.q_RB_SS.x()) << ','
-      << format_double(s.q_RB_SS.y()) << ',' << format_double(s.q_RB_SS.z()) << ','
-      << format_double(s.v_RE.x()) << ',' << format_double(s.v_RE.y());
+    o << format_double(s.q_RB_SS.w()) << ',' << format_double(s.q_RB_SS.x()) << ',' << format_double(s.q_RB_SS.y())
+      << ',' << format_double(s.q_RB_SS.z()) << ',' << format_double(s.v_RE.x()) << ',' << format_double(s.v_RE.y());
     for (int i = 0; i < 3; ++i) o << ',' << format_double(s.ft_SS.force[i]);
     for (int i = 0; i < 3; ++i) o << ',' << format_double(s.ft_SS.torque[i]);
     o << '\n';

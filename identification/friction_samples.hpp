@@ -14,9 +14,9 @@ namespace hrcscan::identification {
 
 /// One row recorded while sliding (or resting) on the surface.
 struct FrictionSample {
-  Quat q_RB_SS = Quat::Identity();             ///< sensor orientation in the robot base (unit)
+  Quat q_RB_SS = Quat::Identity();                 ///< sensor orientation in the robot base (unit)
   Eigen::Vector2d v_RE = Eigen::Vector2d::Zero();  ///< tool velocity in the XY plane of RE (m/s)
-  Wrench ft_SS;                                ///< raw reading in SS (N, N·m)
+  Wrench ft_SS;                                    ///< raw reading in SS (N, N·m)
 };
 
 struct FrictionSamples {

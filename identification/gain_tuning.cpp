@@ -11,7 +11,9 @@ namespace hrcscan::identification {
 namespace {
 
 double lerp_log(double lo, double hi, double u) { return std::exp(std::log(lo) + u * (std::log(hi) - std::log(lo))); }
-double unlerp_log(double lo, double hi, double v) { return (std::log(v) - std::log(lo)) / (std::log(hi) - std::log(lo)); }
+double unlerp_log(double lo, double hi, double v) {
+  return (std::log(v) - std::log(lo)) / (std::log(hi) - std::log(lo));
+}
 double unlerp(double lo, double hi, double v) { return hi > lo ? (v - lo) / (hi - lo) : 0.0; }
 
 void check_bounds(const GainBounds& b) {
@@ -118,9 +120,9 @@ ForceGains from_unit(const std::vector<double>& x, const GainBounds& b) {
   g.kp = b.lo.kp + x[0] * (b.hi.kp - b.lo.kp);
   g.ki = b.hi.ki > b.lo.ki ? lerp_log(b.lo.ki, b.hi.ki, x[1]) : b.lo.ki;
   g.kd = b.lo.kd + x[2] * (b.hi.kd - b.lo.kd);
-  g.damping_ns_per_m =
-      b.hi.damping_ns_per_m > b.lo.damping_ns_per_m ? lerp_log(b.lo.damping_ns_per_m, b.hi.damping_ns_per_m, x[3])
-                                                    : b.lo.damping_ns_per_m;
+  g.damping_ns_per_m = b.hi.damping_ns_per_m > b.lo.damping_ns_per_m
+                           ? lerp_log(b.lo.damping_ns_per_m, b.hi.damping_ns_per_m, x[3])
+                           : b.lo.damping_ns_per_m;
   return g;
 }
 
@@ -140,7 +142,8 @@ GainTuningResult tune_gains(const GainCost& cost, const GainTuningOptions& optio
   global.set_lower_bounds(lo);
   global.set_upper_bounds(hi);
   global.set_maxeval(global_budget);
-  if (options.global == GlobalAlgorithm::kCrs2) global.set_population(std::max(10u, std::min(5u * (n + 1), static_cast<unsigned>(global_budget / 2))));
+  if (options.global == GlobalAlgorithm::kCrs2)
+    global.set_population(std::max(10u, std::min(5u * (n + 1), static_cast<unsigned>(global_budget / 2))));
   PhaseData gdata{&tracker, "global", &options};
   global.set_min_objective(objective, &gdata);
   std::vector<double> x = to_unit(options.start, options.bounds);

@@ -22,7 +22,7 @@ namespace hrcscan::identification {
 
 /// The box the gains are searched in (inclusive).
 struct GainBounds {
-  ForceGains lo{0.0, 0.05, 0.0, 10.0};   ///< kp, ki, kd, b (N·s/m)
+  ForceGains lo{0.0, 0.05, 0.0, 10.0};  ///< kp, ki, kd, b (N·s/m)
   ForceGains hi{6.0, 60.0, 0.3, 400.0};
 };
 
@@ -40,29 +40,29 @@ enum class LocalAlgorithm { kCobyla, kBobyqa };
 
 struct GainTuningOptions {
   GainBounds bounds;
-  int budget = 120;                  ///< total evaluations (global + local)
-  double global_fraction = 0.6;      ///< share of the budget for the global phase
+  int budget = 120;              ///< total evaluations (global + local)
+  double global_fraction = 0.6;  ///< share of the budget for the global phase
   GlobalAlgorithm global = GlobalAlgorithm::kCrs2;
   LocalAlgorithm local = LocalAlgorithm::kCobyla;
-  double peak_limit_n = 20.0;        ///< the constraint: peak force <= this (the safety limit)
-  std::uint64_t seed = 1;            ///< NLopt's random stream (CRS2's population)
-  ForceGains start;                  ///< the local phase's fallback start (defaults: the paper's gains)
+  double peak_limit_n = 20.0;  ///< the constraint: peak force <= this (the safety limit)
+  std::uint64_t seed = 1;      ///< NLopt's random stream (CRS2's population)
+  ForceGains start;            ///< the local phase's fallback start (defaults: the paper's gains)
 };
 
 /// One evaluation as it happened, for the convergence plot.
 struct TuningStep {
-  int index = 0;          ///< 1-based evaluation count
-  std::string phase;      ///< "global" or "local"
+  int index = 0;      ///< 1-based evaluation count
+  std::string phase;  ///< "global" or "local"
   ForceGains gains;
   GainEvaluation value;
-  double penalised = 0.0; ///< cost with the infeasibility penalty
-  double best = 0.0;      ///< best feasible penalised cost so far
+  double penalised = 0.0;  ///< cost with the infeasibility penalty
+  double best = 0.0;       ///< best feasible penalised cost so far
 };
 
 struct GainTuningResult {
   ForceGains best;
   GainEvaluation best_value;
-  bool feasible = false;         ///< the best point meets the peak constraint
+  bool feasible = false;  ///< the best point meets the peak constraint
   int evaluations = 0;
   std::vector<TuningStep> history;
 };

@@ -19,7 +19,7 @@ CalibrationResult calibrate_least_squares(const CalibrationSamples& samples, con
   Eigen::Vector4d Rtf = Eigen::Vector4d::Zero();
   for (const auto& s : samples.samples) {
     const Vec3& f = s.ft_SS.force;
-    Eigen::Matrix<double, 3, 6> Fi;  // Eq. (5)
+    Eigen::Matrix<double, 3, 6> Fi;   // Eq. (5)
     Fi << 0, f.z(), -f.y(), 1, 0, 0,  //
         -f.z(), 0, f.x(), 0, 1, 0,    //
         f.y(), -f.x(), 0, 0, 0, 1;

@@ -113,15 +113,13 @@ ObservabilityReport orientation_conditioning(const std::vector<Quat>& orientatio
 ObservabilityReport check_calibration_observability(const CalibrationSamples& samples,
                                                     const ObservabilityOptions& options) {
   ObservabilityReport report;
-  report.distinct_orientations =
-      count_distinct(samples, options.distinct_angle_rad, options.min_distinct_orientations);
+  report.distinct_orientations = count_distinct(samples, options.distinct_angle_rad, options.min_distinct_orientations);
   if (report.distinct_orientations < options.min_distinct_orientations)
-    throw ObservabilityError(samples.name, "only " + std::to_string(report.distinct_orientations) +
-                                               " distinct orientation(s) among " +
-                                               std::to_string(samples.samples.size()) + " rows; need at least " +
-                                               std::to_string(options.min_distinct_orientations) +
-                                               " (orientations closer than " +
-                                               format_double(options.distinct_angle_rad) + " rad count as one)");
+    throw ObservabilityError(
+        samples.name, "only " + std::to_string(report.distinct_orientations) + " distinct orientation(s) among " +
+                          std::to_string(samples.samples.size()) + " rows; need at least " +
+                          std::to_string(options.min_distinct_orientations) + " (orientations closer than " +
+                          format_double(options.distinct_angle_rad) + " rad count as one)");
 
   std::vector<Quat> qs;
   qs.reserve(samples.samples.size());
@@ -154,9 +152,9 @@ ObservabilityReport check_calibration_observability(const CalibrationSamples& sa
     std::string what = "orientations leave unobservable: ";
     for (std::size_t i = 0; i < problems.size(); ++i) what += (i ? "; " : "") + problems[i];
     what += " (smallest singular-value ratio " +
-            format_double(std::min({report.com_ratio, report.gravity_ratio,
-                                    options.tilt ? report.tilt_ratio : 1.0})) +
-            " < " + format_double(options.min_singular_ratio) + "); add orientations that tilt the tool about other axes";
+            format_double(std::min({report.com_ratio, report.gravity_ratio, options.tilt ? report.tilt_ratio : 1.0})) +
+            " < " + format_double(options.min_singular_ratio) +
+            "); add orientations that tilt the tool about other axes";
     throw ObservabilityError(samples.name, what);
   }
   return report;

@@ -10,9 +10,9 @@ namespace hrcscan::identification {
 double finite_cell(const CsvTable& table, std::size_t row, std::size_t column) {
   const double value = table.number(row, column);
   if (!std::isfinite(value))
-    throw InputError(table.name() + ":" + std::to_string(table.line(row)),
-                     "column '" + table.header()[column] + "': expected a finite number, got '" +
-                         table.text(row, column) + "'");
+    throw InputError(
+        table.name() + ":" + std::to_string(table.line(row)),
+        "column '" + table.header()[column] + "': expected a finite number, got '" + table.text(row, column) + "'");
   return value;
 }
 
@@ -23,8 +23,8 @@ Quat unit_quaternion_cell(const CsvTable& table, std::size_t row, const std::siz
   if (std::abs(norm - 1.0) > kQuaternionNormTolerance)
     throw InputError(table.name() + ":" + std::to_string(table.line(row)),
                      "columns 'qw,qx,qy,qz': quaternion norm " + format_double(norm) +
-                         " is not 1 (expected a unit quaternion within " +
-                         format_double(kQuaternionNormTolerance) + ")");
+                         " is not 1 (expected a unit quaternion within " + format_double(kQuaternionNormTolerance) +
+                         ")");
   return q.normalized();
 }
 

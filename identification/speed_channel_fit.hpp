@@ -14,10 +14,10 @@
 namespace hrcscan::identification {
 
 struct SpeedSteps {
-  std::vector<double> sent_s;   ///< send times (s), increasing
-  std::vector<double> v_m_s;    ///< the commanded speed along the axis (m/s)
-  double acc_m_s2 = 1.0;        ///< the commands' acc (m/s²): the fitted limit is at most this
-  double hold_s = 0.06;         ///< the commands' t (s)
+  std::vector<double> sent_s;  ///< send times (s), increasing
+  std::vector<double> v_m_s;   ///< the commanded speed along the axis (m/s)
+  double acc_m_s2 = 1.0;       ///< the commands' acc (m/s²): the fitted limit is at most this
+  double hold_s = 0.06;        ///< the commands' t (s)
 };
 
 struct PositionSeries {
@@ -33,8 +33,8 @@ struct SpeedFitOptions {
 
 struct SpeedFit {
   double delay_s = 0.0;
-  double acc_m_s2 = 0.0;          ///< the fitted acceleration (≤ the commanded)
-  bool acc_at_command = false;    ///< within 2 % of the commanded acc: the limit is not below it
+  double acc_m_s2 = 0.0;        ///< the fitted acceleration (≤ the commanded)
+  bool acc_at_command = false;  ///< within 2 % of the commanded acc: the limit is not below it
   double residual_rms_m = 0.0;
   std::size_t samples = 0;
 };
@@ -44,6 +44,7 @@ std::vector<double> speed_model_positions(const SpeedSteps& steps, double delay_
                                           const std::vector<double>& at);
 
 /// Least-squares (d, a). Throws std::invalid_argument on empty or mismatched input.
-SpeedFit fit_speed_channel(const SpeedSteps& steps, const PositionSeries& measured, const SpeedFitOptions& options = {});
+SpeedFit fit_speed_channel(const SpeedSteps& steps, const PositionSeries& measured,
+                           const SpeedFitOptions& options = {});
 
 }  // namespace hrcscan::identification

@@ -47,15 +47,14 @@ SyntheticCalibration synthesize_calibration(const CalibrationSynthesis& o) {
   const double cos_max = std::cos(o.max_angle_from_down_rad);
   for (std::size_t i = 0; i < o.samples; ++i) {
     Quat q = random_rotation(rng);
-    while (o.max_angle_from_down_rad < std::numbers::pi && -(q * Vec3::UnitZ()).z() < cos_max)
-      q = random_rotation(rng);
+    while (o.max_angle_from_down_rad < std::numbers::pi && -(q * Vec3::UnitZ()).z() < cos_max) q = random_rotation(rng);
     CalibrationSample s{q, static_reading_SS(o.truth, q)};
     s.ft_SS.force += noise(rng, o.sigma_force_n);
     s.ft_SS.torque += noise(rng, o.sigma_torque_nm);
     const bool bad = unit(rng) < o.outlier_fraction;
     if (bad) {
-      const Vec3 f = random_unit(rng) * (o.outlier_force_min_n +
-                                         (o.outlier_force_max_n - o.outlier_force_min_n) * unit(rng));
+      const Vec3 f =
+          random_unit(rng) * (o.outlier_force_min_n + (o.outlier_force_max_n - o.outlier_force_min_n) * unit(rng));
       const Vec3 lever = random_unit(rng) * (o.outlier_lever_m * unit(rng));
       s.ft_SS.force += f;
       s.ft_SS.torque += lever.cross(f);

@@ -20,8 +20,8 @@ LoadParameters example_load();
 struct CalibrationSynthesis {
   LoadParameters truth = example_load();
   std::size_t samples = 200;
-  double sigma_force_n = 0.05;    ///< Gaussian noise on each force reading (N)
-  double sigma_torque_nm = 0.002; ///< Gaussian noise on each torque reading (N·m)
+  double sigma_force_n = 0.05;     ///< Gaussian noise on each force reading (N)
+  double sigma_torque_nm = 0.002;  ///< Gaussian noise on each torque reading (N·m)
   /// Fraction of rows disturbed by an external push (contact, cable tug): a
   /// force of random direction and magnitude in [outlier_force_min_n, _max_n]
   /// acting at a random point within outlier_lever_m of the sensor origin.
@@ -45,15 +45,15 @@ SyntheticCalibration synthesize_calibration(const CalibrationSynthesis& options)
 
 struct FrictionSynthesis {
   LoadParameters load = example_load();
-  double mu_k = 0.6;                   ///< true kinetic friction coefficient (the paper's phantom)
+  double mu_k = 0.6;  ///< true kinetic friction coefficient (the paper's phantom)
   std::size_t samples = 400;
-  double static_fraction = 0.1;        ///< rows at rest (v = 0), static friction below μ·F_N
-  double normal_force_min_n = 2.0;     ///< normal pressing force range (N)
+  double static_fraction = 0.1;     ///< rows at rest (v = 0), static friction below μ·F_N
+  double normal_force_min_n = 2.0;  ///< normal pressing force range (N)
   double normal_force_max_n = 8.0;
-  double speed_min_mps = 0.005;        ///< sliding speed range in the XY plane of RE (m/s)
+  double speed_min_mps = 0.005;  ///< sliding speed range in the XY plane of RE (m/s)
   double speed_max_mps = 0.03;
-  double tip_offset_m = 0.12;          ///< contact point on the SS Z axis (m)
-  double max_surface_tilt_rad = 0.5;   ///< surface normal within this angle of +Z_RB
+  double tip_offset_m = 0.12;         ///< contact point on the SS Z axis (m)
+  double max_surface_tilt_rad = 0.5;  ///< surface normal within this angle of +Z_RB
   double sigma_force_n = 0.05;
   double sigma_torque_nm = 0.002;
   /// Fraction of sliding rows with a stick–slip spike: an extra tangential

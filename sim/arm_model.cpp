@@ -179,8 +179,9 @@ ArmModel parse_arm_model(const std::string& xml, const std::string& name, const 
         link_in_body = child_in_body;
       }
     } else {
-      throw InputError(name, "joint '" + joint.name + "' is neither revolute nor fixed: not a serial chain of "
-                                                      "revolute joints");
+      throw InputError(name, "joint '" + joint.name +
+                                 "' is neither revolute nor fixed: not a serial chain of "
+                                 "revolute joints");
     }
     add_link(*child);
     link = child;
@@ -200,8 +201,7 @@ ArmModel parse_arm_model(const std::string& xml, const std::string& name, const 
   return model;
 }
 
-ArmModel load_arm_model(const std::filesystem::path& urdf, const std::string& tcp_link,
-                        const std::string& ft_joint) {
+ArmModel load_arm_model(const std::filesystem::path& urdf, const std::string& tcp_link, const std::string& ft_joint) {
   std::ifstream in(urdf);
   if (!in) throw InputError(urdf.string(), "cannot open file");
   std::stringstream ss;

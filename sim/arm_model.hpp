@@ -21,28 +21,28 @@ namespace hrcscan::sim {
 
 /// One rigid body of the multibody.
 struct ArmBody {
-  std::string name;          ///< the URDF link whose frame is this body's frame
-  std::string joint_name;    ///< the joint that connects it to its parent
-  bool revolute = true;      ///< false: the fixed F/T sensor joint
-  Pose joint_in_parent;      ///< this body's frame in the parent body's frame at q = 0
-  Vec3 axis = Vec3::UnitZ(); ///< joint axis in this body's frame (unit)
+  std::string name;           ///< the URDF link whose frame is this body's frame
+  std::string joint_name;     ///< the joint that connects it to its parent
+  bool revolute = true;       ///< false: the fixed F/T sensor joint
+  Pose joint_in_parent;       ///< this body's frame in the parent body's frame at q = 0
+  Vec3 axis = Vec3::UnitZ();  ///< joint axis in this body's frame (unit)
   double lower_rad = 0.0, upper_rad = 0.0;
   double velocity_rad_s = 0.0, effort_nm = 0.0;
   double mass_kg = 0.0;
-  Vec3 com = Vec3::Zero();   ///< centre of mass in this body's frame
+  Vec3 com = Vec3::Zero();      ///< centre of mass in this body's frame
   Mat3 inertia = Mat3::Zero();  ///< about the centre of mass, in this body's frame
 };
 
 struct ArmModel {
-  std::string source;   ///< the file (or name) it was read from
+  std::string source;  ///< the file (or name) it was read from
   std::string base_link;
   std::string tcp_link;
   std::string ft_joint;
   ArmBody base;                 ///< the fixed base (joint fields unused)
   std::vector<ArmBody> bodies;  ///< the six revolute bodies, then the probe body
   // Below the sensor (all in the probe body's frame, whose origin is the sensor joint).
-  Pose tcp_in_probe;            ///< RE in the probe body frame
-  double tip_radius_m = 0.0;    ///< the rounded tip: the largest sphere collider below the sensor
+  Pose tcp_in_probe;          ///< RE in the probe body frame
+  double tip_radius_m = 0.0;  ///< the rounded tip: the largest sphere collider below the sensor
   Vec3 tip_center_in_probe = Vec3::Zero();
   /// The home configuration (a `hrcscan: home_q_rad: [...]` line in the URDF), zeros if absent.
   JointVector home_q = JointVector::Zero();

@@ -139,7 +139,7 @@ struct ArmPhysics::Impl {
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   std::vector<std::unique_ptr<btMultiBodyConstraint>> servos;  // JointServo, or the motors (reference path)
-  btMultiBodyJointFeedback feedback;  // the reference path only
+  btMultiBodyJointFeedback feedback;                           // the reference path only
   // Newton–Euler sensor wrench: the probe's world velocities at the end of the previous step.
   btVector3 probe_omega_W{0, 0, 0}, probe_v_W{0, 0, 0};
   btAlignedObjectArray<btVector3> tree_omega, tree_v;
@@ -182,8 +182,8 @@ struct ArmPhysics::Impl {
         lower[i] = b.lower_rad;
         upper[i] = b.upper_rad;
       } else {
-        body->setupFixed(i, b.mass_kg, diagonal_inertia(b.inertia), i - 1, rot_parent_to_this,
-                         parent_com_to_pivot, pivot_to_com);
+        body->setupFixed(i, b.mass_kg, diagonal_inertia(b.inertia), i - 1, rot_parent_to_this, parent_com_to_pivot,
+                         pivot_to_com);
       }
     }
     body->finalizeMultiDof();
@@ -302,10 +302,11 @@ struct ArmPhysics::Impl {
       if (sign == 0.0) continue;
       for (int k = 0; k < man->getNumContacts(); ++k) {
         const btManifoldPoint& pt = man->getContactPoint(k);
-        const btVector3 f = sign *
-                            (pt.m_normalWorldOnB * pt.m_appliedImpulse + pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
-                             pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2) /
-                            dt;
+        const btVector3 f =
+            sign *
+            (pt.m_normalWorldOnB * pt.m_appliedImpulse + pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
+             pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2) /
+            dt;
         const btVector3& x = sign > 0 ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB();
         F_c += f;
         M_c += (x - C).cross(f);
@@ -314,7 +315,9 @@ struct ArmPhysics::Impl {
     const btVector3 a = (v_W - probe_v_W) / dt, alpha = (omega_W - probe_omega_W) / dt;
     const btVector3 F_p = body->getLinkMass(p) * (a - world.getGravity()) - F_c;
     const btVector3 P = C - R * bt(model.bodies[p].com);
-    const btVector3 M_p = detail::world_inertia_times(R, I, alpha) + probe_omega_W.cross(detail::world_inertia_times(R, I, probe_omega_W)) - M_c + (C - P).cross(F_p);
+    const btVector3 M_p = detail::world_inertia_times(R, I, alpha) +
+                          probe_omega_W.cross(detail::world_inertia_times(R, I, probe_omega_W)) - M_c +
+                          (C - P).cross(F_p);
     // The sensor reports the probe's wrench on it: the negative, in SS axes.
     const Mat3 R_SS_probe = model.R_probe_SS().transpose();
     wrench_SS.force = -(R_SS_probe * eig(F_p * R));
@@ -369,9 +372,9 @@ void ArmPhysics::step() {
     if (m.options.servo_integral_time_s > 0.0) {
       // Anti-windup: the integral only has to hold static loads (a few mrad).
       constexpr double kLimit = 0.005;
-      m.integral[i] = std::clamp(
-          m.integral[i] + dt / m.options.servo_integral_time_s * (m.q_target[i] - m.body->getJointPos(i)),
-          -kLimit, kLimit);
+      m.integral[i] =
+          std::clamp(m.integral[i] + dt / m.options.servo_integral_time_s * (m.q_target[i] - m.body->getJointPos(i)),
+                     -kLimit, kLimit);
     }
     m.set_servo(i, m.q_target[i] + m.integral[i], m.qd_target[i]);
   }
@@ -428,8 +431,9 @@ ContactState ArmPhysics::contact() const {
     c.point_RB = sign > 0 ? eig(pt.getPositionWorldOnB()) : eig(pt.getPositionWorldOnA());
     c.penetration_m = std::max(0.0, -static_cast<double>(pt.getDistance()));
     c.normal_force_n = pt.m_appliedImpulse / dt;
-    c.tangential_force_RB = sign * (eig(pt.m_lateralFrictionDir1) * pt.m_appliedImpulseLateral1 +
-                                    eig(pt.m_lateralFrictionDir2) * pt.m_appliedImpulseLateral2) /
+    c.tangential_force_RB = sign *
+                            (eig(pt.m_lateralFrictionDir1) * pt.m_appliedImpulseLateral1 +
+                             eig(pt.m_lateralFrictionDir2) * pt.m_appliedImpulseLateral2) /
                             dt;
   }
   return c;

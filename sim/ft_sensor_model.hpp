@@ -15,10 +15,10 @@ namespace hrcscan::sim {
 struct FtSensorConfig {
   Vec3 force_bias_n = Vec3(0.8, -0.5, 1.2);        ///< added to every sample (SS)
   Vec3 torque_bias_nm = Vec3(0.02, -0.01, 0.015);  ///< added to every sample (SS)
-  double force_noise_n = 0.05;      ///< standard deviation per sample, each axis
-  double torque_noise_nm = 0.002;   ///< standard deviation per sample, each axis
-  double force_resolution_n = 1.0 / 16.0;     ///< quantisation step; 0: none
-  double torque_resolution_nm = 1.0 / 752.0;  ///< quantisation step; 0: none
+  double force_noise_n = 0.05;                     ///< standard deviation per sample, each axis
+  double torque_noise_nm = 0.002;                  ///< standard deviation per sample, each axis
+  double force_resolution_n = 1.0 / 16.0;          ///< quantisation step; 0: none
+  double torque_resolution_nm = 1.0 / 752.0;       ///< quantisation step; 0: none
 };
 
 class FtSensorModel {

@@ -36,8 +36,8 @@ class MonitorFrames {
   double age_s_;
   double half_step_s_;
   double next_frame_s_ = 0.0;
-  std::vector<Frame> ring_;   ///< fixed size: enough frames to cover the age
-  std::size_t head_ = 0;      ///< next slot to write
+  std::vector<Frame> ring_;  ///< fixed size: enough frames to cover the age
+  std::size_t head_ = 0;     ///< next slot to write
   std::size_t count_ = 0;
 };
 

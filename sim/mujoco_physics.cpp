@@ -125,8 +125,8 @@ struct MujocoPhysics::Impl {
       const Vec3 n_out = sign * v3(c.frame);
       const Vec3 skin_RB = v3(c.pos) - 0.5 * c.dist * n_out;
       const Vec3 foot_PH = phantom->to_PH(skin_RB);
-      const double k = std::max(1e-6, phantom->contact_stiffness_PH(foot_PH.x(), foot_PH.y(), -c.dist,
-                                                                     model.tip_radius_m));
+      const double k =
+          std::max(1e-6, phantom->contact_stiffness_PH(foot_PH.x(), foot_PH.y(), -c.dist, model.tip_radius_m));
       const SoftContactParams p = mujoco_soft_contact(k, phantom->damping_ns_per_m(), inv_weight, impedance);
       std::copy(p.solref, p.solref + mjNREF, c.solref);
       std::copy(p.solimp, p.solimp + mjNIMP, c.solimp);
@@ -173,7 +173,8 @@ struct MujocoPhysics::Impl {
       for (int r = 0; r < 6; ++r) {
         rhs[r] = -b[r];
         for (int c = 0; c < 6; ++c) {
-          if (saturated[c]) S(r, c) = M(r, c);
+          if (saturated[c])
+            S(r, c) = M(r, c);
           else {
             S(r, c) = c == r ? -1.0 : 0.0;
             rhs[r] -= M(r, c) * a[c];

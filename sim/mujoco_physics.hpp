@@ -51,8 +51,8 @@ class MujocoPhysics final : public PhysicsEngine {
 
   /// What the contact mapping used and what MuJoCo made of it, for the tests.
   struct ContactDiagnostics {
-    double inv_weight = 0.0;       ///< Â: the probe body's body_invweight0 (1/kg)
-    double impedance = 0.0;        ///< d
+    double inv_weight = 0.0;  ///< Â: the probe body's body_invweight0 (1/kg)
+    double impedance = 0.0;   ///< d
     double impratio = 0.0;
     double efc_diag_approx = 0.0;  ///< MuJoCo's efc_diagApprox of the last contact's normal row (0: none)
     double efc_R = 0.0;            ///< its regulariser R

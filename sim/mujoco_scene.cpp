@@ -78,8 +78,8 @@ std::string make_mujoco_mjcf(const ArmModel& model, const Phantom* phantom, cons
     << "<compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
     // Euler as Bullet's semi-implicit step; the friction from the no-slip pass (mujoco_scene.hpp).
     << "<option timestep=\"" << num(options.dt_s) << "\" gravity=\"0 0 " << num(-options.gravity_m_s2)
-    << "\" integrator=\"Euler\" cone=\"elliptic\" impratio=\"" << num(kMujocoImpratio)
-    << "\" noslip_iterations=\"" << kMujocoNoslipIterations << "\"/>\n"
+    << "\" integrator=\"Euler\" cone=\"elliptic\" impratio=\"" << num(kMujocoImpratio) << "\" noslip_iterations=\""
+    << kMujocoNoslipIterations << "\"/>\n"
     << "<size nconmax=\"120\" njmax=\"600\"/>\n";
   if (phantom && skin) {
     x << "<asset><hfield name=\"skin\" nrow=\"" << skin->nrow << "\" ncol=\"" << skin->ncol << "\" size=\""
@@ -90,8 +90,8 @@ std::string make_mujoco_mjcf(const ArmModel& model, const Phantom* phantom, cons
   if (phantom && skin) {
     // The height field's z = 0 is the lowest skin sample: PH's origin lowered by z_min, in PH's axes.
     const Vec3 origin = phantom->to_RB(Vec3(0, 0, skin->z_min_m));
-    x << "<geom name=\"" << kMjSkinGeom << "\" type=\"hfield\" hfield=\"skin\" pos=\"" << vec(origin)
-      << "\" quat=\"" << quat(Quat(phantom->R_RB_PH())) << "\" contype=\"0\" conaffinity=\"1\" condim=\"3\"/>\n";
+    x << "<geom name=\"" << kMjSkinGeom << "\" type=\"hfield\" hfield=\"skin\" pos=\"" << vec(origin) << "\" quat=\""
+      << quat(Quat(phantom->R_RB_PH())) << "\" contype=\"0\" conaffinity=\"1\" condim=\"3\"/>\n";
   }
   // The serial chain: each body's frame is its URDF link frame, placed by its joint origin.
   int open = 0;
@@ -106,8 +106,7 @@ std::string make_mujoco_mjcf(const ArmModel& model, const Phantom* phantom, cons
       x << "<joint name=\"" << b.joint_name << "\" type=\"hinge\" axis=\"" << vec(b.axis)
         << "\" limited=\"false\" damping=\"0\" armature=\"0\"/>\n";
     if (probe) {
-      x << "<site name=\"" << kMjSensorSite << "\" pos=\"0 0 0\" quat=\"" << quat(model.tcp_in_probe.q)
-        << "\"/>\n"
+      x << "<site name=\"" << kMjSensorSite << "\" pos=\"0 0 0\" quat=\"" << quat(model.tcp_in_probe.q) << "\"/>\n"
         << "<geom name=\"" << kMjTipGeom << "\" type=\"sphere\" size=\"" << num(model.tip_radius_m) << "\" pos=\""
         << vec(model.tip_center_in_probe) << "\" contype=\"1\" conaffinity=\"0\" condim=\"3\" friction=\"0 0 0\"/>\n";
     }

@@ -105,8 +105,8 @@ void OperatorModel::advance(double t) {
     sight_angle_noise_.x() = ou_step(sight_angle_noise_.x(), 0.5, dt);
     sight_angle_noise_.y() = ou_step(sight_angle_noise_.y(), 0.5, dt);
     const double gap_seen = seen.gap_m + p.sight_height_noise_m * sight_height_noise_;
-    const double vz = std::clamp(-p.height_gain_per_s * (gap_seen + p.target_indentation_m), -p.max_speed_m_s,
-                                 p.max_speed_m_s);
+    const double vz =
+        std::clamp(-p.height_gain_per_s * (gap_seen + p.target_indentation_m), -p.max_speed_m_s, p.max_speed_m_s);
     const Vec3 dx_RB(0.0, 0.0, vz * dt);
     const Vec3 dx_TB = (teleop_.R_RB_TB.transpose() * dx_RB).cwiseQuotient(teleop_.scale);
     hand_TB_ += dx_TB;

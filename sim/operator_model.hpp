@@ -25,9 +25,9 @@ enum class ScanMode { kHybrid, kTeleoperation };
 
 /// What the operator sees of the probe, in RB (the simulator's truth).
 struct OperatorObservation {
-  double gap_m = 0.0;                   ///< tip height above the skin along its normal (< 0: pressed in)
-  Vec3 tool_z_RB = -Vec3::UnitZ();      ///< the probe's axis (RE z)
-  Vec3 normal_RB = Vec3::UnitZ();       ///< the skin's outward normal under the probe
+  double gap_m = 0.0;               ///< tip height above the skin along its normal (< 0: pressed in)
+  Vec3 tool_z_RB = -Vec3::UnitZ();  ///< the probe's axis (RE z)
+  Vec3 normal_RB = Vec3::UnitZ();   ///< the skin's outward normal under the probe
 };
 
 class OperatorModel {
@@ -38,8 +38,8 @@ class OperatorModel {
   /// \param[in] stroke_start_s   strokes begin at this time (the hand is still before)
   /// \param[in] observation_dt_s period of observe() calls (the physics step)
   /// \param[in] seed             tremor phases, speed variation, sight noise
-  OperatorModel(const OperatorProfile& profile, ScanMode mode, const TeleoperationConfig& teleop,
-                double stroke_start_s, double observation_dt_s, std::uint64_t seed);
+  OperatorModel(const OperatorProfile& profile, ScanMode mode, const TeleoperationConfig& teleop, double stroke_start_s,
+                double observation_dt_s, std::uint64_t seed);
 
   /// Records what is visible now; call once per physics step (teleoperation only uses it).
   void observe(const OperatorObservation& obs);
@@ -69,11 +69,11 @@ class OperatorModel {
   double t_ = 0.0;
   Phase phase_ = Phase::kWaitStart;
   double phase_until_ = 0.0;
-  double stroke_phase_ = 0.0;   ///< φ of x = A·sin φ
-  double speed_noise_ = 0.0;    ///< unit-variance slow noise of the stroke speed
+  double stroke_phase_ = 0.0;  ///< φ of x = A·sin φ
+  double speed_noise_ = 0.0;   ///< unit-variance slow noise of the stroke speed
   double progress_dir_ = 1.0;
-  double travel_ = 0.0;         ///< device-side progress since the last turn
-  Vec3 hand_TB_ = Vec3::Zero(); ///< the hand's intended tip position (no tremor)
+  double travel_ = 0.0;          ///< device-side progress since the last turn
+  Vec3 hand_TB_ = Vec3::Zero();  ///< the hand's intended tip position (no tremor)
   Vec3 recentre_from_ = Vec3::Zero();
   Vec3 centre_TB_ = Vec3::Zero();
   double height_offset_TB_ = 0.0;  ///< accumulated height corrections (teleoperation)

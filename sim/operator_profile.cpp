@@ -13,8 +13,7 @@ OperatorProfile read(const YamlReader& doc) {
   doc.reject_unknown({"name", "strokes", "tremor", "reaction", "sight"});
   p.name = doc.string("name");
   const YamlReader s = doc.child("strokes");
-  s.reject_unknown({"amplitude_m", "period_s", "speed_variation", "progress_speed_m_s", "progress_span_m",
-                    "travel_m"});
+  s.reject_unknown({"amplitude_m", "period_s", "speed_variation", "progress_speed_m_s", "progress_span_m", "travel_m"});
   p.stroke_amplitude_m = s.number("amplitude_m", 0.0, 0.08);
   p.stroke_period_s = s.number("period_s", 0.5, 60.0);
   p.speed_variation = s.number_or("speed_variation", p.speed_variation, 0.0, 0.6);

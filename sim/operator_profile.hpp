@@ -21,18 +21,18 @@ struct OperatorProfile {
   std::string name = "volunteer_a";
   // Strokes: x of TB goes back and forth (a sinusoid of varying speed), z of TB
   // advances slowly; the clutch re-centres the hand when z has drifted too far.
-  double stroke_amplitude_m = 0.010;  ///< ± along TB x
-  double stroke_period_s = 5.0;       ///< one back-and-forth at nominal speed
-  double speed_variation = 0.15;      ///< relative std of the stroke speed (slowly varying)
-  double progress_speed_m_s = 0.0006; ///< along TB z
-  double progress_span_m = 0.015;     ///< hand drift along z before a clutch re-centring
-  double travel_m = 0.03;             ///< device-side travel before the progress turns back
+  double stroke_amplitude_m = 0.010;   ///< ± along TB x
+  double stroke_period_s = 5.0;        ///< one back-and-forth at nominal speed
+  double speed_variation = 0.15;       ///< relative std of the stroke speed (slowly varying)
+  double progress_speed_m_s = 0.0006;  ///< along TB z
+  double progress_span_m = 0.015;      ///< hand drift along z before a clutch re-centring
+  double travel_m = 0.03;              ///< device-side travel before the progress turns back
   // Physiological tremor: a narrow band around frequency_hz (8–12 Hz).
   double tremor_rms_m = 0.00015;  ///< per axis
   double tremor_frequency_hz = 9.0;
   // Reactions.
-  double reaction_time_s = 0.25;   ///< sight-to-hand delay; also the pause before re-pressing the clutch
-  double recentre_time_s = 0.6;    ///< moving the released stylus back to the centre
+  double reaction_time_s = 0.25;  ///< sight-to-hand delay; also the pause before re-pressing the clutch
+  double recentre_time_s = 0.6;   ///< moving the released stylus back to the centre
   // Teleoperation only: keeping the contact by sight (a delayed, noisy proportional correction).
   double sight_height_noise_m = 0.0015;  ///< error of the seen indentation (slowly varying)
   double sight_angle_noise_rad = 0.05;   ///< error of the seen tilt

@@ -53,7 +53,7 @@ struct PhantomSpec {
   std::string name = "phantom";
   // Nominal pose of PH in RB.
   Vec3 position_RB = Vec3(0.45, 0.12, 0.15);  ///< PH origin (the dome apex before bumps), m
-  double yaw_rad = 0.0;                          ///< rotation of PH about RB z
+  double yaw_rad = 0.0;                       ///< rotation of PH about RB z
   // Skin.
   double half_length_u_m = 0.15;  ///< extent of the skin along u (±)
   double half_length_v_m = 0.12;  ///< extent along v (±)
@@ -62,11 +62,11 @@ struct PhantomSpec {
   std::vector<GaussianBump> bumps;
   RibRidges ribs;
   // Contact.
-  double stiffness_n_per_m = 600.0;   ///< k_0, normal contact stiffness
-  double stiffness_variation = 0.0;   ///< a in [0, 0.9): relative amplitude of the stiffness pattern
+  double stiffness_n_per_m = 600.0;     ///< k_0, normal contact stiffness
+  double stiffness_variation = 0.0;     ///< a in [0, 0.9): relative amplitude of the stiffness pattern
   double stiffness_wavelength_m = 0.1;  ///< λ of the stiffness pattern
-  double damping_ns_per_m = 50.0;     ///< normal contact damping
-  double friction_mu = 0.6;           ///< Coulomb μ (the paper's phantom: 0.6)
+  double damping_ns_per_m = 50.0;       ///< normal contact damping
+  double friction_mu = 0.6;             ///< Coulomb μ (the paper's phantom: 0.6)
   ContactLaw contact_law = ContactLaw::kLinear;
   /// E* (Pa) of the Hertz law; its stiffness pattern and scale multiply it as they do k_0.
   /// With the Hertz law k_0 is not the contact's (the contact's stiffness grows with depth).
@@ -85,9 +85,9 @@ struct SurfacePoint {
 
 /// The closest skin point to a query point, in PH.
 struct SurfaceProjection {
-  Vec3 foot_PH = Vec3::Zero();    ///< the skin point nearest the query
-  Vec3 normal_PH = Vec3::UnitZ(); ///< outward unit normal there
-  double signed_distance_m = 0.0; ///< along the normal: > 0 above the skin, < 0 inside
+  Vec3 foot_PH = Vec3::Zero();     ///< the skin point nearest the query
+  Vec3 normal_PH = Vec3::UnitZ();  ///< outward unit normal there
+  double signed_distance_m = 0.0;  ///< along the normal: > 0 above the skin, < 0 inside
 };
 
 class Phantom {

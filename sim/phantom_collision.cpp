@@ -36,7 +36,7 @@ class SpherePhantomAlgorithm final : public btActivatingCollisionAlgorithm {
                          const btCollisionObjectWrapper* w1)
       : btActivatingCollisionAlgorithm(ci, w0, w1) {
     const bool compound_tip = !is_skin(w0) ? w0->getCollisionShape()->getShapeType() == COMPOUND_SHAPE_PROXYTYPE
-                                          : w1->getCollisionShape()->getShapeType() == COMPOUND_SHAPE_PROXYTYPE;
+                                           : w1->getCollisionShape()->getShapeType() == COMPOUND_SHAPE_PROXYTYPE;
     if (compound_tip && is_skin(w0))
       manifold_ = m_dispatcher->getNewManifold(w1->getCollisionObject(), w0->getCollisionObject());
     else
@@ -46,8 +46,8 @@ class SpherePhantomAlgorithm final : public btActivatingCollisionAlgorithm {
     if (manifold_) m_dispatcher->releaseManifold(manifold_);
   }
 
-  void processCollision(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1,
-                        const btDispatcherInfo&, btManifoldResult* result) override {
+  void processCollision(const btCollisionObjectWrapper* w0, const btCollisionObjectWrapper* w1, const btDispatcherInfo&,
+                        btManifoldResult* result) override {
     const btCollisionObjectWrapper* tip_w = is_skin(w0) ? w1 : w0;
     const btCollisionObjectWrapper* skin_w = is_skin(w0) ? w0 : w1;
     const btSphereShape* sphere = nullptr;
@@ -130,9 +130,7 @@ class SpherePhantomAlgorithm final : public btActivatingCollisionAlgorithm {
 
 }  // namespace
 
-PhantomShape::PhantomShape(const Phantom& phantom) : phantom_(phantom) {
-  m_shapeType = CUSTOM_CONCAVE_SHAPE_TYPE;
-}
+PhantomShape::PhantomShape(const Phantom& phantom) : phantom_(phantom) { m_shapeType = CUSTOM_CONCAVE_SHAPE_TYPE; }
 
 void PhantomShape::getAabb(const btTransform& t, btVector3& aabb_min, btVector3& aabb_max) const {
   if (cached_ && t == cached_t_) {

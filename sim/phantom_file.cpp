@@ -62,7 +62,8 @@ PhantomSpec read(const YamlReader& doc) {
   } else if (law == "hertz") {
     s.contact_law = ContactLaw::kHertz;
     if (contact.has("stiffness_n_per_m"))
-      contact.fail("stiffness_n_per_m", "not with contact_law: hertz (its stiffness grows with depth: give elastic_modulus_pa)");
+      contact.fail("stiffness_n_per_m",
+                   "not with contact_law: hertz (its stiffness grows with depth: give elastic_modulus_pa)");
     s.elastic_modulus_pa = contact.number("elastic_modulus_pa", 100.0, 1e9);
   } else {
     contact.fail("contact_law", "expected linear or hertz, got '" + law + "'");

@@ -35,8 +35,8 @@ std::string fmt(double v, int digits = 6) {
   return s.str();
 }
 
-CheckResult row(const std::string& name, double measured, double expected, double tolerance,
-                const std::string& detail, bool extra_ok = true) {
+CheckResult row(const std::string& name, double measured, double expected, double tolerance, const std::string& detail,
+                bool extra_ok = true) {
   CheckResult r{name, measured, expected, tolerance, false, detail};
   r.pass = extra_ok && std::isfinite(measured) && std::abs(measured - expected) <= tolerance;
   return r;
@@ -149,12 +149,13 @@ PressResult press(const Rig& rig, PhysicsEngineKind engine, const PhantomSpec& s
     from = to;
     double f = 0.0, pen = 0.0;
     const int n = 200;
-    drive.follow([&](double) { return to; }, n * arm->dt(), [&](double) {
-      double sd = 0.0;
-      const SurfacePoint sp = skin.project_RB(arm->tip_center_RB(), &sd);
-      f += contact_from_sensor(*arm).dot(sp.normal_RB);
-      pen += arm->model().tip_radius_m - sd;  // geometric depth of the sphere
-    });
+    drive.follow([&](double) { return to; }, n * arm->dt(),
+                 [&](double) {
+                   double sd = 0.0;
+                   const SurfacePoint sp = skin.project_RB(arm->tip_center_RB(), &sd);
+                   f += contact_from_sensor(*arm).dot(sp.normal_RB);
+                   pen += arm->model().tip_radius_m - sd;  // geometric depth of the sphere
+                 });
     out.force_n[i] = f / n;
     out.depth_m[i] = pen / n;
     const double k_eff = out.force_n[i] / out.depth_m[i];
@@ -169,7 +170,8 @@ PressResult press(const Rig& rig, PhysicsEngineKind engine, const PhantomSpec& s
 CheckResult hooke_contact(const std::filesystem::path& urdf) {
   const Rig rig = make_rig(urdf);
   const double k = 1000.0;
-  const PressResult r = press(rig, PhysicsEngineKind::kBullet, flat_skin(Vec3::Zero(), k, 30.0, 0.6), {0.003, 0.006, 0.009});
+  const PressResult r =
+      press(rig, PhysicsEngineKind::kBullet, flat_skin(Vec3::Zero(), k, 30.0, 0.6), {0.003, 0.006, 0.009});
   if (!r.ok) return row("hooke_contact", NAN, k, 0.02 * k, r.detail);
   return row("hooke_contact", r.k_mean, k, 0.02 * k,
              r.detail + "F_n/depth (N/m) from the F/T sensor, worst deviation " + fmt(r.worst_k_dev, 4) + " N/m",
@@ -202,7 +204,8 @@ SlideResult slide(const Rig& rig, PhysicsEngineKind engine, double k, double mu,
         p.p += dir * speed * t;
         return p;
       },
-      2.0, [&](double t) {
+      2.0,
+      [&](double t) {
         if (t < 0.5) return;  // past the stick-slip transient
         const Vec3 f = contact_from_sensor(*arm);
         const double fn = f.z();
@@ -236,8 +239,8 @@ CheckResult ft_gravity(const std::filesystem::path& urdf) {
   const double m = rig.model.load_mass_kg();
   const Vec3 c = rig.model.load_com_SS();
   const double mg = m * kG;
-  const std::vector<Vec3> turns = {Vec3(0, 0, 0),          Vec3(0.5, 0, 0),   Vec3(0, 0.6, 0),
-                                   Vec3(0.4, 0.4, 0.8),    Vec3(-0.7, 0.2, -1.0), Vec3(0.2, -0.8, 2.0)};
+  const std::vector<Vec3> turns = {Vec3(0, 0, 0),       Vec3(0.5, 0, 0),       Vec3(0, 0.6, 0),
+                                   Vec3(0.4, 0.4, 0.8), Vec3(-0.7, 0.2, -1.0), Vec3(0.2, -0.8, 2.0)};
   Pose from = rig.home;
   double worst_f = 0.0, worst_t = 0.0;
   for (const Vec3& rv : turns) {
@@ -248,11 +251,12 @@ CheckResult ft_gravity(const std::filesystem::path& urdf) {
     from = to;
     Wrench sum;
     const int n = 500;
-    drive.follow([&](double) { return to; }, n * arm.dt(), [&](double) {
-      const Wrench w = sensor.sample(arm.sensor_wrench_SS());
-      sum.force += w.force;
-      sum.torque += w.torque;
-    });
+    drive.follow([&](double) { return to; }, n * arm.dt(),
+                 [&](double) {
+                   const Wrench w = sensor.sample(arm.sensor_wrench_SS());
+                   sum.force += w.force;
+                   sum.torque += w.torque;
+                 });
     const Vec3 f = sum.force / n, tq = sum.torque / n;
     const Mat3 R_RB_SS = arm.probe_pose_RB().q.toRotationMatrix() * rig.model.R_probe_SS();
     const Vec3 g_SS = R_RB_SS.transpose() * Vec3(0, 0, -mg);
@@ -272,7 +276,7 @@ CheckResult ft_gravity(const std::filesystem::path& urdf) {
 struct ScanStats {
   double mean_normal_n = 0.0;
   double rms_error_n = 0.0;
-  double mean_angle_rad = 0.0;  ///< tool axis to the true skin normal
+  double mean_angle_rad = 0.0;    ///< tool axis to the true skin normal
   double rms_true_error_n = 0.0;  ///< RMS of the true normal force (tick mean) − |f_d|
   long ticks = 0;
   std::vector<double> log;
@@ -280,18 +284,47 @@ struct ScanStats {
 
 class Recorder final : public TickSink {
  public:
-  Recorder(World& world, ScanStats& stats, double from_s, double fd) : world_(world), s_(stats), from_(from_s), fd_(fd) {}
+  Recorder(World& world, ScanStats& stats, double from_s, double fd)
+      : world_(world), s_(stats), from_(from_s), fd_(fd) {}
   void write(const ControllerInput& in, const ControllerOutput& out) override {
-    const double row[] = {in.t, in.tcp_RB.p.x(), in.tcp_RB.p.y(), in.tcp_RB.p.z(), in.tcp_RB.q.w(), in.tcp_RB.q.x(),
-                          in.tcp_RB.q.y(), in.tcp_RB.q.z(), in.ft_SS.force.x(), in.ft_SS.force.y(),
-                          in.ft_SS.force.z(), in.ft_SS.torque.x(), in.ft_SS.torque.y(), in.ft_SS.torque.z(),
-                          in.haptic.p_TB.x(), in.haptic.p_TB.y(), in.haptic.p_TB.z(), in.haptic.q_TB_TT.w(),
-                          in.haptic.q_TB_TT.x(), in.haptic.q_TB_TT.y(), in.haptic.q_TB_TT.z(),
-                          double(in.haptic.button), out.cmd_RB.p.x(), out.cmd_RB.p.y(), out.cmd_RB.p.z(),
-                          out.cmd_RB.q.w(), out.cmd_RB.q.x(), out.cmd_RB.q.y(), out.cmd_RB.q.z(),
-                          out.external_SS.force.x(), out.external_SS.force.y(), out.external_SS.force.z(),
-                          out.external_SS.torque.x(), out.external_SS.torque.y(), out.external_SS.torque.z(),
-                          out.desired_force_n, out.stiffness_kv, double(out.safety)};
+    const double row[] = {in.t,
+                          in.tcp_RB.p.x(),
+                          in.tcp_RB.p.y(),
+                          in.tcp_RB.p.z(),
+                          in.tcp_RB.q.w(),
+                          in.tcp_RB.q.x(),
+                          in.tcp_RB.q.y(),
+                          in.tcp_RB.q.z(),
+                          in.ft_SS.force.x(),
+                          in.ft_SS.force.y(),
+                          in.ft_SS.force.z(),
+                          in.ft_SS.torque.x(),
+                          in.ft_SS.torque.y(),
+                          in.ft_SS.torque.z(),
+                          in.haptic.p_TB.x(),
+                          in.haptic.p_TB.y(),
+                          in.haptic.p_TB.z(),
+                          in.haptic.q_TB_TT.w(),
+                          in.haptic.q_TB_TT.x(),
+                          in.haptic.q_TB_TT.y(),
+                          in.haptic.q_TB_TT.z(),
+                          double(in.haptic.button),
+                          out.cmd_RB.p.x(),
+                          out.cmd_RB.p.y(),
+                          out.cmd_RB.p.z(),
+                          out.cmd_RB.q.w(),
+                          out.cmd_RB.q.x(),
+                          out.cmd_RB.q.y(),
+                          out.cmd_RB.q.z(),
+                          out.external_SS.force.x(),
+                          out.external_SS.force.y(),
+                          out.external_SS.force.z(),
+                          out.external_SS.torque.x(),
+                          out.external_SS.torque.y(),
+                          out.external_SS.torque.z(),
+                          out.desired_force_n,
+                          out.stiffness_kv,
+                          double(out.safety)};
     s_.log.insert(s_.log.end(), std::begin(row), std::end(row));
     if (in.t >= from_) {
       s_.mean_normal_n += world_.last_tick_truth().normal_force_n;
@@ -311,8 +344,8 @@ class Recorder final : public TickSink {
   double fd_;
 };
 
-ScanStats run_scan(const std::filesystem::path& urdf, double dt, double seconds, std::uint64_t seed,
-                   bool orientation, PhysicsEngineKind engine = PhysicsEngineKind::kBullet) {
+ScanStats run_scan(const std::filesystem::path& urdf, double dt, double seconds, std::uint64_t seed, bool orientation,
+                   PhysicsEngineKind engine = PhysicsEngineKind::kBullet) {
   WorldConfig wc = make_world_config("belly", "volunteer_a", ScanMode::kHybrid, seed);
   wc.engine = engine;
   wc.urdf = urdf;
@@ -361,9 +394,9 @@ CheckResult timestep_convergence(const std::filesystem::path& urdf) {
   const double d_mean = std::abs(b.mean_normal_n - a.mean_normal_n) / std::abs(a.mean_normal_n);
   const double d_rms = std::abs(b.rms_error_n - a.rms_error_n) / std::abs(a.rms_error_n);
   return row("timestep_convergence", std::max(d_mean, d_rms), 0.0, 0.05,
-             "belly scan (orientation loop off) " + fmt(seconds, 3) + " s, dt 1 ms vs 0.5 ms: mean F_n " + fmt(a.mean_normal_n, 5) +
-                 " vs " + fmt(b.mean_normal_n, 5) + " N, RMS error " + fmt(a.rms_error_n, 4) + " vs " +
-                 fmt(b.rms_error_n, 4) + " N (relative change, the larger)");
+             "belly scan (orientation loop off) " + fmt(seconds, 3) + " s, dt 1 ms vs 0.5 ms: mean F_n " +
+                 fmt(a.mean_normal_n, 5) + " vs " + fmt(b.mean_normal_n, 5) + " N, RMS error " + fmt(a.rms_error_n, 4) +
+                 " vs " + fmt(b.rms_error_n, 4) + " N (relative change, the larger)");
 }
 
 CheckResult determinism(const std::filesystem::path& urdf) {
@@ -411,7 +444,6 @@ CheckResult ik_roundtrip(const std::filesystem::path& urdf) {
 struct TrackResult {
   double worst_err = 0.0, worst_speed = 0.0, worst_torque = 0.0;
   std::vector<double> q;  ///< every joint after every step
-
 };
 
 /// A 0.4 rad step of each joint in turn, 1.2 s each, in free space on `engine`.
@@ -473,8 +505,8 @@ CheckResult hertz_press(const std::filesystem::path& urdf, PhysicsEngineKind eng
     detail += fmt(r.depth_m[i] * 1e3, 4) + " mm: " + fmt(r.force_n[i], 5) + " N vs Hertz " + fmt(expected, 5) + " N; ";
   }
   return row(name, worst, 0.0, 0.02,
-             std::string(engine_name(engine)) + ", E* 60 kPa, R " + fmt(rig.model.tip_radius_m * 1e3, 3) + " mm: " +
-                 detail + "max |F/F_Hertz - 1|");
+             std::string(engine_name(engine)) + ", E* 60 kPa, R " + fmt(rig.model.tip_radius_m * 1e3, 3) +
+                 " mm: " + detail + "max |F/F_Hertz - 1|");
 }
 
 CheckResult cross_hertz_bullet(const std::filesystem::path& urdf) {
@@ -506,9 +538,8 @@ CheckResult cross_mujoco_friction(const std::filesystem::path& urdf) {
   const SlideResult m = slide(rig, PhysicsEngineKind::kMujoco, k, mu, speed);
   if (!b.ok || !m.ok) return row("cross_mujoco_friction", NAN, mu, 0.03 * mu, "IK failed");
   return row("cross_mujoco_friction", m.ratio, b.ratio, 0.03 * mu,
-             "|F_t|/|F_n| sliding at " + fmt(speed * 1e3, 3) + " mm/s, MuJoCo vs Bullet (mu " + fmt(mu, 3) +
-                 "); F_n " + fmt(m.mean_fn, 4) + " vs " + fmt(b.mean_fn, 4) + " N; MuJoCo vs mu: " +
-                 fmt(m.ratio - mu, 3),
+             "|F_t|/|F_n| sliding at " + fmt(speed * 1e3, 3) + " mm/s, MuJoCo vs Bullet (mu " + fmt(mu, 3) + "); F_n " +
+                 fmt(m.mean_fn, 4) + " vs " + fmt(b.mean_fn, 4) + " N; MuJoCo vs mu: " + fmt(m.ratio - mu, 3),
              std::abs(m.ratio - mu) <= 0.03 * mu);
 }
 
@@ -548,14 +579,16 @@ CheckResult cross_mujoco_scan_rms(const std::filesystem::path& urdf) {
   const ScanPair& s = belly_scans(urdf);
   return row("cross_mujoco_scan_rms", s.mujoco.rms_error_n, s.bullet.rms_error_n, 0.15,
              "belly scan 10 s (seed 11, from 4 s): RMS of f_ez - f_d (N), MuJoCo vs Bullet; mean true F_n " +
-                 fmt(s.mujoco.mean_normal_n, 4) + " vs " + fmt(s.bullet.mean_normal_n, 4) + " N, RMS of the true F_n - |f_d| " +
-                 fmt(s.mujoco.rms_true_error_n, 3) + " vs " + fmt(s.bullet.rms_true_error_n, 3) + " N");
+                 fmt(s.mujoco.mean_normal_n, 4) + " vs " + fmt(s.bullet.mean_normal_n, 4) +
+                 " N, RMS of the true F_n - |f_d| " + fmt(s.mujoco.rms_true_error_n, 3) + " vs " +
+                 fmt(s.bullet.rms_true_error_n, 3) + " N");
 }
 
 CheckResult cross_mujoco_scan_angle(const std::filesystem::path& urdf) {
   const ScanPair& s = belly_scans(urdf);
-  return row("cross_mujoco_scan_angle", s.mujoco.mean_angle_rad * 180.0 / kPi, s.bullet.mean_angle_rad * 180.0 / kPi,
-             1.0, "belly scan 10 s (seed 11, from 4 s): mean angle tool axis to the true skin normal (deg), MuJoCo vs Bullet");
+  return row(
+      "cross_mujoco_scan_angle", s.mujoco.mean_angle_rad * 180.0 / kPi, s.bullet.mean_angle_rad * 180.0 / kPi, 1.0,
+      "belly scan 10 s (seed 11, from 4 s): mean angle tool axis to the true skin normal (deg), MuJoCo vs Bullet");
 }
 
 /// MuJoCo's height field (ray cast) against the analytic skin it was sampled from.
@@ -590,17 +623,23 @@ struct Entry {
   const char* name;
   CheckFn fn;
 };
-const Entry kChecks[] = {{"hooke_contact", hooke_contact},     {"coulomb_friction", coulomb_friction},
-                         {"ft_gravity", ft_gravity},           {"timestep_convergence", timestep_convergence},
-                         {"determinism", determinism},         {"ik_roundtrip", ik_roundtrip},
-                         {"motor_tracking", motor_tracking},   {"cross_hertz_bullet", cross_hertz_bullet},
+const Entry kChecks[] = {
+    {"hooke_contact", hooke_contact},
+    {"coulomb_friction", coulomb_friction},
+    {"ft_gravity", ft_gravity},
+    {"timestep_convergence", timestep_convergence},
+    {"determinism", determinism},
+    {"ik_roundtrip", ik_roundtrip},
+    {"motor_tracking", motor_tracking},
+    {"cross_hertz_bullet", cross_hertz_bullet},
 #ifdef HRCSCAN_HAVE_MUJOCO
-                         {"cross_hertz_mujoco", cross_hertz_mujoco},   {"cross_mujoco_press", cross_mujoco_press},
-                         {"cross_mujoco_friction", cross_mujoco_friction},
-                         {"cross_mujoco_tracking", cross_mujoco_tracking},
-                         {"cross_mujoco_hfield", cross_mujoco_hfield},
-                         {"cross_mujoco_scan_rms", cross_mujoco_scan_rms},
-                         {"cross_mujoco_scan_angle", cross_mujoco_scan_angle},
+    {"cross_hertz_mujoco", cross_hertz_mujoco},
+    {"cross_mujoco_press", cross_mujoco_press},
+    {"cross_mujoco_friction", cross_mujoco_friction},
+    {"cross_mujoco_tracking", cross_mujoco_tracking},
+    {"cross_mujoco_hfield", cross_mujoco_hfield},
+    {"cross_mujoco_scan_rms", cross_mujoco_scan_rms},
+    {"cross_mujoco_scan_angle", cross_mujoco_scan_angle},
 #endif
 };
 

@@ -22,16 +22,16 @@
 namespace hrcscan::sim {
 
 struct PhysicsOptions {
-  double dt_s = 0.001;          ///< physics step (the paper's sensor rate: 1 kHz)
-  double gravity_m_s2 = 9.81;   ///< along −Z of RB
-  int solver_iterations = 5;    ///< sequential-impulse iterations per step
+  double dt_s = 0.001;         ///< physics step (the paper's sensor rate: 1 kHz)
+  double gravity_m_s2 = 9.81;  ///< along −Z of RB
+  int solver_iterations = 5;   ///< sequential-impulse iterations per step
   /// The joint servos: a PD loop on each joint with velocity feed-forward,
   /// q̈ = ω²(q_d − q) + 2ζω(q̇_d − q̇), within the URDF's effort (as the
   /// motor's impulse bound) and velocity limits. Bullet's motor gains are set
   /// to kp = (ω·dt)², kd = 2ζω·dt, so the servo — and the forces the sensor
   /// sees — do not depend on the physics step.
-  double servo_frequency_hz = 30.0;   ///< ω / 2π
-  double servo_damping_ratio = 1.0;   ///< ζ
+  double servo_frequency_hz = 30.0;  ///< ω / 2π
+  double servo_damping_ratio = 1.0;  ///< ζ
   /// Integral action of the servos (s): the position target is offset by
   /// ∫(q_d − q)dt / T_i, so gravity and contact loads leave no steady error, as
   /// on a real robot's position loop. 0: no integral action.
@@ -52,10 +52,10 @@ struct PhysicsOptions {
 /// The true contact between the probe tip and the skin.
 struct ContactState {
   bool in_contact = false;
-  Vec3 point_RB = Vec3::Zero();        ///< the skin point (foot of the tip centre)
-  Vec3 normal_RB = Vec3::UnitZ();      ///< outward skin normal there
-  double penetration_m = 0.0;          ///< tip depth below the skin along the normal (>= 0)
-  double normal_force_n = 0.0;         ///< >= 0: the skin pushes the tool along the normal
+  Vec3 point_RB = Vec3::Zero();             ///< the skin point (foot of the tip centre)
+  Vec3 normal_RB = Vec3::UnitZ();           ///< outward skin normal there
+  double penetration_m = 0.0;               ///< tip depth below the skin along the normal (>= 0)
+  double normal_force_n = 0.0;              ///< >= 0: the skin pushes the tool along the normal
   Vec3 tangential_force_RB = Vec3::Zero();  ///< friction on the tool
   /// Total force of the skin on the tool (normal + friction), RB.
   Vec3 force_RB() const { return normal_force_n * normal_RB + tangential_force_RB; }

@@ -64,10 +64,10 @@ class TtPlayback {
   double lookahead_s_;
   double period_s_;
   std::deque<Point> points_;
-  JointVector q_prev_;       ///< the last point reached (or the hold)
-  double p_prev_s_;          ///< when it was reached
+  JointVector q_prev_;  ///< the last point reached (or the hold)
+  double p_prev_s_;     ///< when it was reached
   double last_due_s_;
-  JointVector q_now_;        ///< the last set-point computed
+  JointVector q_now_;  ///< the last set-point computed
   bool clear_ends_ = false, underflow_ends_ = false, ended_ = false, played_ = false;
   double reinit_s_ = 0.0;
   double taking_from_s_ = -1e300;  ///< targets arriving before this are dropped

@@ -38,8 +38,8 @@ World::World(const WorldConfig& config) : config_(config) {
   steps_per_ft_sample_ = std::max<long>(1, std::lround(config.timing.ft_period_s / config.physics_dt_s));
   const RobotTiming& timing = config.timing;
   if (!(timing.lookahead_s > 0.0) || !(timing.monitor_period_s > 0.0) || !(timing.monitor_age_s >= 0.0) ||
-      !(timing.jitter_s >= 0.0) || !std::isfinite(timing.lookahead_s + timing.monitor_period_s +
-                                                  timing.monitor_age_s + timing.jitter_s))
+      !(timing.jitter_s >= 0.0) ||
+      !std::isfinite(timing.lookahead_s + timing.monitor_period_s + timing.monitor_age_s + timing.jitter_s))
     throw InputError("world config", "timing: lookahead and monitor period must be > 0, age and jitter >= 0");
 
   const auto urdf = urdf_path(config);
@@ -52,17 +52,17 @@ World::World(const WorldConfig& config) : config_(config) {
   if (config.load_com_SS.allFinite()) load.com = model.R_probe_SS() * config.load_com_SS;
   chain_ = std::make_unique<SerialChain>(SerialChain::from_urdf_file(urdf, "", config.tcp_link));
   if (chain_->dof() != 6) throw InputError(urdf.string(), "expected a 6-DoF chain to the tool");
-  phantom_ = std::make_unique<Phantom>(effective_spec(config), derive_seed(config.seed, kPhantomPose),
-                                       config.stiffness_scale);
+  phantom_ =
+      std::make_unique<Phantom>(effective_spec(config), derive_seed(config.seed, kPhantomPose), config.stiffness_scale);
   PhysicsOptions opt;
   opt.dt_s = config.physics_dt_s;
   opt.solver_iterations = config.solver_iterations;
   opt.servo_frequency_hz = config.servo_frequency_hz;
   physics_ = make_physics_engine(config.engine, model, phantom_.get(), opt);
   sensor_ = std::make_unique<FtSensorModel>(config.ft, derive_seed(config.seed, kSensorNoise));
-  operator_ = std::make_unique<OperatorModel>(config.operator_profile, config.mode, config.teleoperation,
-                                              config.stroke_start_s, config.physics_dt_s,
-                                              derive_seed(config.seed, kOperator));
+  operator_ =
+      std::make_unique<OperatorModel>(config.operator_profile, config.mode, config.teleoperation, config.stroke_start_s,
+                                      config.physics_dt_s, derive_seed(config.seed, kOperator));
   ik_seed_ = Eigen::VectorXd::Zero(6);
   ik_out_ = Eigen::VectorXd::Zero(6);
 
@@ -107,8 +107,10 @@ World::~World() = default;
 void World::step_physics() {
   // The set-point at the end of this step, as the EC plays its TT buffer.
   JointVector q_d, qd_d;
-  if (speed_) speed_->setpoint(static_cast<double>(steps_ + 1) * config_.physics_dt_s, q_d, qd_d);
-  else tt_->setpoint(static_cast<double>(steps_ + 1) * config_.physics_dt_s, q_d, qd_d);
+  if (speed_)
+    speed_->setpoint(static_cast<double>(steps_ + 1) * config_.physics_dt_s, q_d, qd_d);
+  else
+    tt_->setpoint(static_cast<double>(steps_ + 1) * config_.physics_dt_s, q_d, qd_d);
   physics_->set_motor_targets(q_d, qd_d);
   physics_->step();
   ++steps_;

@@ -84,8 +84,7 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
 
   /// Runs `ticks` control ticks of `controller` through a core Session (time
   /// continues from now()). `sink` (may be null) receives every tick.
-  SessionResult run_ticks(HybridController& controller, long ticks, TickSink* sink = nullptr,
-                          bool end_on_stop = true);
+  SessionResult run_ticks(HybridController& controller, long ticks, TickSink* sink = nullptr, bool end_on_stop = true);
   /// One physics step (what sleep_until repeats).
   void step_physics();
   /// Called after every physics step with the time and the true contact: the force
@@ -95,9 +94,9 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
   }
 
   // Ground truth.
-  ContactState true_contact() const;       ///< of the last physics step
+  ContactState true_contact() const;  ///< of the last physics step
   const TickTruth& last_tick_truth() const { return tick_truth_; }
-  Wrench true_sensor_wrench_SS() const;    ///< noiseless, unbiased, last step
+  Wrench true_sensor_wrench_SS() const;  ///< noiseless, unbiased, last step
   /// The skin point nearest the tip centre and its outward normal, RB.
   SurfacePoint surface_under_tool() const;
   /// Angle between the tool axis (RE z) and the inward skin normal under the tool (rad).

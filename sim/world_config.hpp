@@ -28,8 +28,8 @@ struct WorldConfig {
   /// Finite: replaces the load's centre of gravity (in SS, m).
   Vec3 load_com_SS = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   PhantomSpec phantom;
-  double stiffness_scale = 1.0;            ///< multiplies the phantom's stiffness
-  double stiffness_override_n_per_m = 0.0; ///< > 0: replaces the phantom's k_0 (before the scale)
+  double stiffness_scale = 1.0;             ///< multiplies the phantom's stiffness
+  double stiffness_override_n_per_m = 0.0;  ///< > 0: replaces the phantom's k_0 (before the scale)
   OperatorProfile operator_profile;
   ScanMode mode = ScanMode::kHybrid;
   std::uint64_t seed = 1;  ///< phantom pose, sensor noise, operator: all derive from it
@@ -38,19 +38,19 @@ struct WorldConfig {
   /// Start position in RB x, y; NaN: the phantom's nominal x, y.
   double start_x_m = std::numeric_limits<double>::quiet_NaN();
   double start_y_m = std::numeric_limits<double>::quiet_NaN();
-  double physics_dt_s = 0.001;      ///< the physics step
+  double physics_dt_s = 0.001;  ///< the physics step
   /// The robot's timing (core/robot/robot_timing.hpp): the TT lookahead the arm
   /// plays its targets at, the monitor frames the measured joints come in, the
   /// F/T record period (rounded to a whole number of physics steps, at least
   /// one) and the targets' arrival jitter. Defaults: the shipped deploy file
   /// (data/deploy/loopback.yaml: lookahead 0.1 s, 8 ms frames, 1 kHz F/T).
   RobotTiming timing;
-  double control_period_s = 0.02;   ///< the controller's tick; a multiple of physics_dt_s
-  double stroke_start_s = 2.0;      ///< the operator starts stroking at this time
-  double settle_s = 0.3;            ///< physics run at the start pose before time 0
+  double control_period_s = 0.02;  ///< the controller's tick; a multiple of physics_dt_s
+  double stroke_start_s = 2.0;     ///< the operator starts stroking at this time
+  double settle_s = 0.3;           ///< physics run at the start pose before time 0
   /// The engine that steps the arm (sim/physics_engine.hpp); MuJoCo only where built.
   PhysicsEngineKind engine = PhysicsEngineKind::kBullet;
-  int solver_iterations = 5;   ///< see PhysicsOptions
+  int solver_iterations = 5;         ///< see PhysicsOptions
   double servo_frequency_hz = 30.0;  ///< the joint servos' bandwidth, see PhysicsOptions
   FtSensorConfig ft;
   TeleoperationConfig teleoperation;  ///< the operator's mapping; keep it equal to the controller's

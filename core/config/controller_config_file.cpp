@@ -43,12 +43,12 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
   doc.reject_unknown({"mode", "period_s", "target_base", "teleoperation", "ft_filter", "force", "xy_admittance",
                       "friction_compensation", "orientation", "inertia_compensation", "safety"});
   c.mode = doc.choice_or("mode", "hybrid", {"hybrid", "teleoperation"}) == "hybrid" ? ControlMode::kHybrid
-                                                                                     : ControlMode::kTeleoperation;
+                                                                                    : ControlMode::kTeleoperation;
   c.period_s = doc.number_or("period_s", c.period_s, 1e-4, 1.0);
-  c.target_base = doc.choice_or("target_base", "previous_target", {"previous_target", "current_pose"}) ==
-                          "previous_target"
-                      ? TargetBase::kPreviousTarget
-                      : TargetBase::kCurrentPose;
+  c.target_base =
+      doc.choice_or("target_base", "previous_target", {"previous_target", "current_pose"}) == "previous_target"
+          ? TargetBase::kPreviousTarget
+          : TargetBase::kCurrentPose;
   if (auto t = doc.optional_child("teleoperation")) {
     t->reject_unknown({"scale", "R_RE_TB", "R_RB_TB"});
     c.teleoperation.scale = to_vec(t->vec3_or("scale", to_arr(c.teleoperation.scale)));
@@ -60,8 +60,8 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
   if (auto f = doc.optional_child("ft_filter")) c.ft_filter = read_ft_filter(*f, c.ft_filter);
   if (auto f = doc.optional_child("force")) {
     f->reject_unknown({"desired_force_n", "integral_limit_ns", "max_approach_speed_m_s", "max_retract_speed_m_s",
-                        "max_press_rate_n_per_s", "contact_on_n", "contact_off_n", "stiffness_estimation",
-                        "compensate_latency_beyond_s"});
+                       "max_press_rate_n_per_s", "contact_on_n", "contact_off_n", "stiffness_estimation",
+                       "compensate_latency_beyond_s"});
     c.force.desired_force_n = f->number_or("desired_force_n", c.force.desired_force_n, -100.0, 100.0);
     c.force.integral_limit_ns = f->number_or("integral_limit_ns", c.force.integral_limit_ns, 0.0, 1e6);
     c.force.max_approach_speed_m_s = f->number_or("max_approach_speed_m_s", c.force.max_approach_speed_m_s, 0.0, 1.0);
@@ -85,8 +85,7 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
     a->reject_unknown({"mass_kg", "damping_ns_per_m", "stiffness_n_per_m", "max_offset_m"});
     c.xy_admittance.mass_kg = a->number_or("mass_kg", c.xy_admittance.mass_kg, 0.0, 1e4);
     c.xy_admittance.damping_ns_per_m = a->number_or("damping_ns_per_m", c.xy_admittance.damping_ns_per_m, 1e-3, 1e7);
-    c.xy_admittance.stiffness_n_per_m =
-        a->number_or("stiffness_n_per_m", c.xy_admittance.stiffness_n_per_m, 0.0, 1e7);
+    c.xy_admittance.stiffness_n_per_m = a->number_or("stiffness_n_per_m", c.xy_admittance.stiffness_n_per_m, 0.0, 1e7);
     c.xy_admittance.max_offset_m = a->number_or("max_offset_m", c.xy_admittance.max_offset_m, 0.0, 1.0);
   }
   if (auto f = doc.optional_child("friction_compensation")) {
@@ -121,9 +120,8 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
   }
   if (auto s = doc.optional_child("safety")) {
     s->reject_unknown({"max_force_n", "max_tilt_deg", "max_translation_per_tick_m", "max_rotation_per_tick_deg",
-                       "workspace_min_m", "workspace_max_m", "max_input_age_s", "max_raw_force_n",
-                       "on_stop_in_contact", "retract_speed_m_per_s", "retract_max_m", "retract_release_force_n",
-                       "retract_settle_s"});
+                       "workspace_min_m", "workspace_max_m", "max_input_age_s", "max_raw_force_n", "on_stop_in_contact",
+                       "retract_speed_m_per_s", "retract_max_m", "retract_release_force_n", "retract_settle_s"});
     auto& y = c.safety;
     y.max_force_n = s->number_or("max_force_n", y.max_force_n, 0.0, 1e4);
     y.max_tilt_rad = s->number_or("max_tilt_deg", y.max_tilt_rad / kDeg, 0.0, 180.0) * kDeg;
@@ -145,11 +143,11 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
     y.retract_speed_m_per_s = s->number_or("retract_speed_m_per_s", y.retract_speed_m_per_s, 0.001, 0.25);
     y.retract_max_m = s->number_or("retract_max_m", y.retract_max_m, 0.0, 0.05);
     y.retract_release_force_n = s->number_or("retract_release_force_n", y.retract_release_force_n, 0.0, 1e3);
-    if (y.retract_release_force_n >= y.max_force_n)
-      s->fail("retract_release_force_n", "must be below max_force_n");
+    if (y.retract_release_force_n >= y.max_force_n) s->fail("retract_release_force_n", "must be below max_force_n");
     y.retract_settle_s = s->number_or("retract_settle_s", y.retract_settle_s, 0.0, 10.0);
     if (y.retract_speed_m_per_s * c.period_s > y.max_translation_per_tick_m)
-      s->fail("retract_speed_m_per_s", "one tick's retract (speed × period_s) must not exceed max_translation_per_tick_m");
+      s->fail("retract_speed_m_per_s",
+              "one tick's retract (speed × period_s) must not exceed max_translation_per_tick_m");
   }
   return c;
 }

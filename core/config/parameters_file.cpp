@@ -71,7 +71,8 @@ void read_latency_sets(const YamlReader& g, ForceGains& gains) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YamlReader set(list[i], g.file(), key + "[" + std::to_string(i) + "]");
     if (!list[i].IsMap())
-      g.fail("by_latency[" + std::to_string(i) + "]", "expected a mapping of reference_latency_s, kp, ki, kd, damping_ns_per_m");
+      g.fail("by_latency[" + std::to_string(i) + "]",
+             "expected a mapping of reference_latency_s, kp, ki, kd, damping_ns_per_m");
     set.reject_unknown({"reference_latency_s", "kp", "ki", "kd", "damping_ns_per_m", "reference_stiffness_n_per_m"});
     const GainSet s = read_gain_set(set, nullptr);
     if (!(s.reference_latency_s > previous))
@@ -118,7 +119,8 @@ std::string range_yaml(const ValidatedRange& r) {
 std::string validated_yaml(const GainValidation& v) {
   std::string s;
   if (v.latency_s) s += "latency_s: " + range_yaml(*v.latency_s);
-  if (v.stiffness_n_per_m) s += (s.empty() ? "" : ", ") + std::string("stiffness_n_per_m: ") + range_yaml(*v.stiffness_n_per_m);
+  if (v.stiffness_n_per_m)
+    s += (s.empty() ? "" : ", ") + std::string("stiffness_n_per_m: ") + range_yaml(*v.stiffness_n_per_m);
   return "{" + s + "}";
 }
 
@@ -129,7 +131,8 @@ std::string gain_set_yaml(const GainSet& g, const std::string& indent, const std
   std::vector<std::pair<const char*, double>> keys;
   if (inline_map) keys.emplace_back("reference_latency_s", g.reference_latency_s);
   keys.insert(keys.end(), {{"kp", g.kp}, {"ki", g.ki}, {"kd", g.kd}, {"damping_ns_per_m", g.damping_ns_per_m}});
-  if (g.reference_stiffness_n_per_m > 0.0) keys.emplace_back("reference_stiffness_n_per_m", g.reference_stiffness_n_per_m);
+  if (g.reference_stiffness_n_per_m > 0.0)
+    keys.emplace_back("reference_stiffness_n_per_m", g.reference_stiffness_n_per_m);
   if (!inline_map && g.reference_latency_s > 0.0) keys.emplace_back("reference_latency_s", g.reference_latency_s);
   std::string s;
   for (std::size_t i = 0; i < keys.size(); ++i)
@@ -163,9 +166,7 @@ Parameters load_parameters(const std::filesystem::path& path) {
   return p;
 }
 
-void merge_parameters(const std::filesystem::path& path, Parameters& params) {
-  merge(YamlReader::load(path), params);
-}
+void merge_parameters(const std::filesystem::path& path, Parameters& params) { merge(YamlReader::load(path), params); }
 
 std::string parameters_yaml(const Parameters& p, bool load, bool friction, bool gains) {
   std::ostringstream o;
@@ -201,8 +202,7 @@ nlohmann::json parameters_json(const Parameters& p, bool load, bool friction, bo
                  {"com_m", arr(p.load.com_SS)},
                  {"force_bias_n", arr(p.load.force_bias_SS)},
                  {"torque_bias_nm", arr(p.load.torque_bias_SS)}};
-    if (!p.load.base_tilt_rad.isZero())
-      j["load"]["base_tilt_rad"] = {p.load.base_tilt_rad[0], p.load.base_tilt_rad[1]};
+    if (!p.load.base_tilt_rad.isZero()) j["load"]["base_tilt_rad"] = {p.load.base_tilt_rad[0], p.load.base_tilt_rad[1]};
   }
   if (friction) j["friction"] = {{"mu_k", p.friction.mu_k}};
   if (gains) {

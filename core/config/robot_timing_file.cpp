@@ -22,9 +22,10 @@ RobotTiming read_robot_timing(const YamlReader& y, RobotTiming t) {
   if (t.tt_state_after_init != 0 && t.tt_state_after_init != 3)
     y.fail("tt_state_after_init", "expected 0 or 3, got " + std::to_string(t.tt_state_after_init));
   t.tt_underflow_ends = y.boolean_or("tt_underflow_ends", t.tt_underflow_ends);
-  t.command_channel = y.choice_or("command_channel", command_channel_name(t.command_channel), {"tt", "speed"}) == "speed"
-                          ? CommandChannel::kSpeed
-                          : CommandChannel::kTt;
+  t.command_channel =
+      y.choice_or("command_channel", command_channel_name(t.command_channel), {"tt", "speed"}) == "speed"
+          ? CommandChannel::kSpeed
+          : CommandChannel::kTt;
   t.speed_delay_s = y.number_or("speed_delay_s", t.speed_delay_s, 0.0, 1.0);
   t.speed_acc_m_s2 = y.number_or("speed_acc_m_s2", t.speed_acc_m_s2, 1e-3, 100.0);
   t.speed_arot_rad_s2 = y.number_or("speed_arot_rad_s2", t.speed_arot_rad_s2, 1e-3, 1000.0);
@@ -42,7 +43,8 @@ RobotTiming read_deploy_timing(const YamlReader& doc, const std::filesystem::pat
   if (auto robot = doc.optional_child("robot")) {
     t.lookahead_s = robot->number_or("lookahead_s", t.lookahead_s, kMinLookaheadS, kMaxLookaheadS);
     // The channel deploy streams on, and its commands' t (robot.speed_t_s), under the timing's own.
-    if (robot->choice_or("command_channel", "tt", {"tt", "speed"}) == "speed") t.command_channel = CommandChannel::kSpeed;
+    if (robot->choice_or("command_channel", "tt", {"tt", "speed"}) == "speed")
+      t.command_channel = CommandChannel::kSpeed;
     t.speed_t_s = robot->number_or("speed_t_s", t.speed_t_s, 1e-3, 10.0);
   }
   if (doc.has("timing_file")) {

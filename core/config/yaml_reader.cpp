@@ -136,8 +136,8 @@ std::vector<double> YamlReader::numbers(const std::string& key, std::size_t min_
   const YAML::Node n = node_[key];
   if (!n.IsSequence()) fail(key, "expected a list of numbers, got " + scalar_text(n));
   if (n.size() < min_size || n.size() > max_size) {
-    const std::string want = min_size == max_size ? std::to_string(min_size)
-                                                  : std::to_string(min_size) + " to " + std::to_string(max_size);
+    const std::string want =
+        min_size == max_size ? std::to_string(min_size) : std::to_string(min_size) + " to " + std::to_string(max_size);
     fail(key, "expected " + want + " numbers, got " + std::to_string(n.size()));
   }
   std::vector<double> out;

@@ -165,9 +165,9 @@ struct OrientationConfig {
 /// the simulator and to be measured on a robot). Not in the paper.
 struct InertiaCompensationConfig {
   bool enabled = false;
-  int delay_ticks = 1;                    ///< 1..5
-  Vec3 tcp_in_SS_m = Vec3(0, 0, 0.12);   ///< the TCP in SS: the load's CoG relative to the TCP follows
-  double gravity_m_s2 = 9.81;             ///< to turn G into a mass
+  int delay_ticks = 1;                  ///< 1..5
+  Vec3 tcp_in_SS_m = Vec3(0, 0, 0.12);  ///< the TCP in SS: the load's CoG relative to the TCP follows
+  double gravity_m_s2 = 9.81;           ///< to turn G into a mass
 };
 
 /// What a protective stop does while the tool is in contact (and on every force stop).
@@ -181,12 +181,12 @@ struct SafetyConfig {
   /// tick's compensated force from the per-record extremes (force_limit_raw, checked first).
   double max_force_n = 20.0;
   double max_tilt_rad = 45.0 * 3.14159265358979323846 / 180.0;  ///< tool Z from its start direction
-  double max_translation_per_tick_m = 0.01;  ///< |Δp| of the target per tick
+  double max_translation_per_tick_m = 0.01;                     ///< |Δp| of the target per tick
   double max_rotation_per_tick_rad = 3.0 * 3.14159265358979323846 / 180.0;
   Vec3 workspace_min_RB = Vec3(-1.0, -1.0, -0.3);  ///< target position box in RB (m)
   Vec3 workspace_max_RB = Vec3(1.0, 1.0, 1.2);
-  double max_input_age_s = 0.1;              ///< older F/T, pose or haptic data is stale
-  double max_raw_force_n = 290.0;            ///< beyond the sensor's range (ATI mini45: 290 N): invalid
+  double max_input_age_s = 0.1;    ///< older F/T, pose or haptic data is stale
+  double max_raw_force_n = 290.0;  ///< beyond the sensor's range (ATI mini45: 290 N): invalid
   /// On a force stop, and on any stop while in contact (|F| of the last good tick ≥
   /// retract_release_force_n or the orientation loop's contact state): retract, then hold.
   /// A stop on invalid/stale/non-advancing pose data always holds (a target is an absolute

@@ -44,7 +44,7 @@ bool finite(const Poly& p) {
 // before; a target not yet sent at t (sent at k·T, after the records of that instant) holds
 // the one before. Position and velocity as weights on x_c(k−1), x_c(k).
 struct Segment {
-  int k = 0;           ///< the target being moved to
+  int k = 0;                          ///< the target being moved to
   double w_prev = 0.0, w_next = 0.0;  ///< position weights on x_c(k − 1), x_c(k)
   double v_prev = 0.0, v_next = 0.0;  ///< velocity weights (1/s)
 };
@@ -163,7 +163,8 @@ LoopMargins loop_margins(const DiscreteLoop& loop) {
   if (L.back().real() < 0.0) candidates.push_back({-1.0 / L.back().real(), nyquist_hz});
 
   if (out.stable) {
-    std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) { return x.gain < y.gain; });
+    std::sort(candidates.begin(), candidates.end(),
+              [](const Candidate& x, const Candidate& y) { return x.gain < y.gain; });
     out.gain_margin = kInf;
     for (const Candidate& c : candidates)
       if (c.gain > 1.0 && !stable_at(c.gain * (1.0 + 1e-6))) {
@@ -187,7 +188,8 @@ LoopMargins loop_margins(const DiscreteLoop& loop) {
       }
     }
   } else {
-    std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) { return x.gain > y.gain; });
+    std::sort(candidates.begin(), candidates.end(),
+              [](const Candidate& x, const Candidate& y) { return x.gain > y.gain; });
     out.gain_margin = 0.0;
     for (const Candidate& c : candidates)
       if (c.gain < 1.0 && stable_at(c.gain * (1.0 - 1e-6))) {
@@ -210,7 +212,8 @@ LoopMargins loop_margins(const DiscreteLoop& loop) {
   for (std::size_t i = 0; i + 1 < L.size(); ++i) {
     const double a = std::abs(L[i]) - 1.0, b = std::abs(L[i + 1]) - 1.0;
     if ((a < 0.0) == (b < 0.0) && a != 0.0) continue;
-    const double f = a == 0.0 ? hz[i] : refine(hz[i], hz[i + 1], [&](double x) { return std::abs(loop.at_hz(x)) - 1.0; });
+    const double f =
+        a == 0.0 ? hz[i] : refine(hz[i], hz[i + 1], [&](double x) { return std::abs(loop.at_hz(x)) - 1.0; });
     double pm = 180.0 + std::arg(loop.at_hz(f)) * 180.0 / M_PI;
     if (pm > 180.0) pm -= 360.0;
     if (std::isnan(out.phase_margin_deg) || pm < out.phase_margin_deg) {
@@ -297,11 +300,12 @@ DiscreteLoop force_loop(const ForceLoopModel& m) {
 }
 
 ForceLoopModel force_loop_model(const ForceGains& gains, const ControllerConfig& config, double command_latency_s,
-                                double ft_period_s, double contact_stiffness_n_per_m,
-                                double contact_damping_ns_per_m, double load_mass_kg) {
+                                double ft_period_s, double contact_stiffness_n_per_m, double contact_damping_ns_per_m,
+                                double load_mass_kg) {
   if (config.target_base != TargetBase::kPreviousTarget)
-    throw std::invalid_argument("force loop model: target_base current_pose closes a loop through the measured pose "
-                                "(not modelled)");
+    throw std::invalid_argument(
+        "force loop model: target_base current_pose closes a loop through the measured pose "
+        "(not modelled)");
   // As HybridController's force_loop(): the set for the latency, the part beyond a reference
   // compensated, the rest through the gains' schedule.
   const ForceLatencyPlan plan = force_latency_plan(gains, config.force, command_latency_s, config.period_s);
@@ -339,8 +343,8 @@ WorstMargin worst_force_loop_margin(const ForceGains& gains, const ControllerCon
     const double k = n == 1 ? stiffness.min
                             : stiffness.min * std::pow(stiffness.max / stiffness.min, static_cast<double>(i) / (n - 1));
     for (const double c : contact_dampings) {
-      const LoopMargins lm = loop_margins(force_loop(
-          force_loop_model(gains, config, command_latency_s, ft_period_s, k, c, load_mass_kg)));
+      const LoopMargins lm =
+          loop_margins(force_loop(force_loop_model(gains, config, command_latency_s, ft_period_s, k, c, load_mass_kg)));
       ++worst.points;
       if (!std::isnan(lm.phase_margin_deg) &&
           (std::isnan(worst.min_phase_margin_deg) || lm.phase_margin_deg < worst.min_phase_margin_deg))
@@ -373,7 +377,8 @@ std::string force_loop_margin_text(const ForceGains& gains, const ControllerConf
     std::snprintf(gm, sizeof gm, "inf");
   else
     std::snprintf(gm, sizeof gm, "%.3g", w.margins.gain_margin);
-  if (!std::isnan(w.min_phase_margin_deg)) std::snprintf(pm, sizeof pm, " (phase margin %.0f deg)", w.min_phase_margin_deg);
+  if (!std::isnan(w.min_phase_margin_deg))
+    std::snprintf(pm, sizeof pm, " (phase margin %.0f deg)", w.min_phase_margin_deg);
   if (!w.margins.stable)
     std::snprintf(osc, sizeof osc, ", unstable: it rings at %.3g Hz", w.margins.dominant_pole_hz);
   else if (!std::isnan(w.margins.phase_crossover_hz))

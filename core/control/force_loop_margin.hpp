@@ -61,7 +61,7 @@ struct LoopMargins {
   /// 180° + arg L at the gain crossover |L| = 1 (the smallest over the crossovers; NaN: none).
   double phase_margin_deg = std::numeric_limits<double>::quiet_NaN();
   double gain_crossover_hz = std::numeric_limits<double>::quiet_NaN();
-  bool stable = false;          ///< every closed-loop pole inside the unit circle
+  bool stable = false;           ///< every closed-loop pole inside the unit circle
   double spectral_radius = 0.0;  ///< the largest |pole| of the closed loop
   /// The frequency of that pole, arg z / (2πT) (Hz; 0 for a real pole): what an unstable loop
   /// rings at, the slowest-decaying mode of a stable one.
@@ -81,10 +81,10 @@ double closed_loop_spectral_radius(const DiscreteLoop& loop, double g = 1.0);
 /// The linearised force loop in contact, in the values the controller runs with (after the
 /// latency schedule and b's stiffness schedule: see force_loop_model()).
 struct ForceLoopModel {
-  double period_s = 0.02;        ///< T, the control period (s)
+  double period_s = 0.02;  ///< T, the control period (s)
   double kp = 0.08, ki = 0.1, kd = 0.3;
   double damping_ns_per_m = 100.0;  ///< b of Eq. (37), as run (N·s/m)
-  FtFilterConfig filter;         ///< the F/T filter Δf is taken through
+  FtFilterConfig filter;            ///< the F/T filter Δf is taken through
   /// Dead-time compensation (dead_time_compensation.hpp): D_ref, D − D_ref (0: off), k̂ (N/m).
   int reference_ticks = 1;
   int extra_ticks = 0;
@@ -92,7 +92,7 @@ struct ForceLoopModel {
   /// The delay from a target leaving the controller to the arm reaching it (s; TT lookahead
   /// + half the jitter). The arm plays each target linearly over the period before it is due.
   double command_latency_s = 0.1;
-  double ft_period_s = 0.001;    ///< F/T record period: the tick's reading is their mean
+  double ft_period_s = 0.001;                 ///< F/T record period: the tick's reading is their mean
   double contact_stiffness_n_per_m = 1000.0;  ///< k
   double contact_damping_ns_per_m = 0.0;      ///< c: the contact force is k·x + c·ẋ
   /// The load below the sensor (kg): the reading carries its −m·a (0: none, or compensated).
@@ -112,16 +112,16 @@ std::vector<double> reading_weights(const ForceLoopModel& model);
 /// stiffness estimate k̂ = k. Throws std::invalid_argument for target_base current_pose
 /// (the measured pose then closes a second loop, not modelled).
 ForceLoopModel force_loop_model(const ForceGains& gains, const ControllerConfig& config, double command_latency_s,
-                                double ft_period_s, double contact_stiffness_n_per_m,
-                                double contact_damping_ns_per_m, double load_mass_kg);
+                                double ft_period_s, double contact_stiffness_n_per_m, double contact_damping_ns_per_m,
+                                double load_mass_kg);
 
 /// The smallest gain margin over a stiffness range and a few contact dampings.
 struct WorstMargin {
-  LoopMargins margins;            ///< at the worst point
+  LoopMargins margins;             ///< at the worst point
   double stiffness_n_per_m = 0.0;  ///< where
   double contact_damping_ns_per_m = 0.0;
   double min_phase_margin_deg = std::numeric_limits<double>::quiet_NaN();  ///< over all points
-  int points = 0;                 ///< conditions evaluated
+  int points = 0;                                                          ///< conditions evaluated
 };
 /// Evaluates force_loop_model() at `samples` stiffnesses log-spaced over [k_min, k_max]
 /// (both ends included) × each of `contact_dampings`, behind `command_latency_s`.

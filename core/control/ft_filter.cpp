@@ -39,8 +39,10 @@ Wrench FtFilter::step(const Wrench& sample, double dt) noexcept {
     }
     case FtFilterType::kMovingMean: {
       const int n = static_cast<int>(window_.size());
-      if (window_count_ == n) window_sum_ -= window_[static_cast<std::size_t>(window_next_)];
-      else ++window_count_;
+      if (window_count_ == n)
+        window_sum_ -= window_[static_cast<std::size_t>(window_next_)];
+      else
+        ++window_count_;
       window_[static_cast<std::size_t>(window_next_)] = x;
       window_sum_ += x;
       window_next_ = (window_next_ + 1) % n;

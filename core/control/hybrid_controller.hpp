@@ -26,9 +26,9 @@ namespace hrcscan {
 
 /// Which of its inputs still deserve trust when a stop is triggered from outside.
 enum class TrustedInputs {
-  kNone,         ///< hold (e.g. the robot's own driver failed)
-  kPose,         ///< the pose only: a retract in contact runs blind to its full distance (F/T failed)
-  kPoseAndForce, ///< both: a retract in contact ends on the force (e.g. the haptic device failed)
+  kNone,          ///< hold (e.g. the robot's own driver failed)
+  kPose,          ///< the pose only: a retract in contact runs blind to its full distance (F/T failed)
+  kPoseAndForce,  ///< both: a retract in contact ends on the force (e.g. the haptic device failed)
 };
 
 class HybridController {
@@ -63,8 +63,8 @@ class HybridController {
   ControllerOutput stopped_step(const ControllerInput& in, double dt) noexcept;
   /// Latches `verdict` and starts the retract or the hold; returns the stop tick's output
   /// (`base` with the stop's fields). `pose_ok`/`ft_ok`: this tick's pose/F/T can be trusted.
-  ControllerOutput stop(const SafetyVerdict& verdict, const ControllerInput& in, bool pose_ok, bool ft_ok,
-                        double dt, ControllerOutput base) noexcept;
+  ControllerOutput stop(const SafetyVerdict& verdict, const ControllerInput& in, bool pose_ok, bool ft_ok, double dt,
+                        ControllerOutput base) noexcept;
   void set_hold(const Pose& hold_RB) noexcept;
 
   ControllerConfig config_;
@@ -82,7 +82,7 @@ class HybridController {
   StopRetract retract_;
 
   bool started_ = false;
-  Pose base_RB_;        ///< the pose the next increment is added to (Eq. 41)
+  Pose base_RB_;  ///< the pose the next increment is added to (Eq. 41)
   Pose previous_tcp_RB_;
   double previous_t_ = 0.0;
   /// The sliding velocity: pose differences over time-stamp differences, held while

@@ -38,7 +38,8 @@ ForceLatencyPlan force_latency_plan(const ForceGains& schedule, const ForceContr
   const ForceGains gains = latency_set(schedule, command_latency_s);
   ForceLatencyPlan plan;
   plan.gains_latency_s = command_latency_s;
-  const double reference = gains.reference_latency_s > 0.0 ? gains.reference_latency_s : force.compensate_latency_beyond_s;
+  const double reference =
+      gains.reference_latency_s > 0.0 ? gains.reference_latency_s : force.compensate_latency_beyond_s;
   if (!(force.compensate_latency_beyond_s > 0.0) || !(period_s > 0.0) || !(command_latency_s > reference)) return plan;
   plan.reference_ticks = static_cast<int>(std::lround(reference / period_s)) + 1;
   plan.extra_ticks = static_cast<int>(std::lround((command_latency_s - reference) / period_s));

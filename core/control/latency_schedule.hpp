@@ -28,8 +28,8 @@ struct ForceLatencyPlan {
 /// Planned on latency_set(gains, command_latency_s). The reference latency is the gains' own (ForceGains::reference_latency_s) when they name
 /// one, else ForceControlConfig::compensate_latency_beyond_s; compensation off (that key 0),
 /// an unknown latency (0) or one at or below the reference: nothing compensated.
-ForceLatencyPlan force_latency_plan(const ForceGains& gains, const ForceControlConfig& force,
-                                    double command_latency_s, double period_s) noexcept;
+ForceLatencyPlan force_latency_plan(const ForceGains& gains, const ForceControlConfig& force, double command_latency_s,
+                                    double period_s) noexcept;
 
 /// The set of `gains` a robot with this command latency runs: of the first set and its
 /// by_latency sets, the one with the smallest reference latency at or above the robot's — a

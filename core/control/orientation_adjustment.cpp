@@ -21,8 +21,10 @@ void OrientationAdjuster::reset() noexcept {
 
 Mat3 OrientationAdjuster::step(const Vec3& F_e_SS) noexcept {
   const double magnitude = F_e_SS.norm();
-  if (in_contact_ && magnitude < config_.contact_off_n) in_contact_ = false;
-  else if (!in_contact_ && magnitude > config_.contact_on_n) in_contact_ = true;
+  if (in_contact_ && magnitude < config_.contact_off_n)
+    in_contact_ = false;
+  else if (!in_contact_ && magnitude > config_.contact_on_n)
+    in_contact_ = true;
   last_step_ = 0.0;
   // Eq. (42): V_cur = [0, 0, 1]ᵀ;  Eq. (43): V_tar = −F_e
   const Vec3 v_cur = Vec3::UnitZ();

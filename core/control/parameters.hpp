@@ -12,18 +12,18 @@ namespace hrcscan {
 
 /// Load (probe + mount) and F/T bias, the unknowns of Eqs. (5)–(16).
 struct LoadParameters {
-  double gravity_n = 0.0;                  ///< G, the load's weight (N)
-  Vec3 com_SS = Vec3::Zero();              ///< centre of gravity (x, y, z) in SS (m)
-  Vec3 force_bias_SS = Vec3::Zero();       ///< F_x0, F_y0, F_z0 (N)
-  Vec3 torque_bias_SS = Vec3::Zero();      ///< M_x0, M_y0, M_z0 (N·m)
+  double gravity_n = 0.0;              ///< G, the load's weight (N)
+  Vec3 com_SS = Vec3::Zero();          ///< centre of gravity (x, y, z) in SS (m)
+  Vec3 force_bias_SS = Vec3::Zero();   ///< F_x0, F_y0, F_z0 (N)
+  Vec3 torque_bias_SS = Vec3::Zero();  ///< M_x0, M_y0, M_z0 (N·m)
   /// Base tilt (rad): gravity in RB is Rx(tilt[0])·Ry(tilt[1])·[0,0,−G]. The paper
   /// assumes a level base (both zero); the Ceres calibration may estimate them.
   Eigen::Vector2d base_tilt_rad = Eigen::Vector2d::Zero();
 
   /// Unit gravity direction in RB implied by the base tilt.
   Vec3 gravity_direction_RB() const {
-    return (Eigen::AngleAxisd(base_tilt_rad[0], Vec3::UnitX()) *
-            Eigen::AngleAxisd(base_tilt_rad[1], Vec3::UnitY()) * Vec3(0, 0, -1));
+    return (Eigen::AngleAxisd(base_tilt_rad[0], Vec3::UnitX()) * Eigen::AngleAxisd(base_tilt_rad[1], Vec3::UnitY()) *
+            Vec3(0, 0, -1));
   }
 };
 

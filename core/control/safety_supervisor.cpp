@@ -10,9 +10,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 bool finite(const Vec3& v) { return v.allFinite(); }
-bool unit_quaternion(const Quat& q) {
-  return q.coeffs().allFinite() && std::abs(q.norm() - 1.0) < 1e-3;
-}
+bool unit_quaternion(const Quat& q) { return q.coeffs().allFinite() && std::abs(q.norm() - 1.0) < 1e-3; }
 // An extreme is NaN (not reported) or finite; ±Inf is a broken reading.
 bool extremes_valid(const Vec3& v) {
   for (int i = 0; i < 3; ++i)
@@ -25,9 +23,7 @@ SafetyVerdict fail(SafetyReason r, double value = kNaN) { return SafetyVerdict{r
 
 SafetySupervisor::SafetySupervisor(const SafetyConfig& config) noexcept : config_(config) {}
 
-void SafetySupervisor::start(const Pose& start_RB) noexcept {
-  start_z_RB_ = start_RB.q.normalized() * Vec3::UnitZ();
-}
+void SafetySupervisor::start(const Pose& start_RB) noexcept { start_z_RB_ = start_RB.q.normalized() * Vec3::UnitZ(); }
 
 bool SafetySupervisor::pose_usable(const ControllerInput& in) const noexcept {
   return finite(in.tcp_RB.p) && unit_quaternion(in.tcp_RB.q) && in.t - in.tcp_stamp <= config_.max_input_age_s;

@@ -5,9 +5,7 @@
 
 namespace hrcscan {
 
-StiffnessEstimator::StiffnessEstimator(const StiffnessEstimationConfig& config) noexcept : config_(config) {
-  reset();
-}
+StiffnessEstimator::StiffnessEstimator(const StiffnessEstimationConfig& config) noexcept : config_(config) { reset(); }
 
 void StiffnessEstimator::reset() noexcept {
   restart();

@@ -24,20 +24,15 @@ void TeleoperationMapping::update(const HapticSample& haptic, const Quat& R_RB_R
 }
 
 // Eq. (1): ΔX_RE = R_RE_TB · S · ΔX_TB
-Vec3 TeleoperationMapping::delta_RE() const noexcept {
-  return config_.R_RE_TB * config_.scale.cwiseProduct(delta_TB_);
-}
+Vec3 TeleoperationMapping::delta_RE() const noexcept { return config_.R_RE_TB * config_.scale.cwiseProduct(delta_TB_); }
 
 // Eq. (2): ΔX_RB = R_RB_TB · S · ΔX_TB
-Vec3 TeleoperationMapping::delta_RB() const noexcept {
-  return config_.R_RB_TB * config_.scale.cwiseProduct(delta_TB_);
-}
+Vec3 TeleoperationMapping::delta_RB() const noexcept { return config_.R_RB_TB * config_.scale.cwiseProduct(delta_TB_); }
 
 // Eq. (4) (ERRATA): R_RB_RE(t) = R_RB_TB · R_TB_TT(t) · R_TB_TT(0)ᵀ · R_RB_TBᵀ · R_RB_RE(0)
 Quat TeleoperationMapping::orientation_RB() const noexcept {
-  const Mat3 R = config_.R_RB_TB * R_TB_TT_now_.toRotationMatrix() *
-                 R_TB_TT_latched_.toRotationMatrix().transpose() * config_.R_RB_TB.transpose() *
-                 R_RB_RE_latched_.toRotationMatrix();
+  const Mat3 R = config_.R_RB_TB * R_TB_TT_now_.toRotationMatrix() * R_TB_TT_latched_.toRotationMatrix().transpose() *
+                 config_.R_RB_TB.transpose() * R_RB_RE_latched_.toRotationMatrix();
   return Quat(R).normalized();
 }
 

@@ -55,9 +55,8 @@ double VariableStiffnessAdmittance::step(double f_e, double dt, double contact_f
   // a stiffness measured at a touch; a touch (the brake drops the queue) or a change of
   // contact state leaves nothing in flight.
   if (in_contact_ != was_in_contact) dead_time_.restart(e_);
-  correction_ = in_contact_ && was_in_contact && stiffness_.samples() > 0
-                    ? dead_time_.step(e_, stiffness_.estimate(), dt)
-                    : 0.0;
+  correction_ =
+      in_contact_ && was_in_contact && stiffness_.samples() > 0 ? dead_time_.step(e_, stiffness_.estimate(), dt) : 0.0;
   // Eq. (33): Δf = f_e − f_d, on the predicted force
   const double df = f_e + correction_ - f_d;
   const double ddf = primed_ ? (df - df_prev_) / dt : 0.0;

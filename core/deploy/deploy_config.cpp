@@ -25,8 +25,10 @@ std::string address(const YamlReader& r, const std::string& key, const std::stri
   try {
     drivers::ipv4_endpoint(text, 0);
   } catch (const drivers::DriverError&) {
-    r.fail(key, "expected a numeric IPv4 address (no host names: hrcscan binds and connects only to "
-                "configured addresses), got '" + text + "'");
+    r.fail(key,
+           "expected a numeric IPv4 address (no host names: hrcscan binds and connects only to "
+           "configured addresses), got '" +
+               text + "'");
   }
   return text;
 }
@@ -36,13 +38,39 @@ std::uint16_t port(const YamlReader& r, const std::string& key, long fallback) {
 }
 
 void read_robot(const YamlReader& r, const std::filesystem::path& base, drivers::EliteRobotOptions& o) {
-  r.reject_unknown({"address", "command_port", "monitor_port", "connect_timeout_s", "reply_timeout_s",
-                    "servo_timeout_s", "lookahead_s", "smoothness", "monitor_stale_s", "state_poll_period_s",
-                    "urdf", "base_link", "tip_link", "tool_offset_m", "tool_quat_wxyz", "pose_source", "tcp_check_m",
-                    "tcp_check_deg", "max_joint_speed_fraction", "stream_reply_timeout_s", "hold_reply_timeout_s",
-                    "tt_response", "max_tracking_error_deg", "command_channel", "speed_t_s", "speed_acc_m_s2",
-                    "speed_arot_rad_s2", "speed_rotation_unit", "speed_max_m_s", "speed_max_rad_s", "speed_delay_s",
-                    "max_tracking_error_m", "speed_track_window_s"});
+  r.reject_unknown({"address",
+                    "command_port",
+                    "monitor_port",
+                    "connect_timeout_s",
+                    "reply_timeout_s",
+                    "servo_timeout_s",
+                    "lookahead_s",
+                    "smoothness",
+                    "monitor_stale_s",
+                    "state_poll_period_s",
+                    "urdf",
+                    "base_link",
+                    "tip_link",
+                    "tool_offset_m",
+                    "tool_quat_wxyz",
+                    "pose_source",
+                    "tcp_check_m",
+                    "tcp_check_deg",
+                    "max_joint_speed_fraction",
+                    "stream_reply_timeout_s",
+                    "hold_reply_timeout_s",
+                    "tt_response",
+                    "max_tracking_error_deg",
+                    "command_channel",
+                    "speed_t_s",
+                    "speed_acc_m_s2",
+                    "speed_arot_rad_s2",
+                    "speed_rotation_unit",
+                    "speed_max_m_s",
+                    "speed_max_rad_s",
+                    "speed_delay_s",
+                    "max_tracking_error_m",
+                    "speed_track_window_s"});
   o.command_channel =
       r.choice_or("command_channel", "tt", {"tt", "speed"}) == "speed" ? CommandChannel::kSpeed : CommandChannel::kTt;
   o.speed_t_s = r.number_or("speed_t_s", o.speed_t_s, 0.004, 1.0);
@@ -65,9 +93,9 @@ void read_robot(const YamlReader& r, const std::filesystem::path& base, drivers:
   if (r.has("max_tracking_error_deg")) {
     // One number for every joint, or six (joint 1 first); degrees, > 0 and at most 45.
     const YAML::Node n = r.node()["max_tracking_error_deg"];
-    const std::vector<double> deg =
-        n.IsSequence() ? r.numbers("max_tracking_error_deg", 6, 6)
-                       : std::vector<double>(6, r.number("max_tracking_error_deg", 0.0, 45.0));
+    const std::vector<double> deg = n.IsSequence()
+                                        ? r.numbers("max_tracking_error_deg", 6, 6)
+                                        : std::vector<double>(6, r.number("max_tracking_error_deg", 0.0, 45.0));
     for (std::size_t i = 0; i < 6; ++i) {
       if (!(deg[i] > 0.0 && deg[i] <= 45.0)) {
         r.fail("max_tracking_error_deg", "expected degrees in (0, 45] per joint, got " + std::to_string(deg[i]) +
@@ -120,12 +148,12 @@ void read_haptic(const YamlReader& r, const std::filesystem::path& base, drivers
   r.reject_unknown({"bind_address", "port", "sender_address", "stale_s", "start_timeout_s", "key_file"});
   o.bind_address = address(r, "bind_address", o.bind_address);
   o.port = port(r, "port", o.port);
-  o.sender_address = r.has("sender_address") && !r.string("sender_address").empty()
-                         ? address(r, "sender_address", "")
-                         : std::string();
+  o.sender_address =
+      r.has("sender_address") && !r.string("sender_address").empty() ? address(r, "sender_address", "") : std::string();
   if (o.sender_address == "0.0.0.0") {
-    r.fail("sender_address", "0.0.0.0 is not a sender (it would not filter anything): name the master's IPv4 "
-                             "address, or leave the key out to accept any sender that signs with the key");
+    r.fail("sender_address",
+           "0.0.0.0 is not a sender (it would not filter anything): name the master's IPv4 "
+           "address, or leave the key out to accept any sender that signs with the key");
   }
   o.stale_s = r.number_or("stale_s", o.stale_s, 0.002, 10.0);
   o.start_timeout_s = r.number_or("start_timeout_s", o.start_timeout_s, 0.01, 600.0);
@@ -178,9 +206,8 @@ ControllerConfig read_controller(const YamlReader& doc, const std::filesystem::p
 
 DeployConfig read(const YamlReader& doc, const std::filesystem::path& base, const std::vector<std::string>& extra) {
   // `timing` / `timing_file`: the robot's timing, read by load_deploy_timing (core/config/robot_timing_file.hpp).
-  doc.reject_unknown(
-      {"period_s", "duration_s", "log", "controller", "params", "robot", "ft", "haptic", "timing", "timing_file",
-       "realtime"});
+  doc.reject_unknown({"period_s", "duration_s", "log", "controller", "params", "robot", "ft", "haptic", "timing",
+                      "timing_file", "realtime"});
   DeployConfig c;
   c.period_s = doc.number_or("period_s", c.period_s, 0.002, 0.1);
   if (std::fabs(c.period_s * 1000.0 - std::round(c.period_s * 1000.0)) > 1e-6) {

@@ -21,10 +21,10 @@ namespace hrcscan::deploy {
 /// deploy.yaml's `realtime:` section: the loop's real-time behaviour (core/robot/session.hpp)
 /// and what `--realtime` asks of the OS (core/deploy/realtime_setup.hpp).
 struct DeployRealtime {
-  bool enabled = false;          ///< also `--realtime`: SCHED_FIFO, mlockall, CPU affinity
-  int priority = 80;             ///< SCHED_FIFO priority of the control thread, 1–98 (the watchdog runs one above)
-  int cpu = -1;                  ///< the CPU the control thread is pinned to; -1: not pinned
-  bool lock_memory = true;       ///< mlockall(MCL_CURRENT | MCL_FUTURE)
+  bool enabled = false;     ///< also `--realtime`: SCHED_FIFO, mlockall, CPU affinity
+  int priority = 80;        ///< SCHED_FIFO priority of the control thread, 1–98 (the watchdog runs one above)
+  int cpu = -1;             ///< the CPU the control thread is pinned to; -1: not pinned
+  bool lock_memory = true;  ///< mlockall(MCL_CURRENT | MCL_FUTURE)
   /// false: a request the OS refuses is one error line and exit 2; true: a warning and on without it.
   bool best_effort = false;
   int max_consecutive_overruns = 5;  ///< ticks in a row past their next deadline that stop (1–1000)
@@ -36,8 +36,8 @@ struct DeployRealtime {
 };
 
 struct DeployConfig {
-  double period_s = 0.02;    ///< control period = the TT sample time
-  double duration_s = 0.0;   ///< 0: until Ctrl-C or a stop
+  double period_s = 0.02;                             ///< control period = the TT sample time
+  double duration_s = 0.0;                            ///< 0: until Ctrl-C or a stop
   std::filesystem::path log_path = "deploy_log.csv";  ///< the tick log
   ControllerConfig controller;
   Parameters params;

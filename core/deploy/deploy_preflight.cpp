@@ -39,8 +39,9 @@ std::vector<std::string> apply_deploy_preflight(DeployConfig& c, const RobotTimi
     c.params.from_file.load.clear();
     notes.push_back("no load compensation (--no-load-compensation): gravity and F/T bias are not removed");
   } else if (c.params.from_file.load.empty()) {
-    problems.push_back("no load section in its parameters files (identify it with `hrcscan calibrate`, then "
-                       "--params load.yaml; or choose --no-load-compensation)");
+    problems.push_back(
+        "no load section in its parameters files (identify it with `hrcscan calibrate`, then "
+        "--params load.yaml; or choose --no-load-compensation)");
   }
 
   if (choices.no_friction_compensation) {
@@ -49,27 +50,30 @@ std::vector<std::string> apply_deploy_preflight(DeployConfig& c, const RobotTimi
   } else if (!c.controller.friction.enabled) {
     notes.push_back("no friction compensation (the controller configuration's friction.enabled: false)");
   } else if (c.params.from_file.friction.empty()) {
-    problems.push_back("no friction section in its parameters files (identify mu with `hrcscan identify-friction`, "
-                       "then --params friction.yaml; or choose --no-friction-compensation)");
+    problems.push_back(
+        "no friction section in its parameters files (identify mu with `hrcscan identify-friction`, "
+        "then --params friction.yaml; or choose --no-friction-compensation)");
   }
 
   const double latency = timing.equivalent_latency_s(c.period_s);
   c.controller.command_latency_s = latency;  // gains that name a reference latency are scaled to it
   std::string gains_problem;
   if (c.params.from_file.gains.empty()) {
-    gains_problem = "no gains section in its parameters files (the paper's defaults state no validated latency range; "
-                    "tune gains with `hrcscan tune`)";
+    gains_problem =
+        "no gains section in its parameters files (the paper's defaults state no validated latency range; "
+        "tune gains with `hrcscan tune`)";
   } else if (!c.params.gains_validated.latency_s) {
     gains_problem = "the gains of " + c.params.from_file.gains +
                     " state no validated latency range (gains.validated.latency_s), its command latency is " +
                     seconds(latency);
   } else if (!c.params.gains_validated.latency_s->contains(latency)) {
-    gains_problem = "the gains of " + c.params.from_file.gains + " were validated for a command latency of " +
-                    range_text(*c.params.gains_validated.latency_s, " s") + ", its command latency is " + seconds(latency) +
-                    " (the lookahead " + seconds(timing.lookahead_s) + " + half the jitter " +
-                    seconds(timing.jitter_s) + "); extend the range by tuning a set at this latency: `hrcscan tune "
-                    "--scenarios <phantoms> --latency-points <the file's points>,<" + seconds(latency) + ">" +
-                    " ... --out gains.yaml` (the command in the gains file's header, this latency added)";
+    gains_problem =
+        "the gains of " + c.params.from_file.gains + " were validated for a command latency of " +
+        range_text(*c.params.gains_validated.latency_s, " s") + ", its command latency is " + seconds(latency) +
+        " (the lookahead " + seconds(timing.lookahead_s) + " + half the jitter " + seconds(timing.jitter_s) +
+        "); extend the range by tuning a set at this latency: `hrcscan tune "
+        "--scenarios <phantoms> --latency-points <the file's points>,<" +
+        seconds(latency) + ">" + " ... --out gains.yaml` (the command in the gains file's header, this latency added)";
   }
   if (!gains_problem.empty()) {
     if (choices.allow_unvalidated_gains) {
@@ -101,11 +105,11 @@ std::string gains_in_use(const DeployConfig& c) {
   if (g.by_latency_count > 0)
     which = "the set for " + seconds(set.reference_latency_s) + " of the " + std::to_string(g.by_latency_count + 1) +
             " in the latency schedule";
-  std::snprintf(text, sizeof text, "%s of %s at a command latency of %s: kp %.4g, ki %.4g, kd %.4g, b %.4g N·s/m%s%s",
-                which.c_str(), c.params.from_file.gains.empty() ? "the defaults" : c.params.from_file.gains.c_str(),
-                seconds(latency).c_str(), run.kp, run.ki, run.kd, run.damping_ns_per_m,
-                scaled,
-                run.reference_stiffness_n_per_m > 0.0 ? ", b then scheduled on the stiffness measured at the touch" : "");
+  std::snprintf(
+      text, sizeof text, "%s of %s at a command latency of %s: kp %.4g, ki %.4g, kd %.4g, b %.4g N·s/m%s%s",
+      which.c_str(), c.params.from_file.gains.empty() ? "the defaults" : c.params.from_file.gains.c_str(),
+      seconds(latency).c_str(), run.kp, run.ki, run.kd, run.damping_ns_per_m, scaled,
+      run.reference_stiffness_n_per_m > 0.0 ? ", b then scheduled on the stiffness measured at the touch" : "");
   return text;
 }
 
@@ -122,7 +126,8 @@ std::string stability_margin_in_use(const DeployConfig& c, const RobotTiming& ti
          force_loop_margin_text(c.params.gains, c.controller, latency, timing.ft_period_s,
                                 *c.params.gains_validated.stiffness_n_per_m, dampings) +
          "; below 1 the loop is expected to ring there: tune a set for this latency, `hrcscan tune --scenarios "
-         "<phantoms> --latency-points <the file's points>," + number(latency) + " --stiff 300,0,3000 ... --out gains.yaml`";
+         "<phantoms> --latency-points <the file's points>," +
+         number(latency) + " --stiff 300,0,3000 ... --out gains.yaml`";
 }
 
 }  // namespace hrcscan::deploy

@@ -140,13 +140,14 @@ int DeployRun::run(const std::atomic<bool>* stop) {
     log->finish();
     return 2;
   }
-  status(std::string("running (Ctrl-C stops safely)") + (cfg_.realtime.enabled ? ", real-time" : "") +
-         "; tick log " + cfg_.log_path.string());
+  status(std::string("running (Ctrl-C stops safely)") + (cfg_.realtime.enabled ? ", real-time" : "") + "; tick log " +
+         cfg_.log_path.string());
   // The view cannot disturb the loop (SCHED_IDLE, lock-free reads); a browser on this
   // machine can, unless the loop runs SCHED_FIFO (README, "Watching a scan live").
   if (reporter_.attach && !cfg_.realtime.enabled)
-    status("live view: a browser on this machine competes with the control thread for the CPU; "
-           "--realtime keeps the loop ahead of it (or watch from another machine, --live-token)");
+    status(
+        "live view: a browser on this machine competes with the control thread for the CPU; "
+        "--realtime keeps the loop ahead of it (or watch from another machine, --live-token)");
   const SessionResult result = session.run(stop);
   devices_->close();
   if (status_line) status_line->stop();  // its last line before the summary
@@ -172,14 +173,15 @@ int DeployRun::run(const std::atomic<bool>* stop) {
 
   std::string overrides;
   for (const auto& note : overrides_) overrides += (overrides.empty() ? "" : "; ") + note;
-  say(format("%ld ticks (%.2f s); F/T %ld records, %ld dropped, %ld out of order; "
-             "haptic %ld packets, %ld lost, %ld rejected (%ld bad MAC, %ld replayed, %ld out of order, "
-             "%ld truncated, %ld unsigned, %ld new session refused), %ld malformed, %ld restarts%s%s",
-             result.ticks, static_cast<double>(result.ticks) * cfg_.period_s, fs.records, fs.dropped,
-             fs.out_of_order, hs.packets, hs.lost, hs.rejected(), hs.bad_mac, hs.replayed, hs.out_of_order,
-             hs.truncated, hs.unauthenticated, hs.session_refused, hs.malformed, hs.restarts,
-             overrides.empty() ? "" : "; ran with ", overrides.c_str()));
-  say(format("tick lateness p50 %.3f ms, p99 %.3f ms, max %.3f ms; %ld overruns, %ld ticks "
+  say(format(
+      "%ld ticks (%.2f s); F/T %ld records, %ld dropped, %ld out of order; "
+      "haptic %ld packets, %ld lost, %ld rejected (%ld bad MAC, %ld replayed, %ld out of order, "
+      "%ld truncated, %ld unsigned, %ld new session refused), %ld malformed, %ld restarts%s%s",
+      result.ticks, static_cast<double>(result.ticks) * cfg_.period_s, fs.records, fs.dropped, fs.out_of_order,
+      hs.packets, hs.lost, hs.rejected(), hs.bad_mac, hs.replayed, hs.out_of_order, hs.truncated, hs.unauthenticated,
+      hs.session_refused, hs.malformed, hs.restarts, overrides.empty() ? "" : "; ran with ", overrides.c_str()));
+  say(
+      format("tick lateness p50 %.3f ms, p99 %.3f ms, max %.3f ms; %ld overruns, %ld ticks "
              "skipped; log %ld rows written, %ld dropped",
              log_stats.lateness_p50_s * 1e3, log_stats.lateness_p99_s * 1e3, log_stats.lateness_max_s * 1e3,
              result.overrun_ticks, result.skipped_ticks, log_stats.rows_written, log_stats.rows_dropped));

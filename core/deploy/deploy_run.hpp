@@ -39,14 +39,14 @@ namespace hrcscan::deploy {
 
 /// What the operator asked on the command line; each set field overrides the deploy file's.
 struct DeployRequest {
-  std::filesystem::path config;        ///< deploy.yaml
-  std::vector<std::string> params;     ///< parameters files merged after the file's own
-  std::filesystem::path log;           ///< empty: the file's `log`
-  double duration_s = -1.0;            ///< < 0: the file's duration_s; 0: until the stop flag
-  bool realtime = false;               ///< --realtime: realtime.enabled
-  bool clear_alarm = false;            ///< --clear-alarm
-  bool quiet = false;                  ///< no status line, no progress lines
-  DeployChoices choices;               ///< the operator's explicit go-withouts
+  std::filesystem::path config;     ///< deploy.yaml
+  std::vector<std::string> params;  ///< parameters files merged after the file's own
+  std::filesystem::path log;        ///< empty: the file's `log`
+  double duration_s = -1.0;         ///< < 0: the file's duration_s; 0: until the stop flag
+  bool realtime = false;            ///< --realtime: realtime.enabled
+  bool clear_alarm = false;         ///< --clear-alarm
+  bool quiet = false;               ///< no status line, no progress lines
+  DeployChoices choices;            ///< the operator's explicit go-withouts
 };
 
 class DeployRun;

@@ -24,8 +24,8 @@ std::string deploy_summary_json(const SessionResult& r, double period_s, const s
   doc["stop_reason"] = safety_reason_name(r.stop);
   doc["stop_reflex"] = r.stop_figure;
   doc["stop_value"] = number_or_null(r.stop_value);
-  doc["stop_unit"] = std::isfinite(r.stop_value) ? nlohmann::ordered_json(safety_value_unit(r.stop))
-                                                 : nlohmann::ordered_json(nullptr);
+  doc["stop_unit"] =
+      std::isfinite(r.stop_value) ? nlohmann::ordered_json(safety_value_unit(r.stop)) : nlohmann::ordered_json(nullptr);
   doc["stop_t_s"] = number_or_null(r.stop_t);
   doc["stop_detail"] = r.reason;
   doc["stop_action"] = stop_action_name(r.stop_action);
@@ -49,21 +49,26 @@ std::string deploy_summary_json(const SessionResult& r, double period_s, const s
   doc["log_rows_dropped"] =
       extras.log ? nlohmann::ordered_json(extras.log->rows_dropped) : nlohmann::ordered_json(nullptr);
   doc["log_error"] = extras.log && !extras.log->error.empty() ? nlohmann::ordered_json(extras.log->error)
-                                                               : nlohmann::ordered_json(nullptr);
+                                                              : nlohmann::ordered_json(nullptr);
   if (extras.ft) {
     const drivers::NetFtStats& f = *extras.ft;
-    doc["ft"] = {{"records", f.records}, {"dropped", f.dropped}, {"out_of_order", f.out_of_order},
-                 {"malformed", f.malformed}};
+    doc["ft"] = {
+        {"records", f.records}, {"dropped", f.dropped}, {"out_of_order", f.out_of_order}, {"malformed", f.malformed}};
   } else {
     doc["ft"] = nullptr;
   }
   if (extras.haptic) {
     const drivers::HapticUdpStats& h = *extras.haptic;
-    doc["haptic"] = {{"packets", h.packets},       {"lost", h.lost},
-                     {"rejected", h.rejected()},   {"bad_mac", h.bad_mac},
-                     {"replayed", h.replayed},     {"out_of_order", h.out_of_order},
-                     {"truncated", h.truncated},   {"unsigned", h.unauthenticated},
-                     {"session_refused", h.session_refused}, {"malformed", h.malformed},
+    doc["haptic"] = {{"packets", h.packets},
+                     {"lost", h.lost},
+                     {"rejected", h.rejected()},
+                     {"bad_mac", h.bad_mac},
+                     {"replayed", h.replayed},
+                     {"out_of_order", h.out_of_order},
+                     {"truncated", h.truncated},
+                     {"unsigned", h.unauthenticated},
+                     {"session_refused", h.session_refused},
+                     {"malformed", h.malformed},
                      {"restarts", h.restarts}};
   } else {
     doc["haptic"] = nullptr;

@@ -16,11 +16,11 @@ namespace hrcscan::deploy {
 /// What deploy adds to the session's result: the signal that ended it, the log
 /// writer's figures, whether --realtime was in force.
 struct DeployRunExtras {
-  std::string interrupted_by;  ///< "SIGINT", "SIGTERM", "SIGHUP" or ""
-  bool realtime = false;       ///< SCHED_FIFO etc. in force for the run
-  std::string gains;           ///< the gains the controller ran (gains_in_use), "" if not known
-  const TickLogStats* log = nullptr;  ///< null: no log figures
-  const drivers::NetFtStats* ft = nullptr;        ///< null: no F/T stream figures
+  std::string interrupted_by;                       ///< "SIGINT", "SIGTERM", "SIGHUP" or ""
+  bool realtime = false;                            ///< SCHED_FIFO etc. in force for the run
+  std::string gains;                                ///< the gains the controller ran (gains_in_use), "" if not known
+  const TickLogStats* log = nullptr;                ///< null: no log figures
+  const drivers::NetFtStats* ft = nullptr;          ///< null: no F/T stream figures
   const drivers::HapticUdpStats* haptic = nullptr;  ///< null: no haptic stream figures
 };
 

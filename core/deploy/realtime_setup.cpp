@@ -47,11 +47,11 @@ std::vector<std::string> check_realtime(const DeployRealtime& rt) {
   sched_param old{};
   pthread_getschedparam(pthread_self(), &policy, &old);
   if (const int e = fifo(rt.priority); e != 0) {
-    refuse(rt,
-           "SCHED_FIFO priority " + std::to_string(rt.priority) + " (realtime.priority) not permitted: " + errno_text(e) +
-               "; needs CAP_SYS_NICE or an RLIMIT_RTPRIO of at least " + std::to_string(rt.priority + 1) +
-               " (ulimit -r)",
-           warnings);
+    refuse(
+        rt,
+        "SCHED_FIFO priority " + std::to_string(rt.priority) + " (realtime.priority) not permitted: " + errno_text(e) +
+            "; needs CAP_SYS_NICE or an RLIMIT_RTPRIO of at least " + std::to_string(rt.priority + 1) + " (ulimit -r)",
+        warnings);
   } else {
     pthread_setschedparam(pthread_self(), policy, &old);  // taken for real by enter_realtime
   }
@@ -64,8 +64,9 @@ std::vector<std::string> check_realtime(const DeployRealtime& rt) {
   }
   if (rt.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
     const int e = errno;
-    refuse(rt, "mlockall(MCL_CURRENT | MCL_FUTURE) (realtime.lock_memory) not permitted: " + errno_text(e) +
-                   "; needs CAP_IPC_LOCK or a larger RLIMIT_MEMLOCK (ulimit -l)",
+    refuse(rt,
+           "mlockall(MCL_CURRENT | MCL_FUTURE) (realtime.lock_memory) not permitted: " + errno_text(e) +
+               "; needs CAP_IPC_LOCK or a larger RLIMIT_MEMLOCK (ulimit -l)",
            warnings);
   }
   return warnings;

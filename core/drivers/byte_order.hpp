@@ -49,12 +49,8 @@ void store_le(std::uint8_t* p, T v) noexcept {
 inline std::int32_t load_be_i32(const std::uint8_t* p) noexcept {
   return std::bit_cast<std::int32_t>(load_be<std::uint32_t>(p));
 }
-inline double load_be_f64(const std::uint8_t* p) noexcept {
-  return std::bit_cast<double>(load_be<std::uint64_t>(p));
-}
-inline double load_le_f64(const std::uint8_t* p) noexcept {
-  return std::bit_cast<double>(load_le<std::uint64_t>(p));
-}
+inline double load_be_f64(const std::uint8_t* p) noexcept { return std::bit_cast<double>(load_be<std::uint64_t>(p)); }
+inline double load_le_f64(const std::uint8_t* p) noexcept { return std::bit_cast<double>(load_le<std::uint64_t>(p)); }
 inline void store_be_i32(std::uint8_t* p, std::int32_t v) noexcept {
   store_be<std::uint32_t>(p, std::bit_cast<std::uint32_t>(v));
 }

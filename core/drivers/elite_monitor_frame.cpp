@@ -40,13 +40,20 @@ bool parse_elite_monitor_frame(const std::uint8_t* data, std::size_t size, Elite
 
 const char* elite_robot_state_name(std::int32_t state) {
   switch (state) {
-    case 0: return "stop";
-    case 1: return "pause";
-    case 2: return "e-stop";
-    case 3: return "running";
-    case 4: return "error";
-    case 5: return "collision";
-    default: return "unknown";
+    case 0:
+      return "stop";
+    case 1:
+      return "pause";
+    case 2:
+      return "e-stop";
+    case 3:
+      return "running";
+    case 4:
+      return "error";
+    case 5:
+      return "collision";
+    default:
+      return "unknown";
   }
 }
 

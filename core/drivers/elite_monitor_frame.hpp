@@ -61,7 +61,7 @@ struct EliteMonitorFrame {
   std::int32_t motor_synced = 0;
   std::int32_t robot_mode = 0;
   bool collision = false;
-  bool has_estop = false;   ///< the frame is long enough to carry emergencyStopState
+  bool has_estop = false;  ///< the frame is long enough to carry emergencyStopState
   bool estop = false;
 };
 

@@ -8,8 +8,7 @@
 
 namespace hrcscan::drivers {
 
-EliteMonitorReassembler::EliteMonitorReassembler(std::size_t min_frame, std::size_t max_frame)
-    : min_frame_(min_frame) {
+EliteMonitorReassembler::EliteMonitorReassembler(std::size_t min_frame, std::size_t max_frame) : min_frame_(min_frame) {
   if (min_frame < kHeaderBytes || max_frame < min_frame)
     throw std::invalid_argument("EliteMonitorReassembler: expected 4 <= min_frame <= max_frame, got " +
                                 std::to_string(min_frame) + " and " + std::to_string(max_frame));

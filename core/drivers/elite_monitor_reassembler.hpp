@@ -77,10 +77,10 @@ class EliteMonitorReassembler {
 
   std::vector<std::uint8_t> buffer_;  ///< max_frame bytes, allocated once
   std::size_t min_frame_;
-  std::size_t have_ = 0;                ///< bytes of the current frame received
-  std::size_t need_ = kHeaderBytes;     ///< bytes of the current frame expected
-  std::size_t expected_ = 0;            ///< the connection's frame size (0: none yet)
-  bool complete_ = false;               ///< buffer_ holds a whole frame not yet replaced
+  std::size_t have_ = 0;             ///< bytes of the current frame received
+  std::size_t need_ = kHeaderBytes;  ///< bytes of the current frame expected
+  std::size_t expected_ = 0;         ///< the connection's frame size (0: none yet)
+  bool complete_ = false;            ///< buffer_ holds a whole frame not yet replaced
   Error error_ = Error::kNone;
   std::uint32_t bad_size_ = 0;
 };

@@ -20,9 +20,9 @@ namespace hrcscan::drivers {
 /// The newest frame and when it came.
 struct MonitorSnapshot {
   EliteMonitorFrame frame;
-  double rx_s = 0.0;         ///< when the newest frame arrived (s since the epoch)
-  double fresh_rx_s = 0.0;   ///< when a frame whose timestamp advanced last arrived
-  long frames = 0;           ///< frames received so far
+  double rx_s = 0.0;               ///< when the newest frame arrived (s since the epoch)
+  double fresh_rx_s = 0.0;         ///< when a frame whose timestamp advanced last arrived
+  long frames = 0;                 ///< frames received so far
   std::size_t partial_bytes = 0;   ///< bytes of an unfinished frame
   std::size_t expected_bytes = 0;  ///< the frame size of this connection (0: none yet)
 };
@@ -43,9 +43,7 @@ class EliteMonitorStream {
   bool snapshot(MonitorSnapshot& out, std::string& error) const;
 
   /// Seconds since the epoch, on the stream's clock.
-  double now_s() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_).count();
-  }
+  double now_s() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_).count(); }
 
  private:
   void run();

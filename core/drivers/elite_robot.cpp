@@ -25,8 +25,8 @@ const char* stream_state_problem(const EliteMonitorFrame& f, char* text, std::si
   if (f.has_estop && f.estop) return "the robot reports an emergency stop";
   if (f.collision) return "the robot reports a collision";
   if (f.robot_state != 3 && !(stopped_ok && f.robot_state == 0)) {
-    std::snprintf(text, size, "the robot reports state %d (%s) while streaming; expected 3 (running)%s",
-                  f.robot_state, elite_robot_state_name(f.robot_state), stopped_ok ? " or 0 (stop)" : "");
+    std::snprintf(text, size, "the robot reports state %d (%s) while streaming; expected 3 (running)%s", f.robot_state,
+                  elite_robot_state_name(f.robot_state), stopped_ok ? " or 0 (stop)" : "");
     return text;
   }
   if (f.servo_ready != 1) return "the robot's servo is off";
@@ -41,8 +41,8 @@ const char* stream_state_problem(const EliteMonitorFrame& f, char* text, std::si
 SerialChain load_chain(const EliteRobotOptions& o) {
   SerialChain chain = SerialChain::from_urdf_file(o.urdf, o.base_link, o.tip_link);
   if (chain.dof() != 6) {
-    throw InputError(o.urdf.string(), "expected a 6-joint chain for an Elite EC arm, got " +
-                                          std::to_string(chain.dof()));
+    throw InputError(o.urdf.string(),
+                     "expected a 6-joint chain for an Elite EC arm, got " + std::to_string(chain.dof()));
   }
   return chain;
 }
@@ -58,8 +58,8 @@ int whole_ms(double seconds, int lo, int hi, const char* what) {
 
 std::string format_pose(const Pose& p) {
   char text[160];
-  std::snprintf(text, sizeof(text), "p = (%.4f, %.4f, %.4f) m, q = (%.4f, %.4f, %.4f, %.4f)", p.p.x(), p.p.y(),
-                p.p.z(), p.q.w(), p.q.x(), p.q.y(), p.q.z());
+  std::snprintf(text, sizeof(text), "p = (%.4f, %.4f, %.4f) m, q = (%.4f, %.4f, %.4f, %.4f)", p.p.x(), p.p.y(), p.p.z(),
+                p.q.w(), p.q.x(), p.q.y(), p.q.z());
   return text;
 }
 
@@ -110,7 +110,8 @@ void EliteRobotOptions::validate(const std::string& where) const {
   positive("robot.servo_timeout_s", servo_timeout_s);
   whole_ms("period_s", period_s, 0.002, 0.1);
   whole_ms("robot.lookahead_s", lookahead_s, 0.01, 1.0);
-  if (!(smoothness >= 0.0 && smoothness <= 1.0)) fail("robot.smoothness", "expected 0-1, got " + std::to_string(smoothness));
+  if (!(smoothness >= 0.0 && smoothness <= 1.0))
+    fail("robot.smoothness", "expected 0-1, got " + std::to_string(smoothness));
   positive("robot.monitor_stale_s", monitor_stale_s);
   positive("robot.state_poll_period_s", state_poll_period_s);
   positive("robot.tt_settle_timeout_s", tt_settle_timeout_s);
@@ -119,17 +120,17 @@ void EliteRobotOptions::validate(const std::string& where) const {
     fail("robot.clear_alarm_wait_s", "expected >= 0 s, got " + std::to_string(clear_alarm_wait_s));
   for (Eigen::Index i = 0; i < max_tracking_error_rad.size(); ++i)
     if (!(std::isfinite(max_tracking_error_rad[i]) && max_tracking_error_rad[i] > 0.0))
-      fail("robot.max_tracking_error_deg", "expected > 0 per joint, got " +
-                                               std::to_string(max_tracking_error_rad[i] * 180.0 / 3.14159265358979323846) +
-                                               " deg for joint " + std::to_string(i + 1));
+      fail("robot.max_tracking_error_deg",
+           "expected > 0 per joint, got " + std::to_string(max_tracking_error_rad[i] * 180.0 / 3.14159265358979323846) +
+               " deg for joint " + std::to_string(i + 1));
   if (!(max_joint_speed_fraction > 0.0 && max_joint_speed_fraction <= 1.0))
     fail("robot.max_joint_speed_fraction", "expected (0, 1], got " + std::to_string(max_joint_speed_fraction));
   if (!std::isfinite(tcp_check_m) || !std::isfinite(tcp_check_rad))
     fail("robot.tcp_check_m/tcp_check_deg", "expected finite tolerances (<= 0: no check)");
   if (command_channel == CommandChannel::kSpeed) {
     if (!(std::isfinite(speed_t_s) && speed_t_s >= period_s - 1e-12))
-      fail("robot.speed_t_s", "expected at least the period (" + std::to_string(period_s) + " s), got " +
-                                  std::to_string(speed_t_s));
+      fail("robot.speed_t_s",
+           "expected at least the period (" + std::to_string(period_s) + " s), got " + std::to_string(speed_t_s));
     positive("robot.speed_acc_m_s2", speed_acc_m_s2);
     positive("robot.speed_arot_rad_s2", speed_arot_rad_s2);
     positive("robot.speed_max_m_s", speed_max_m_s);
@@ -172,7 +173,8 @@ EliteRobot::EliteRobot(EliteRobotOptions options)
   puts_.id.assign(2 * puts, -1);
   puts_.sent_s.assign(2 * puts, 0.0);
   puts_.target.assign(2 * puts, 0);
-  track_ = SpeedChannel(SpeedChannelLimits{options_.speed_delay_s, options_.speed_acc_m_s2, options_.speed_arot_rad_s2});
+  track_ =
+      SpeedChannel(SpeedChannelLimits{options_.speed_delay_s, options_.speed_acc_m_s2, options_.speed_arot_rad_s2});
   char text[64];
   std::snprintf(text, sizeof(text), "{\"acc\":%.6g}", options_.speed_acc_m_s2 * 1e3);  // stopl: mm/s²
   stopl_params_ = text;
@@ -195,8 +197,9 @@ void EliteRobot::connect() {
   if (!(o.smoothness >= 0.0 && o.smoothness <= 1.0)) throw DriverError("TT smoothness must be in [0, 1]");
   if (speed() && !(o.speed_t_s > 0.0 && o.speed_acc_m_s2 > 0.0 && o.speed_arot_rad_s2 > 0.0 && o.speed_max_m_s > 0.0 &&
                    o.speed_max_rad_s > 0.0 && o.max_tracking_error_m > 0.0 && o.speed_track_window_s > 0.0))
-    throw DriverError("speed channel: speed_t_s, the accelerations, the speed limits, max_tracking_error_m and the "
-                      "tracking window must be > 0");
+    throw DriverError(
+        "speed channel: speed_t_s, the accelerations, the speed limits, max_tracking_error_m and the "
+        "tracking window must be > 0");
   failed_ = false;
   held_ = false;
   error_.clear();
@@ -224,7 +227,8 @@ void EliteRobot::connect() {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.servo_timeout_s);
     while (!rpc_bool(rpc_.call("getMotorStatus", none, rt), "getMotorStatus")) {
       if (std::chrono::steady_clock::now() > deadline) {
-        throw DriverError("syncMotorStatus: encoders not synchronised within " + std::to_string(o.servo_timeout_s) + " s");
+        throw DriverError("syncMotorStatus: encoders not synchronised within " + std::to_string(o.servo_timeout_s) +
+                          " s");
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
@@ -246,9 +250,11 @@ void EliteRobot::connect() {
   }
 
   const nlohmann::json joints = rpc_.call("get_joint_pos", none, rt);
-  if (!joints.is_array() || joints.size() < 6) throw DriverError("get_joint_pos: expected >= 6 numbers, got " + joints.dump());
+  if (!joints.is_array() || joints.size() < 6)
+    throw DriverError("get_joint_pos: expected >= 6 numbers, got " + joints.dump());
   for (int i = 0; i < 6; ++i) {
-    if (!joints[static_cast<std::size_t>(i)].is_number()) throw DriverError("get_joint_pos: not a number: " + joints.dump());
+    if (!joints[static_cast<std::size_t>(i)].is_number())
+      throw DriverError("get_joint_pos: not a number: " + joints.dump());
     q_measured_[i] = joints[static_cast<std::size_t>(i)].get<double>() * kDeg;
   }
   q_seed_ = q_measured_;
@@ -262,9 +268,10 @@ void EliteRobot::connect() {
   const double dp = (controller_tcp.p - our_tcp.p).norm();
   const double da = controller_tcp.q.angularDistance(our_tcp.q);
   if ((o.tcp_check_m > 0.0 && dp > o.tcp_check_m) || (o.tcp_check_rad > 0.0 && da > o.tcp_check_rad)) {
-    throw DriverError("get_tcp_pose: the controller's TCP (" + format_pose(controller_tcp) + ") differs from the URDF's (" +
-                      format_pose(our_tcp) + ") by " + std::to_string(dp * 1e3) + " mm / " +
-                      std::to_string(da / kDeg) + " deg: check the controller's tool and the URDF tip/tool offset");
+    throw DriverError("get_tcp_pose: the controller's TCP (" + format_pose(controller_tcp) +
+                      ") differs from the URDF's (" + format_pose(our_tcp) + ") by " + std::to_string(dp * 1e3) +
+                      " mm / " + std::to_string(da / kDeg) +
+                      " deg: check the controller's tool and the URDF tip/tool offset");
   }
 
   if (rpc_bool(rpc_.call("get_transparent_transmission_state", none, rt), "get_transparent_transmission_state")) {
@@ -272,7 +279,9 @@ void EliteRobot::connect() {
   }
   if (!speed()) {
     const nlohmann::json init = rpc_.call("transparent_transmission_init",
-                                          {{"lookahead", lookahead_ms}, {"t", t_ms}, {"smoothness", o.smoothness},
+                                          {{"lookahead", lookahead_ms},
+                                           {"t", t_ms},
+                                           {"smoothness", o.smoothness},
                                            {"response_enable", o.tt_response ? 1 : 0}},
                                           rt);
     if (!rpc_bool(init, "transparent_transmission_init")) {
@@ -327,14 +336,16 @@ void EliteRobot::check_alarm_at_start() {
   const long state = rpc_int(rpc_.call("getRobotState", none, rt), "getRobotState");
   const std::string name = elite_robot_state_name(static_cast<std::int32_t>(state));
   if (state == 2) {
-    throw DriverError("getRobotState: the robot is in emergency stop (state 2): release the e-stop and recover "
-                      "on the pendant; deploy does not clear it");
+    throw DriverError(
+        "getRobotState: the robot is in emergency stop (state 2): release the e-stop and recover "
+        "on the pendant; deploy does not clear it");
   }
   if (state != 4 && state != 5) return;
   const std::string what = state == 5 ? "collision" : "alarm (error state)";
   if (!options_.clear_alarm) {
-    throw DriverError("getRobotState: the robot has a latched " + what + " (state " + std::to_string(state) +
-                      ", " + name + "); nothing clears it without the operator: find its cause, then clear it on "
+    throw DriverError("getRobotState: the robot has a latched " + what + " (state " + std::to_string(state) + ", " +
+                      name +
+                      "); nothing clears it without the operator: find its cause, then clear it on "
                       "the pendant or start deploy with --clear-alarm");
   }
   cleared_alarm_ = "the latched " + what + " (state " + std::to_string(state) + ", " + name + ")";
@@ -355,8 +366,7 @@ void EliteRobot::check_alarm_at_start() {
   const long after = rpc_int(rpc_.call("getRobotState", none, rt), "getRobotState");
   if (after != 0) {
     throw DriverError("clearAlarm: the robot still reports state " + std::to_string(after) + " (" +
-                      elite_robot_state_name(static_cast<std::int32_t>(after)) + ") after clearing " +
-                      cleared_alarm_);
+                      elite_robot_state_name(static_cast<std::int32_t>(after)) + ") after clearing " + cleared_alarm_);
   }
 }
 
@@ -431,16 +441,21 @@ bool EliteRobot::handle_reply() {
     pending_poll_id_ = -1;
     if (!reply_.ok) return fail("controller error reply to get_transparent_transmission_state: " + reply_.error);
     bool on = false;
-    if (reply_.result.is_boolean()) on = reply_.result.get<bool>();
-    else if (reply_.result.is_number()) on = reply_.result.get<double>() != 0.0;
-    else return fail("malformed reply to get_transparent_transmission_state: " + reply_.result.dump());
+    if (reply_.result.is_boolean())
+      on = reply_.result.get<bool>();
+    else if (reply_.result.is_number())
+      on = reply_.result.get<double>() != 0.0;
+    else
+      return fail("malformed reply to get_transparent_transmission_state: " + reply_.result.dump());
     // Off is expected while TT is set up again or a relief moves; otherwise the stream has ended.
-    if (!on && link_ == Link::kOn && relief_ == Relief::kNone) return fail("the controller left transparent-transmission mode");
+    if (!on && link_ == Link::kOn && relief_ == Relief::kNone)
+      return fail("the controller left transparent-transmission mode");
     return true;
   }
   if (reply_.id == init_id_) {
     init_id_ = -1;
-    if (!reply_.ok) return fail("controller error reply to transparent_transmission_init (after a clear ended TT): " + reply_.error);
+    if (!reply_.ok)
+      return fail("controller error reply to transparent_transmission_init (after a clear ended TT): " + reply_.error);
     if (reply_.result.is_boolean() && !reply_.result.get<bool>())
       return fail("transparent_transmission_init answered false (after a clear ended TT)");
     link_ = Link::kOn;
@@ -458,7 +473,8 @@ bool EliteRobot::handle_reply() {
   if (reply_.id == relief_move_id_) {
     relief_move_id_ = -1;
     if (!reply_.ok) return fail("relief: controller error reply to moveByLine (refused): " + reply_.error);
-    if (reply_.result.is_boolean() && !reply_.result.get<bool>()) return fail("relief: moveByLine answered false (refused)");
+    if (reply_.result.is_boolean() && !reply_.result.get<bool>())
+      return fail("relief: moveByLine answered false (refused)");
     relief_move_ok_ = true;
     return true;
   }
@@ -484,7 +500,8 @@ bool EliteRobot::drain_replies(double timeout_margin_s) {
     return fail(text);
   }
   if (pending_poll_id_ >= 0 && now - pending_since_s_ > options_.reply_timeout_s + timeout_margin_s) {
-    return fail("no reply to get_transparent_transmission_state within " + std::to_string(options_.reply_timeout_s) + " s");
+    return fail("no reply to get_transparent_transmission_state within " + std::to_string(options_.reply_timeout_s) +
+                " s");
   }
   return true;
 }
@@ -529,12 +546,12 @@ bool EliteRobot::advance(const EliteMonitorFrame& f) {
   if (relief_ == Relief::kStopping) {
     if (relief_stop_ok_ && f.robot_state == 0) {
       relief_move_id_ = rpc_.next_id();
-      const int n = std::snprintf(
-          line_, sizeof(line_),
-          "{\"jsonrpc\":\"2.0\",\"method\":\"moveByLine\",\"params\":{\"targetPos\":[%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,0,0],"
-          "\"speed\":%.0f,\"speed_type\":0},\"id\":%ld}\n",
-          q_relief_[0] / kDeg, q_relief_[1] / kDeg, q_relief_[2] / kDeg, q_relief_[3] / kDeg, q_relief_[4] / kDeg,
-          q_relief_[5] / kDeg, relief_speed_mm_s_, relief_move_id_);
+      const int n = std::snprintf(line_, sizeof(line_),
+                                  "{\"jsonrpc\":\"2.0\",\"method\":\"moveByLine\",\"params\":{\"targetPos\":[%.9f,%.9f,"
+                                  "%.9f,%.9f,%.9f,%.9f,0,0],"
+                                  "\"speed\":%.0f,\"speed_type\":0},\"id\":%ld}\n",
+                                  q_relief_[0] / kDeg, q_relief_[1] / kDeg, q_relief_[2] / kDeg, q_relief_[3] / kDeg,
+                                  q_relief_[4] / kDeg, q_relief_[5] / kDeg, relief_speed_mm_s_, relief_move_id_);
       if (!rpc_.send_line(line_, static_cast<std::size_t>(n), scratch_)) return fail(scratch_);
       relief_ = Relief::kMoving;
       relief_sent_s_ = now;
@@ -656,8 +673,8 @@ bool EliteRobot::read_state(RobotState& state) {
       !(speed() ? check_speed_tracking(snap_.rx_s) : check_tracking(snap_.rx_s)))
     return false;
   state.q = q_measured_;
-  state.tcp_RB = options_.pose_from_controller ? elite_pose_to_si(snap_.frame.tcp_mm_rad.data())
-                                               : tcp_from_joints(q_measured_);
+  state.tcp_RB =
+      options_.pose_from_controller ? elite_pose_to_si(snap_.frame.tcp_mm_rad.data()) : tcp_from_joints(q_measured_);
   state.stamp_s = snap_.rx_s;
   return true;
 }
@@ -681,7 +698,8 @@ bool EliteRobot::send_target(const Pose& tcp_RB) {
   Pose tip;
   tip.q = (tcp_RB.q * options_.tool_in_tip.q.conjugate()).normalized();
   tip.p = tcp_RB.p - tip.q * options_.tool_in_tip.p;
-  if (!chain_.ik(tip, q_seed_, q_solution_, options_.ik)) return fail("IK did not converge for the target " + format_pose(tcp_RB));
+  if (!chain_.ik(tip, q_seed_, q_solution_, options_.ik))
+    return fail("IK did not converge for the target " + format_pose(tcp_RB));
   for (int i = 0; i < 6; ++i) {
     if (std::fabs(q_solution_[i] - q_seed_[i]) > max_step_rad_[i]) {
       char text[160];
@@ -758,9 +776,12 @@ bool EliteRobot::brake() {
     return false;
   if (!own_reply_.ok) return fail("controller error reply to get_transparent_transmission_state: " + own_reply_.error);
   bool on = false;
-  if (own_reply_.result.is_boolean()) on = own_reply_.result.get<bool>();
-  else if (own_reply_.result.is_number()) on = own_reply_.result.get<double>() != 0.0;
-  else return fail("malformed reply to get_transparent_transmission_state: " + own_reply_.result.dump());
+  if (own_reply_.result.is_boolean())
+    on = own_reply_.result.get<bool>();
+  else if (own_reply_.result.is_number())
+    on = own_reply_.result.get<double>() != 0.0;
+  else
+    return fail("malformed reply to get_transparent_transmission_state: " + own_reply_.result.dump());
   // The TT set-point now (the model of the timeline's comment), where the arm stops.
   auto& tl = timeline_;
   const std::size_t cap = tl.due_s.size();
@@ -804,8 +825,8 @@ bool EliteRobot::send_speed(const Pose& tcp_RB) {
   char text[200];
   if (!(lin <= o.speed_max_m_s) || !(rot <= o.speed_max_rad_s)) {
     std::snprintf(text, sizeof(text),
-                  "speed command of %.4f m/s, %.4f rad/s exceeds the limits (speed_max %.3f m/s, %.3f rad/s)", lin,
-                  rot, o.speed_max_m_s, o.speed_max_rad_s);
+                  "speed command of %.4f m/s, %.4f rad/s exceeds the limits (speed_max %.3f m/s, %.3f rad/s)", lin, rot,
+                  o.speed_max_m_s, o.speed_max_rad_s);
     return fail(text);
   }
   if (puts_.size == puts_.id.size()) return fail("too many moveBySpeedl commands left unanswered");
@@ -899,8 +920,8 @@ bool EliteRobot::relieve(const Pose& tcp_RB, double speed_m_s) {
   // once the robot reads state 0 (advance()). The clear's reply is not awaited: an ok one is
   // skipped as stale, an error one is the controller's complaint.
   long clear_id = -1;
-  if (!rpc_.send_request(speed() ? "stopl" : "tt_clear_servo_joint_buf", speed() ? stopl_params_.c_str() : "{\"clear\":0}",
-                         clear_id, scratch_))
+  if (!rpc_.send_request(speed() ? "stopl" : "tt_clear_servo_joint_buf",
+                         speed() ? stopl_params_.c_str() : "{\"clear\":0}", clear_id, scratch_))
     return fail(scratch_);
   if (!rpc_.send_request("stop", "{}", relief_stop_id_, scratch_)) return fail(scratch_);
   relief_ = Relief::kStopping;

@@ -115,13 +115,13 @@ struct EliteRobotOptions {
   std::uint16_t command_port = 8055;
   std::uint16_t monitor_port = 8056;
   double connect_timeout_s = 2.0;
-  double reply_timeout_s = 0.5;    ///< every start-up command reply, and the TT state poll while streaming
+  double reply_timeout_s = 0.5;         ///< every start-up command reply, and the TT state poll while streaming
   double stream_reply_timeout_s = 0.1;  ///< each TT target's reply while streaming (tt_response)
   double hold_reply_timeout_s = 0.1;    ///< hold(): the replies to tt_clear_servo_joint_buf and stop
-  double servo_timeout_s = 5.0;    ///< set_servo_status until getServoStatus reports on
-  double period_s = 0.02;          ///< the control period = TT sample time t (whole ms, 2–100)
-  double lookahead_s = 0.1;        ///< TT lookahead (whole ms, 10–1000)
-  double smoothness = 0.1;         ///< TT smoothness gain (0–1)
+  double servo_timeout_s = 5.0;         ///< set_servo_status until getServoStatus reports on
+  double period_s = 0.02;               ///< the control period = TT sample time t (whole ms, 2–100)
+  double lookahead_s = 0.1;             ///< TT lookahead (whole ms, 10–1000)
+  double smoothness = 0.1;              ///< TT smoothness gain (0–1)
   /// No monitor frame with an advancing timestamp for this long: stale (the frames come every 8 ms).
   double monitor_stale_s = 0.04;
   double state_poll_period_s = 0.2;  ///< get_transparent_transmission_state while streaming
@@ -139,10 +139,10 @@ struct EliteRobotOptions {
   JointVector max_tracking_error_rad = JointVector::Constant(3.14159265358979323846 / 180.0);
   /// The operator's explicit decision (deploy --clear-alarm) to clear a latched alarm or collision at start.
   bool clear_alarm = false;
-  std::filesystem::path urdf;        ///< the arm's URDF (data/robots/elite_ec66.urdf)
-  std::string base_link;             ///< "" = the URDF root
-  std::string tip_link;              ///< "" = the single leaf (the tcp link of our URDF)
-  Pose tool_in_tip;                  ///< TCP in the tip link (identity when the URDF ends at the TCP)
+  std::filesystem::path urdf;  ///< the arm's URDF (data/robots/elite_ec66.urdf)
+  std::string base_link;       ///< "" = the URDF root
+  std::string tip_link;        ///< "" = the single leaf (the tcp link of our URDF)
+  Pose tool_in_tip;            ///< TCP in the tip link (identity when the URDF ends at the TCP)
   /// Where read_state's TCP pose comes from: our FK of the measured joints
   /// (consistent with our IK), or the controller's machinePose.
   bool pose_from_controller = false;

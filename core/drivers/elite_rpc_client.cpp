@@ -181,5 +181,4 @@ long rpc_int(const nlohmann::json& result, const std::string& method) {
   throw DriverError(method + ": expected an integer result, got " + result.dump());
 }
 
-}  // namespace hrcscan::drivers#include "core/drivers/elite_rpc_reply_scan.hpp"
-
+}  // namespace hrcscan::drivers

@@ -17,10 +17,10 @@ namespace hrcscan::drivers {
 
 /// One reply from the controller.
 struct RpcReply {
-  long id = -1;            ///< the request id it answers (-1 if absent)
-  bool ok = false;         ///< false: an error reply
-  nlohmann::json result;   ///< the decoded result (ok)
-  std::string error;       ///< the controller's error message (!ok)
+  long id = -1;           ///< the request id it answers (-1 if absent)
+  bool ok = false;        ///< false: an error reply
+  nlohmann::json result;  ///< the decoded result (ok)
+  std::string error;      ///< the controller's error message (!ok)
 };
 
 class EliteRpcClient {

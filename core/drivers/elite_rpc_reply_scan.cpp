@@ -115,8 +115,8 @@ bool scan_simple_rpc_reply(std::string_view text, RpcReply& reply) noexcept {
         if (!c.string(v)) return false;  // a string result holds JSON text: only a scalar one here
       } else {
         const std::size_t begin = c.i;
-        while (c.i < text.size() && text[c.i] != ',' && text[c.i] != '}' && text[c.i] != ' ' &&
-               text[c.i] != '\t' && text[c.i] != '\n' && text[c.i] != '\r')
+        while (c.i < text.size() && text[c.i] != ',' && text[c.i] != '}' && text[c.i] != ' ' && text[c.i] != '\t' &&
+               text[c.i] != '\n' && text[c.i] != '\r')
           ++c.i;
         v = text.substr(begin, c.i - begin);
       }

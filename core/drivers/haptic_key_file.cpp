@@ -57,11 +57,12 @@ HapticKey parse_haptic_key(const std::string& text, const std::string& name) {
 std::string check_haptic_key_file_stat(const struct stat& st, uid_t euid, const std::string& name) {
   if (!S_ISREG(st.st_mode)) return "the haptic key file is not a regular file";
   if ((st.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
-    return "the haptic key file has mode " + octal_mode(st.st_mode) + ": group or others may access it; run `chmod 600 " + name + "`";
+    return "the haptic key file has mode " + octal_mode(st.st_mode) +
+           ": group or others may access it; run `chmod 600 " + name + "`";
   }
   if (st.st_uid != euid) {
-    return "the haptic key file is owned by uid " + std::to_string(st.st_uid) + ", not by uid " +
-           std::to_string(euid) + " who runs hrcscan: another user could replace the key; use a key file of your own";
+    return "the haptic key file is owned by uid " + std::to_string(st.st_uid) + ", not by uid " + std::to_string(euid) +
+           " who runs hrcscan: another user could replace the key; use a key file of your own";
   }
   return "";
 }

@@ -24,7 +24,9 @@ struct HapticMacKey::State {
 };
 
 HapticMacKey::HapticMacKey() noexcept = default;
-HapticMacKey::~HapticMacKey() { if (state_) OPENSSL_cleanse(state_.get(), sizeof(State)); }
+HapticMacKey::~HapticMacKey() {
+  if (state_) OPENSSL_cleanse(state_.get(), sizeof(State));
+}
 
 HapticMacKey::HapticMacKey(const HapticKey& key) : state_(std::make_unique<State>()) {
   std::uint8_t ipad[kBlock], opad[kBlock];

@@ -252,17 +252,28 @@ bool decode_haptic_packet(const std::uint8_t* data, std::size_t size, HapticPack
 
 const char* haptic_verdict_name(HapticVerdict verdict) noexcept {
   switch (verdict) {
-    case HapticVerdict::kAccepted: return "accepted";
-    case HapticVerdict::kNewSession: return "new_session";
-    case HapticVerdict::kRestart: return "restart";
-    case HapticVerdict::kMalformed: return "malformed";
-    case HapticVerdict::kUnauthenticated: return "unauthenticated";
-    case HapticVerdict::kNoKey: return "no_key";
-    case HapticVerdict::kTruncated: return "truncated";
-    case HapticVerdict::kBadMac: return "bad_mac";
-    case HapticVerdict::kReplayed: return "replayed";
-    case HapticVerdict::kOutOfOrder: return "out_of_order";
-    case HapticVerdict::kSessionRefused: return "session_refused";
+    case HapticVerdict::kAccepted:
+      return "accepted";
+    case HapticVerdict::kNewSession:
+      return "new_session";
+    case HapticVerdict::kRestart:
+      return "restart";
+    case HapticVerdict::kMalformed:
+      return "malformed";
+    case HapticVerdict::kUnauthenticated:
+      return "unauthenticated";
+    case HapticVerdict::kNoKey:
+      return "no_key";
+    case HapticVerdict::kTruncated:
+      return "truncated";
+    case HapticVerdict::kBadMac:
+      return "bad_mac";
+    case HapticVerdict::kReplayed:
+      return "replayed";
+    case HapticVerdict::kOutOfOrder:
+      return "out_of_order";
+    case HapticVerdict::kSessionRefused:
+      return "session_refused";
   }
   return "unknown";
 }

@@ -71,8 +71,8 @@ struct HapticPacket {
   std::uint64_t session_id = 0;  ///< version 2 only
   std::uint64_t sequence = 0;
   double time_s = 0.0;
-  HapticSample sample;          ///< p_TB, q_TB_TT, button (= clutch bit)
-  std::uint32_t buttons = 0;    ///< all button bits
+  HapticSample sample;        ///< p_TB, q_TB_TT, button (= clutch bit)
+  std::uint32_t buttons = 0;  ///< all button bits
 };
 
 /// Writes the 88 bytes of version 1. `packet.buttons` bit 0 is forced to `packet.sample.button`.
@@ -95,11 +95,11 @@ bool decode_haptic_packet(const std::uint8_t* data, std::size_t size, HapticPack
 
 /// What the receiver remembers between datagrams (all of it: the decoder is pure).
 struct HapticReceiverState {
-  bool have_packet = false;       ///< a packet has been accepted
-  std::uint16_t version = 0;      ///< of the accepted stream
-  std::uint64_t session_id = 0;   ///< v2: the current session
-  std::uint64_t sequence = 0;     ///< the last accepted sequence
-  bool clutch = false;            ///< the last accepted packet's clutch bit
+  bool have_packet = false;                                              ///< a packet has been accepted
+  std::uint16_t version = 0;                                             ///< of the accepted stream
+  std::uint64_t session_id = 0;                                          ///< v2: the current session
+  std::uint64_t sequence = 0;                                            ///< the last accepted sequence
+  bool clutch = false;                                                   ///< the last accepted packet's clutch bit
   std::array<std::uint64_t, haptic_packet::kRetiredSessions> retired{};  ///< replaced session ids (a ring)
   std::size_t retired_count = 0;  ///< how many were ever retired (the ring holds the newest)
   /// Set once the control loop has read the device: from then on no new session (v2) or

@@ -45,8 +45,9 @@ HapticUdpDevice::HapticUdpDevice(HapticUdpOptions options) : options_(std::move(
   if (!options_.sender_address.empty()) {
     sender_filter_ = ipv4_endpoint(options_.sender_address, 0).sin_addr.s_addr;
     if (sender_filter_ == 0) {
-      throw DriverError("haptic sender_address 0.0.0.0 is not a sender: leave it empty to accept any "
-                        "authenticated sender, or name one host");
+      throw DriverError(
+          "haptic sender_address 0.0.0.0 is not a sender: leave it empty to accept any "
+          "authenticated sender, or name one host");
     }
   }
   if (!options_.key && !is_loopback_ipv4(options_.bind_address)) {
@@ -112,13 +113,27 @@ void HapticUdpDevice::run() {
         taken = true;
         break;
       case HapticVerdict::kMalformed:
-      case HapticVerdict::kNoKey: ++counts.malformed; break;
-      case HapticVerdict::kUnauthenticated: ++counts.unauthenticated; break;
-      case HapticVerdict::kTruncated: ++counts.truncated; break;
-      case HapticVerdict::kBadMac: ++counts.bad_mac; break;
-      case HapticVerdict::kReplayed: ++counts.replayed; break;
-      case HapticVerdict::kOutOfOrder: ++counts.out_of_order; break;
-      case HapticVerdict::kSessionRefused: ++counts.session_refused; break;
+      case HapticVerdict::kNoKey:
+        ++counts.malformed;
+        break;
+      case HapticVerdict::kUnauthenticated:
+        ++counts.unauthenticated;
+        break;
+      case HapticVerdict::kTruncated:
+        ++counts.truncated;
+        break;
+      case HapticVerdict::kBadMac:
+        ++counts.bad_mac;
+        break;
+      case HapticVerdict::kReplayed:
+        ++counts.replayed;
+        break;
+      case HapticVerdict::kOutOfOrder:
+        ++counts.out_of_order;
+        break;
+      case HapticVerdict::kSessionRefused:
+        ++counts.session_refused;
+        break;
     }
     if (taken) {
       ++counts.packets;

@@ -32,15 +32,15 @@ namespace hrcscan::drivers {
 
 /// The receiver's counters (plain numbers: lock-free to read, HapticUdpDevice::counts()).
 struct HapticUdpCounts {
-  long packets = 0;        ///< packets accepted
-  long lost = 0;           ///< sequence numbers skipped (saturates at LONG_MAX)
-  long out_of_order = 0;   ///< dropped: the sequence went backwards (v1: or repeated)
-  long malformed = 0;      ///< dropped: failed to decode (or v2 at a receiver without a key)
-  long restarts = 0;       ///< the sender started over (v2: a new session id adopted)
+  long packets = 0;          ///< packets accepted
+  long lost = 0;             ///< sequence numbers skipped (saturates at LONG_MAX)
+  long out_of_order = 0;     ///< dropped: the sequence went backwards (v1: or repeated)
+  long malformed = 0;        ///< dropped: failed to decode (or v2 at a receiver without a key)
+  long restarts = 0;         ///< the sender started over (v2: a new session id adopted)
   long unauthenticated = 0;  ///< dropped: version 1 at a receiver with a key
-  long truncated = 0;      ///< dropped: a v2 datagram shorter than 128 bytes (MAC cut)
-  long bad_mac = 0;        ///< dropped: the MAC does not verify (forged, altered, other key)
-  long replayed = 0;       ///< dropped: v2, the last accepted sequence again
+  long truncated = 0;        ///< dropped: a v2 datagram shorter than 128 bytes (MAC cut)
+  long bad_mac = 0;          ///< dropped: the MAC does not verify (forged, altered, other key)
+  long replayed = 0;         ///< dropped: v2, the last accepted sequence again
   long session_refused = 0;  ///< dropped: a new session refused (clutch held, replaced, stale time_s, or the
                              ///< run has started)
 
@@ -65,8 +65,8 @@ struct HapticUdpOptions {
   /// The shared key: only authenticated version 2 packets are accepted. Without one the
   /// receiver takes unauthenticated version 1, and only on a loopback bind_address.
   std::optional<HapticKey> key;
-  double stale_s = 0.05;          ///< no packet for this long: the device is silent
-  double start_timeout_s = 5.0;   ///< wait_for_first()
+  double stale_s = 0.05;         ///< no packet for this long: the device is silent
+  double start_timeout_s = 5.0;  ///< wait_for_first()
   std::chrono::steady_clock::time_point epoch = std::chrono::steady_clock::now();
 
   /// Throws InputError("<where>: haptic.<key>: ...") for options the receiver cannot run:
@@ -104,8 +104,8 @@ class HapticUdpDevice final : public HapticDevice {
     double p_TB[3] = {0, 0, 0};
     double q_TB_TT[4] = {1, 0, 0, 0};  ///< w, x, y, z
     bool button = false;
-    double rx_s = -1.0;          ///< when it arrived (s since options_.epoch); < 0: none yet
-    std::uint64_t stream = 0;    ///< +1 for each session (v2) or restart (v1) adopted
+    double rx_s = -1.0;        ///< when it arrived (s since options_.epoch); < 0: none yet
+    std::uint64_t stream = 0;  ///< +1 for each session (v2) or restart (v1) adopted
   };
   /// A dropped datagram, kept so that stats() can say why (the decoder is pure: the same
   /// bytes, state and clock give the same verdict and text).

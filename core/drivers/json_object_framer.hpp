@@ -41,8 +41,8 @@ class JsonObjectFramer {
 
  private:
   std::string buffer_;
-  std::size_t head_ = 0;     ///< first byte not yet consumed (the current object's '{' while inside one)
-  std::size_t scan_ = 0;     ///< first byte not yet examined (>= head_)
+  std::size_t head_ = 0;  ///< first byte not yet consumed (the current object's '{' while inside one)
+  std::size_t scan_ = 0;  ///< first byte not yet examined (>= head_)
   bool in_object_ = false;
   bool in_string_ = false;
   bool escape_ = false;

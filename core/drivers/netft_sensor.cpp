@@ -71,7 +71,8 @@ void NetFtSensor::check_configuration() {
       return;
     case ConfigPageResult::kMalformed:
       throw DriverError("Net F/T: malformed configuration page " + where + ": " + error);
-    case ConfigPageResult::kOk: break;
+    case ConfigPageResult::kOk:
+      break;
   }
   if (!c.force_unit.empty() && c.force_unit != "N") {
     throw DriverError("Net F/T: the sensor's configuration page " + where + " gives forces in '" +
@@ -87,7 +88,8 @@ void NetFtSensor::check_configuration() {
     return std::fabs(mine - theirs) > options_.config_tolerance * std::max(std::fabs(mine), std::fabs(theirs));
   };
   char text[320];
-  if (differs(options_.counts_per_force, c.counts_per_force) || differs(options_.counts_per_torque, c.counts_per_torque)) {
+  if (differs(options_.counts_per_force, c.counts_per_force) ||
+      differs(options_.counts_per_torque, c.counts_per_torque)) {
     std::snprintf(text, sizeof(text),
                   "Net F/T: counts per unit disagree with the sensor's configuration page %s: counts_per_force %.9g "
                   "here vs cfgcpf %.9g there, counts_per_torque %.9g here vs cfgcpt %.9g there",
@@ -297,8 +299,8 @@ bool NetFtSensor::read(FtSample& sample) {
   if (last_rx_s_ < 0.0) return fail("no F/T record received yet");
   if (now - last_rx_s_ > options_.stale_s) {
     char text[128];
-    std::snprintf(text, sizeof(text), "stale F/T data: no record for %.1f ms (limit %.1f ms)",
-                  (now - last_rx_s_) * 1e3, options_.stale_s * 1e3);
+    std::snprintf(text, sizeof(text), "stale F/T data: no record for %.1f ms (limit %.1f ms)", (now - last_rx_s_) * 1e3,
+                  options_.stale_s * 1e3);
     return fail(text);
   }
   if (now - ft_advance_rx_s_ > options_.stale_s) {

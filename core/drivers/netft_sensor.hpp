@@ -53,15 +53,15 @@ inline constexpr std::uint32_t kStatusErrorBit = 0x80000000u;
 
 /// Counters of the record stream.
 struct NetFtStats {
-  long records = 0;        ///< records accepted
-  long dropped = 0;        ///< records missing from rdt_sequence (late arrivals excluded)
-  long out_of_order = 0;   ///< records whose rdt_sequence went backwards or repeated (discarded)
-  long malformed = 0;      ///< datagrams that were not whole records
+  long records = 0;       ///< records accepted
+  long dropped = 0;       ///< records missing from rdt_sequence (late arrivals excluded)
+  long out_of_order = 0;  ///< records whose rdt_sequence went backwards or repeated (discarded)
+  long malformed = 0;     ///< datagrams that were not whole records
   std::uint32_t last_status = 0;
 };
 
 struct NetFtOptions {
-  std::string address = "127.0.0.1";        ///< the sensor's IPv4 address
+  std::string address = "127.0.0.1";  ///< the sensor's IPv4 address
   std::uint16_t port = 49152;
   std::string local_address = "127.0.0.1";  ///< the local address to bind (the NIC facing the sensor)
   double counts_per_force = 1e6;            ///< counts per N
@@ -71,7 +71,7 @@ struct NetFtOptions {
   double start_timeout_s = 1.0;             ///< for the first record
   /// The configuration page (HTTP, netftapi2.xml) on the sensor's address: 0 = not read.
   std::uint16_t config_port = 80;
-  double config_timeout_s = 0.5;            ///< for its reply
+  double config_timeout_s = 0.5;  ///< for its reply
   /// Relative disagreement of cfgcpf / cfgcpt with counts_per_force / _torque that refuses to start.
   double config_tolerance = 1e-6;
   std::chrono::steady_clock::time_point epoch = std::chrono::steady_clock::now();
@@ -139,7 +139,7 @@ class NetFtSensor final : public ForceTorqueSensor {
   std::uint32_t last_sequence_ = 0;
   std::uint64_t seen_mask_ = 0;  ///< bit i: record last_sequence_ - i arrived (or came before the first)
   std::uint32_t last_ft_sequence_ = 0;
-  double ft_advance_rx_s_ = -1.0;   ///< when ft_sequence last advanced
+  double ft_advance_rx_s_ = -1.0;  ///< when ft_sequence last advanced
   NetFtStats stats_;
   SeqlockValue<NetFtStats> published_;  ///< stats_, stored under mutex_ after each change
   bool thread_failed_ = false;

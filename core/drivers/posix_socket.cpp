@@ -152,7 +152,7 @@ bool send_all(int fd, const void* data, std::size_t size, double timeout_s, std:
       continue;
     }
     error = (n < 0 && (errno == EPIPE || errno == ECONNRESET)) ? "connection dropped by the peer (send)"
-                                                                : errno_message("send");
+                                                               : errno_message("send");
     return false;
   }
   return true;

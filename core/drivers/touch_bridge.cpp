@@ -52,7 +52,8 @@ const char* calibration_text(unsigned status) {
     case HD_CALIBRATION_NEEDS_MANUAL_INPUT:
       return "needs manual input (HD_CALIBRATION_NEEDS_MANUAL_INPUT): calibrate it with the device's "
              "calibration tool";
-    default: return "reports an unknown calibration status";
+    default:
+      return "reports an unknown calibration status";
   }
 }
 
@@ -145,9 +146,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "hrcscan_touch_bridge: %s\n", e.what());
       return 2;
     }
-  } else if (!hrcscan::drivers::is_loopback_ipv4(address) && address.find_first_not_of("0123456789.") == std::string::npos) {
-    std::fprintf(stderr, "hrcscan_touch_bridge: --address %s is not a loopback address: pass --key-file "
-                         "(hrcscan keygen) so that the packets are signed\n", address.c_str());
+  } else if (!hrcscan::drivers::is_loopback_ipv4(address) &&
+             address.find_first_not_of("0123456789.") == std::string::npos) {
+    std::fprintf(stderr,
+                 "hrcscan_touch_bridge: --address %s is not a loopback address: pass --key-file "
+                 "(hrcscan keygen) so that the packets are signed\n",
+                 address.c_str());
     return 2;
   }
   try {
@@ -198,7 +202,8 @@ int main(int argc, char** argv) {
     sending.stop();  // the producer has stopped: send what is queued
     if (ticks >= 20) std::fprintf(stderr, "\n");
     if (state.calibration != HD_CALIBRATION_OK) {
-      std::fprintf(stderr, "hrcscan_touch_bridge: the haptic device is not calibrated: it %s; nothing sent from then on\n",
+      std::fprintf(stderr,
+                   "hrcscan_touch_bridge: the haptic device is not calibrated: it %s; nothing sent from then on\n",
                    calibration_text(state.calibration));
       return 1;
     }

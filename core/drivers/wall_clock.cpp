@@ -8,13 +8,11 @@ namespace hrcscan::drivers {
 // libstdc++'s steady_clock is CLOCK_MONOTONIC: its time_since_epoch() is that clock's reading.
 static_assert(std::chrono::steady_clock::is_steady);
 
-double WallClock::now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_).count();
-}
+double WallClock::now() { return std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_).count(); }
 
 void WallClock::sleep_until(double t_s) {
-  const auto target = epoch_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                   std::chrono::duration<double>(t_s));
+  const auto target =
+      epoch_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(t_s));
   const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(target.time_since_epoch()).count();
   if (ns <= 0) return;
   timespec ts{};

@@ -20,7 +20,8 @@ std::vector<std::string> split(std::string_view line) {
   std::size_t start = 0;
   for (;;) {
     const std::size_t comma = line.find(',', start);
-    out.emplace_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
+    out.emplace_back(
+        trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -59,9 +60,8 @@ CsvTable CsvTable::parse(std::string_view text, std::string name) {
       continue;
     }
     if (cells.size() != table.header_.size())
-      throw InputError(table.name_ + ":" + std::to_string(line_no),
-                       "expected " + std::to_string(table.header_.size()) + " cells, got " +
-                           std::to_string(cells.size()));
+      throw InputError(table.name_ + ":" + std::to_string(line_no), "expected " + std::to_string(table.header_.size()) +
+                                                                        " cells, got " + std::to_string(cells.size()));
     table.cells_.push_back(std::move(cells));
     table.lines_.push_back(line_no);
   }

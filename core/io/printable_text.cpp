@@ -14,10 +14,26 @@ std::string printable_excerpt(std::string_view text, std::size_t max_bytes) {
     char piece[4];
     std::size_t n = 0;
     switch (c) {
-      case '\n': piece[0] = '\\'; piece[1] = 'n'; n = 2; break;
-      case '\r': piece[0] = '\\'; piece[1] = 'r'; n = 2; break;
-      case '\t': piece[0] = '\\'; piece[1] = 't'; n = 2; break;
-      case '\\': piece[0] = '\\'; piece[1] = '\\'; n = 2; break;
+      case '\n':
+        piece[0] = '\\';
+        piece[1] = 'n';
+        n = 2;
+        break;
+      case '\r':
+        piece[0] = '\\';
+        piece[1] = 'r';
+        n = 2;
+        break;
+      case '\t':
+        piece[0] = '\\';
+        piece[1] = 't';
+        n = 2;
+        break;
+      case '\\':
+        piece[0] = '\\';
+        piece[1] = '\\';
+        n = 2;
+        break;
       default:
         if (c < 0x20 || c >= 0x7f) {
           piece[0] = '\\';

@@ -15,7 +15,7 @@ namespace hrcscan {
 
 class LatenessHistogram {
  public:
-  static constexpr double kFineBin_s = 1e-6;     ///< bin width below kFineEnd_s
+  static constexpr double kFineBin_s = 1e-6;  ///< bin width below kFineEnd_s
   static constexpr double kFineEnd_s = 10e-3;
   static constexpr double kCoarseBin_s = 100e-6;  ///< bin width from kFineEnd_s to kCoarseEnd_s
   static constexpr double kCoarseEnd_s = 1.0;

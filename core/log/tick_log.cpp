@@ -13,8 +13,10 @@ namespace {
 void append_double(std::string& line, double v) {
   char buf[64];
   const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  if (ec == std::errc()) line.append(buf, ptr);
-  else line += "nan";
+  if (ec == std::errc())
+    line.append(buf, ptr);
+  else
+    line += "nan";
 }
 
 // A separating comma, except at the start of a row (of `line`, or after the previous row's newline).
@@ -33,17 +35,17 @@ void join_header(std::string& line, const std::vector<std::string>& cols) {
 }  // namespace
 
 const std::vector<std::string>& tick_log_input_columns() {
-  static const std::vector<std::string> cols = {"t",  "px",  "py",  "pz",  "qw",  "qx",  "qy",  "qz",
-                                                "fx", "fy",  "fz",  "tx",  "ty",  "tz",  "hx",  "hy",
+  static const std::vector<std::string> cols = {"t",  "px",  "py",  "pz",  "qw",  "qx",    "qy", "qz",
+                                                "fx", "fy",  "fz",  "tx",  "ty",  "tz",    "hx", "hy",
                                                 "hz", "hqw", "hqx", "hqy", "hqz", "button"};
   return cols;
 }
 
 const std::vector<std::string>& tick_log_output_columns() {
-  static const std::vector<std::string> cols = {"cmd_px", "cmd_py", "cmd_pz", "cmd_qw", "cmd_qx", "cmd_qy",
-                                                "cmd_qz", "fex",    "fey",    "fez",    "mex",    "mey",
-                                                "mez",    "fd",     "kv",     "safety", "safety_value",
-                                                "stop_action", "f_bound", "retract_m", "ke", "brake"};
+  static const std::vector<std::string> cols = {
+      "cmd_px",       "cmd_py",      "cmd_pz",  "cmd_qw",    "cmd_qx", "cmd_qy", "cmd_qz", "fex",
+      "fey",          "fez",         "mex",     "mey",       "mez",    "fd",     "kv",     "safety",
+      "safety_value", "stop_action", "f_bound", "retract_m", "ke",     "brake"};
   return cols;
 }
 
@@ -146,9 +148,9 @@ std::vector<ControllerInput> inputs_from_table(const CsvTable& table) {
     if (!std::isfinite(in.t))
       throw InputError(table.name() + ":" + std::to_string(table.line(r)), "column 't': expected a finite time");
     if (!rows.empty() && !(in.t > rows.back().t))
-      throw InputError(table.name() + ":" + std::to_string(table.line(r)),
-                       "column 't': time must increase (got " + table.text(r, idx[0]) + " after " +
-                           format_double(rows.back().t) + ")");
+      throw InputError(table.name() + ":" + std::to_string(table.line(r)), "column 't': time must increase (got " +
+                                                                               table.text(r, idx[0]) + " after " +
+                                                                               format_double(rows.back().t) + ")");
     in.tcp_RB.p = Vec3(n(1), n(2), n(3));
     in.tcp_RB.q = Quat(n(4), n(5), n(6), n(7));
     in.ft_SS.force = Vec3(n(8), n(9), n(10));

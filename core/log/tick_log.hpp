@@ -38,8 +38,7 @@ void append_tick_row(std::string& line, const ControllerInput& in, const Control
 /// follow the standard ones; set their values through extra() before write().
 class TickLogWriter final : public TickSink {
  public:
-  explicit TickLogWriter(std::ostream& out, std::vector<std::string> extra_columns = {},
-                         bool with_outputs = true);
+  explicit TickLogWriter(std::ostream& out, std::vector<std::string> extra_columns = {}, bool with_outputs = true);
   void set_timing(const TickTiming& timing) override { timing_ = timing; }
   void write(const ControllerInput& in, const ControllerOutput& out) override;
   /// Values of the extra columns for the next row (preallocated, size = extra columns).

@@ -16,8 +16,8 @@
 namespace hrcscan {
 namespace {
 
-constexpr std::size_t kFlushBytes = 64 * 1024;                 // one write() per this much, or per wake-up
-constexpr auto kPoll = std::chrono::milliseconds(5);           // the writer's wake-up period
+constexpr std::size_t kFlushBytes = 64 * 1024;        // one write() per this much, or per wake-up
+constexpr auto kPoll = std::chrono::milliseconds(5);  // the writer's wake-up period
 
 }  // namespace
 
@@ -78,8 +78,10 @@ void TickLogThread::writer_loop() {
   TickRecord record;
   const auto flush = [&] {
     if (buffer.empty()) return;
-    if (!failed_.load(std::memory_order_relaxed) && write_all(buffer)) rows_written_ += rows_in_buffer;
-    else dropped_after_error_ += rows_in_buffer;
+    if (!failed_.load(std::memory_order_relaxed) && write_all(buffer))
+      rows_written_ += rows_in_buffer;
+    else
+      dropped_after_error_ += rows_in_buffer;
     buffer.clear();
     rows_in_buffer = 0;
   };
@@ -111,8 +113,10 @@ const TickLogStats& TickLogThread::finish() {
   }
   stats_.rows_written = rows_written_;
   stats_.rows_dropped = dropped_full_ + dropped_after_error_;
-  if (full_) stats_.error = full_message_;
-  else if (failed_.load(std::memory_order_acquire)) stats_.error = error_;
+  if (full_)
+    stats_.error = full_message_;
+  else if (failed_.load(std::memory_order_acquire))
+    stats_.error = error_;
   stats_.lateness_max_s = lateness_.max();
   stats_.lateness_p99_s = lateness_.percentile(0.99);
   stats_.lateness_p50_s = lateness_.percentile(0.50);

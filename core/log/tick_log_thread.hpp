@@ -26,9 +26,9 @@ namespace hrcscan {
 
 /// What the writer thread did, once finished.
 struct TickLogStats {
-  long rows_written = 0;   ///< rows handed to the file without an error
-  long rows_dropped = 0;   ///< ticks never written: the ring was full, or after a write error
-  std::string error;       ///< the first failure ("" if none): a full ring, a failed write, fsync or close
+  long rows_written = 0;  ///< rows handed to the file without an error
+  long rows_dropped = 0;  ///< ticks never written: the ring was full, or after a write error
+  std::string error;      ///< the first failure ("" if none): a full ring, a failed write, fsync or close
   // Tick start lateness over the rows the writer saw (s; NaN without rows): p50 and p99 to
   // 1 µs below 10 ms (LatenessHistogram, bounded memory), the maximum exact.
   double lateness_p50_s = 0.0, lateness_p99_s = 0.0, lateness_max_s = 0.0;

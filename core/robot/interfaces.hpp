@@ -20,8 +20,8 @@ using JointVector = Eigen::Matrix<double, 6, 1>;
 /// The robot's measured state at `stamp_s` (seconds on the session clock).
 struct RobotState {
   double stamp_s = 0.0;
-  Pose tcp_RB;                           ///< TCP pose in RB
-  JointVector q = JointVector::Zero();   ///< joint positions, rad
+  Pose tcp_RB;                          ///< TCP pose in RB
+  JointVector q = JointVector::Zero();  ///< joint positions, rad
 };
 
 /// A mean F/T reading over the last control tick, in SS.

@@ -45,8 +45,7 @@ namespace {
 /// the InputError can say what urdfdom objected to instead of it printing to stderr.
 class CapturingOutputHandler : public console_bridge::OutputHandler {
  public:
-  void log(const std::string& text, console_bridge::LogLevel level, const char* /*filename*/,
-           int /*line*/) override {
+  void log(const std::string& text, console_bridge::LogLevel level, const char* /*filename*/, int /*line*/) override {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
       if (!text_.empty()) text_ += "; ";
       text_ += text;
@@ -111,13 +110,20 @@ Pose to_pose(const KDL::Frame& f) {
 
 const char* joint_type_name(int type) {
   switch (type) {
-    case urdf::Joint::REVOLUTE: return "revolute";
-    case urdf::Joint::CONTINUOUS: return "continuous";
-    case urdf::Joint::PRISMATIC: return "prismatic";
-    case urdf::Joint::FLOATING: return "floating";
-    case urdf::Joint::PLANAR: return "planar";
-    case urdf::Joint::FIXED: return "fixed";
-    default: return "unknown";
+    case urdf::Joint::REVOLUTE:
+      return "revolute";
+    case urdf::Joint::CONTINUOUS:
+      return "continuous";
+    case urdf::Joint::PRISMATIC:
+      return "prismatic";
+    case urdf::Joint::FLOATING:
+      return "floating";
+    case urdf::Joint::PLANAR:
+      return "planar";
+    case urdf::Joint::FIXED:
+      return "fixed";
+    default:
+      return "unknown";
   }
 }
 
@@ -181,8 +187,15 @@ struct SerialChain::Impl {
 
   Impl() = default;
   Impl(const Impl& o)
-      : name(o.name), base(o.base), tip(o.tip), chain(o.chain), joints(o.joints), lower(o.lower),
-        upper(o.upper), home(o.home), segments_to_link(o.segments_to_link) {
+      : name(o.name),
+        base(o.base),
+        tip(o.tip),
+        chain(o.chain),
+        joints(o.joints),
+        lower(o.lower),
+        upper(o.upper),
+        home(o.home),
+        segments_to_link(o.segments_to_link) {
     build_solvers();
   }
   Impl& operator=(const Impl&) = delete;
@@ -245,8 +258,8 @@ SerialChain SerialChain::from_urdf_file(const std::filesystem::path& path, const
   return from_urdf_string(read_input_file(path, "URDF file"), path.string(), base_link, tip_link);
 }
 
-SerialChain SerialChain::from_urdf_string(const std::string& xml, const std::string& name,
-                                          const std::string& base_link, const std::string& tip_link) {
+SerialChain SerialChain::from_urdf_string(const std::string& xml, const std::string& name, const std::string& base_link,
+                                          const std::string& tip_link) {
   const urdf::ModelInterfaceSharedPtr model = parse_urdf(xml, name);
   SerialChain result;
   Impl& impl = *result.impl_;
@@ -268,8 +281,7 @@ SerialChain SerialChain::from_urdf_string(const std::string& xml, const std::str
   return result;
 }
 
-void SerialChain::Impl::build_chain(const urdf::ModelInterface& model, std::string base_link,
-                                     std::string tip_link) {
+void SerialChain::Impl::build_chain(const urdf::ModelInterface& model, std::string base_link, std::string tip_link) {
   const urdf::LinkConstSharedPtr root = model.getRoot();
   if (!root) throw InputError(name, "URDF has no root link");
   if (base_link.empty()) base_link = root->name;
@@ -340,8 +352,7 @@ void SerialChain::Impl::build_chain(const urdf::ModelInterface& model, std::stri
         if (!joint->limits) throw InputError(name, "revolute joint '" + joint->name + "' has no <limit>");
         cj.lower_rad = joint->limits->lower;
         cj.upper_rad = joint->limits->upper;
-        if (!(cj.lower_rad <= cj.upper_rad))
-          throw InputError(name, "joint '" + joint->name + "': limit lower > upper");
+        if (!(cj.lower_rad <= cj.upper_rad)) throw InputError(name, "joint '" + joint->name + "': limit lower > upper");
       } else {
         cj.lower_rad = -std::numeric_limits<double>::infinity();
         cj.upper_rad = std::numeric_limits<double>::infinity();
@@ -381,8 +392,8 @@ Pose SerialChain::fk_link(const Eigen::VectorXd& q, const std::string& link) con
   impl_->check_size(q, "fk_link");
   const auto it = impl_->segments_to_link.find(link);
   if (it == impl_->segments_to_link.end())
-    throw std::invalid_argument("SerialChain::fk_link: link '" + link + "' is not on the chain from '" +
-                                impl_->base + "' to '" + impl_->tip + "'");
+    throw std::invalid_argument("SerialChain::fk_link: link '" + link + "' is not on the chain from '" + impl_->base +
+                                "' to '" + impl_->tip + "'");
   return to_pose(impl_->fk_frame(q, it->second));
 }
 
@@ -399,13 +410,14 @@ bool SerialChain::ik(const Pose& target, const Eigen::VectorXd& seed, Eigen::Vec
   impl_->check_size(seed, "ik");
   Impl& m = *impl_;
   constexpr double kMaxJointStep = 0.5;  // rad per iteration: keeps far seeds from jumping branches
-  constexpr double kMinDamping = 1e-9;  // near convergence: Gauss-Newton, quadratic even near singularities
+  constexpr double kMinDamping = 1e-9;   // near convergence: Gauss-Newton, quadratic even near singularities
   constexpr double kMaxDamping = 1e6;
   if (q.size() != seed.size()) q.resize(seed.size());
   q = seed.cwiseMax(m.lower).cwiseMin(m.upper);
 
   const auto converged = [&](const Eigen::Matrix<double, 6, 1>& e) {
-    return e.head<3>().norm() <= options.position_tolerance_m && e.tail<3>().norm() <= options.orientation_tolerance_rad;
+    return e.head<3>().norm() <= options.position_tolerance_m &&
+           e.tail<3>().norm() <= options.orientation_tolerance_rad;
   };
   Eigen::Matrix<double, 6, 1> e = m.pose_error(target, q);
   double cost = e.squaredNorm();

@@ -22,11 +22,11 @@ namespace hrcscan {
 struct ChainJoint {
   std::string name;
   std::string child_link;
-  Vec3 axis = Vec3::UnitZ();     ///< in the joint frame
+  Vec3 axis = Vec3::UnitZ();  ///< in the joint frame
   double lower_rad = 0.0;
   double upper_rad = 0.0;
-  double velocity_rad_s = 0.0;   ///< URDF velocity limit
-  double effort_nm = 0.0;        ///< URDF effort limit
+  double velocity_rad_s = 0.0;  ///< URDF velocity limit
+  double effort_nm = 0.0;       ///< URDF effort limit
 };
 
 struct IkOptions {

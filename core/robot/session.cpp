@@ -24,16 +24,16 @@ void SessionOptions::validate(const std::string& where) const {
     throw InputError(where, "realtime.max_consecutive_overruns: expected >= 0 (0: only counted), got " +
                                 std::to_string(max_consecutive_overruns));
   if (watchdog_periods < 0)
-    throw InputError(where, "realtime.watchdog_periods: expected >= 0 (0: no watchdog), got " +
-                                std::to_string(watchdog_periods));
+    throw InputError(
+        where, "realtime.watchdog_periods: expected >= 0 (0: no watchdog), got " + std::to_string(watchdog_periods));
 }
 
 Session::~Session() { stop_watchdog(); }
 
 TrustedInputs Session::trusted() const {
-  if (robot_failed_) return TrustedInputs::kNone;     // no pose, no way to send a target
-  if (ft_failed_) return TrustedInputs::kPose;        // a retract in contact runs blind
-  return TrustedInputs::kPoseAndForce;                // the haptic device only
+  if (robot_failed_) return TrustedInputs::kNone;  // no pose, no way to send a target
+  if (ft_failed_) return TrustedInputs::kPose;     // a retract in contact runs blind
+  return TrustedInputs::kPoseAndForce;             // the haptic device only
 }
 
 void Session::latch_watchdog_stop(double t_s) {
@@ -41,9 +41,10 @@ void Session::latch_watchdog_stop(double t_s) {
   watchdog_seen_ = true;
   result_.watchdog_fired = true;
   char text[160];
-  std::snprintf(text, sizeof text,
-                "watchdog: no control tick started for %.1f ms (limit %d periods of %.1f ms); the watchdog held the robot",
-                watchdog_silence_s_.load() * 1e3, options_.watchdog_periods, options_.period_s * 1e3);
+  std::snprintf(
+      text, sizeof text,
+      "watchdog: no control tick started for %.1f ms (limit %d periods of %.1f ms); the watchdog held the robot",
+      watchdog_silence_s_.load() * 1e3, options_.watchdog_periods, options_.period_s * 1e3);
   const bool first = result_.stop == SafetyReason::kOk;
   session_stop(SafetyReason::kWatchdog, text, t_s);
   if (first) result_.stop_value = watchdog_silence_s_.load();
@@ -76,7 +77,8 @@ void Session::record_stop(const ControllerOutput& out, double t_s) {
   latch_watchdog_stop(t_s);
   if (result_.stop != SafetyReason::kOk || out.safety == SafetyReason::kOk) return;
   result_.stop = out.safety;
-  result_.reason = std::string("protective stop: ") + safety_reason_name(out.safety) + " (t = " + std::to_string(t_s) + " s)";
+  result_.reason =
+      std::string("protective stop: ") + safety_reason_name(out.safety) + " (t = " + std::to_string(t_s) + " s)";
   result_.stop_t = t_s;
   result_.stop_value = out.safety_value;
   result_.stop_figure = safety_reason_name(out.safety);
@@ -170,8 +172,7 @@ bool Session::step_tick(double t_s, double dt_s) {
     result_.stop_action = out.stop_action;
     result_.retract_m = out.retract_m;
   }
-  if (std::isfinite(out.force_bound_n) &&
-      !(out.force_bound_n <= result_.peak_force_bound_n))  // NaN-safe max
+  if (std::isfinite(out.force_bound_n) && !(out.force_bound_n <= result_.peak_force_bound_n))  // NaN-safe max
     result_.peak_force_bound_n = out.force_bound_n;
   last_input_ = in;
   last_output_ = out;
@@ -237,8 +238,7 @@ void Session::stop_watchdog() {
 }
 
 SessionResult Session::run(const std::atomic<bool>* stop_flag) {
-  const long n_ticks =
-      options_.duration_s > 0.0 ? std::lround(options_.duration_s / options_.period_s) : -1;
+  const long n_ticks = options_.duration_s > 0.0 ? std::lround(options_.duration_s / options_.period_s) : -1;
   const bool wall = clock_.wall_time();
   const double period = options_.period_s;
   const double t0 = clock_.now();

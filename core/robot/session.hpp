@@ -50,8 +50,8 @@ class TickSink {
 };
 
 struct SessionOptions {
-  double period_s = 0.02;      ///< control period
-  double duration_s = 0.0;     ///< 0: until stopped
+  double period_s = 0.02;   ///< control period
+  double duration_s = 0.0;  ///< 0: until stopped
   /// End the run at the first protective stop (deploy does; a batch run may not).
   bool end_on_stop = true;
   /// Wall clock only: this many ticks in a row ending past their next deadline stop the
@@ -73,21 +73,21 @@ struct SessionOptions {
 struct SessionResult {
   long ticks = 0;
   SafetyReason stop = SafetyReason::kOk;
-  std::string reason;  ///< human-readable: the safety reason and, for a driver fault, the driver's error
+  std::string reason;        ///< human-readable: the safety reason and, for a driver fault, the driver's error
   bool interrupted = false;  ///< ended by the stop flag (Ctrl-C), not by duration or fault
-  double stop_t = std::numeric_limits<double>::quiet_NaN();      ///< time of the stop tick (s)
+  double stop_t = std::numeric_limits<double>::quiet_NaN();  ///< time of the stop tick (s)
   /// The figure that fired the stop (ControllerOutput::safety_value, in safety_value_unit(stop)).
   double stop_value = std::numeric_limits<double>::quiet_NaN();
   /// The reflex and its figure, e.g. "force_limit_raw 41.2 N" (just the name without a figure).
   std::string stop_figure;
-  StopAction stop_action = StopAction::kNone;  ///< the last tick's: kHold once a retract is done
-  double retract_m = 0.0;                      ///< commanded retract from the stop pose (m)
+  StopAction stop_action = StopAction::kNone;                       ///< the last tick's: kHold once a retract is done
+  double retract_m = 0.0;                                           ///< commanded retract from the stop pose (m)
   double retract_end_t = std::numeric_limits<double>::quiet_NaN();  ///< the first holding tick after a retract (s)
   /// The largest per-tick compensated raw force bound of the run (N; NaN if none was had).
   double peak_force_bound_n = std::numeric_limits<double>::quiet_NaN();
   // Real-time figures (wall clock only; 0 on a simulated clock).
-  long skipped_ticks = 0;   ///< deadlines skipped after overruns (never run late back to back)
-  long overrun_ticks = 0;   ///< ticks that ended past their next deadline
+  long skipped_ticks = 0;       ///< deadlines skipped after overruns (never run late back to back)
+  long overrun_ticks = 0;       ///< ticks that ended past their next deadline
   double max_lateness_s = 0.0;  ///< the latest tick start (s after its deadline)
   double max_duration_s = 0.0;  ///< the longest tick (s)
   bool watchdog_fired = false;  ///< the watchdog held the robot
@@ -153,7 +153,8 @@ class Session {
   bool robot_failed_ = false, ft_failed_ = false, haptic_failed_ = false;
   bool retracting_ = false;
   bool relieving_ = false;
-  bool have_state_ = false;  ///< state_ holds a measured state  ///< this retract is the robot's own move (RobotInterface::relieve), not streamed
+  bool have_state_ =
+      false;  ///< state_ holds a measured state  ///< this retract is the robot's own move (RobotInterface::relieve), not streamed
   ControllerOutput last_output_;
   SessionResult result_;
 
@@ -162,7 +163,7 @@ class Session {
   std::atomic<double> heartbeat_s_{0.0};
   std::atomic<bool> watchdog_fired_{false};
   std::atomic<double> watchdog_silence_s_{0.0};  ///< how long no tick had started when it fired
-  bool watchdog_seen_ = false;                    ///< the control thread has recorded the stop
+  bool watchdog_seen_ = false;                   ///< the control thread has recorded the stop
   bool log_failed_ = false;
   std::thread watchdog_;
   std::mutex watchdog_mutex_;  ///< the watchdog thread's sleep only (never taken in a tick)

@@ -31,9 +31,9 @@ using Twist = Eigen::Matrix<double, 6, 1>;
 
 /// The arm's side of the channel (what the robot does, whatever the command asks).
 struct SpeedChannelLimits {
-  double delay_s = 0.0;             ///< from a command's arrival to the twist starting to change (s)
-  double acc_limit_m_s2 = 1e300;    ///< largest translational acceleration the arm uses (m/s²)
-  double arot_limit_rad_s2 = 1e300; ///< largest rotational acceleration (rad/s²)
+  double delay_s = 0.0;              ///< from a command's arrival to the twist starting to change (s)
+  double acc_limit_m_s2 = 1e300;     ///< largest translational acceleration the arm uses (m/s²)
+  double arot_limit_rad_s2 = 1e300;  ///< largest rotational acceleration (rad/s²)
 };
 
 class SpeedChannel {

@@ -17,8 +17,7 @@ std::string data_dir() {
 void ControllerOptions::add_to(CLI::App& app) {
   app.add_option("--config", config_path, "controller YAML (default: data/config/controller.yaml)")
       ->check(CLI::ExistingFile);
-  app.add_option("--params", params_paths,
-                 "parameters YAML (load, friction, gains); repeat to merge, later files win")
+  app.add_option("--params", params_paths, "parameters YAML (load, friction, gains); repeat to merge, later files win")
       ->check(CLI::ExistingFile);
 }
 

@@ -11,8 +11,8 @@
 namespace hrcscan::cli {
 
 struct ControllerOptions {
-  std::string config_path;               ///< empty: data/config/controller.yaml
-  std::vector<std::string> params_paths; ///< merged in order; empty: the paper's defaults, no load
+  std::string config_path;                ///< empty: data/config/controller.yaml
+  std::vector<std::string> params_paths;  ///< merged in order; empty: the paper's defaults, no load
 
   void add_to(CLI::App& app);
   ControllerConfig load_config() const;

@@ -32,7 +32,8 @@ int identify_speed_channel(deploy::DeployConfig cfg, const SpeedIdentifyOptions&
   }
   deploy::DeployDevices devices(cfg);
   drivers::EliteRobot& robot = devices.robot();
-  devices.connect_robot([](const std::string& text) { std::fprintf(stderr, "hrcscan identify-latency: %s\n", text.c_str()); });
+  devices.connect_robot(
+      [](const std::string& text) { std::fprintf(stderr, "hrcscan identify-latency: %s\n", text.c_str()); });
   std::fprintf(stderr,
                "hrcscan identify-latency: speed channel: %zu commands (%.1f s): steps of +-%.3g mm/s along %c of the "
                "base, acc %.3g m/s^2, t %.3g s\n",
@@ -84,9 +85,11 @@ int identify_speed_channel(deploy::DeployConfig cfg, const SpeedIdentifyOptions&
   std::fprintf(stderr,
                "hrcscan identify-latency: speed channel delay %.4f s, acceleration %.4f m/s^2%s (fit residual %.4f "
                "mm RMS over %zu monitor samples)\n",
-               fit.delay_s, fit.acc_m_s2, fit.acc_at_command ? " (= the commanded acc: the arm's limit is not below it)" : "",
+               fit.delay_s, fit.acc_m_s2,
+               fit.acc_at_command ? " (= the commanded acc: the arm's limit is not below it)" : "",
                fit.residual_rms_m * 1e3, fit.samples);
-  if (fit.samples < 50) throw std::runtime_error("only " + std::to_string(fit.samples) + " monitor samples: nothing written");
+  if (fit.samples < 50)
+    throw std::runtime_error("only " + std::to_string(fit.samples) + " monitor samples: nothing written");
   // The steps move the arm by speed × hold: a model that misses by a fifth of that explains nothing.
   if (fit.residual_rms_m > 0.2 * o.speed_m_s * o.hold_s)
     throw std::runtime_error("the speed-channel model does not explain the motion (residual " +
@@ -103,15 +106,15 @@ int identify_speed_channel(deploy::DeployConfig cfg, const SpeedIdentifyOptions&
   char date[32];
   std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
   char line[900];
-  std::snprintf(line, sizeof(line),
-                "# Robot timing measured by hrcscan identify-latency --channel speed --robot %s (%s).\n"
-                "# speed_delay_s, speed_acc_m_s2: the speed-channel model's least-squares fit\n"
-                "#   (identification/speed_channel_fit.hpp) over %zu monitor samples of speed steps of +-%.3g mm/s\n"
-                "#   along %c (commanded acc %.3g m/s^2%s); residual %.4f mm RMS. Both transports are in the delay.\n"
-                "# speed_arot_rad_s2, speed_t_s: the deploy file's (not measured). The TT keys: defaults (not probed).\n",
-                o.robot_option.c_str(), date, fit.samples, o.speed_m_s * 1e3, "xyz"[o.axis], steps.acc_m_s2,
-                fit.acc_at_command ? ": the fit reached it, so the arm's limit is at least that" : "",
-                fit.residual_rms_m * 1e3);
+  std::snprintf(
+      line, sizeof(line),
+      "# Robot timing measured by hrcscan identify-latency --channel speed --robot %s (%s).\n"
+      "# speed_delay_s, speed_acc_m_s2: the speed-channel model's least-squares fit\n"
+      "#   (identification/speed_channel_fit.hpp) over %zu monitor samples of speed steps of +-%.3g mm/s\n"
+      "#   along %c (commanded acc %.3g m/s^2%s); residual %.4f mm RMS. Both transports are in the delay.\n"
+      "# speed_arot_rad_s2, speed_t_s: the deploy file's (not measured). The TT keys: defaults (not probed).\n",
+      o.robot_option.c_str(), date, fit.samples, o.speed_m_s * 1e3, "xyz"[o.axis], steps.acc_m_s2,
+      fit.acc_at_command ? ": the fit reached it, so the arm's limit is at least that" : "", fit.residual_rms_m * 1e3);
   text << line << robot_timing_yaml(timing);
   write_file_atomically(o.out, text.str());
   std::fprintf(stderr, "hrcscan identify-latency: wrote %s (speed_delay_s %.4f, speed_acc_m_s2 %.4f)\n", o.out.c_str(),

@@ -43,8 +43,8 @@ inline bool register_verb(VerbEntry entry) {
 
 }  // namespace hrcscan::cli
 
-#define HRCSCAN_REGISTER_VERB(Type, name, help)                                                     \
-  namespace {                                                                                       \
-  [[maybe_unused]] const bool registered_##Type = ::hrcscan::cli::register_verb(                   \
-      {name, help, [] { return std::unique_ptr<::hrcscan::cli::Verb>(new Type()); }});             \
+#define HRCSCAN_REGISTER_VERB(Type, name, help)                                                                      \
+  namespace {                                                                                                        \
+  [[maybe_unused]] const bool registered_##Type =                                                                    \
+      ::hrcscan::cli::register_verb({name, help, [] { return std::unique_ptr<::hrcscan::cli::Verb>(new Type()); }}); \
   }

@@ -21,8 +21,9 @@ class BatchVerb final : public Verb {
     app.add_flag("--no-plot", no_plot_, "skip batch.png");
     app.add_option("--engine", engine_, "physics engine of every run: bullet (default) or mujoco (where built)")
         ->check(CLI::IsMember({"bullet", "mujoco"}));
-    app.add_flag("--require-complete", require_complete_,
-                 "exit 1, naming the missing runs, unless every run of the batch has finished (a job array's last job)");
+    app.add_flag(
+        "--require-complete", require_complete_,
+        "exit 1, naming the missing runs, unless every run of the batch has finished (a job array's last job)");
   }
   int run() override {
     if (!shard_.empty()) {
@@ -45,8 +46,10 @@ class BatchVerb final : public Verb {
       std::printf("throughput: %ld runs in %.2f s = %.3f runs/s (-j %d)\n", r.ran, r.wall_s,
                   static_cast<double>(r.ran) / r.wall_s, options_.jobs);
     std::printf("aggregate: %s/batch.csv (%ld rows)\n", out_.c_str(), r.aggregated);
-    if (r.plotted) std::printf("plot: %s/batch.png\n", out_.c_str());
-    else if (!no_plot_ && r.aggregated > 0) std::fprintf(stderr, "plot not drawn: %s\n", r.plot_error.c_str());
+    if (r.plotted)
+      std::printf("plot: %s/batch.png\n", out_.c_str());
+    else if (!no_plot_ && r.aggregated > 0)
+      std::fprintf(stderr, "plot not drawn: %s\n", r.plot_error.c_str());
     if (require_complete_ && r.aggregated < static_cast<long>(spec.runs.size())) {
       const auto missing = experiments::missing_runs(spec, out_);
       std::string names;

@@ -37,8 +37,10 @@ class CalibrateVerb final : public Verb {
       result = calibrate_ceres(samples, options);
     }
     write_file_atomically(out_, calibration_yaml(result));
-    if (json_) std::cout << calibration_json(result).dump(2) << "\n";
-    else std::cerr << calibration_summary(result) << "wrote " << out_ << "\n";
+    if (json_)
+      std::cout << calibration_json(result).dump(2) << "\n";
+    else
+      std::cerr << calibration_summary(result) << "wrote " << out_ << "\n";
     return 0;
   }
 

@@ -72,8 +72,7 @@ class CollectCalibrationVerb final : public Verb {
     app.add_option("--seed", seed_, "simulator seed (sensor noise; sim only)")->capture_default_str();
     app.add_option("--height", height_m_, "sensor-free height of the probe tip above the phantom (m; sim only)")
         ->capture_default_str();
-    app.add_option("--settle", collect_.settle_s, "hold time before averaging at each pose (s)")
-        ->capture_default_str();
+    app.add_option("--settle", collect_.settle_s, "hold time before averaging at each pose (s)")->capture_default_str();
     app.add_option("--average", collect_.average_s, "averaging window at each pose (s)")->capture_default_str();
     app.add_flag("--estimate-tilt", plan_.tilt, "also condition the orientations for a base-tilt estimate");
     app.add_option("--sensor-link", sensor_link_, "the URDF link of the F/T sensor frame SS (deploy only)")
@@ -82,7 +81,8 @@ class CollectCalibrationVerb final : public Verb {
 
   int run() override {
     using namespace identification;
-    if (plan_.poses < 3) throw InputError("--poses", "need at least 3 orientations, got " + std::to_string(plan_.poses));
+    if (plan_.poses < 3)
+      throw InputError("--poses", "need at least 3 orientations, got " + std::to_string(plan_.poses));
     if (collect_.settle_s < 0.0 || collect_.average_s <= 0.0)
       throw InputError("--settle/--average", "expected settle >= 0 and average > 0 seconds");
     return robot_ == "sim" ? run_sim() : run_deploy();
@@ -91,8 +91,9 @@ class CollectCalibrationVerb final : public Verb {
  private:
   int run_sim() {
 #ifdef HRCSCAN_ROBOT_ONLY
-    throw InputError("--robot", "sim: this hrcscan is a robot-only build (HRCSCAN_ROBOT_ONLY, no simulator): name a "
-                                "deploy YAML");
+    throw InputError("--robot",
+                     "sim: this hrcscan is a robot-only build (HRCSCAN_ROBOT_ONLY, no simulator): name a "
+                     "deploy YAML");
 #else
     using namespace identification;
     sim::WorldConfig config = sim::make_world_config("belly", "volunteer_a", sim::ScanMode::kHybrid, seed_);
@@ -120,9 +121,10 @@ class CollectCalibrationVerb final : public Verb {
                  "  sim truth: G %.4f N, CoG [%.5f %.5f %.5f] m, force bias [%.4f %.4f %.4f] N, "
                  "torque bias [%.5f %.5f %.5f] N·m\n"
                  "  %.1f s simulated; wrote %s\n",
-                 samples.samples.size(), plan.reachable, plan.condition_number, arm.load_mass_kg() * sim::PhysicsOptions().gravity_m_s2, c.x(),
-                 c.y(), c.z(), ft.force_bias_n.x(), ft.force_bias_n.y(), ft.force_bias_n.z(), ft.torque_bias_nm.x(),
-                 ft.torque_bias_nm.y(), ft.torque_bias_nm.z(), world.now(), out_.c_str());
+                 samples.samples.size(), plan.reachable, plan.condition_number,
+                 arm.load_mass_kg() * sim::PhysicsOptions().gravity_m_s2, c.x(), c.y(), c.z(), ft.force_bias_n.x(),
+                 ft.force_bias_n.y(), ft.force_bias_n.z(), ft.torque_bias_nm.x(), ft.torque_bias_nm.y(),
+                 ft.torque_bias_nm.z(), world.now(), out_.c_str());
     return 0;
 #endif
   }

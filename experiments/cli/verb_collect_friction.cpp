@@ -51,7 +51,8 @@ class CollectFrictionVerb final : public Verb {
   int run() override {
     using namespace identification;
     if (options_.desired_force_n >= 0.0)
-      throw InputError("--force", "expected a negative (pressing) force, got " + std::to_string(options_.desired_force_n));
+      throw InputError("--force",
+                       "expected a negative (pressing) force, got " + std::to_string(options_.desired_force_n));
     return robot_ == "sim" ? run_sim() : run_deploy();
   }
 
@@ -65,8 +66,9 @@ class CollectFrictionVerb final : public Verb {
 
   int run_sim() {
 #ifdef HRCSCAN_ROBOT_ONLY
-    throw InputError("--robot", "sim: this hrcscan is a robot-only build (HRCSCAN_ROBOT_ONLY, no simulator): name a "
-                                "deploy YAML");
+    throw InputError("--robot",
+                     "sim: this hrcscan is a robot-only build (HRCSCAN_ROBOT_ONLY, no simulator): name a "
+                     "deploy YAML");
 #else
     using namespace identification;
     if (phantom_.empty()) throw InputError("--phantom", "required with --robot sim");
@@ -99,8 +101,10 @@ class CollectFrictionVerb final : public Verb {
 
   int run_deploy() {
     using namespace identification;
-    if (load_.empty()) throw InputError("--load", "required with a deploy YAML (the robot does not know its load): identify "
-                                                  "it with `hrcscan collect-calibration` and `hrcscan calibrate`");
+    if (load_.empty())
+      throw InputError("--load",
+                       "required with a deploy YAML (the robot does not know its load): identify "
+                       "it with `hrcscan collect-calibration` and `hrcscan calibrate`");
     const LoadParameters load = read_load();
     deploy::DeployConfig cfg = deploy::load_robot_option_config(robot_);
     deploy::DeployDevices devices(cfg);

@@ -14,13 +14,18 @@ class CompareGainsVerb final : public Verb {
  public:
   void setup(CLI::App& app) override {
     app.add_option("--scenarios", scenarios_, "scenario YAMLs, comma-separated")
-        ->required()->delimiter(',')->check(CLI::ExistingFile);
+        ->required()
+        ->delimiter(',')
+        ->check(CLI::ExistingFile);
     app.add_option("--gains", gains_, "parameters YAMLs whose gains are compared, comma-separated")
-        ->required()->delimiter(',')->check(CLI::ExistingFile);
+        ->required()
+        ->delimiter(',')
+        ->check(CLI::ExistingFile);
     app.add_option("--seeds", seeds_, "seeds, comma-separated")->delimiter(',');
     app.add_option("--stiff", stiff_,
                    "phantom stiffnesses to run, N/m, comma-separated; 0 = the phantom's own (default 0,3000)");
-    app.add_option("--latency", latency_, "TT lookaheads, s, comma-separated: one column each (default: the scenario's)");
+    app.add_option("--latency", latency_,
+                   "TT lookaheads, s, comma-separated: one column each (default: the scenario's)");
     app.add_option("--heights", heights_, "start heights above the skin, m, comma-separated (default: the scenario's)");
     app.add_option("--duration", duration_,
                    "simulated seconds after the expected first contact (default: the scenario's duration)")
@@ -34,8 +39,7 @@ class CompareGainsVerb final : public Verb {
     for (const auto& p : scenarios_) scenarios.push_back(experiments::load_scenario(p));
     for (auto& s : scenarios) s.world.engine = sim::parse_engine_kind(engine_);
     std::vector<experiments::NamedGains> sets;
-    for (const auto& g : gains_)
-      sets.push_back({std::filesystem::path(g).stem().string(), load_parameters(g).gains});
+    for (const auto& g : gains_) sets.push_back({std::filesystem::path(g).stem().string(), load_parameters(g).gains});
     std::vector<std::uint64_t> seeds(seeds_.begin(), seeds_.end());
     experiments::RunConditions c;
     c.stiffness_n_per_m = experiments::parse_number_list(stiff_, "--stiff");

@@ -25,7 +25,6 @@
 
 namespace hrcscan::cli {
 
-
 class DeployVerb final : public Verb {
  public:
   void setup(CLI::App& app) override {
@@ -35,7 +34,8 @@ class DeployVerb final : public Verb {
     app.add_option("--params", params_, "parameters YAML merged after the file's own; repeat to merge more")
         ->check(CLI::ExistingFile);
     app.add_option("--log", log_, "tick log path (overrides the file's `log`)");
-    app.add_option("--duration", request_.duration_s, "run for this long (s; overrides the file's duration_s; 0: until Ctrl-C)")
+    app.add_option("--duration", request_.duration_s,
+                   "run for this long (s; overrides the file's duration_s; 0: until Ctrl-C)")
         ->check(CLI::NonNegativeNumber);
     app.add_flag("--quiet", quiet_, "no live status line");
     app.add_flag("--realtime", realtime_,

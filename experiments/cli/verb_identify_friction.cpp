@@ -36,8 +36,10 @@ class IdentifyFrictionVerb final : public Verb {
     const FrictionResult result = method_ == "paper" ? identify_friction_paper(samples, load, options_)
                                                      : identify_friction_robust(samples, load, options_);
     write_file_atomically(out_, friction_yaml(result));
-    if (json_) std::cout << friction_json(result).dump(2) << "\n";
-    else std::cerr << friction_summary(result) << "wrote " << out_ << "\n";
+    if (json_)
+      std::cout << friction_json(result).dump(2) << "\n";
+    else
+      std::cerr << friction_summary(result) << "wrote " << out_ << "\n";
     return 0;
   }
 

@@ -34,9 +34,9 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 struct LatencyPlan {
   std::vector<JointVector> targets;
   struct Ramp {
-    int joint;                  ///< 0-based
-    std::size_t first, last;    ///< target indices: the hold before the ramp .. its end
-    std::size_t window_end;     ///< measured samples until this target's send time belong to it
+    int joint;                ///< 0-based
+    std::size_t first, last;  ///< target indices: the hold before the ramp .. its end
+    std::size_t window_end;   ///< measured samples until this target's send time belong to it
   };
   std::vector<Ramp> ramps;
 };
@@ -62,7 +62,8 @@ LatencyPlan plan_latency_moves(const JointVector& q0, const PlanOptions& o) {
     JointVector up = q0, down = q0;
     up[j] += o.step_rad;
     down[j] -= o.step_rad;
-    for (const JointVector* q : std::initializer_list<const JointVector*>{&up, &q0, &down, &q0}) hold(*q, ticks(o.hold_s));
+    for (const JointVector* q : std::initializer_list<const JointVector*>{&up, &q0, &down, &q0})
+      hold(*q, ticks(o.hold_s));
     const int n = ticks(o.ramp_rad / o.ramp_speed_rad_s);
     for (const double sign : {1.0, -1.0}) {
       LatencyPlan::Ramp ramp{j, plan.targets.size() - 1, 0, 0};
@@ -132,7 +133,8 @@ class IdentifyLatencyVerb final : public Verb {
   int run() override {
     deploy::DeployConfig cfg = deploy::load_robot_option_config(robot_);
     if (channel_ == "speed") {
-      if (!(speed_mm_s_ > 0.0 && speed_mm_s_ <= 100.0)) throw InputError("--speed-mm-s", "expected a speed in (0, 100] mm/s");
+      if (!(speed_mm_s_ > 0.0 && speed_mm_s_ <= 100.0))
+        throw InputError("--speed-mm-s", "expected a speed in (0, 100] mm/s");
       SpeedIdentifyOptions so;
       so.robot_option = robot_;
       so.out = out_;
@@ -258,11 +260,13 @@ class IdentifyLatencyVerb final : public Verb {
     cmd.t_s = sent_t;
     cmd.q.resize(static_cast<Eigen::Index>(sent_t.size()), cols);
     for (std::size_t k = 0; k < sent_t.size(); ++k)
-      for (Eigen::Index c = 0; c < cols; ++c) cmd.q(static_cast<Eigen::Index>(k), c) = plan.targets[k][po.joints[static_cast<std::size_t>(c)]];
+      for (Eigen::Index c = 0; c < cols; ++c)
+        cmd.q(static_cast<Eigen::Index>(k), c) = plan.targets[k][po.joints[static_cast<std::size_t>(c)]];
     meas.t_s = meas_t;
     meas.q.resize(static_cast<Eigen::Index>(meas_t.size()), cols);
     for (std::size_t i = 0; i < meas_t.size(); ++i)
-      for (Eigen::Index c = 0; c < cols; ++c) meas.q(static_cast<Eigen::Index>(i), c) = meas_q[i][po.joints[static_cast<std::size_t>(c)]];
+      for (Eigen::Index c = 0; c < cols; ++c)
+        meas.q(static_cast<Eigen::Index>(i), c) = meas_q[i][po.joints[static_cast<std::size_t>(c)]];
     Eigen::RowVectorXd q_start(cols);
     for (Eigen::Index c = 0; c < cols; ++c) q_start[c] = start.q[po.joints[static_cast<std::size_t>(c)]];
     const DelayFit delay = fit_tt_delay(cmd, q_start, meas, po.period_s);

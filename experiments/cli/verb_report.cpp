@@ -35,7 +35,8 @@ class ReportVerb final : public Verb {
     write_file_atomically(dir / "traces.csv", experiments::comparison_traces_csv(pairs));
     std::cout << std::left << std::setw(8) << "phantom" << std::setw(13) << "operator" << std::right << std::setw(12)
               << "std HRC (N)" << std::setw(15) << "std teleop (N)" << std::setw(8) << "ratio" << std::setw(10)
-              << "stops H/T" << "\n";
+              << "stops H/T"
+              << "\n";
     for (const auto& p : pairs)
       std::cout << std::left << std::setw(8) << p.phantom << std::setw(13) << p.operator_name << std::right
                 << std::fixed << std::setprecision(3) << std::setw(12) << p.hrc.summary.scan_force_std_n

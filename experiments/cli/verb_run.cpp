@@ -18,7 +18,9 @@ namespace hrcscan::cli {
 class RunVerb final : public Verb {
  public:
   void setup(CLI::App& app) override {
-    app.add_option("scenario", scenario_, "scenario YAML (data/scenarios/*.yaml)")->required()->check(CLI::ExistingFile);
+    app.add_option("scenario", scenario_, "scenario YAML (data/scenarios/*.yaml)")
+        ->required()
+        ->check(CLI::ExistingFile);
     app.add_option("--params", params_, "parameters YAML merged over the scenario's (e.g. tuned gains); repeatable")
         ->check(CLI::ExistingFile);
     app.add_option("--out", out_, "output folder: log.csv, summary.json, force.png")->required();

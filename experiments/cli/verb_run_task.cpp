@@ -52,11 +52,10 @@ class RunTaskVerb final : public Verb {
     }
     const char* cpus = std::getenv("SLURM_CPUS_PER_TASK");
     // Each trace as soon as its run ends: a task killed (or timed out) later keeps what it finished.
-    experiments::run_jobs_each(jobs, cpus != nullptr ? std::atoi(cpus) : 1,
-                               [&](std::size_t j, const experiments::RunOutcome& outcome) {
-                                 write_file_atomically(trace_path(step, index[j]),
-                                                       experiments::run_trace_bytes(outcome.trace));
-                               });
+    experiments::run_jobs_each(
+        jobs, cpus != nullptr ? std::atoi(cpus) : 1, [&](std::size_t j, const experiments::RunOutcome& outcome) {
+          write_file_atomically(trace_path(step, index[j]), experiments::run_trace_bytes(outcome.trace));
+        });
     std::printf("run-task %ld: runs %ld-%ld of %ld (%zu ran)\n", task_, first, last - 1, n, jobs.size());
     return 0;
   }

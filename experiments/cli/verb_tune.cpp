@@ -36,7 +36,9 @@ class TuneVerb final : public Verb {
  public:
   void setup(CLI::App& app) override {
     app.add_option("--scenarios", scenarios_, "scenario YAMLs to tune on, comma-separated")
-        ->required()->delimiter(',')->check(CLI::ExistingFile);
+        ->required()
+        ->delimiter(',')
+        ->check(CLI::ExistingFile);
     app.add_option("--seeds", seeds_, "seeds per scenario used for tuning (1..N)")->check(CLI::Range(1, 100));
     app.add_option("--budget", budget_, "evaluations of the cost (global + local)")->check(CLI::Range(8, 100000));
     app.add_option("--out", out_, "gains YAML to write (gains section); also <out>.convergence.csv/.png")->required();
@@ -55,7 +57,8 @@ class TuneVerb final : public Verb {
         ->check(CLI::ExistingFile);
     app.add_option("--timing", timing_, "tune for this timing file (hrcscan identify-latency) instead of --latency")
         ->check(CLI::ExistingFile);
-    app.add_option("--stiff", stiff_, "phantom stiffnesses, N/m, comma-separated; 0 = the phantom's own (default 300,0,3000)");
+    app.add_option("--stiff", stiff_,
+                   "phantom stiffnesses, N/m, comma-separated; 0 = the phantom's own (default 300,0,3000)");
     app.add_option("--heights", heights_, "start heights above the skin, m, comma-separated (default 0.005,0.2)");
     app.add_option("--latency-reference", latency_reference_,
                    "schedule the gains on the robot's command latency, tuned at this one (s; "
@@ -69,7 +72,8 @@ class TuneVerb final : public Verb {
     app.add_flag("--no-boundary", no_boundary_, "skip the stability-boundary bisection");
     app.add_option("--start", start_, "parameters YAML whose gains start the search (default: the first scenario's)")
         ->check(CLI::ExistingFile);
-    app.add_option("--global", global_, "global algorithm: crs2 | direct-l")->check(CLI::IsMember({"crs2", "direct-l"}));
+    app.add_option("--global", global_, "global algorithm: crs2 | direct-l")
+        ->check(CLI::IsMember({"crs2", "direct-l"}));
     app.add_option("--local", local_, "local algorithm: cobyla | bobyqa")->check(CLI::IsMember({"cobyla", "bobyqa"}));
     app.add_option("--global-fraction", global_fraction_, "share of the budget for the global phase")
         ->check(CLI::Range(0.1, 0.95));
@@ -109,8 +113,7 @@ class TuneVerb final : public Verb {
   }
 
   int run() override {
-    if (executor_ == "local" && !slurm_.shared_dir.empty())
-      throw InputError("--shared", "is for --executor slurm");
+    if (executor_ == "local" && !slurm_.shared_dir.empty()) throw InputError("--shared", "is for --executor slurm");
     // Who runs the runs; checked before anything is run or printed (the shared folder, the controller).
     std::unique_ptr<experiments::RunExecutor> executor;
     experiments::SlurmExecutor* slurm = nullptr;
@@ -129,7 +132,8 @@ class TuneVerb final : public Verb {
     std::vector<std::uint64_t> seeds;
     for (long i = 1; i <= seeds_; ++i) seeds.push_back(static_cast<std::uint64_t>(i));
     for (const auto s : validate_seeds_)
-      if (s >= 1 && s <= seeds_) throw InputError("--validate-seeds", "seed " + std::to_string(s) + " is a tuning seed");
+      if (s >= 1 && s <= seeds_)
+        throw InputError("--validate-seeds", "seed " + std::to_string(s) + " is a tuning seed");
 
     // The conditions: latency, stiffness, start height.
     experiments::RunConditions conditions;
@@ -140,8 +144,8 @@ class TuneVerb final : public Verb {
       points = experiments::parse_number_list(latency_points_, "--latency-points");
       for (std::size_t i = 0; i < points.size(); ++i)
         if (!(points[i] >= 0.01 && points[i] <= 1.0) || (i > 0 && !(points[i] > points[i - 1])))
-          throw InputError("--latency-points", "expected ascending TT lookaheads within 0.01-1 s, got '" +
-                                                   latency_points_ + "'");
+          throw InputError("--latency-points",
+                           "expected ascending TT lookaheads within 0.01-1 s, got '" + latency_points_ + "'");
       if (points.size() > static_cast<std::size_t>(ForceGains::kMaxLatencySets) + 1)
         throw InputError("--latency-points", "expected at most " + std::to_string(ForceGains::kMaxLatencySets + 1) +
                                                  " latencies, got " + std::to_string(points.size()));
@@ -155,8 +159,9 @@ class TuneVerb final : public Verb {
       const std::vector<double> range = experiments::parse_number_list(latency_, "--latency");
       if (range.size() != 2 || !(range[0] <= range[1]))
         throw InputError("--latency", "expected a range a,b with a <= b (s), got '" + latency_ + "'");
-      conditions.lookahead_s = range[0] == range[1] ? std::vector<double>{range[0]}
-                                                    : std::vector<double>{range[0], 0.5 * (range[0] + range[1]), range[1]};
+      conditions.lookahead_s = range[0] == range[1]
+                                   ? std::vector<double>{range[0]}
+                                   : std::vector<double>{range[0], 0.5 * (range[0] + range[1]), range[1]};
     }
     const std::size_t n_sets = points.empty() ? 1 : points.size();
     std::vector<double> schedule_reference = schedule_reference_;
@@ -165,8 +170,8 @@ class TuneVerb final : public Verb {
       if (!(k >= 0.0 && k <= 1e6)) throw InputError("--schedule-reference", "expected N/m within 0-1e6");
     if (schedule_reference.size() == 1) schedule_reference.resize(n_sets, schedule_reference.front());
     if (schedule_reference.size() != n_sets)
-      throw InputError("--schedule-reference", "expected one value, or one per --latency-points latency (" +
-                                                   std::to_string(n_sets) + ")");
+      throw InputError("--schedule-reference",
+                       "expected one value, or one per --latency-points latency (" + std::to_string(n_sets) + ")");
     conditions.stiffness_n_per_m = experiments::parse_number_list(stiff_, "--stiff");
     conditions.start_height_m = experiments::parse_number_list(heights_, "--heights");
     conditions.duration_after_contact_s = duration_;
@@ -182,8 +187,10 @@ class TuneVerb final : public Verb {
     study.schedule_reference = schedule_reference;
     study.boundary = !no_boundary_;
     study.start = start_.empty() ? scenarios.front().params.gains : load_parameters(start_).gains;
-    study.global = global_ == "crs2" ? identification::GlobalAlgorithm::kCrs2 : identification::GlobalAlgorithm::kDirectL;
-    study.local = local_ == "cobyla" ? identification::LocalAlgorithm::kCobyla : identification::LocalAlgorithm::kBobyqa;
+    study.global =
+        global_ == "crs2" ? identification::GlobalAlgorithm::kCrs2 : identification::GlobalAlgorithm::kDirectL;
+    study.local =
+        local_ == "cobyla" ? identification::LocalAlgorithm::kCobyla : identification::LocalAlgorithm::kBobyqa;
     study.global_name = global_;
     study.local_name = local_;
     study.heights_text = heights_;
@@ -195,7 +202,9 @@ class TuneVerb final : public Verb {
     // A progress bar per set (experiments/report/progress_bar.hpp) and the study's lines on stderr.
     std::unique_ptr<experiments::ProgressBar> bar;
     experiments::TuneObserver observer;
-    observer.set_started = [&](const std::string&) { bar = std::make_unique<experiments::ProgressBar>(budget_, "evals"); };
+    observer.set_started = [&](const std::string&) {
+      bar = std::make_unique<experiments::ProgressBar>(budget_, "evals");
+    };
     observer.step = [&](const std::string& label, const identification::TuningStep& s) {
       char note[128];
       // Until a set meets the first-contact peak limit there is no best cost to show.
@@ -261,7 +270,7 @@ class TuneVerb final : public Verb {
   std::string latency_points_;
   bool latency_given_ = false;
   std::vector<double> schedule_reference_;  ///< empty: 1000 N/m
-  double latency_reference_ = -1.0;  ///< < 0: the default (see --latency-reference)
+  double latency_reference_ = -1.0;         ///< < 0: the default (see --latency-reference)
   bool no_boundary_ = false;
   std::string start_;
   std::string global_ = "crs2", local_ = "cobyla";

@@ -42,8 +42,8 @@ class VerifyPhysicsVerb final : public Verb {
     } else {
       std::printf("%-22s %14s %14s %12s  %s\n", "name", "measured", "expected", "tolerance", "pass");
       for (const auto& r : rows)
-        std::printf("%-22s %14.6g %14.6g %12.4g  %s\n    %s\n", r.name.c_str(), r.measured, r.expected,
-                    r.tolerance, r.pass ? "yes" : "NO", r.detail.c_str());
+        std::printf("%-22s %14.6g %14.6g %12.4g  %s\n    %s\n", r.name.c_str(), r.measured, r.expected, r.tolerance,
+                    r.pass ? "yes" : "NO", r.detail.c_str());
     }
     return all ? 0 : 1;
   }

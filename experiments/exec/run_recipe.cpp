@@ -17,19 +17,25 @@ static_assert(sizeof(ForceGains) == (ForceGains::kMaxLatencySets + 1) * sizeof(G
 static_assert(sizeof(RobotTiming) == 13 * sizeof(double), "RobotTiming changed: carry the new field in run_recipe");
 
 nlohmann::json gain_set_json(const GainSet& g) {
-  return {{"kp", g.kp}, {"ki", g.ki}, {"kd", g.kd}, {"damping_ns_per_m", g.damping_ns_per_m},
-          {"reference_stiffness_n_per_m", g.reference_stiffness_n_per_m}, {"reference_latency_s", g.reference_latency_s}};
+  return {{"kp", g.kp},
+          {"ki", g.ki},
+          {"kd", g.kd},
+          {"damping_ns_per_m", g.damping_ns_per_m},
+          {"reference_stiffness_n_per_m", g.reference_stiffness_n_per_m},
+          {"reference_latency_s", g.reference_latency_s}};
 }
 
 nlohmann::json gains_json(const ForceGains& g) {
   nlohmann::json j = gain_set_json(g);
   j["by_latency"] = nlohmann::json::array();
-  for (int i = 0; i < g.by_latency_count; ++i) j["by_latency"].push_back(gain_set_json(g.by_latency[static_cast<std::size_t>(i)]));
+  for (int i = 0; i < g.by_latency_count; ++i)
+    j["by_latency"].push_back(gain_set_json(g.by_latency[static_cast<std::size_t>(i)]));
   return j;
 }
 
 double number(const nlohmann::json& j, const char* key) {
-  if (!j.contains(key) || !j[key].is_number()) throw InputError(std::string("run recipe: key ") + key, "expected a number");
+  if (!j.contains(key) || !j[key].is_number())
+    throw InputError(std::string("run recipe: key ") + key, "expected a number");
   return j[key].get<double>();
 }
 
@@ -55,12 +61,20 @@ nlohmann::json run_recipe(const RunJob& job) {
       {"name", s.name},
       {"seed", s.world.seed},
       {"timing",
-       {{"lookahead_s", t.lookahead_s}, {"monitor_period_s", t.monitor_period_s}, {"monitor_age_s", t.monitor_age_s},
-        {"ft_period_s", t.ft_period_s}, {"jitter_s", t.jitter_s}, {"tt_clear_ends", t.tt_clear_ends},
-        {"tt_reinit_s", t.tt_reinit_s}, {"tt_state_after_init", t.tt_state_after_init},
-        {"tt_underflow_ends", t.tt_underflow_ends}, {"command_channel", command_channel_name(t.command_channel)},
-        {"speed_delay_s", t.speed_delay_s}, {"speed_acc_m_s2", t.speed_acc_m_s2},
-        {"speed_arot_rad_s2", t.speed_arot_rad_s2}, {"speed_t_s", t.speed_t_s}}},
+       {{"lookahead_s", t.lookahead_s},
+        {"monitor_period_s", t.monitor_period_s},
+        {"monitor_age_s", t.monitor_age_s},
+        {"ft_period_s", t.ft_period_s},
+        {"jitter_s", t.jitter_s},
+        {"tt_clear_ends", t.tt_clear_ends},
+        {"tt_reinit_s", t.tt_reinit_s},
+        {"tt_state_after_init", t.tt_state_after_init},
+        {"tt_underflow_ends", t.tt_underflow_ends},
+        {"command_channel", command_channel_name(t.command_channel)},
+        {"speed_delay_s", t.speed_delay_s},
+        {"speed_acc_m_s2", t.speed_acc_m_s2},
+        {"speed_arot_rad_s2", t.speed_arot_rad_s2},
+        {"speed_t_s", t.speed_t_s}}},
       {"stiffness_scale", s.world.stiffness_scale},
       {"stiffness_override_n_per_m", s.world.stiffness_override_n_per_m},
       {"start_height_m", s.world.start_height_m},
@@ -79,10 +93,13 @@ RunJob job_from_recipe(const nlohmann::json& j) {
   job.scenario = load_scenario(j["scenario"].get<std::string>());
   Scenario& s = job.scenario;
   if (j.contains("name") && j["name"] != s.name)
-    throw InputError("run recipe: key name", "the scenario file is now named '" + s.name + "', not " + j["name"].dump());
-  if (!j.contains("seed") || !j["seed"].is_number_unsigned()) throw InputError("run recipe: key seed", "expected a seed");
+    throw InputError("run recipe: key name",
+                     "the scenario file is now named '" + s.name + "', not " + j["name"].dump());
+  if (!j.contains("seed") || !j["seed"].is_number_unsigned())
+    throw InputError("run recipe: key seed", "expected a seed");
   s.world.seed = j["seed"].get<std::uint64_t>();
-  if (!j.contains("timing") || !j["timing"].is_object()) throw InputError("run recipe: key timing", "expected a mapping");
+  if (!j.contains("timing") || !j["timing"].is_object())
+    throw InputError("run recipe: key timing", "expected a mapping");
   const auto& t = j["timing"];
   s.world.timing.lookahead_s = number(t, "lookahead_s");
   s.world.timing.monitor_period_s = number(t, "monitor_period_s");
@@ -125,8 +142,8 @@ RunJob job_from_recipe(const nlohmann::json& j) {
         g["by_latency"].size() > static_cast<std::size_t>(ForceGains::kMaxLatencySets))
       throw InputError("run recipe: key gains.by_latency",
                        "expected a list of at most " + std::to_string(ForceGains::kMaxLatencySets) + " gain sets");
-    for (const auto& set : g["by_latency"]) job.gains.by_latency[static_cast<std::size_t>(job.gains.by_latency_count++)] =
-        gain_set_from_json(set);
+    for (const auto& set : g["by_latency"])
+      job.gains.by_latency[static_cast<std::size_t>(job.gains.by_latency_count++)] = gain_set_from_json(set);
   }
   return job;
 }

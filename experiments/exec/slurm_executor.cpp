@@ -66,10 +66,14 @@ void give_signals_back() {
 
 const char* signal_name(int sig) {
   switch (sig) {
-    case SIGINT: return "SIGINT";
-    case SIGTERM: return "SIGTERM";
-    case SIGHUP: return "SIGHUP";
-    default: return "a signal";
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    case SIGHUP:
+      return "SIGHUP";
+    default:
+      return "a signal";
   }
 }
 
@@ -123,7 +127,8 @@ std::map<std::string, QueueEntry> parse_queue(const std::string& text) {
     const auto b = a == std::string::npos ? a : line.find('|', a + 1);
     const auto c = b == std::string::npos ? b : line.find('|', b + 1);
     if (c == std::string::npos) continue;
-    queue[line.substr(0, a)] = QueueEntry{line.substr(a + 1, b - a - 1), line.substr(b + 1, c - b - 1), line.substr(c + 1)};
+    queue[line.substr(0, a)] =
+        QueueEntry{line.substr(a + 1, b - a - 1), line.substr(b + 1, c - b - 1), line.substr(c + 1)};
   }
   return queue;
 }
@@ -156,8 +161,8 @@ struct SlurmExecutor::Step {
   std::vector<TaskState> tasks;
   std::vector<bool> collected;
   int n_collected = 0;
-  int submissions = 0;    ///< of this step, by this master: the next tag's number
-  bool resumed = false;   ///< an earlier master's folder of the same runs
+  int submissions = 0;   ///< of this step, by this master: the next tag's number
+  bool resumed = false;  ///< an earlier master's folder of the same runs
   std::filesystem::path trace(int i) const { return dir / ("run-" + std::to_string(i) + ".trace"); }
   std::filesystem::path log(int k) const { return dir / ("task-" + std::to_string(k) + ".out"); }
 
@@ -305,8 +310,7 @@ std::string SlurmExecutor::query_queue(bool& ok) {
   while (since(last_queue_poll_) < o_.queue_poll_s && g_signal.load() == 0) sleep_s(0.05);
   last_queue_poll_ = Clock::now();
   ++stats_.queue_polls;
-  const CommandResult q =
-      run_command({"squeue", "-h", "-r", "--me", "--name=hrcscan-tune", "-o", "%i|%T|%F|%k"}, 30.0);
+  const CommandResult q = run_command({"squeue", "-h", "-r", "--me", "--name=hrcscan-tune", "-o", "%i|%T|%F|%k"}, 30.0);
   ok = q.exit_code == 0;
   return ok ? q.out : q.output;
 }
@@ -342,8 +346,12 @@ std::string SlurmExecutor::submit(Step& step, const std::vector<int>& which) {
       return take(id, true);
     }
   }
-  std::vector<std::string> argv = {"sbatch", "--parsable", "--job-name=hrcscan-tune", "--comment=" + tag,
-                                   "--array=" + array_list(which), "--output=" + (step.dir / "task-%a.out").string(),
+  std::vector<std::string> argv = {"sbatch",
+                                   "--parsable",
+                                   "--job-name=hrcscan-tune",
+                                   "--comment=" + tag,
+                                   "--array=" + array_list(which),
+                                   "--output=" + (step.dir / "task-%a.out").string(),
                                    "--open-mode=append"};
   for (const auto& a : sbatch_resources(o_)) argv.push_back(a);
   argv.insert(argv.end(), {"--wrap", "exec " + quoted(o_.hrcscan) + " run-task " + quoted(step.dir)});

@@ -49,32 +49,32 @@
 namespace hrcscan::experiments {
 
 struct SlurmOptions {
-  std::filesystem::path shared_dir;  ///< a folder every node sees; must exist
-  std::string session_key;           ///< names the session folder: the same key, the same folder (resumed); required
-  std::string partition;             ///< sbatch --partition ("": the cluster's default)
-  std::string time_limit;            ///< sbatch --time per task ("": the partition's default)
-  std::string memory;                ///< sbatch --mem per task ("": the default)
-  int runs_per_task = 1;             ///< runs one array task does, one after the other
-  double task_timeout_s = 600.0;     ///< a task running this long without its results is cancelled and resubmitted
-  double lost_grace_s = 10.0;        ///< a task out of the queue this long without its results is resubmitted
+  std::filesystem::path shared_dir;    ///< a folder every node sees; must exist
+  std::string session_key;             ///< names the session folder: the same key, the same folder (resumed); required
+  std::string partition;               ///< sbatch --partition ("": the cluster's default)
+  std::string time_limit;              ///< sbatch --time per task ("": the partition's default)
+  std::string memory;                  ///< sbatch --mem per task ("": the default)
+  int runs_per_task = 1;               ///< runs one array task does, one after the other
+  double task_timeout_s = 600.0;       ///< a task running this long without its results is cancelled and resubmitted
+  double lost_grace_s = 10.0;          ///< a task out of the queue this long without its results is resubmitted
   double controller_timeout_s = 60.0;  ///< sbatch/squeue failing this long: the controller is unreachable
-  int max_attempts = 3;              ///< submissions per task (the first one included)
-  double poll_s = 0.2;               ///< how often the results (trace files) are looked for
-  double queue_poll_s = 15.0;        ///< squeue at most this often (a shared controller); >= 1 s
-  double submit_timeout_s = 60.0;    ///< one sbatch call may take this long (then the queue is asked)
-  std::filesystem::path hrcscan;     ///< the binary the tasks run ("": this process's own)
-  bool keep_steps = false;           ///< keep the session's folder at the end
+  int max_attempts = 3;                ///< submissions per task (the first one included)
+  double poll_s = 0.2;                 ///< how often the results (trace files) are looked for
+  double queue_poll_s = 15.0;          ///< squeue at most this often (a shared controller); >= 1 s
+  double submit_timeout_s = 60.0;      ///< one sbatch call may take this long (then the queue is asked)
+  std::filesystem::path hrcscan;       ///< the binary the tasks run ("": this process's own)
+  bool keep_steps = false;             ///< keep the session's folder at the end
 };
 
 struct SlurmStats {
-  long steps = 0;        ///< calls of run()
-  long tasks = 0;        ///< array tasks submitted, resubmissions included
-  long resubmitted = 0;  ///< of them, resubmissions
-  long adopted = 0;      ///< array tasks found in the queue by their tag instead of submitted
-  long resumed_runs = 0; ///< runs whose trace an earlier master had left in the session
-  long queue_polls = 0;  ///< squeue calls
-  double wall_s = 0.0;   ///< time spent in run()
-  double run_s = 0.0;    ///< the runs' own wall time, summed (what the tasks spent simulating)
+  long steps = 0;         ///< calls of run()
+  long tasks = 0;         ///< array tasks submitted, resubmissions included
+  long resubmitted = 0;   ///< of them, resubmissions
+  long adopted = 0;       ///< array tasks found in the queue by their tag instead of submitted
+  long resumed_runs = 0;  ///< runs whose trace an earlier master had left in the session
+  long queue_polls = 0;   ///< squeue calls
+  double wall_s = 0.0;    ///< time spent in run()
+  double run_s = 0.0;     ///< the runs' own wall time, summed (what the tasks spent simulating)
 };
 
 class SlurmExecutor final : public RunExecutor {

@@ -29,10 +29,10 @@
 namespace hrcscan::live {
 
 struct ConnectionLimits {
-  int workers = 8;                       ///< threads that serve complete requests (>= 1)
-  int max_connections = 256;             ///< sockets open at most (>= 1); a new one closes the longest-waiting
-  double idle_timeout_s = 5.0;           ///< a request head must be complete this long after connect or the last response
-  std::size_t max_head_bytes = 16384;    ///< a longer request head closes the connection
+  int workers = 8;                     ///< threads that serve complete requests (>= 1)
+  int max_connections = 256;           ///< sockets open at most (>= 1); a new one closes the longest-waiting
+  double idle_timeout_s = 5.0;         ///< a request head must be complete this long after connect or the last response
+  std::size_t max_head_bytes = 16384;  ///< a longer request head closes the connection
 };
 
 /// True once `bytes` holds a whole HTTP request head (its empty line).
@@ -60,16 +60,16 @@ class ConnectionPool {
   /// every thread. A Serve that streams must end on its own (LiveServer's stop flag). Idempotent.
   void shutdown();
 
-  int open() const { return open_.load(); }       ///< sockets open now (waiting, queued or served)
-  long evicted() const { return evicted_.load(); }  ///< closed to make room for a newer one
+  int open() const { return open_.load(); }             ///< sockets open now (waiting, queued or served)
+  long evicted() const { return evicted_.load(); }      ///< closed to make room for a newer one
   long timed_out() const { return timed_out_.load(); }  ///< closed with no complete request after idle_timeout_s
 
  private:
   using Clock = std::chrono::steady_clock;
   struct Waiting {
-    std::string bytes;             ///< read so far
-    Clock::time_point since;       ///< connected or last served: the oldest is evicted first
-    Clock::time_point deadline;    ///< its head must be complete by then
+    std::string bytes;           ///< read so far
+    Clock::time_point since;     ///< connected or last served: the oldest is evicted first
+    Clock::time_point deadline;  ///< its head must be complete by then
   };
   struct Ready {
     int fd = -1;

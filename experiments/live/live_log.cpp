@@ -13,9 +13,9 @@ std::vector<LiveSample> read_log_samples(const std::filesystem::path& log_csv) {
                  "fez", "fd", "safety", "button"});
   const auto col = [&](const char* name) { return table.index(name); };
   const std::size_t t = col("t"), px = col("px"), py = col("py"), qw = col("qw"), qx = col("qx"), qy = col("qy"),
-                    qz = col("qz"), cpx = col("cmd_px"), cpy = col("cmd_py"), cqw = col("cmd_qw"),
-                    cqx = col("cmd_qx"), cqy = col("cmd_qy"), cqz = col("cmd_qz"), fez = col("fez"), fd = col("fd"),
-                    safety = col("safety"), button = col("button");
+                    qz = col("qz"), cpx = col("cmd_px"), cpy = col("cmd_py"), cqw = col("cmd_qw"), cqx = col("cmd_qx"),
+                    cqy = col("cmd_qy"), cqz = col("cmd_qz"), fez = col("fez"), fd = col("fd"), safety = col("safety"),
+                    button = col("button");
   const bool has_value = table.has("safety_value"), has_angle = table.has("normal_angle_deg"),
              has_contact = table.has("true_contact"), has_late = table.has("tick_late_s");
   std::vector<LiveSample> out;

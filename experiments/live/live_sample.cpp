@@ -59,8 +59,8 @@ LiveSample sample_from_record(const TickRecord& r) {
 
 void append_sample_json(const LiveSample& s, std::string& out) {
   char buf[48];
-  out.append(buf, static_cast<std::size_t>(std::snprintf(buf, sizeof buf, "{\"i\":%llu,",
-                                                         static_cast<unsigned long long>(s.index))));
+  out.append(buf, static_cast<std::size_t>(
+                      std::snprintf(buf, sizeof buf, "{\"i\":%llu,", static_cast<unsigned long long>(s.index))));
   append_number(out, "t", s.t);
   out += ',';
   append_number(out, "f_ez", s.f_ez);

@@ -13,20 +13,20 @@ namespace hrcscan::live {
 
 struct LiveSample {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  std::uint64_t index = 0;     ///< tick number (the ring's record index; the log's row)
-  double t = 0.0;              ///< tick time (s)
-  double f_ez = kNaN;          ///< compensated normal force (N, SS z)
-  double f_d = kNaN;           ///< desired force (N)
-  double angle_deg = kNaN;     ///< tool-to-normal angle: the simulation's truth, else the commanded turn
-  bool angle_is_truth = false; ///< true: angle_deg is the truth; false: the commanded turn
-  int contact = -1;            ///< 1 in contact, 0 free, -1 unknown (a deploy log has no contact column)
-  bool clutch = false;         ///< haptic button held
-  double x = kNaN, y = kNaN;   ///< measured TCP in RB (m)
+  std::uint64_t index = 0;            ///< tick number (the ring's record index; the log's row)
+  double t = 0.0;                     ///< tick time (s)
+  double f_ez = kNaN;                 ///< compensated normal force (N, SS z)
+  double f_d = kNaN;                  ///< desired force (N)
+  double angle_deg = kNaN;            ///< tool-to-normal angle: the simulation's truth, else the commanded turn
+  bool angle_is_truth = false;        ///< true: angle_deg is the truth; false: the commanded turn
+  int contact = -1;                   ///< 1 in contact, 0 free, -1 unknown (a deploy log has no contact column)
+  bool clutch = false;                ///< haptic button held
+  double x = kNaN, y = kNaN;          ///< measured TCP in RB (m)
   double cmd_x = kNaN, cmd_y = kNaN;  ///< commanded TCP in RB (m)
-  std::string safety = "ok";   ///< safety_reason_name: "ok" or the stop reason
-  double safety_value = kNaN;  ///< the figure that fired the stop, in safety_unit
-  std::string safety_unit;     ///< safety_value_unit of the reason
-  double lateness_s = kNaN;    ///< the tick's start after its deadline (s)
+  std::string safety = "ok";          ///< safety_reason_name: "ok" or the stop reason
+  double safety_value = kNaN;         ///< the figure that fired the stop, in safety_unit
+  std::string safety_unit;            ///< safety_value_unit of the reason
+  double lateness_s = kNaN;           ///< the tick's start after its deadline (s)
 };
 
 /// The angle between the measured and the commanded tool Z (rad): how far the

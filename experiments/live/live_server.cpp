@@ -64,11 +64,20 @@ std::string html_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -291,8 +300,7 @@ struct LiveServer::Impl {
       const std::uint64_t head = ring->pushed();
       const std::uint64_t cap = ring->capacity();
       if (!st.positioned) {
-        const auto history =
-            static_cast<std::uint64_t>(std::max(1.0, options.history_s / options.tick_period_s));
+        const auto history = static_cast<std::uint64_t>(std::max(1.0, options.history_s / options.tick_period_s));
         const std::uint64_t back = std::min({history, cap, head});
         st.next = head - back;
         st.positioned = true;
@@ -331,10 +339,10 @@ struct LiveServer::Impl {
   std::string query() const { return options.token ? "?token=" + *options.token : std::string(); }
 
   void routes() {
-    server.set_default_headers({{"Cache-Control", "no-store"},
-                                {"X-Content-Type-Options", "nosniff"},
-                                {"Content-Security-Policy",
-                                 "default-src 'self'; style-src 'self' 'unsafe-inline'; connect-src 'self'"}});
+    server.set_default_headers(
+        {{"Cache-Control", "no-store"},
+         {"X-Content-Type-Options", "nosniff"},
+         {"Content-Security-Policy", "default-src 'self'; style-src 'self' 'unsafe-inline'; connect-src 'self'"}});
     server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
       if (req.get_header_value_count("Host") != 1 ||
           !host_header_names_us(req.get_header_value("Host"), options.endpoint.host, port, req.local_addr)) {
@@ -403,8 +411,8 @@ struct LiveServer::Impl {
           [this, st, first](std::size_t, httplib::DataSink& sink) mutable {
             if (!first) {
               // Sleep one frame period in short steps, so stop() is quick.
-              const auto until = std::chrono::steady_clock::now() +
-                                 std::chrono::duration<double>(options.frame_period_s);
+              const auto until =
+                  std::chrono::steady_clock::now() + std::chrono::duration<double>(options.frame_period_s);
               while (!stopping.load() && std::chrono::steady_clock::now() < until)
                 std::this_thread::sleep_for(std::chrono::milliseconds(5));
             }
@@ -427,8 +435,8 @@ void LiveServerOptions::validate() const {
   };
   need(workers >= 2, "workers", "expected >= 2, got " + std::to_string(workers));
   need(max_streams >= 1 && max_streams < workers, "max_streams",
-       "expected 1 .. workers - 1 (" + std::to_string(workers - 1) + "): a stream holds a worker and a page needs one; got " +
-           std::to_string(max_streams));
+       "expected 1 .. workers - 1 (" + std::to_string(workers - 1) +
+           "): a stream holds a worker and a page needs one; got " + std::to_string(max_streams));
   need(max_connections > workers, "max_connections",
        "expected > workers (" + std::to_string(workers) + "), got " + std::to_string(max_connections));
   need(fd_reserve >= 0, "fd_reserve", "expected >= 0, got " + std::to_string(fd_reserve));
@@ -446,8 +454,9 @@ LiveServer::LiveServer(LiveServerOptions options) : impl_(std::make_unique<Impl>
   for (const auto& a : assets()) {
     const std::filesystem::path file = impl_->options.page_dir / a.file;
     if (a.file.rfind("uPlot", 0) == 0 && !std::filesystem::exists(file))
-      throw std::runtime_error("live view: " + file.string() +
-                               " is missing (uPlot, the page's plots, comes from npm: run scripts/setup, then scripts/build)");
+      throw std::runtime_error(
+          "live view: " + file.string() +
+          " is missing (uPlot, the page's plots, comes from npm: run scripts/setup, then scripts/build)");
     impl_->files.emplace_back(a, read_whole(file));
   }
 }
@@ -490,9 +499,10 @@ void LiveServer::start() {
   const long free = free_descriptors();
   m.connection_limit = static_cast<int>(std::min<long>(m.options.max_connections, free - m.options.fd_reserve));
   if (m.connection_limit < m.options.workers + 1)
-    throw InputError(m.options.endpoint.text(),
-                     "cannot listen: only " + std::to_string(free) + " file descriptors free (ulimit -n), " +
-                         std::to_string(m.options.fd_reserve) + " of them kept for the robot's drivers and logs: raise ulimit -n");
+    throw InputError(m.options.endpoint.text(), "cannot listen: only " + std::to_string(free) +
+                                                    " file descriptors free (ulimit -n), " +
+                                                    std::to_string(m.options.fd_reserve) +
+                                                    " of them kept for the robot's drivers and logs: raise ulimit -n");
   m.server.accepted = [&m](int fd) {
     std::lock_guard<std::mutex> lock(m.pool_mutex);
     if (m.pool) {

@@ -23,8 +23,7 @@ std::string_view trim(std::string_view s) {
 
 std::string read_token_file(const std::filesystem::path& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw InputError(path.string(), "--live-token: no such token file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path.string(), "--live-token: no such token file");
   std::ifstream in(path);
   if (!in.is_open()) throw InputError(path.string(), "--live-token: cannot read the token file");
   std::string line;

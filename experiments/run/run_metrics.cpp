@@ -147,18 +147,33 @@ RunSummary summarize(const RunTrace& tr) {
     const double count = static_cast<double>(stop - from);
     s.scan_force_mean_n = sum / count;
     double sum2 = 0.0;
-    for (std::size_t i = from; i < stop; ++i) sum2 += (tr.f_ez_n[i] - s.scan_force_mean_n) * (tr.f_ez_n[i] - s.scan_force_mean_n);
+    for (std::size_t i = from; i < stop; ++i)
+      sum2 += (tr.f_ez_n[i] - s.scan_force_mean_n) * (tr.f_ez_n[i] - s.scan_force_mean_n);
     s.scan_force_std_n = std::sqrt(sum2 / count);
   }
   return s;
 }
 
 const std::vector<const char*>& summary_keys() {
-  static const std::vector<const char*> keys = {
-      "settling_time_s", "steady_rms_error_n", "within_1n_fraction", "within_2n_fraction", "peak_force_n",
-      "mean_normal_angle_deg", "p95_normal_angle_deg", "contact_lost_fraction", "safety_stops", "sim_time_s",
-      "wall_time_s", "real_time_factor", "first_contact_s", "scan_force_mean_n", "scan_force_std_n",
-      "mean_true_normal_force_n", "first_contact_peak_n", "approach_speed_m_s", "ticks"};
+  static const std::vector<const char*> keys = {"settling_time_s",
+                                                "steady_rms_error_n",
+                                                "within_1n_fraction",
+                                                "within_2n_fraction",
+                                                "peak_force_n",
+                                                "mean_normal_angle_deg",
+                                                "p95_normal_angle_deg",
+                                                "contact_lost_fraction",
+                                                "safety_stops",
+                                                "sim_time_s",
+                                                "wall_time_s",
+                                                "real_time_factor",
+                                                "first_contact_s",
+                                                "scan_force_mean_n",
+                                                "scan_force_std_n",
+                                                "mean_true_normal_force_n",
+                                                "first_contact_peak_n",
+                                                "approach_speed_m_s",
+                                                "ticks"};
   return keys;
 }
 

@@ -38,7 +38,7 @@ inline constexpr double kScanWindowDelay = 5.0;
 inline constexpr double kFirstContactWindow = 3.0;
 
 struct RunSummary {
-  double settling_time_s = 0.0;      ///< NaN: never settled
+  double settling_time_s = 0.0;  ///< NaN: never settled
   double steady_rms_error_n = 0.0;
   double within_1n_fraction = 0.0;
   double within_2n_fraction = 0.0;
@@ -49,14 +49,14 @@ struct RunSummary {
   long safety_stops = 0;
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
-  double real_time_factor = 0.0;     ///< sim_time / wall_time
+  double real_time_factor = 0.0;  ///< sim_time / wall_time
   // Extra keys.
-  double first_contact_s = 0.0;      ///< NaN: never touched
-  double scan_force_mean_n = 0.0;    ///< mean f_ez over the scan window
-  double scan_force_std_n = 0.0;     ///< standard deviation of f_ez over the scan window
+  double first_contact_s = 0.0;           ///< NaN: never touched
+  double scan_force_mean_n = 0.0;         ///< mean f_ez over the scan window
+  double scan_force_std_n = 0.0;          ///< standard deviation of f_ez over the scan window
   double mean_true_normal_force_n = 0.0;  ///< mean true normal force over the steady window
-  double first_contact_peak_n = 0.0;  ///< max |f_ez| in the first kFirstContactWindow of contact
-  double approach_speed_m_s = 0.0;    ///< fastest descent of the TCP before contact (m/s; NaN: unknown)
+  double first_contact_peak_n = 0.0;      ///< max |f_ez| in the first kFirstContactWindow of contact
+  double approach_speed_m_s = 0.0;        ///< fastest descent of the TCP before contact (m/s; NaN: unknown)
   long ticks = 0;
 };
 

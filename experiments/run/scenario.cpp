@@ -26,9 +26,7 @@ std::filesystem::path resolve(const std::filesystem::path& base_dir, const std::
   return path.is_absolute() || base_dir.empty() ? path : base_dir / path;
 }
 
-YAML::Node load_yaml_file(const std::filesystem::path& path) {
-  return YamlReader::load(path).node();
-}
+YAML::Node load_yaml_file(const std::filesystem::path& path) { return YamlReader::load(path).node(); }
 
 ControllerConfig read_controller(const YamlReader& doc, const std::filesystem::path& base_dir) {
   const std::filesystem::path default_file = sim::shipped_data_dir() / "config" / "controller.yaml";
@@ -97,13 +95,12 @@ RobotTiming read_timing(const YamlReader& doc, const std::filesystem::path& base
 
 }  // namespace
 
-const char* scan_mode_name(sim::ScanMode mode) {
-  return mode == sim::ScanMode::kHybrid ? "hybrid" : "teleoperation";
-}
+const char* scan_mode_name(sim::ScanMode mode) { return mode == sim::ScanMode::kHybrid ? "hybrid" : "teleoperation"; }
 
 Scenario parse_scenario(const std::string& text, const std::string& name, const std::filesystem::path& base_dir) {
   const YamlReader doc = YamlReader::parse(text, name);
-  if (doc.node().IsNull()) throw InputError(name, "empty scenario (expected phantom, operator, mode, duration_s, seed, start)");
+  if (doc.node().IsNull())
+    throw InputError(name, "empty scenario (expected phantom, operator, mode, duration_s, seed, start)");
   doc.reject_unknown({"name", "phantom", "operator", "mode", "duration_s", "seed", "start", "controller", "params",
                       "load", "stiffness_scale", "stiffness_n_per_m", "stroke_start_s", "timing"});
   Scenario s;

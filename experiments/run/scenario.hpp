@@ -38,15 +38,15 @@ namespace hrcscan::experiments {
 inline constexpr double kMinScenarioDuration = 30.0;
 
 struct Scenario {
-  std::string name;                 ///< the `name` key, or the file's stem
-  std::filesystem::path source;     ///< the file it came from (empty for parsed text)
-  std::string phantom;              ///< as written (a shipped name or a path)
-  std::string operator_name;        ///< as written
-  sim::WorldConfig world;           ///< phantom, operator, mode, seed, start pose, stiffness variant
-  ControllerConfig controller;      ///< mode kept equal to world.mode
-  Parameters params;                ///< gains, friction; load unless load_from_truth
-  bool load_from_truth = true;      ///< replace params.load by the simulator's true load and bias
-  double duration_s = 30.0;         ///< simulated time (s)
+  std::string name;              ///< the `name` key, or the file's stem
+  std::filesystem::path source;  ///< the file it came from (empty for parsed text)
+  std::string phantom;           ///< as written (a shipped name or a path)
+  std::string operator_name;     ///< as written
+  sim::WorldConfig world;        ///< phantom, operator, mode, seed, start pose, stiffness variant
+  ControllerConfig controller;   ///< mode kept equal to world.mode
+  Parameters params;             ///< gains, friction; load unless load_from_truth
+  bool load_from_truth = true;   ///< replace params.load by the simulator's true load and bias
+  double duration_s = 30.0;      ///< simulated time (s)
 };
 
 /// Reads a scenario file. Throws InputError naming the file and key.

@@ -55,8 +55,8 @@ class TruthSink final : public TickSink {
 }  // namespace
 
 const std::vector<std::string>& truth_columns() {
-  static const std::vector<std::string> cols = {"true_fn",  "true_contact", "true_nx",
-                                                "true_ny",  "true_nz",      "normal_angle_deg"};
+  static const std::vector<std::string> cols = {"true_fn", "true_contact", "true_nx",
+                                                "true_ny", "true_nz",      "normal_angle_deg"};
   return cols;
 }
 
@@ -75,14 +75,14 @@ RunOutcome run_scenario(const Scenario& scenario, std::ostream* log, const Force
     load.torque_bias_SS = scenario.world.ft.torque_bias_nm;
   }
   ControllerConfig controller_config = scenario.controller;
-  controller_config.command_latency_s = scenario.world.timing.equivalent_latency_s(controller_config.period_s);  // the robot it runs on
+  controller_config.command_latency_s =
+      scenario.world.timing.equivalent_latency_s(controller_config.period_s);  // the robot it runs on
   HybridController controller(controller_config, outcome.params);
   const long ticks = std::lround(scenario.duration_s / scenario.world.control_period_s);
   outcome.trace.reserve(static_cast<std::size_t>(ticks));
   TruthSink sink(world, outcome.trace, log, tap);
   outcome.session = world.run_ticks(controller, ticks, &sink, /*end_on_stop=*/false);
-  outcome.trace.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  outcome.trace.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   outcome.summary = summarize(outcome.trace);
   return outcome;
 }

@@ -60,8 +60,10 @@ long aggregate_batch(const BatchSpec& spec, const std::filesystem::path& dir) {
             format_double(g.kd) + "," + format_double(g.damping_ns_per_m);
     for (const char* k : summary_keys()) {
       text += ",";
-      if (j.contains(k) && j[k].is_number()) text += format_double(j[k].get<double>());
-      else text += "nan";
+      if (j.contains(k) && j[k].is_number())
+        text += format_double(j[k].get<double>());
+      else
+        text += "nan";
     }
     text += "\n";
     ++rows;
@@ -84,8 +86,10 @@ BatchReport run_batch(const BatchSpec& spec, const std::filesystem::path& dir, c
   report.in_shard = static_cast<long>(shard.size());
   std::vector<const BatchRun*> todo;
   for (const BatchRun* r : shard) {
-    if (std::filesystem::exists(run_dir(dir, *r) / "summary.json")) ++report.skipped;
-    else todo.push_back(r);
+    if (std::filesystem::exists(run_dir(dir, *r) / "summary.json"))
+      ++report.skipped;
+    else
+      todo.push_back(r);
   }
   if (!options.aggregate_only && !todo.empty()) {
     ProgressBar bar(static_cast<long>(todo.size()), "runs");

@@ -16,8 +16,8 @@
 namespace hrcscan::experiments {
 
 struct BatchOptions {
-  int jobs = 0;          ///< parallel runs (<= 0: all cores)
-  int shard_k = 1;       ///< this process runs shard k of m
+  int jobs = 0;     ///< parallel runs (<= 0: all cores)
+  int shard_k = 1;  ///< this process runs shard k of m
   int shard_m = 1;
   bool plot = true;
   bool aggregate_only = false;  ///< run nothing; rebuild batch.csv (and the plot) from what is there
@@ -25,12 +25,12 @@ struct BatchOptions {
 };
 
 struct BatchReport {
-  long in_shard = 0;   ///< runs of this shard
-  long skipped = 0;    ///< already finished
+  long in_shard = 0;  ///< runs of this shard
+  long skipped = 0;   ///< already finished
   long ran = 0;
-  long failed = 0;     ///< a run that threw (e.g. an unreachable start): reported, not written
-  double wall_s = 0.0; ///< time spent running
-  long aggregated = 0; ///< rows of batch.csv
+  long failed = 0;      ///< a run that threw (e.g. an unreachable start): reported, not written
+  double wall_s = 0.0;  ///< time spent running
+  long aggregated = 0;  ///< rows of batch.csv
   bool plotted = false;
   std::string plot_error;
 };

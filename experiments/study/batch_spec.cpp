@@ -41,7 +41,8 @@ bool valid_id_part(const std::string& s) {
 
 BatchSpec load_batch_spec(const std::filesystem::path& path) {
   const YamlReader doc = YamlReader::load(path);
-  doc.reject_unknown({"name", "template", "duration_s", "phantoms", "operators", "modes", "gains", "seeds", "write_logs"});
+  doc.reject_unknown(
+      {"name", "template", "duration_s", "phantoms", "operators", "modes", "gains", "seeds", "write_logs"});
   const auto base = path.parent_path();
   auto resolve = [&](const std::string& p) {
     const std::filesystem::path q(p);
@@ -53,7 +54,8 @@ BatchSpec load_batch_spec(const std::filesystem::path& path) {
   spec.write_logs = doc.boolean_or("write_logs", false);
 
   const auto template_path = resolve(doc.string("template"));
-  if (!std::filesystem::exists(template_path)) doc.fail("template", "file '" + template_path.string() + "' does not exist");
+  if (!std::filesystem::exists(template_path))
+    doc.fail("template", "file '" + template_path.string() + "' does not exist");
   const Scenario tmpl = load_scenario(template_path);
   const double duration = doc.number_or("duration_s", tmpl.duration_s, kMinScenarioDuration, 3600.0);
 

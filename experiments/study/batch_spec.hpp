@@ -27,10 +27,10 @@
 namespace hrcscan::experiments {
 
 struct BatchRun {
-  std::string id;       ///< "<phantom>__<operator>__<mode>__<gains>__s<seed>", a folder name
+  std::string id;  ///< "<phantom>__<operator>__<mode>__<gains>__s<seed>", a folder name
   std::string phantom, operator_name, mode, gains_name;
   std::uint64_t seed = 0;
-  Scenario scenario;    ///< ready to run (gains included)
+  Scenario scenario;  ///< ready to run (gains included)
 };
 
 struct BatchSpec {

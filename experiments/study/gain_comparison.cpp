@@ -20,14 +20,16 @@ bool meets_targets(const RunSummary& s, const std::string& name, double lookahea
          s.steady_rms_error_n <= steady_rms_budget(name, lookahead_s, t);
 }
 
-std::vector<GainComparisonRow> compare_gains(const std::vector<NamedGains>& gains, const std::vector<Scenario>& scenarios,
+std::vector<GainComparisonRow> compare_gains(const std::vector<NamedGains>& gains,
+                                             const std::vector<Scenario>& scenarios,
                                              const std::vector<std::uint64_t>& seeds, const RunConditions& conditions,
                                              int threads, const GainTargets& targets) {
   LocalExecutor local(threads);
   return compare_gains(gains, scenarios, seeds, conditions, local, targets);
 }
 
-std::vector<GainComparisonRow> compare_gains(const std::vector<NamedGains>& gains, const std::vector<Scenario>& scenarios,
+std::vector<GainComparisonRow> compare_gains(const std::vector<NamedGains>& gains,
+                                             const std::vector<Scenario>& scenarios,
                                              const std::vector<std::uint64_t>& seeds, const RunConditions& conditions,
                                              RunExecutor& executor, const GainTargets& targets) {
   const std::vector<ConditionedScenario> variants = expand_conditions(scenarios, conditions);
@@ -75,7 +77,8 @@ std::string gain_comparison_table(const std::vector<NamedGains>& gains, const st
   for (const auto& g : gains)
     for (std::size_t l = 0; l < L; ++l) {
       const double la = rows.empty() ? 0.0 : rows.front().lookahead_s[l];
-      std::snprintf(buf, sizeof buf, " | %-40s", (g.name + " @" + std::to_string(std::lround(la * 1000)) + " ms").c_str());
+      std::snprintf(buf, sizeof buf, " | %-40s",
+                    (g.name + " @" + std::to_string(std::lround(la * 1000)) + " ms").c_str());
       out += buf;
     }
   out += "\n";
@@ -111,8 +114,8 @@ std::string gain_comparison_table(const std::vector<NamedGains>& gains, const st
     // A latency schedule: each further set, by the latency it is for.
     for (int i = 0; i < gg.by_latency_count; ++i) {
       const GainSet& set = gg.by_latency[static_cast<std::size_t>(i)];
-      std::snprintf(buf, sizeof buf, "; from %ld ms: kp %.4g, ki %.4g, kd %.4g, b %.4g", std::lround(set.reference_latency_s * 1000),
-                    set.kp, set.ki, set.kd, set.damping_ns_per_m);
+      std::snprintf(buf, sizeof buf, "; from %ld ms: kp %.4g, ki %.4g, kd %.4g, b %.4g",
+                    std::lround(set.reference_latency_s * 1000), set.kp, set.ki, set.kd, set.damping_ns_per_m);
       out += buf;
     }
     out += "): targets met";
@@ -123,8 +126,9 @@ std::string gain_comparison_table(const std::vector<NamedGains>& gains, const st
     }
     out += "\n";
   }
-  out += "(peak_N: the first-contact peak |f_ez|; targets: no stop, approach <= 0.02 m/s, peak <= 1.5|f_d|, settled "
-         "<= 1.5 s after first contact, within ±1 N >= 0.9, steady RMS <= 0.15 N belly / 0.3 N chest, x2 beyond 40 ms)\n";
+  out +=
+      "(peak_N: the first-contact peak |f_ez|; targets: no stop, approach <= 0.02 m/s, peak <= 1.5|f_d|, settled "
+      "<= 1.5 s after first contact, within ±1 N >= 0.9, steady RMS <= 0.15 N belly / 0.3 N chest, x2 beyond 40 ms)\n";
   return out;
 }
 

@@ -39,19 +39,21 @@ struct GainTargets {
 };
 
 struct GainComparisonRow {
-  std::string scenario;   ///< the variant's label (stiffness, start height)
+  std::string scenario;  ///< the variant's label (stiffness, start height)
   std::uint64_t seed = 0;
-  std::vector<double> lookahead_s;     ///< the columns' latencies
-  std::vector<RunSummary> per_run;     ///< gain set g, latency l at [g·L + l]
-  std::vector<bool> meets;             ///< the targets met, alike
+  std::vector<double> lookahead_s;  ///< the columns' latencies
+  std::vector<RunSummary> per_run;  ///< gain set g, latency l at [g·L + l]
+  std::vector<bool> meets;          ///< the targets met, alike
 };
 
 /// Runs every gain set on the scenarios × conditions × seeds.
-std::vector<GainComparisonRow> compare_gains(const std::vector<NamedGains>& gains, const std::vector<Scenario>& scenarios,
+std::vector<GainComparisonRow> compare_gains(const std::vector<NamedGains>& gains,
+                                             const std::vector<Scenario>& scenarios,
                                              const std::vector<std::uint64_t>& seeds, const RunConditions& conditions,
                                              int threads = 0, const GainTargets& targets = {});
 /// The same, its runs by `executor` (run_executor.hpp).
-std::vector<GainComparisonRow> compare_gains(const std::vector<NamedGains>& gains, const std::vector<Scenario>& scenarios,
+std::vector<GainComparisonRow> compare_gains(const std::vector<NamedGains>& gains,
+                                             const std::vector<Scenario>& scenarios,
                                              const std::vector<std::uint64_t>& seeds, const RunConditions& conditions,
                                              RunExecutor& executor, const GainTargets& targets = {});
 

@@ -43,8 +43,8 @@ std::vector<ComparisonPair> compare_modes(const ComparisonSpec& spec, int thread
 
 std::string comparison_table_csv(const std::vector<ComparisonPair>& pairs) {
   std::ostringstream out;
-  const char* keys[] = {"scan_force_std_n", "scan_force_mean_n", "steady_rms_error_n", "within_1n_fraction",
-                        "peak_force_n", "mean_normal_angle_deg", "settling_time_s", "safety_stops"};
+  const char* keys[] = {"scan_force_std_n", "scan_force_mean_n",     "steady_rms_error_n", "within_1n_fraction",
+                        "peak_force_n",     "mean_normal_angle_deg", "settling_time_s",    "safety_stops"};
   out << "phantom,operator";
   for (const char* mode : {"hrc", "teleop"})
     for (const char* k : keys) out << "," << mode << "_" << k;

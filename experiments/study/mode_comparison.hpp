@@ -16,9 +16,9 @@ namespace hrcscan::experiments {
 struct ComparisonSpec {
   std::vector<std::string> phantoms = {"belly", "chest"};
   std::vector<std::string> operators = {"volunteer_a", "volunteer_b", "volunteer_c", "volunteer_d"};
-  std::filesystem::path scenario_dir;  ///< holds <phantom>_hrc.yaml and <phantom>_teleop_only.yaml
+  std::filesystem::path scenario_dir;         ///< holds <phantom>_hrc.yaml and <phantom>_teleop_only.yaml
   std::vector<std::filesystem::path> params;  ///< merged over both scenarios' parameters (e.g. tuned gains)
-  long seed = -1;                      ///< >= 0 replaces the scenarios' seed
+  long seed = -1;                             ///< >= 0 replaces the scenarios' seed
 };
 
 struct ComparisonPair {

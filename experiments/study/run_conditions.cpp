@@ -16,7 +16,8 @@ std::vector<ConditionedScenario> expand_conditions(const std::vector<Scenario>& 
   for (const double k : c.stiffness_n_per_m)
     if (!(k >= 0.0 && k < 1e7)) throw InputError("stiffness", "expected values >= 0 N/m, got " + std::to_string(k));
   for (const double h : c.start_height_m)
-    if (!(h >= 0.0 && h <= 0.3)) throw InputError("start height", "expected values in [0, 0.3] m, got " + std::to_string(h));
+    if (!(h >= 0.0 && h <= 0.3))
+      throw InputError("start height", "expected values in [0, 0.3] m, got " + std::to_string(h));
   const std::vector<double> none = {std::nan("")};
   const auto& ks = c.stiffness_n_per_m.empty() ? none : c.stiffness_n_per_m;
   const auto& hs = c.start_height_m.empty() ? none : c.start_height_m;
@@ -33,7 +34,7 @@ std::vector<ConditionedScenario> expand_conditions(const std::vector<Scenario>& 
             s.world.stiffness_scale = 1.0;
           }
           v.stiffness_n_per_m = (s.world.stiffness_override_n_per_m > 0.0 ? s.world.stiffness_override_n_per_m
-                                                                            : s.world.phantom.stiffness_n_per_m) *
+                                                                          : s.world.phantom.stiffness_n_per_m) *
                                 s.world.stiffness_scale;
           if (!std::isnan(k) && k > 0.0) v.label += " " + std::to_string(std::lround(k)) + " N/m";
           if (!std::isnan(h)) {

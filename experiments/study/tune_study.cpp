@@ -196,11 +196,11 @@ TuneStudyResult run_tune_study(const TuneStudyOptions& o, RunExecutor& executor,
     for (const auto& sc : o.scenarios)
       if (std::find(dampings.begin(), dampings.end(), sc.world.phantom.damping_ns_per_m) == dampings.end())
         dampings.push_back(sc.world.phantom.damping_ns_per_m);
-    header += "# Computed: " +
-              force_loop_margin_text(t.result.best, o.scenarios.front().controller, t.latency_lo,
-                                     o.scenarios.front().world.timing.ft_period_s, {std::max(k_lo, 1.0), k_hi},
-                                     dampings) +
-              ".\n";
+    header +=
+        "# Computed: " +
+        force_loop_margin_text(t.result.best, o.scenarios.front().controller, t.latency_lo,
+                               o.scenarios.front().world.timing.ft_period_s, {std::max(k_lo, 1.0), k_hi}, dampings) +
+        ".\n";
   }
   header += "# Validation on seeds not used for tuning (targets met of " + std::to_string(out.rows.size()) + " runs):";
   for (std::size_t l = 0; l < L; ++l) {

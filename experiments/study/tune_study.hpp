@@ -26,23 +26,23 @@
 namespace hrcscan::experiments {
 
 struct TuneStudyOptions {
-  std::vector<Scenario> scenarios;      ///< tuned on (their timing replaced when `timing` is set)
-  std::vector<std::uint64_t> seeds;     ///< tuning seeds
+  std::vector<Scenario> scenarios;   ///< tuned on (their timing replaced when `timing` is set)
+  std::vector<std::uint64_t> seeds;  ///< tuning seeds
   std::vector<std::uint64_t> validate_seeds = {1001, 1002, 1003};  ///< the final table's (unused for tuning)
-  RunConditions conditions;             ///< latencies (or the points), stiffnesses, heights, duration
+  RunConditions conditions;  ///< latencies (or the points), stiffnesses, heights, duration
   /// Non-empty: one set tuned at each of these lookaheads (conditions.lookahead_s equals them).
   std::vector<double> latency_points;
-  double latency_reference = 0.0;       ///< one set: scheduled on the latency, tuned at this (0: none)
+  double latency_reference = 0.0;          ///< one set: scheduled on the latency, tuned at this (0: none)
   std::vector<double> schedule_reference;  ///< per set: b scheduled on the stiffness (N/m; 0: fixed b)
-  bool boundary = true;                 ///< bisect each set's stability boundary
-  ForceGains start;                     ///< the search's start
+  bool boundary = true;                    ///< bisect each set's stability boundary
+  ForceGains start;                        ///< the search's start
   identification::GlobalAlgorithm global = identification::GlobalAlgorithm::kCrs2;
   identification::LocalAlgorithm local = identification::LocalAlgorithm::kCobyla;
   std::string global_name = "crs2", local_name = "cobyla";  ///< for the header
-  std::string heights_text;             ///< the start heights as given, for the header
-  int budget = 120;                     ///< cost evaluations per set
+  std::string heights_text;                                 ///< the start heights as given, for the header
+  int budget = 120;                                         ///< cost evaluations per set
   double global_fraction = 0.6;
-  std::uint64_t seed = 1;               ///< NLopt's
+  std::uint64_t seed = 1;  ///< NLopt's
 };
 
 /// One tuned set of the study.
@@ -53,13 +53,13 @@ struct TunedSet {
 };
 
 struct TuneStudyResult {
-  std::vector<TunedSet> sets;      ///< one, or one per latency point
-  Parameters params;               ///< the gains (the schedule) and what they were validated for
-  std::string header;              ///< the gains file's comment header (how it was tuned and validated)
-  std::vector<NamedGains> named;   ///< the paper's and the tuned gains
-  std::vector<GainComparisonRow> rows;  ///< the validation table
+  std::vector<TunedSet> sets;                  ///< one, or one per latency point
+  Parameters params;                           ///< the gains (the schedule) and what they were validated for
+  std::string header;                          ///< the gains file's comment header (how it was tuned and validated)
+  std::vector<NamedGains> named;               ///< the paper's and the tuned gains
+  std::vector<GainComparisonRow> rows;         ///< the validation table
   std::vector<double> validation_lookahead_s;  ///< the latencies validated at
-  std::string stopped_at;          ///< where a validation run first stopped ("" if none)
+  std::string stopped_at;                      ///< where a validation run first stopped ("" if none)
 };
 
 /// What a study tells as it goes (every member may be empty). `label` is "" for a single

@@ -21,9 +21,9 @@
 namespace hrcscan::experiments {
 
 struct TuningCostWeights {
-  double overshoot = 0.2;  ///< per N above |f_d|
-  double settling = 0.5;   ///< per s
-  double stop = 20.0;      ///< per protective stop
+  double overshoot = 0.2;        ///< per N above |f_d|
+  double settling = 0.5;         ///< per s
+  double stop = 20.0;            ///< per protective stop
   double never_touched = 100.0;  ///< a run with no contact at all
 };
 

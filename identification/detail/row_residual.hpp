@@ -47,8 +47,7 @@ class RowResidual final : public ceres::SizedCostFunction<6, 10, 2> {
       J.block<3, 1>(0, 0) = wf * u;
       J.block<3, 1>(3, 0) = wm * c.cross(u);
       // ∂(c × v)/∂c = −[v]×
-      J.block<3, 3>(3, 1) << 0, wm * fg.z(), -wm * fg.y(), -wm * fg.z(), 0, wm * fg.x(), wm * fg.y(),
-          -wm * fg.x(), 0;
+      J.block<3, 3>(3, 1) << 0, wm * fg.z(), -wm * fg.y(), -wm * fg.z(), 0, wm * fg.x(), wm * fg.y(), -wm * fg.x(), 0;
       J(0, 4) = J(1, 5) = J(2, 6) = wf;
       J(3, 7) = J(4, 8) = J(5, 9) = wm;
     }

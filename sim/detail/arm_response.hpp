@@ -55,9 +55,9 @@ struct ArmResponse {
       const double mk = body->getLinkMass(k);
       const btMatrix3x3 I_c = R.scaled(body->getLinkInertia(k)).timesTranspose(R);  // R·diag(I)·Rᵀ
       const double cc = c.dot(c);
-      I_O += I_c + btMatrix3x3(mk * (cc - c.x() * c.x()), -mk * c.x() * c.y(), -mk * c.x() * c.z(),
-                               -mk * c.y() * c.x(), mk * (cc - c.y() * c.y()), -mk * c.y() * c.z(),
-                               -mk * c.z() * c.x(), -mk * c.z() * c.y(), mk * (cc - c.z() * c.z()));
+      I_O += I_c + btMatrix3x3(mk * (cc - c.x() * c.x()), -mk * c.x() * c.y(), -mk * c.x() * c.z(), -mk * c.y() * c.x(),
+                               mk * (cc - c.y() * c.y()), -mk * c.y() * c.z(), -mk * c.z() * c.x(), -mk * c.z() * c.y(),
+                               mk * (cc - c.z() * c.z()));
       h += mk * c;
       m += mk;
       if (k >= 6) continue;  // the probe's fixed joint: no column
@@ -134,8 +134,7 @@ struct ArmResponse {
       f = F[i] + f;
       m = m_i;
       const btMultibodyLink& link = body->getLink(i);
-      if (link.m_jointType == btMultibodyLink::eRevolute)
-        tau[link.m_dofOffset] = body->getJointTorque(i) - z[i].dot(m);
+      if (link.m_jointType == btMultibodyLink::eRevolute) tau[link.m_dofOffset] = body->getJointTorque(i) - z[i].dot(m);
     }
     for (int i = 0; i < 6; ++i) {
       double x = 0.0;

@@ -57,8 +57,8 @@ double rss_kib() {
 void BM_BellyScanOneSimulatedSecond(benchmark::State& state) {
   Scan s = make_belly_scan();
   for (auto _ : state) s.world->run_ticks(*s.controller, 50, nullptr, false);
-  state.counters["real_time_factor"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                          benchmark::Counter::kIsRate);
+  state.counters["real_time_factor"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["in_contact"] = s.world->last_tick_truth().contact_fraction;
   // The core it ran on (`taskset -c N` pins the run to one): on a shared VM the same
   // binary runs 1.4x slower at times, on either vCPU (see the README's figures).

@@ -79,8 +79,8 @@ class Browser {
     if (pid_ == 0) {
       ::setpgid(0, 0);
       const std::string dir = "--user-data-dir=" + profile.string();
-      ::execlp("chromium", "chromium", "--headless=new", "--no-sandbox", "--disable-gpu", "--no-first-run",
-               dir.c_str(), url.c_str(), static_cast<char*>(nullptr));
+      ::execlp("chromium", "chromium", "--headless=new", "--no-sandbox", "--disable-gpu", "--no-first-run", dir.c_str(),
+               url.c_str(), static_cast<char*>(nullptr));
       ::_exit(127);
     }
   }
@@ -111,14 +111,15 @@ void BM_DeployTickLateness(benchmark::State& state) {
       std::stringstream text;
       text << in.rdbuf();
       std::string yaml = text.str();
-      for (const auto& [from, to] : {std::pair<std::string, std::string>{"monitor_stale_s: 0.04", "monitor_stale_s: 0.2"},
-                                     {"stale_s: 0.02", "stale_s: 0.2"}}) {
+      for (const auto& [from, to] :
+           {std::pair<std::string, std::string>{"monitor_stale_s: 0.04", "monitor_stale_s: 0.2"},
+            {"stale_s: 0.02", "stale_s: 0.2"}}) {
         if (const auto at = yaml.find(from); at != std::string::npos) yaml.replace(at, from.size(), to);
       }
       std::ofstream(config) << yaml;
     }
     std::vector<std::string> args = {"--config", config.string(), "--duration", std::to_string(bench_seconds()),
-                                     "--quiet", kUnvalidated};
+                                     "--quiet",  kUnvalidated};
     if (realtime) args.push_back("--realtime");
     const int port = live ? free_port() : 0;
     if (live) {

@@ -187,14 +187,15 @@ TEST(CollectOnEmulators, CalibrationRecoversTheLoadAndBiases) {
   ASSERT_EQ(rig.run("calibrate", {"--samples", samples.string(), "--out", load.string()}, 120.0, err), 0) << err;
 
   const LoadParameters got = load_parameters(load).load, truth = test_load();
-  std::printf("G %.4f N (truth %.4f); CoG [%.5f %.5f %.5f] m (truth [%.5f %.5f %.5f]);\n"
-              "force bias [%.4f %.4f %.4f] N (truth [%.4f %.4f %.4f]); torque bias [%.5f %.5f %.5f] N·m "
-              "(truth [%.5f %.5f %.5f])\n",
-              got.gravity_n, truth.gravity_n, got.com_SS.x(), got.com_SS.y(), got.com_SS.z(), truth.com_SS.x(),
-              truth.com_SS.y(), truth.com_SS.z(), got.force_bias_SS.x(), got.force_bias_SS.y(), got.force_bias_SS.z(),
-              truth.force_bias_SS.x(), truth.force_bias_SS.y(), truth.force_bias_SS.z(), got.torque_bias_SS.x(),
-              got.torque_bias_SS.y(), got.torque_bias_SS.z(), truth.torque_bias_SS.x(), truth.torque_bias_SS.y(),
-              truth.torque_bias_SS.z());
+  std::printf(
+      "G %.4f N (truth %.4f); CoG [%.5f %.5f %.5f] m (truth [%.5f %.5f %.5f]);\n"
+      "force bias [%.4f %.4f %.4f] N (truth [%.4f %.4f %.4f]); torque bias [%.5f %.5f %.5f] N·m "
+      "(truth [%.5f %.5f %.5f])\n",
+      got.gravity_n, truth.gravity_n, got.com_SS.x(), got.com_SS.y(), got.com_SS.z(), truth.com_SS.x(),
+      truth.com_SS.y(), truth.com_SS.z(), got.force_bias_SS.x(), got.force_bias_SS.y(), got.force_bias_SS.z(),
+      truth.force_bias_SS.x(), truth.force_bias_SS.y(), truth.force_bias_SS.z(), got.torque_bias_SS.x(),
+      got.torque_bias_SS.y(), got.torque_bias_SS.z(), truth.torque_bias_SS.x(), truth.torque_bias_SS.y(),
+      truth.torque_bias_SS.z());
   EXPECT_NEAR(got.gravity_n, truth.gravity_n, 0.02);
   EXPECT_LT((got.com_SS - truth.com_SS).norm(), 0.5e-3);
   EXPECT_LT((got.force_bias_SS - truth.force_bias_SS).norm(), 0.03);
@@ -213,11 +214,11 @@ TEST(CollectOnEmulators, FrictionRecoversMu) {
   const fs::path config = rig.write_config(), true_load = rig.write_load_yaml();
   const fs::path samples = rig.dir() / "F.csv", mu = rig.dir() / "mu.yaml";
   std::string err;
-  ASSERT_EQ(rig.run("collect-friction",
-                    {"--robot", config.string(), "--load", true_load.string(), "--out", samples.string(), "--slide",
-                     "1.0"},
-                    240.0, err),
-            0)
+  ASSERT_EQ(
+      rig.run("collect-friction",
+              {"--robot", config.string(), "--load", true_load.string(), "--out", samples.string(), "--slide", "1.0"},
+              240.0, err),
+      0)
       << err;
   ASSERT_EQ(rig.run("identify-friction",
                     {"--samples", samples.string(), "--load", true_load.string(), "--out", mu.string()}, 120.0, err),

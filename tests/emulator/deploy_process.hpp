@@ -125,5 +125,4 @@ class DeployProcess : public HrcscanProcess {
   DeployProcess(const std::vector<std::string>& args, const fs::path& dir) : HrcscanProcess("deploy", args, dir) {}
 };
 
-
 }  // namespace hrcscan::emulator::testing

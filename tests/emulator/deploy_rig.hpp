@@ -40,8 +40,8 @@ inline const std::string kUnvalidated = "--allow-unvalidated-gains";
 
 struct DeployRigOptions {
   EcEmulatorOptions ec = ec66_home_emulator();
-  NetFtEmulatorOptions ft;      ///< its `wrench` is the rig's surface (and load)
-  double load_gravity_n = 0.0;  ///< a probe of this weight hangs on the sensor (the F/T reads its gravity)
+  NetFtEmulatorOptions ft;                   ///< its `wrench` is the rig's surface (and load)
+  double load_gravity_n = 0.0;               ///< a probe of this weight hangs on the sensor (the F/T reads its gravity)
   double surface_stiffness_n_per_m = 500.0;  ///< the spring surface `surface_gap_m` under the start TCP
   double surface_gap_m = 0.005;
 };
@@ -86,20 +86,17 @@ class DeployRig {
     const std::filesystem::path path = dir_ / "deploy.yaml";
     std::ofstream out(path);
     out << "period_s: 0.02\nduration_s: 20\nlog: " << (dir_ / "log.csv").string() << "\n"
-        << controller_line
-        << (top_extra.find("params:") == std::string::npos ? params_line : std::string())
-        << top_extra
-        << "robot:\n  address: 127.0.0.1\n  command_port: " << ec_->command_port()
+        << controller_line << (top_extra.find("params:") == std::string::npos ? params_line : std::string())
+        << top_extra << "robot:\n  address: 127.0.0.1\n  command_port: " << ec_->command_port()
         << "\n  monitor_port: " << ec_->monitor_port() << "\n  urdf: " << ec66_urdf()
         << "\n  lookahead_s: " << lookahead_s << "\n  monitor_stale_s: 0.04\n"
-        << robot_extra
-        << "ft:\n  address: 127.0.0.1\n  port: " << ft_->port() << "\n  local_address: 127.0.0.1\n  stale_s: 0.02\n"
+        << robot_extra << "ft:\n  address: 127.0.0.1\n  port: " << ft_->port()
+        << "\n  local_address: 127.0.0.1\n  stale_s: 0.02\n"
         << (ft_extra.find("config_port:") == std::string::npos
                 ? "  config_port: " + std::to_string(ft_->config_port()) + "\n"
                 : std::string())
-        << ft_extra
-        << "haptic:\n  bind_address: 127.0.0.1\n  port: " << haptic_port_ << "\n  stale_s: " << haptic_stale_s
-        << "\n  start_timeout_s: 5\n"
+        << ft_extra << "haptic:\n  bind_address: 127.0.0.1\n  port: " << haptic_port_
+        << "\n  stale_s: " << haptic_stale_s << "\n  start_timeout_s: 5\n"
         << (haptic_key_file.empty() ? std::string() : "  key_file: " + haptic_key_file.string() + "\n");
     return path;
   }

@@ -85,8 +85,8 @@ EcControllerEmulator::EcControllerEmulator(EcEmulatorOptions options)
       start_(Clock::now()),
       motors_synced_(options_.motors_synced),
       servo_on_(options_.servo_on),
-      speed_(SpeedChannelLimits{options_.speed.delay_s, options_.speed.acc_limit_m_s2,
-                                options_.speed.arot_limit_rad_s2}) {
+      speed_(
+          SpeedChannelLimits{options_.speed.delay_s, options_.speed.acc_limit_m_s2, options_.speed.arot_limit_rad_s2}) {
   command_listener_ = drivers::tcp_listen("127.0.0.1", options_.command_port);
   monitor_listener_ = drivers::tcp_listen("127.0.0.1", options_.monitor_port);
   command_port_ = drivers::local_port(command_listener_);
@@ -117,7 +117,9 @@ void EcControllerEmulator::inject(EcFault fault) {
     case EcFault::kTruncatedFrame:
       armed_ = fault;
       return;
-    case EcFault::kDropConnection: ++drop_generation_; break;
+    case EcFault::kDropConnection:
+      ++drop_generation_;
+      break;
     case EcFault::kEstop:
       estop_ = true;
       robot_state_ = 2;
@@ -149,12 +151,24 @@ void EcControllerEmulator::inject(EcFault fault) {
       servo_requested_ = false;
       halt_arm(now);
       break;
-    case EcFault::kModeChange: robot_mode_ = 1; break;
-    case EcFault::kMotorUnsync: motors_synced_ = false; break;
-    case EcFault::kFrozenTimestamp: frozen_ = true; break;
-    case EcFault::kRejectTargets: reject_targets_ = true; break;
-    case EcFault::kNoReply: no_reply_ = true; break;
-    case EcFault::kTtEnds: tt_active_ = false; break;
+    case EcFault::kModeChange:
+      robot_mode_ = 1;
+      break;
+    case EcFault::kMotorUnsync:
+      motors_synced_ = false;
+      break;
+    case EcFault::kFrozenTimestamp:
+      frozen_ = true;
+      break;
+    case EcFault::kRejectTargets:
+      reject_targets_ = true;
+      break;
+    case EcFault::kNoReply:
+      no_reply_ = true;
+      break;
+    case EcFault::kTtEnds:
+      tt_active_ = false;
+      break;
   }
   fault_time_ = now;
 }
@@ -310,8 +324,7 @@ void EcControllerEmulator::set_measured_joints(const JointVector& q_rad) {
 
 bool EcControllerEmulator::wait_target(std::size_t index, std::vector<double>& deg, double timeout_s) const {
   std::unique_lock<std::mutex> lock(mutex_);
-  if (!target_cv_.wait_for(lock, std::chrono::duration<double>(timeout_s),
-                           [&] { return targets_.size() > index; })) {
+  if (!target_cv_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] { return targets_.size() > index; })) {
     return false;
   }
   deg = targets_[index];
@@ -477,7 +490,8 @@ std::string EcControllerEmulator::handle(const nlohmann::json& request, bool& re
       return error_reply(id, -32602, "transparent_transmission_init: parameter out of range");
     }
     if (!servo_on_) return error_reply(id, -32000, "servo is off");
-    if (robot_state_ != 0 || moving_) return error_reply(id, -32000, "transparent_transmission_init: robot not stopped");
+    if (robot_state_ != 0 || moving_)
+      return error_reply(id, -32000, "transparent_transmission_init: robot not stopped");
     tt_t_s_ = t * 1e-3;
     tt_lookahead_s_ = lookahead * 1e-3;
     tt_active_ = true;
@@ -642,37 +656,38 @@ std::vector<std::uint8_t> EcControllerEmulator::make_frame(Clock::time_point now
   std::vector<std::uint8_t> out;
   out.reserve(700);
   FrameWriter w(out);
-  w.u32(0);  // MessageSize, patched below
+  w.u32(0);                                                                         // MessageSize, patched below
   w.u64(1'700'000'000'000ull + static_cast<std::uint64_t>(seconds(now) * 1000.0));  // TimeStamp (ms)
-  w.u8(0);   // autorun_cycleMode
-  for (int i = 0; i < 8; ++i) w.f64(i < 6 ? q_now_[i] / kDeg : 0.0);  // machinePos (deg)
-  for (double v : pose) w.f64(v);                                      // machinePose (mm, rad)
-  for (double v : pose) w.f64(v);                                      // machineUserPose (user frame = base)
-  for (int i = 0; i < 8; ++i) w.f64(0.0);                              // torque
-  w.i32(robot_state_);                                                 // robotState
-  w.i32(servo_on_ ? 1 : 0);                                            // servoReady
-  w.i32(motors_synced_ ? 1 : 0);                                       // can_motor_run
-  for (int i = 0; i < 8; ++i) w.i32(0);                                // motor_speed
-  w.i32(robot_mode_);                                                  // robotMode
-  for (int i = 0; i < 3; ++i) w.f64(0.0);                              // analog_ioInput
-  for (int i = 0; i < 5; ++i) w.f64(0.0);                              // analog_ioOutput
-  w.u64(0);                                                            // digital_ioInput
-  w.u64(0);                                                            // digital_ioOutput
-  w.u8(collision_ ? 1 : 0);                                            // collision
-  for (double v : pose) w.f64(v);                                      // machineFlangePose (approx.)
-  for (double v : pose) w.f64(v);                                      // machineUserFlangePose
-  w.u8(estop_ ? 1 : 0);                                                // emergencyStopState
-  w.f64(0.0);                                                          // tcp_speed
-  for (int i = 0; i < 8; ++i) w.f64(0.0);                              // joint_speed
-  w.f64(0.0);                                                          // tcpacc
-  for (int i = 0; i < 8; ++i) w.f64(0.0);                              // jointacc
+  w.u8(0);                                                                          // autorun_cycleMode
+  for (int i = 0; i < 8; ++i) w.f64(i < 6 ? q_now_[i] / kDeg : 0.0);                // machinePos (deg)
+  for (double v : pose) w.f64(v);                                                   // machinePose (mm, rad)
+  for (double v : pose) w.f64(v);                                           // machineUserPose (user frame = base)
+  for (int i = 0; i < 8; ++i) w.f64(0.0);                                   // torque
+  w.i32(robot_state_);                                                      // robotState
+  w.i32(servo_on_ ? 1 : 0);                                                 // servoReady
+  w.i32(motors_synced_ ? 1 : 0);                                            // can_motor_run
+  for (int i = 0; i < 8; ++i) w.i32(0);                                     // motor_speed
+  w.i32(robot_mode_);                                                       // robotMode
+  for (int i = 0; i < 3; ++i) w.f64(0.0);                                   // analog_ioInput
+  for (int i = 0; i < 5; ++i) w.f64(0.0);                                   // analog_ioOutput
+  w.u64(0);                                                                 // digital_ioInput
+  w.u64(0);                                                                 // digital_ioOutput
+  w.u8(collision_ ? 1 : 0);                                                 // collision
+  for (double v : pose) w.f64(v);                                           // machineFlangePose (approx.)
+  for (double v : pose) w.f64(v);                                           // machineUserFlangePose
+  w.u8(estop_ ? 1 : 0);                                                     // emergencyStopState
+  w.f64(0.0);                                                               // tcp_speed
+  for (int i = 0; i < 8; ++i) w.f64(0.0);                                   // joint_speed
+  w.f64(0.0);                                                               // tcpacc
+  for (int i = 0; i < 8; ++i) w.f64(0.0);                                   // jointacc
   for (std::size_t i = 0; i < options_.frame_extra_bytes; ++i) w.u8(0xA5);  // newer firmware's fields
   drivers::store_be<std::uint32_t>(out.data(), static_cast<std::uint32_t>(out.size()));
   return out;
 }
 
 void EcControllerEmulator::monitor_loop() {
-  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.frame_period_s));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.frame_period_s));
   while (!stop_) {
     if (drivers::wait_readable(monitor_listener_.fd(), 0.01) != drivers::WaitResult::kReady) continue;
     drivers::Socket client(::accept4(monitor_listener_.fd(), nullptr, nullptr, SOCK_CLOEXEC));

@@ -110,26 +110,26 @@ std::string ec_tt_model_name();
 
 /// The speed channel's behaviour (moveBySpeedl): what the arm does, whatever the command asks.
 struct EcSpeedBehaviour {
-  double delay_s = 0.02;             ///< from a command's arrival to the twist starting to change
-  double acc_limit_m_s2 = 2.0;       ///< the arm's translational acceleration limit
-  double arot_limit_rad_s2 = 10.0;   ///< and rotational
+  double delay_s = 0.02;            ///< from a command's arrival to the twist starting to change
+  double acc_limit_m_s2 = 2.0;      ///< the arm's translational acceleration limit
+  double arot_limit_rad_s2 = 10.0;  ///< and rotational
   /// v[3..5] in deg/s and arot in deg/s² (Elite's Python SDK docstring) instead of rad/s, rad/s².
   bool rotation_in_degrees = false;
 };
 
 struct EcEmulatorOptions {
   std::filesystem::path urdf;
-  std::string tip_link;                    ///< "" = the single leaf
+  std::string tip_link;                      ///< "" = the single leaf
   JointVector q0_rad = JointVector::Zero();  ///< the arm's start joints
-  int robot_mode = 2;                      ///< 0 teach, 1 play, 2 remote
-  int robot_state = 0;                     ///< at start: 0 stop, or a latched 4 (alarm) / 5 (collision) / 2 (e-stop)
+  int robot_mode = 2;                        ///< 0 teach, 1 play, 2 remote
+  int robot_state = 0;                       ///< at start: 0 stop, or a latched 4 (alarm) / 5 (collision) / 2 (e-stop)
   /// The e-stop pressed while robotState reads 4 (alarm), as some firmware reports it: the
   /// monitor's emergencyStopState is 1 and clearAlarm does not clear it.
   bool estop_reads_as_alarm = false;
-  bool motors_synced = false;              ///< false: the driver must call syncMotorStatus
-  bool servo_on = false;                   ///< false: the driver must call set_servo_status
-  double servo_on_delay_s = 0.03;          ///< set_servo_status takes effect after this
-  std::size_t frame_extra_bytes = 0;       ///< trailing bytes after the 607 known ones
+  bool motors_synced = false;         ///< false: the driver must call syncMotorStatus
+  bool servo_on = false;              ///< false: the driver must call set_servo_status
+  double servo_on_delay_s = 0.03;     ///< set_servo_status takes effect after this
+  std::size_t frame_extra_bytes = 0;  ///< trailing bytes after the 607 known ones
   double frame_period_s = 0.008;
   std::uint16_t command_port = 0;  ///< 0: ephemeral (tests); 8055 for a loopback demo
   std::uint16_t monitor_port = 0;  ///< 0: ephemeral; 8056 for a loopback demo
@@ -138,9 +138,22 @@ struct EcEmulatorOptions {
 };
 
 enum class EcFault {
-  kDropConnection, kErrorReply, kMalformedJson, kTruncatedFrame,
-  kEstop, kCollision, kAlarm, kPause, kStopped, kServoOff, kModeChange, kMotorUnsync,
-  kFrozenTimestamp, kRejectTargets, kNoReply, kTtEnds
+  kDropConnection,
+  kErrorReply,
+  kMalformedJson,
+  kTruncatedFrame,
+  kEstop,
+  kCollision,
+  kAlarm,
+  kPause,
+  kStopped,
+  kServoOff,
+  kModeChange,
+  kMotorUnsync,
+  kFrozenTimestamp,
+  kRejectTargets,
+  kNoReply,
+  kTtEnds
 };
 
 class EcControllerEmulator {
@@ -204,7 +217,7 @@ class EcControllerEmulator {
   void halt_arm(Clock::time_point now);    // mutex held: hold where it is, buffer cleared, no move
   /// mutex held: starts a point-to-point move (returns the error text, "" if started).
   std::string start_move(const std::string& method, const nlohmann::json& params, Clock::time_point now);
-  void end_tt(double t_s);  // mutex held: TT off (a clear that ends it, underflow)
+  void end_tt(double t_s);                                      // mutex held: TT off (a clear that ends it, underflow)
   std::vector<std::uint8_t> make_frame(Clock::time_point now);  // mutex held
   double seconds(Clock::time_point t) const { return std::chrono::duration<double>(t - start_).count(); }
 

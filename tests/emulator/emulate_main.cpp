@@ -63,8 +63,9 @@ int main() {
     HapticEmulator haptic(ho);
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    std::fprintf(stderr, "hrcscan_emulate: EC on 127.0.0.1:8055/8056, Net F/T on :49152, haptic -> :49200 "
-                         "(Ctrl-C stops)\n");
+    std::fprintf(stderr,
+                 "hrcscan_emulate: EC on 127.0.0.1:8055/8056, Net F/T on :49152, haptic -> :49200 "
+                 "(Ctrl-C stops)\n");
     while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     return 0;
   } catch (const std::exception& e) {

@@ -66,7 +66,8 @@ void expect_deploy_reflex(const std::string& name, const std::function<void(Depl
   const double reaction_ticks = stop_received ? seconds_between(*t_fault, *t_stop) / kPeriod : -1.0;
   EXPECT_TRUE(stop_received) << err;
   EXPECT_TRUE(log_complete) << "rows " << log.rows << " (" << log.ok_rows << " ok, last " << log.last_safety
-                            << "), ticks " << ticks << "\n" << err;
+                            << "), ticks " << ticks << "\n"
+                            << err;
   EXPECT_LE(after, c.max_targets_after) << err;
   const std::size_t at = err.find("stopped: ");
   std::printf("| %-30s | reaction %5.1f ticks | stop received %-3s | log complete %-3s (%zu rows = %ld ticks) | %s",
@@ -75,68 +76,75 @@ void expect_deploy_reflex(const std::string& name, const std::function<void(Depl
 }
 
 TEST(DeployReflexes, EmergencyStop) {
-  expect_deploy_reflex("estop", [](DeployRig& r) { r.ec().inject(EcFault::kEstop); }, ec_fault, "emergency stop");
+  expect_deploy_reflex(
+      "estop", [](DeployRig& r) { r.ec().inject(EcFault::kEstop); }, ec_fault, "emergency stop");
 }
 TEST(DeployReflexes, Collision) {
-  expect_deploy_reflex("collision", [](DeployRig& r) { r.ec().inject(EcFault::kCollision); }, ec_fault,
-                        "reports a collision");
+  expect_deploy_reflex(
+      "collision", [](DeployRig& r) { r.ec().inject(EcFault::kCollision); }, ec_fault, "reports a collision");
 }
 TEST(DeployReflexes, Alarm) {
-  expect_deploy_reflex("alarm", [](DeployRig& r) { r.ec().inject(EcFault::kAlarm); }, ec_fault, "state 4 (error)");
+  expect_deploy_reflex(
+      "alarm", [](DeployRig& r) { r.ec().inject(EcFault::kAlarm); }, ec_fault, "state 4 (error)");
 }
 TEST(DeployReflexes, Pause) {
-  expect_deploy_reflex("pause", [](DeployRig& r) { r.ec().inject(EcFault::kPause); }, ec_fault, "state 1 (pause)");
+  expect_deploy_reflex(
+      "pause", [](DeployRig& r) { r.ec().inject(EcFault::kPause); }, ec_fault, "state 1 (pause)");
 }
 TEST(DeployReflexes, StoppedByTheController) {
-  expect_deploy_reflex("stopped", [](DeployRig& r) { r.ec().inject(EcFault::kStopped); }, ec_fault,
-                        "state 0 (stop)");
+  expect_deploy_reflex(
+      "stopped", [](DeployRig& r) { r.ec().inject(EcFault::kStopped); }, ec_fault, "state 0 (stop)");
 }
 TEST(DeployReflexes, ServoOff) {
-  expect_deploy_reflex("servo_off", [](DeployRig& r) { r.ec().inject(EcFault::kServoOff); }, ec_fault,
-                        "servo is off");
+  expect_deploy_reflex(
+      "servo_off", [](DeployRig& r) { r.ec().inject(EcFault::kServoOff); }, ec_fault, "servo is off");
 }
 TEST(DeployReflexes, ModeChange) {
-  expect_deploy_reflex("mode_change", [](DeployRig& r) { r.ec().inject(EcFault::kModeChange); }, ec_fault,
-                        "left remote mode");
+  expect_deploy_reflex(
+      "mode_change", [](DeployRig& r) { r.ec().inject(EcFault::kModeChange); }, ec_fault, "left remote mode");
 }
 TEST(DeployReflexes, MotorsUnsynchronised) {
-  expect_deploy_reflex("motor_unsync", [](DeployRig& r) { r.ec().inject(EcFault::kMotorUnsync); }, ec_fault,
-                        "encoder synchronisation");
+  expect_deploy_reflex(
+      "motor_unsync", [](DeployRig& r) { r.ec().inject(EcFault::kMotorUnsync); }, ec_fault, "encoder synchronisation");
 }
 TEST(DeployReflexes, FrozenMonitorTimestamp) {
   // Seen once monitor_stale_s (2 periods) passed: up to 3 targets after it.
-  expect_deploy_reflex("frozen_timestamp", [](DeployRig& r) { r.ec().inject(EcFault::kFrozenTimestamp); }, ec_fault,
-                        "frozen monitor timestamp", "", 3);
+  expect_deploy_reflex(
+      "frozen_timestamp", [](DeployRig& r) { r.ec().inject(EcFault::kFrozenTimestamp); }, ec_fault,
+      "frozen monitor timestamp", "", 3);
 }
 TEST(DeployReflexes, RejectedTargetAnswered) {
-  expect_deploy_reflex("rejected_target", [](DeployRig& r) { r.ec().inject(EcFault::kRejectTargets); }, ec_fault,
-                        "target #");
+  expect_deploy_reflex(
+      "rejected_target", [](DeployRig& r) { r.ec().inject(EcFault::kRejectTargets); }, ec_fault, "target #");
 }
 TEST(DeployReflexes, RejectedTargetWithoutResponses) {
   // response_enable 0: no reply at all; the arm stops following the (slow, free-space)
   // approach and a tight tracking limit sees it — or, where underflow ends TT (the strict
   // model), the buffer running dry ends TT first and the state whitelist sees that.
-  expect_deploy_reflex("rejected_silent", [](DeployRig& r) { r.ec().inject(EcFault::kRejectTargets); }, ec_fault,
-                        ec_tt_model_from_env().underflow_ends_tt ? "state 0 (stop) while streaming"
-                                                                 : "does not follow its command",
-                        "  tt_response: false\n  max_tracking_error_deg: 0.05\n");
+  expect_deploy_reflex(
+      "rejected_silent", [](DeployRig& r) { r.ec().inject(EcFault::kRejectTargets); }, ec_fault,
+      ec_tt_model_from_env().underflow_ends_tt ? "state 0 (stop) while streaming" : "does not follow its command",
+      "  tt_response: false\n  max_tracking_error_deg: 0.05\n");
 }
 TEST(DeployReflexes, NoReply) {
   // Seen once stream_reply_timeout_s (5 periods) passed: up to 7 targets after it.
-  expect_deploy_reflex("no_reply", [](DeployRig& r) { r.ec().inject(EcFault::kNoReply); }, ec_fault,
-                        "no reply to tt_put_servo_joint_to_buf", "", 7);
+  expect_deploy_reflex(
+      "no_reply", [](DeployRig& r) { r.ec().inject(EcFault::kNoReply); }, ec_fault,
+      "no reply to tt_put_servo_joint_to_buf", "", 7);
 }
 TEST(DeployReflexes, FtDataFrozen) {
-  expect_deploy_reflex("ft_frozen", [](DeployRig& r) { r.ft().freeze_data(); }, ft_fault, "frozen F/T data", "",
-                       kRetractTargets);
+  expect_deploy_reflex(
+      "ft_frozen", [](DeployRig& r) { r.ft().freeze_data(); }, ft_fault, "frozen F/T data", "", kRetractTargets);
 }
 TEST(DeployReflexes, FtSequenceRestart) {
-  expect_deploy_reflex("ft_restart", [](DeployRig& r) { r.ft().restart_sequence(); }, ft_fault,
-                       "F/T sequence restarted", "", kRetractTargets);
+  expect_deploy_reflex(
+      "ft_restart", [](DeployRig& r) { r.ft().restart_sequence(); }, ft_fault, "F/T sequence restarted", "",
+      kRetractTargets);
 }
 TEST(DeployReflexes, FtErrorStatus) {
-  expect_deploy_reflex("ft_status", [](DeployRig& r) { r.ft().set_status(0x80000000u); }, ft_fault,
-                       "the sensor reports an error (status 0x80000000", "", kRetractTargets);
+  expect_deploy_reflex(
+      "ft_status", [](DeployRig& r) { r.ft().set_status(0x80000000u); }, ft_fault,
+      "the sensor reports an error (status 0x80000000", "", kRetractTargets);
 }
 
 TEST(DeployStartUp, ALatchedCollisionRefusesUntilTheOperatorClearsIt) {
@@ -165,12 +173,12 @@ TEST(DeployStartUp, ALatchedCollisionRefusesUntilTheOperatorClearsIt) {
   }
   {
     // The operator's explicit decision: cleared, logged (even with --quiet), and it runs.
-    DeployProcess deploy({"--config", rig.write_config().string(), "--clear-alarm", "--duration", "0.5", "--quiet", kUnvalidated},
-                         rig.dir());
+    DeployProcess deploy(
+        {"--config", rig.write_config().string(), "--clear-alarm", "--duration", "0.5", "--quiet", kUnvalidated},
+        rig.dir());
     EXPECT_EQ(deploy.wait(15.0), 0) << deploy.stderr_text();
     const std::string err = deploy.stderr_text();
-    EXPECT_NE(err.find("--clear-alarm: the operator cleared the latched collision (state 5"), std::string::npos)
-        << err;
+    EXPECT_NE(err.find("--clear-alarm: the operator cleared the latched collision (state 5"), std::string::npos) << err;
     EXPECT_EQ(rig.ec().calls("clearAlarm"), 1);
     EXPECT_GT(rig.ec().tt_targets_deg().size(), targets);
   }
@@ -178,7 +186,8 @@ TEST(DeployStartUp, ALatchedCollisionRefusesUntilTheOperatorClearsIt) {
 
 TEST(DeployStartUp, CountsThatDisagreeWithTheSensorsPageRefuse) {
   DeployRig rig("cpf_page");
-  DeployProcess deploy({"--config", rig.write_config(0.05, "", "  counts_per_force: 2000000\n").string(), kUnvalidated}, rig.dir());
+  DeployProcess deploy({"--config", rig.write_config(0.05, "", "  counts_per_force: 2000000\n").string(), kUnvalidated},
+                       rig.dir());
   EXPECT_EQ(deploy.wait(15.0), 1);
   const std::string err = deploy.stderr_text();
   EXPECT_NE(err.find("counts_per_force 2000000 here vs cfgcpf 1000000 there"), std::string::npos) << err;
@@ -224,8 +233,8 @@ TEST(DeployStartUp, FreeSpaceCheckCatchesAWrongScaleTheSensorDoesNotReport) {
   DeployProcess deploy({"--config", config.string(), kUnvalidated}, rig.dir());
   EXPECT_EQ(deploy.wait(15.0), 1);
   const std::string err = deploy.stderr_text();
-  EXPECT_NE(err.find("start-up check: in free space the compensated force is 5.00 N (limit 1.00 N)"),
-            std::string::npos) << err;
+  EXPECT_NE(err.find("start-up check: in free space the compensated force is 5.00 N (limit 1.00 N)"), std::string::npos)
+      << err;
   EXPECT_NE(err.find("counts_per_force (500000 counts/N)"), std::string::npos) << err;
   EXPECT_NE(err.find("gravity_n 5.000 N"), std::string::npos) << err;
   EXPECT_TRUE(rig.ec().tt_targets_deg().empty());

@@ -59,12 +59,15 @@ FaultOutcome stream_with_fault(EcFault fault, const std::function<void(EliteRobo
   EXPECT_TRUE(robot.read_state(s0)) << robot.last_error();
   Pose target = s0.tcp_RB;
   int ticks = 0;
-  run_loop(150, [&](int k) {
-    if (k == 10) emu.inject(fault);
-    if (move) target.p.x() += 0.0015;
-    RobotState s;
-    return robot.read_state(s) && robot.send_target(target);
-  }, &ticks);
+  run_loop(
+      150,
+      [&](int k) {
+        if (k == 10) emu.inject(fault);
+        if (move) target.p.x() += 0.0015;
+        RobotState s;
+        return robot.read_state(s) && robot.send_target(target);
+      },
+      &ticks);
   FaultOutcome out;
   EXPECT_GE(ticks, 10) << "failed before the fault: " << robot.last_error();
   EXPECT_LT(ticks, 150) << "the fault was never reported";
@@ -79,8 +82,9 @@ FaultOutcome stream_with_fault(EcFault fault, const std::function<void(EliteRobo
   const auto t_fault = emu.fault_time();
   const auto t_stop = emu.last_call_time("stop");
   out.stop_after_fault = t_fault && t_stop && *t_stop > *t_fault;
-  std::printf("| %-28s | %2d ticks | stop %-3s | %s | hold: %s\n", ::testing::UnitTest::GetInstance()->current_test_info()->name(),
-              out.ticks_to_report, out.stop_after_fault ? "yes" : "no", out.reason.c_str(), out.hold_report.c_str());
+  std::printf("| %-28s | %2d ticks | stop %-3s | %s | hold: %s\n",
+              ::testing::UnitTest::GetInstance()->current_test_info()->name(), out.ticks_to_report,
+              out.stop_after_fault ? "yes" : "no", out.reason.c_str(), out.hold_report.c_str());
   return out;
 }
 
@@ -124,11 +128,11 @@ TEST(EliteReflexes, RejectedTargetSilentlyWithoutResponses) {
   // response_enable 0: the controller answers nothing, the refused targets are not played;
   // moving 1.5 mm per tick, the arm falls behind its command until the tracking limit
   // (1 deg per joint) stops it: after the lookahead (3 periods) and ~6 periods of motion.
-  const FaultOutcome r =
-      stream_with_fault(EcFault::kRejectTargets, [](EliteRobotOptions& o) { o.tt_response = false; }, /*move=*/true);
+  const FaultOutcome r = stream_with_fault(
+      EcFault::kRejectTargets, [](EliteRobotOptions& o) { o.tt_response = false; }, /*move=*/true);
   // Where underflow ends TT (the strict model) the dry buffer ends it first: state 0, named.
   EXPECT_NE(r.reason.find(ec_tt_model_from_env().underflow_ends_tt ? "state 0 (stop) while streaming"
-                                                                  : "does not follow its command"),
+                                                                   : "does not follow its command"),
             std::string::npos)
       << r.reason;
   EXPECT_LE(r.ticks_to_report, 20) << r.reason;
@@ -149,13 +153,16 @@ TEST(EliteReflexes, NoFalseStopWhileMovingWithALongLookahead) {
   Pose target = s0.tcp_RB;
   double max_lag_m = 0.0;
   int ticks = 0;
-  run_loop(70, [&](int k) {
-    RobotState s;
-    if (!robot.read_state(s)) return false;
-    max_lag_m = std::max(max_lag_m, (target.p - s.tcp_RB.p).norm());
-    if (k < 40) target.p.x() += 0.0015;
-    return robot.send_target(target);
-  }, &ticks);
+  run_loop(
+      70,
+      [&](int k) {
+        RobotState s;
+        if (!robot.read_state(s)) return false;
+        max_lag_m = std::max(max_lag_m, (target.p - s.tcp_RB.p).norm());
+        if (k < 40) target.p.x() += 0.0015;
+        return robot.send_target(target);
+      },
+      &ticks);
   EXPECT_EQ(ticks, 70) << robot.last_error();
   EXPECT_GT(max_lag_m, 0.01);  // the newest target was far ahead: comparing with it would stop
   robot.hold();

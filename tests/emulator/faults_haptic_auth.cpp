@@ -295,8 +295,8 @@ TEST(HapticAttacksDeploy, InterleavedAttackerWithTheClutchSetLeavesTheCommandedP
   DeployRig rig("haptic_attack");
   write_key(rig.dir() / "haptic.key", drivers::random_haptic_key());
   rig.haptic_key_file = rig.dir() / "haptic.key";
-  rig.controller_line = std::string("controller:\n  file: ") + HRCSCAN_DATA_DIR +
-                        "/config/controller.yaml\n  mode: teleoperation\n";
+  rig.controller_line =
+      std::string("controller:\n  file: ") + HRCSCAN_DATA_DIR + "/config/controller.yaml\n  mode: teleoperation\n";
   // The real operator: at rest with the clutch released until `operate`, then a 2 cm/s stroke in x, clutch held.
   using Clock = std::chrono::steady_clock;
   auto operate = std::make_shared<std::atomic<long long>>(-1);  // steady_clock ns; -1: not yet
@@ -328,14 +328,14 @@ TEST(HapticAttacksDeploy, InterleavedAttackerWithTheClutchSetLeavesTheCommandedP
     v1.sample = evil;
     std::uint8_t b1[drivers::haptic_packet::kBytes];
     drivers::encode_haptic_packet(v1, b1);
-    send_raw(port, b1, sizeof(b1));                                      // unsigned
+    send_raw(port, b1, sizeof(b1));  // unsigned
     Datagram forged = signed_packet(real_key, k, 1000000 + k, evil);
     forged[96] ^= 0xff;
-    send_raw(port, forged.data(), forged.size());                        // forged
+    send_raw(port, forged.data(), forged.size());  // forged
     const Datagram wrong = signed_packet(stolen_guess, 42, 1000000 + k, evil);
-    send_raw(port, wrong.data(), wrong.size());                          // wrong key
-    send_raw(port, signed_packet(real_key, 42, k, evil).data(), 100);    // truncated MAC
-    const Datagram second = signed_packet(real_key, 4242, k, evil);      // a second keyed sender, clutch held
+    send_raw(port, wrong.data(), wrong.size());                        // wrong key
+    send_raw(port, signed_packet(real_key, 42, k, evil).data(), 100);  // truncated MAC
+    const Datagram second = signed_packet(real_key, 4242, k, evil);    // a second keyed sender, clutch held
     send_raw(port, second.data(), second.size());
     attack_packets += 5;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -350,7 +350,8 @@ TEST(HapticAttacksDeploy, InterleavedAttackerWithTheClutchSetLeavesTheCommandedP
   ASSERT_GE(targets_during.size(), 50u) << err;
   double max_dev_deg = 0.0;
   for (const auto& q : targets_during) {
-    for (std::size_t j = 0; j < q.size(); ++j) max_dev_deg = std::max(max_dev_deg, std::fabs(q[j] - targets_during[0][j]));
+    for (std::size_t j = 0; j < q.size(); ++j)
+      max_dev_deg = std::max(max_dev_deg, std::fabs(q[j] - targets_during[0][j]));
   }
   const auto all = rig.ec().tt_targets_deg();
   double control_dev_deg = 0.0;
@@ -358,10 +359,11 @@ TEST(HapticAttacksDeploy, InterleavedAttackerWithTheClutchSetLeavesTheCommandedP
     control_dev_deg = std::max(control_dev_deg, std::fabs(all.back()[j] - targets_during[0][j]));
   }
   const std::size_t summary = err.find(" ticks (");
-  std::printf("haptic attack: %ld attacker datagrams over %zu targets, max joint change %.3g deg; after the "
-              "operator's stroke %.3g deg\n%s\n",
-              attack_packets, targets_during.size(), max_dev_deg, control_dev_deg,
-              summary == std::string::npos ? "" : err.substr(summary, err.find('\n', summary) - summary).c_str());
+  std::printf(
+      "haptic attack: %ld attacker datagrams over %zu targets, max joint change %.3g deg; after the "
+      "operator's stroke %.3g deg\n%s\n",
+      attack_packets, targets_during.size(), max_dev_deg, control_dev_deg,
+      summary == std::string::npos ? "" : err.substr(summary, err.find('\n', summary) - summary).c_str());
   EXPECT_LT(max_dev_deg, 1e-9) << "the attacker moved the arm\n" << err;
   EXPECT_GT(control_dev_deg, 0.1) << "the operator's own stroke did not move the arm: the check above proves nothing\n"
                                   << err;

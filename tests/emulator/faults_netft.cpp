@@ -36,11 +36,14 @@ NetFtOptions sensor_options(const NetFtEmulator& emu) {
 /// the control periods from the fault to the failing read.
 int ticks_to_report(NetFtEmulator& /*emu*/, NetFtSensor& sensor, const std::function<void()>& fault) {
   int ticks = 0;
-  run_loop(60, [&](int k) {
-    if (k == 5) fault();
-    FtSample s;
-    return sensor.read(s);
-  }, &ticks);
+  run_loop(
+      60,
+      [&](int k) {
+        if (k == 5) fault();
+        FtSample s;
+        return sensor.read(s);
+      },
+      &ticks);
   EXPECT_GE(ticks, 5) << "failed before the fault: " << sensor.last_error();
   EXPECT_LT(ticks, 60) << "the fault went unnoticed";
   std::printf("| %-28s | %2d ticks | %s\n", ::testing::UnitTest::GetInstance()->current_test_info()->name(), ticks - 5,
@@ -136,7 +139,8 @@ TEST(NetFtConfigPage, AMalformedPageIsANamedError) {
   expect_malformed("garbage\r\n", "not an HTTP reply");
   expect_malformed("HTTP/1.0 404 Not Found\r\n\r\n", "HTTP status 404");
   expect_malformed("HTTP/1.0 200 OK\r\n\r\n<netft><cfgcpt>1000000</cfgcpt></netft>", "no <cfgcpf>");
-  expect_malformed("HTTP/1.0 200 OK\r\n\r\n<netft><cfgcpf>lots</cfgcpf><cfgcpt>1</cfgcpt></netft>", "<cfgcpf> is 'lots'");
+  expect_malformed("HTTP/1.0 200 OK\r\n\r\n<netft><cfgcpf>lots</cfgcpf><cfgcpt>1</cfgcpt></netft>",
+                   "<cfgcpf> is 'lots'");
   expect_malformed("HTTP/1.0 200 OK\r\n\r\n<netft><cfgcpf>-5</cfgcpf><cfgcpt>1</cfgcpt></netft>", "positive");
   expect_malformed("HTTP/1.0 200 OK\r\n\r\n<netft><cfgcpf>1000000</cfgcpf><cfgcpt>1e6", "no <cfgcpt>");
   expect_malformed("HTTP/1.0 200 OK", "without a header end");

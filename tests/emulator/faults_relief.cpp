@@ -41,11 +41,11 @@ struct DeployRelief {
   long ticks = -1;
   long retract_rows = 0;
   std::size_t targets = 0;
-  double peak_n = 0.0;       ///< the surface's true peak over the run
-  double cross_s = kNaN;     ///< the true force first above max_force_n, before the stop (s; negative)
-  double release_s = kNaN;   ///< first record after the stop below 1 N (s after the stop)
+  double peak_n = 0.0;      ///< the surface's true peak over the run
+  double cross_s = kNaN;    ///< the true force first above max_force_n, before the stop (s; negative)
+  double release_s = kNaN;  ///< first record after the stop below 1 N (s after the stop)
   double max_after_release_n = 0.0;
-  double left_n = kNaN;      ///< the true force of the last record
+  double left_n = kNaN;        ///< the true force of the last record
   bool stop_received = false;  ///< `stop` after the relief (the hold), or the hold's
   long relief_moves = 0;       ///< moveByLine calls
   long inits = 0;              ///< transparent_transmission_init calls (> 1: re-initialised after a clear)
@@ -67,9 +67,9 @@ DeployRelief run_deploy_relief(const std::string& name, double lookahead_s, cons
   o.surface_stiffness_n_per_m = stiffness;
   DeployRig rig(name, o);
   rig.lookahead_s = lookahead_s;
-  rig.controller_line = std::string("controller: {file: ") + HRCSCAN_DATA_DIR +
-                        "/config/controller.yaml, force: {desired_force_n: -25}, safety: {on_stop_in_contact: " +
-                        action + "}}\n";
+  rig.controller_line =
+      std::string("controller: {file: ") + HRCSCAN_DATA_DIR +
+      "/config/controller.yaml, force: {desired_force_n: -25}, safety: {on_stop_in_contact: " + action + "}}\n";
   // The emulators' truth (weightless, frictionless) and the tuned gains (validated for 20 ms
   // only: kUnvalidated for 100 ms, as for every driver test).
   const std::string params = std::string("params: [") + HRCSCAN_DATA_DIR + "/params/emulator.yaml, " +
@@ -98,8 +98,10 @@ DeployRelief run_deploy_relief(const std::string& name, double lookahead_s, cons
     const double dt = seconds_between(t_stop, s.t);  // > 0: after the stop
     if (std::isnan(r.cross_s) && s.force_n > kMaxForce) r.cross_s = dt;
     if (dt > 0.0) {
-      if (std::isnan(r.release_s) && s.force_n < 1.0) r.release_s = dt;
-      else if (!std::isnan(r.release_s)) r.max_after_release_n = std::max(r.max_after_release_n, s.force_n);
+      if (std::isnan(r.release_s) && s.force_n < 1.0)
+        r.release_s = dt;
+      else if (!std::isnan(r.release_s))
+        r.max_after_release_n = std::max(r.max_after_release_n, s.force_n);
     }
   }
   if (!samples.empty()) r.left_n = samples.back().force_n;
@@ -110,12 +112,14 @@ DeployRelief run_deploy_relief(const std::string& name, double lookahead_s, cons
   const fs::path summary = rig.dir() / "log.summary.json";
   if (fs::exists(summary)) r.summary = nlohmann::json::parse(read_text(summary));
   const bool complete = static_cast<long>(r.log.rows) == r.ticks;
-  std::printf("| EC model %-7s | %5.0f N/m | deploy lookahead %3.0f ms %-7s | reaction %4.1f ticks | true peak %5.1f N | |F| < 1 N %s%5.0f ms | "
-              "left %5.1f N | stop received %-3s | log complete %-3s (%zu rows = %ld ticks) | %s |\n",
-              ec_tt_model_name().c_str(), stiffness, 1e3 * lookahead_s, action.c_str(), -r.cross_s / kPeriod, r.peak_n,
-              std::isnan(r.release_s) ? "never " : "after ", std::isnan(r.release_s) ? 0.0 : 1e3 * r.release_s,
-              r.left_n, r.stop_received ? "yes" : "no", complete ? "yes" : "no", r.log.rows, r.ticks,
-              r.summary.is_object() ? r.summary.value("stop_reflex", std::string()).c_str() : "no summary");
+  std::printf(
+      "| EC model %-7s | %5.0f N/m | deploy lookahead %3.0f ms %-7s | reaction %4.1f ticks | true peak %5.1f N | |F| < "
+      "1 N %s%5.0f ms | "
+      "left %5.1f N | stop received %-3s | log complete %-3s (%zu rows = %ld ticks) | %s |\n",
+      ec_tt_model_name().c_str(), stiffness, 1e3 * lookahead_s, action.c_str(), -r.cross_s / kPeriod, r.peak_n,
+      std::isnan(r.release_s) ? "never " : "after ", std::isnan(r.release_s) ? 0.0 : 1e3 * r.release_s, r.left_n,
+      r.stop_received ? "yes" : "no", complete ? "yes" : "no", r.log.rows, r.ticks,
+      r.summary.is_object() ? r.summary.value("stop_reflex", std::string()).c_str() : "no summary");
   return r;
 }
 

@@ -42,7 +42,8 @@ std::optional<HapticEmulator::Clock::time_point> HapticEmulator::silence_start()
 }
 
 void HapticEmulator::loop() {
-  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options_.rate_hz));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options_.rate_hz));
   auto next = Clock::now();
   std::string error;
   while (!stop_) {

@@ -16,7 +16,7 @@
 namespace hrcscan::emulator {
 
 struct HapticEmulatorOptions {
-  std::uint16_t port = 0;  ///< the receiver's port on 127.0.0.1
+  std::uint16_t port = 0;   ///< the receiver's port on 127.0.0.1
   double rate_hz = 1000.0;  ///< <= 0: nothing is sent except by send_now() (a simulator paces it)
   std::function<HapticSample(double t)> sample = [](double) { return HapticSample{}; };
   std::optional<drivers::HapticKey> key;  ///< set: signed version 2 packets; unset: version 1

@@ -15,7 +15,8 @@ NetFtEmulator::NetFtEmulator(NetFtEmulatorOptions options) : options_(std::move(
   socket_ = drivers::udp_bind("127.0.0.1", options_.port);
   port_ = drivers::local_port(socket_);
   start_ = Clock::now();
-  ft_offset_ = static_cast<std::int64_t>(options_.first_ft_sequence) - static_cast<std::int64_t>(options_.first_sequence);
+  ft_offset_ =
+      static_cast<std::int64_t>(options_.first_ft_sequence) - static_cast<std::int64_t>(options_.first_sequence);
   if (options_.serve_config) {
     config_listener_ = drivers::tcp_listen("127.0.0.1", options_.config_port);
     config_port_ = drivers::local_port(config_listener_);
@@ -54,7 +55,8 @@ std::optional<NetFtEmulator::Clock::time_point> NetFtEmulator::fault_time() cons
 }
 
 void NetFtEmulator::config_loop() {
-  const double cpf = options_.config_counts_per_force > 0.0 ? options_.config_counts_per_force : options_.counts_per_force;
+  const double cpf =
+      options_.config_counts_per_force > 0.0 ? options_.config_counts_per_force : options_.counts_per_force;
   const double cpt =
       options_.config_counts_per_torque > 0.0 ? options_.config_counts_per_torque : options_.counts_per_torque;
   char body[512];
@@ -63,10 +65,11 @@ void NetFtEmulator::config_loop() {
                 "<cfgnam>hrcscan emulator</cfgnam>\r\n<scfgfu>N</scfgfu>\r\n<scfgtu>Nm</scfgtu>\r\n"
                 "<cfgcpf>%.9g</cfgcpf>\r\n<cfgcpt>%.9g</cfgcpt>\r\n<comrdtrate>%.0f</comrdtrate>\r\n</netft>\r\n",
                 cpf, cpt, options_.rate_hz);
-  const std::string reply = !options_.config_reply.empty()
-                                ? options_.config_reply
-                                : "HTTP/1.0 200 OK\r\nContent-Type: text/xml\r\nContent-Length: " +
-                                      std::to_string(std::strlen(body)) + "\r\n\r\n" + body;
+  const std::string reply =
+      !options_.config_reply.empty()
+          ? options_.config_reply
+          : "HTTP/1.0 200 OK\r\nContent-Type: text/xml\r\nContent-Length: " + std::to_string(std::strlen(body)) +
+                "\r\n\r\n" + body;
   while (!stop_) {
     if (drivers::wait_readable(config_listener_.fd(), 0.01) != drivers::WaitResult::kReady) continue;
     drivers::Socket client(::accept4(config_listener_.fd(), nullptr, nullptr, SOCK_CLOEXEC));
@@ -154,7 +157,8 @@ void NetFtEmulator::send_wrench(std::uint32_t sequence, const Wrench& w) {
 }
 
 void NetFtEmulator::loop() {
-  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options_.rate_hz));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options_.rate_hz));
   std::uint32_t sequence = options_.first_sequence;
   auto next = Clock::now();
   bool have_held = false;
@@ -165,8 +169,8 @@ void NetFtEmulator::loop() {
       std::uint8_t request[64];
       sockaddr_in from{};
       socklen_t len = sizeof(from);
-      const ssize_t n = ::recvfrom(socket_.fd(), request, sizeof(request), MSG_DONTWAIT,
-                                   reinterpret_cast<sockaddr*>(&from), &len);
+      const ssize_t n =
+          ::recvfrom(socket_.fd(), request, sizeof(request), MSG_DONTWAIT, reinterpret_cast<sockaddr*>(&from), &len);
       if (n != static_cast<ssize_t>(drivers::rdt::kRequestBytes)) break;
       if (drivers::load_be<std::uint16_t>(request) != drivers::rdt::kHeader) continue;
       const std::uint16_t command = drivers::load_be<std::uint16_t>(request + 2);

@@ -41,7 +41,7 @@ struct NetFtEmulatorOptions {
   std::uint32_t first_ft_sequence = 1000;
   /// Serve the configuration page at all.
   bool serve_config = true;
-  std::uint16_t config_port = 0;     ///< 0: ephemeral
+  std::uint16_t config_port = 0;  ///< 0: ephemeral
   /// The counts per unit the page states (0: counts_per_force / counts_per_torque).
   double config_counts_per_force = 0.0;
   double config_counts_per_torque = 0.0;

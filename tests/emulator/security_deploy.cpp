@@ -44,8 +44,8 @@ long long steady_ns() {
 DeployRig& teleop_rig(DeployRig& rig, std::shared_ptr<std::atomic<long long>> operate) {
   write_key(rig.dir() / "haptic.key", drivers::random_haptic_key());
   rig.haptic_key_file = rig.dir() / "haptic.key";
-  rig.controller_line = std::string("controller:\n  file: ") + HRCSCAN_DATA_DIR +
-                        "/config/controller.yaml\n  mode: teleoperation\n";
+  rig.controller_line =
+      std::string("controller:\n  file: ") + HRCSCAN_DATA_DIR + "/config/controller.yaml\n  mode: teleoperation\n";
   rig.haptic_sample = [operate](double) {
     const long long t0 = operate->load();
     const long long now = steady_ns();
@@ -114,13 +114,13 @@ TEST(DeploySessionTakeover, ASecondSessionWithTheKeyIsNeverFollowed) {
   ASSERT_GE(during - first, 40u) << err;
   const double intruder_dev = max_joint_change_deg(targets, first, during);
   const double control_dev = max_joint_change_deg(targets, first, targets.size());
-  std::printf("takeover: %ld intruder packets over %zu targets: max joint change %.3g deg; after the operator's "
-              "stroke %.3g deg; %ld new sessions refused, %ld restarts\n",
-              sent, during - first, intruder_dev, control_dev, count_before(err, "new session refused"),
-              count_before(err, "restarts"));
+  std::printf(
+      "takeover: %ld intruder packets over %zu targets: max joint change %.3g deg; after the operator's "
+      "stroke %.3g deg; %ld new sessions refused, %ld restarts\n",
+      sent, during - first, intruder_dev, control_dev, count_before(err, "new session refused"),
+      count_before(err, "restarts"));
   EXPECT_LT(intruder_dev, 1e-9) << "the arm followed the second session\n" << err;
-  EXPECT_GT(control_dev, 0.1) << "the operator's stroke did not move the arm: the check above proves nothing\n"
-                              << err;
+  EXPECT_GT(control_dev, 0.1) << "the operator's stroke did not move the arm: the check above proves nothing\n" << err;
   EXPECT_GT(count_before(err, "new session refused"), sent / 2) << err;
   EXPECT_EQ(count_before(err, "restarts"), 0) << err;
 }
@@ -187,10 +187,11 @@ TEST(DeployKeylessFlood, AFloodIsCountedAndMovesNothing) {
   // And as a robot deploy runs: the control thread SCHED_FIFO (best effort).
   const FloodRun rt = deploy_under_flood("flood_rt", true, true);
   ASSERT_EQ(rt.code, 0) << rt.err;
-  std::printf("keyless flood: without it %s; with %ld datagrams in 3 s (%ld counted as bad MAC) %s; "
-              "--realtime with %ld datagrams (%ld bad MAC) %s\n",
-              lateness_line(quiet.err).c_str(), run.sent, count_before(run.err, "bad MAC"),
-              lateness_line(run.err).c_str(), rt.sent, count_before(rt.err, "bad MAC"), lateness_line(rt.err).c_str());
+  std::printf(
+      "keyless flood: without it %s; with %ld datagrams in 3 s (%ld counted as bad MAC) %s; "
+      "--realtime with %ld datagrams (%ld bad MAC) %s\n",
+      lateness_line(quiet.err).c_str(), run.sent, count_before(run.err, "bad MAC"), lateness_line(run.err).c_str(),
+      rt.sent, count_before(rt.err, "bad MAC"), lateness_line(rt.err).c_str());
   EXPECT_LT(rt.max_change_deg, 1e-9) << rt.err;
   EXPECT_LT(run.max_change_deg, 1e-9) << run.err;
   EXPECT_GT(count_before(run.err, "bad MAC"), 1000) << run.err;
@@ -248,7 +249,7 @@ TEST(DeploySignals, ASecondCtrlCExitsAtOnce) {
   deploy.interrupt();  // the first: the run is to end at its first tick
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_TRUE(deploy.running()) << deploy.stderr_text();
-  deploy.interrupt();  // the second: now
+  deploy.interrupt();                  // the second: now
   const int code = deploy.wait(15.0);  // not exit 1: start_timeout_s ending the wait
   const std::string err = deploy.stderr_text();
   EXPECT_EQ(code, 128 + SIGINT) << err;

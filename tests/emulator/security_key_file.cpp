@@ -70,8 +70,8 @@ TEST(HapticKeyFileOwner, DeployRefusesAForeignOwnedKeyWithExitTwo) {
     SCOPED_TRACE(name);
     const fs::path config = dir / (name + ".yaml");
     std::ofstream(config) << "period_s: 0.02\nlog: " << (dir / (name + ".csv")).string()
-                          << "\ncontroller: " << HRCSCAN_DATA_DIR << "/config/controller.yaml\nhaptic:\n  key_file: "
-                          << name << "\n";
+                          << "\ncontroller: " << HRCSCAN_DATA_DIR
+                          << "/config/controller.yaml\nhaptic:\n  key_file: " << name << "\n";
     DeployProcess deploy({"--config", config.string(), kUnvalidated}, dir);
     EXPECT_EQ(deploy.wait(15.0), 2);
     const std::string err = deploy.stderr_text();

@@ -75,7 +75,8 @@ TEST(HapticNoAlloc, DecodingAnyDatagramAllocatesNothing) {
   state.session_locked = true;
   const long before = allocations();
   for (std::size_t k = 1; k < stream.size(); ++k) {
-    const auto v = drivers::decode_haptic_datagram(stream[k].data(), stream[k].size(), &keyed, state, now, packet, lost);
+    const auto v =
+        drivers::decode_haptic_datagram(stream[k].data(), stream[k].size(), &keyed, state, now, packet, lost);
     taken += v == drivers::HapticVerdict::kAccepted;
     // Every kind of drop, interleaved: bad MAC, replay, truncated, malformed, unsigned, refused sessions.
     for (const auto& [data, size] : std::initializer_list<std::pair<const std::uint8_t*, std::size_t>>{

@@ -124,8 +124,8 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
       ft.publish(f.wrench_SS, 20);
       haptic.send_now(h.sample, world.now());
       const sim::TickTruth& t = world.last_tick_truth();
-      truth.push_back({t.normal_force_n, t.contact_fraction, world.tool_normal_angle_rad(), state.tcp_RB.p,
-                       f.wrench_SS.force});
+      truth.push_back(
+          {t.normal_force_n, t.contact_fraction, world.tool_normal_angle_rad(), state.tcp_RB.p, f.wrench_SS.force});
     };
     publish();
     std::size_t next = 0;
@@ -190,8 +190,7 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
   std::ofstream(params_path) << parameters_yaml(params);
   const fs::path config = dir / "deploy.yaml";
   std::ofstream(config) << "period_s: 0.02\nduration_s: " << kScanS << "\nlog: " << (dir / "log.csv").string()
-                        << "\ncontroller: " << controller_yaml << "\nparams: ["
-                        << params_path.string() << "]\n"
+                        << "\ncontroller: " << controller_yaml << "\nparams: [" << params_path.string() << "]\n"
                         << "robot:\n  address: 127.0.0.1\n  command_port: " << ec.command_port()
                         << "\n  monitor_port: " << ec.monitor_port() << "\n  urdf: " << ec66_urdf()
                         << "\n  lookahead_s: " << scenario.world.timing.lookahead_s << "\n  monitor_stale_s: 0.5\n"
@@ -233,8 +232,9 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
   double deadlines = 0.0;  // the tick's deadline number: rows, plus the deadlines skipped before them
   for (std::size_t k = 0; k < ticks; ++k) {
     deadlines += tick_log.number(k, "tick_skipped");
-    trace.push(0.02 * (static_cast<double>(k) + deadlines), tick_log.number(k, "fez"), tick_log.number(k, "fd"), truth[k].normal_n,
-               truth[k].contact, truth[k].angle_rad, tick_log.text(k, tick_log.index("safety")) == "ok");
+    trace.push(0.02 * (static_cast<double>(k) + deadlines), tick_log.number(k, "fez"), tick_log.number(k, "fd"),
+               truth[k].normal_n, truth[k].contact, truth[k].angle_rad,
+               tick_log.text(k, tick_log.index("safety")) == "ok");
     // A tick that read the previous step's monitor frame or a mix of two steps' F/T records.
     const bool pose_ok = (vec3(k, "px", "py", "pz") - truth[k].tcp_p).norm() < 1e-5;
     const bool ft_ok = (vec3(k, "fx", "fy", "fz") - truth[k].force).norm() < 1e-5;
@@ -244,7 +244,8 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
   out.summary = experiments::summarize(trace);
   out.late_advances = late_advances;
   std::printf("ticks fed stale readings: %ld of %zu\n", out.stale_ticks, ticks);
-  if (const char* keep = std::getenv("HRCSCAN_KEEP_DEPLOY_LOG")) fs::copy_file(log, keep, fs::copy_options::overwrite_existing);
+  if (const char* keep = std::getenv("HRCSCAN_KEEP_DEPLOY_LOG"))
+    fs::copy_file(log, keep, fs::copy_options::overwrite_existing);
   fs::remove_all(dir);
 }
 
@@ -256,9 +257,11 @@ void scan_matches_the_pure_simulator(double lookahead_s) {
   const std::string controller_yaml = std::string("{file: ") + HRCSCAN_DATA_DIR + "/config/controller.yaml}";
   experiments::Scenario scenario = experiments::parse_scenario(
       "name: deploy_vs_sim\nphantom: belly\noperator: volunteer_a\nmode: hybrid\nduration_s: 30\nseed: 1\n"
-      "start: {height_m: 0.004}\ntiming: {lookahead_s: " + format_double(lookahead_s) + tt_model_timing() + "}\n"
-      "controller: " + controller_yaml + "\nparams: " + HRCSCAN_DATA_DIR +
-          "/params/tuned.yaml\nload: truth\n",
+      "start: {height_m: 0.004}\ntiming: {lookahead_s: " +
+          format_double(lookahead_s) + tt_model_timing() +
+          "}\n"
+          "controller: " +
+          controller_yaml + "\nparams: " + HRCSCAN_DATA_DIR + "/params/tuned.yaml\nload: truth\n",
       "deploy_vs_sim.yaml", HRCSCAN_DATA_DIR);
   scenario.duration_s = kScanS;
 

@@ -52,7 +52,9 @@ TEST_P(DeployHil, HoldsTheForceFromTwentyMillimetres) {
 
   const std::vector<SurfaceSample> truth = rig.surface_samples();
   ASSERT_GT(truth.size(), 1000u);
-  const auto seconds = [&](const SurfaceSample& s) { return std::chrono::duration<double>(s.t - truth.front().t).count(); };
+  const auto seconds = [&](const SurfaceSample& s) {
+    return std::chrono::duration<double>(s.t - truth.front().t).count();
+  };
   double touch_s = -1.0, peak = 0.0, approach = 0.0;
   // The approach speed over 50 ms windows before the touch.
   std::size_t back = 0;
@@ -78,10 +80,10 @@ TEST_P(DeployHil, HoldsTheForceFromTwentyMillimetres) {
   ASSERT_GT(n, 1000) << "less than 1 s held after settling";
   const double rms = std::sqrt(sum_sq / static_cast<double>(n));
   const double share = static_cast<double>(within) / static_cast<double>(n);
-  std::printf("| EC model %-7s | lookahead %3.0f ms | %5.0f N/m | touch at %4.2f s | true peak %5.2f N | RMS %4.2f N | "
-              "within 1 N %5.1f %% | approach %4.1f mm/s |\n",
-              ec_tt_model_name().c_str(), lookahead * 1e3, stiffness, touch_s, peak, rms, 100.0 * share,
-              approach * 1e3);
+  std::printf(
+      "| EC model %-7s | lookahead %3.0f ms | %5.0f N/m | touch at %4.2f s | true peak %5.2f N | RMS %4.2f N | "
+      "within 1 N %5.1f %% | approach %4.1f mm/s |\n",
+      ec_tt_model_name().c_str(), lookahead * 1e3, stiffness, touch_s, peak, rms, 100.0 * share, approach * 1e3);
   EXPECT_LE(approach, 0.025 + 0.001);  // the guarded approach's 25 mm/s (+ the 50 ms window's rounding)
   if (lookahead < 0.05 && stiffness > 2000.0) {
     // Known miss, the same in every EC model (so not conformance): on this undamped spring the

@@ -61,39 +61,44 @@ void expect_safe_stop(const std::string& name, const std::function<void(DeployRi
               name.c_str(), seconds_between(*t_fault, *stopped) / kPeriod,
               static_cast<long>(log.rows) == reported_ticks(err) && log.ok_rows + 1 == log.rows ? "yes" : "no",
               log.rows, reported_ticks(err));
-  std::printf("%s: exit %d, %zu log rows, %ld targets after the fault; %s", name.c_str(), code, log.rows,
-              static_cast<long>(after), err.find("stopped") == std::string::npos ? "\n" : err.substr(err.rfind("hrcscan deploy: stopped")).c_str());
+  std::printf(
+      "%s: exit %d, %zu log rows, %ld targets after the fault; %s", name.c_str(), code, log.rows,
+      static_cast<long>(after),
+      err.find("stopped") == std::string::npos ? "\n" : err.substr(err.rfind("hrcscan deploy: stopped")).c_str());
 }
 
 std::optional<Clock::time_point> ec_fault(DeployRig& r) { return r.ec().fault_time(); }
 
 TEST(DeployProcess, RobotConnectionDropped) {
-  expect_safe_stop("drop", [](DeployRig& r) { r.ec().inject(EcFault::kDropConnection); }, ec_fault, "dropped");
+  expect_safe_stop(
+      "drop", [](DeployRig& r) { r.ec().inject(EcFault::kDropConnection); }, ec_fault, "dropped");
 }
 
 TEST(DeployProcess, ErrorReply) {
-  expect_safe_stop("error", [](DeployRig& r) { r.ec().inject(EcFault::kErrorReply); }, ec_fault,
-                   "controller error reply");
+  expect_safe_stop(
+      "error", [](DeployRig& r) { r.ec().inject(EcFault::kErrorReply); }, ec_fault, "controller error reply");
 }
 
 TEST(DeployProcess, MalformedJson) {
-  expect_safe_stop("malformed", [](DeployRig& r) { r.ec().inject(EcFault::kMalformedJson); }, ec_fault,
-                   "malformed JSON");
+  expect_safe_stop(
+      "malformed", [](DeployRig& r) { r.ec().inject(EcFault::kMalformedJson); }, ec_fault, "malformed JSON");
 }
 
 TEST(DeployProcess, TruncatedMonitorFrame) {
-  expect_safe_stop("truncated", [](DeployRig& r) { r.ec().inject(EcFault::kTruncatedFrame); }, ec_fault,
-                   "truncated monitor frame");
+  expect_safe_stop(
+      "truncated", [](DeployRig& r) { r.ec().inject(EcFault::kTruncatedFrame); }, ec_fault, "truncated monitor frame");
 }
 
 TEST(DeployProcess, FtPacketsLostFor50ms) {
-  expect_safe_stop("ft", [](DeployRig& r) { r.ft().silence_for(0.05); },
-                   [](DeployRig& r) { return r.ft().silence_start(); }, "stale F/T data");
+  expect_safe_stop(
+      "ft", [](DeployRig& r) { r.ft().silence_for(0.05); }, [](DeployRig& r) { return r.ft().silence_start(); },
+      "stale F/T data");
 }
 
 TEST(DeployProcess, HapticSilent) {
-  expect_safe_stop("haptic", [](DeployRig& r) { r.haptic().go_silent(); },
-                   [](DeployRig& r) { return r.haptic().silence_start(); }, "silent: no packet for", 0.03);
+  expect_safe_stop(
+      "haptic", [](DeployRig& r) { r.haptic().go_silent(); }, [](DeployRig& r) { return r.haptic().silence_start(); },
+      "silent: no packet for", 0.03);
 }
 
 TEST(DeployProcess, CtrlCStopsSafelyAndExitsZero) {

@@ -67,7 +67,8 @@ void expect_signal_stops_safely(int sig, const std::string& name) {
   EXPECT_GT(summary["ft"]["records"].get<long>(), 0);
   EXPECT_GT(summary["haptic"]["packets"].get<long>(), 0);
   EXPECT_EQ(summary["haptic"]["bad_mac"], 0);
-  EXPECT_NE(err.find("F/T " + std::to_string(summary["ft"]["records"].get<long>()) + " records"), std::string::npos) << err;
+  EXPECT_NE(err.find("F/T " + std::to_string(summary["ft"]["records"].get<long>()) + " records"), std::string::npos)
+      << err;
   EXPECT_NE(err.find("haptic " + std::to_string(summary["haptic"]["packets"].get<long>()) + " packets"),
             std::string::npos)
       << err;
@@ -84,8 +85,13 @@ TEST(DeployRuntime, AClosedStderrPipeDoesNotKillTheRun) {
   int fds[2];
   ASSERT_EQ(::pipe(fds), 0);
   ::close(fds[0]);
-  std::vector<std::string> args = {std::string(HRCSCAN_BINARY_DIR) + "/bin/hrcscan", "deploy", "--config",
-                                   config.string(), "--duration", "1", kUnvalidated};
+  std::vector<std::string> args = {std::string(HRCSCAN_BINARY_DIR) + "/bin/hrcscan",
+                                   "deploy",
+                                   "--config",
+                                   config.string(),
+                                   "--duration",
+                                   "1",
+                                   kUnvalidated};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -158,17 +164,18 @@ TEST(DeployRuntime, RealtimeRefusedByTheOsIsOneLineAndExitTwo) {
   DeployRig rig("rt_refused");
   const fs::path config = rig.write_config();
   // Without CAP_SYS_NICE (and RLIMIT_RTPRIO 0) SCHED_FIFO is refused, even to root.
-  const std::vector<std::string> argv = {"/usr/bin/setpriv", "--bounding-set", "-sys_nice", "--inh-caps", "-sys_nice",
-                                         std::string(HRCSCAN_BINARY_DIR) + "/bin/hrcscan", "deploy", "--config",
-                                         config.string(), "--realtime", kUnvalidated};
+  const std::vector<std::string> argv = {
+      "/usr/bin/setpriv", "--bounding-set", "-sys_nice",
+      "--inh-caps",       "-sys_nice",      std::string(HRCSCAN_BINARY_DIR) + "/bin/hrcscan",
+      "deploy",           "--config",       config.string(),
+      "--realtime",       kUnvalidated};
   if (!fs::exists(argv[0])) GTEST_SKIP() << "no setpriv";
   ChildProcess deploy(argv, rig.dir());
   const int code = deploy.wait(15.0);
   const std::string err = deploy.stderr_text();
   EXPECT_EQ(code, 2) << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 2) << err;  // the unvalidated-gains note, then the refusal
-  EXPECT_NE(err.find("--realtime: SCHED_FIFO priority 80 (realtime.priority) not permitted"), std::string::npos)
-      << err;
+  EXPECT_NE(err.find("--realtime: SCHED_FIFO priority 80 (realtime.priority) not permitted"), std::string::npos) << err;
   EXPECT_TRUE(rig.ec().methods().empty());  // refused before any device was touched
   EXPECT_FALSE(fs::exists(rig.dir() / "log.csv"));
 }

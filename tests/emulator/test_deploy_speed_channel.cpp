@@ -64,7 +64,9 @@ TEST_P(DeploySpeedHil, HoldsTheForceFromTwentyMillimetres) {
 
   const std::vector<SurfaceSample> truth = rig.surface_samples();
   ASSERT_GT(truth.size(), 1000u);
-  const auto seconds = [&](const SurfaceSample& s) { return std::chrono::duration<double>(s.t - truth.front().t).count(); };
+  const auto seconds = [&](const SurfaceSample& s) {
+    return std::chrono::duration<double>(s.t - truth.front().t).count();
+  };
   double touch_s = -1.0, peak = 0.0, approach = 0.0;
   std::size_t back = 0;
   for (std::size_t i = 0; i < truth.size(); ++i) {
@@ -89,9 +91,10 @@ TEST_P(DeploySpeedHil, HoldsTheForceFromTwentyMillimetres) {
   ASSERT_GT(n, 1000) << "less than 1 s held after settling";
   const double rms = std::sqrt(sum_sq / static_cast<double>(n));
   const double share = static_cast<double>(within) / static_cast<double>(n);
-  std::printf("| speed channel, delay 20 ms | %5.0f N/m | touch at %4.2f s | true peak %5.2f N | RMS %4.2f N | "
-              "within 1 N %5.1f %% | approach %4.1f mm/s |\n",
-              stiffness, touch_s, peak, rms, 100.0 * share, approach * 1e3);
+  std::printf(
+      "| speed channel, delay 20 ms | %5.0f N/m | touch at %4.2f s | true peak %5.2f N | RMS %4.2f N | "
+      "within 1 N %5.1f %% | approach %4.1f mm/s |\n",
+      stiffness, touch_s, peak, rms, 100.0 * share, approach * 1e3);
   EXPECT_LE(approach, 0.025 + 0.001);
   if (stiffness > 2000.0) {
     // Known miss, the TT channel's own at the same latency (test_deploy_hil.cpp): the speed
@@ -142,9 +145,10 @@ TEST(DeploySpeed, SigkillLeavesTheArmAtRestWithinTPlusOnePeriod) {
   EXPECT_FALSE(rig.ec().speed_moving());
   EXPECT_EQ(rig.ec().robot_state(), 0);
   const double rest_s = seconds_between(killed, still_since);
-  std::printf("| speed channel SIGKILL | delay 10 ms, t %.0f ms | at rest %.1f ms after the kill (bound t + one "
-              "period = %.0f ms) |\n",
-              kSpeedT * 1e3, rest_s * 1e3, (kSpeedT + kPeriod) * 1e3);
+  std::printf(
+      "| speed channel SIGKILL | delay 10 ms, t %.0f ms | at rest %.1f ms after the kill (bound t + one "
+      "period = %.0f ms) |\n",
+      kSpeedT * 1e3, rest_s * 1e3, (kSpeedT + kPeriod) * 1e3);
   EXPECT_LE(rest_s, kSpeedT + kPeriod);
   // Nobody sent stop: the controller's own timeout stopped it.
   EXPECT_EQ(rig.ec().calls("stop"), 0);

@@ -122,14 +122,19 @@ TEST_P(EliteConformance, APutRefusedBecauseTtEndedStops) {
   robot.connect();
   RobotState state;
   int ticks = 0;
-  run_loop(40, [&](int k) {
-    if (k == 5) emu.inject(EcFault::kTtEnds);
-    return robot.read_state(state) && robot.send_target(home_offset(robot, 0.0));
-  }, &ticks);
+  run_loop(
+      40,
+      [&](int k) {
+        if (k == 5) emu.inject(EcFault::kTtEnds);
+        return robot.read_state(state) && robot.send_target(home_offset(robot, 0.0));
+      },
+      &ticks);
   EXPECT_LT(ticks, 12) << "TT ended at tick 5 and the driver went on";
   const std::string& e = robot.last_error();
-  if (b.put_off_answers_false) EXPECT_NE(e.find("answered false"), std::string::npos) << e;
-  else EXPECT_NE(e.find("not in transparent transmission"), std::string::npos) << e;
+  if (b.put_off_answers_false)
+    EXPECT_NE(e.find("answered false"), std::string::npos) << e;
+  else
+    EXPECT_NE(e.find("not in transparent transmission"), std::string::npos) << e;
 }
 
 // The relief after a stop is a point-to-point move (stop, then moveByLine) whatever TT did:
@@ -185,7 +190,8 @@ TEST(EliteEmulator, RefusesAPointToPointMoveWhileTtIsOn) {
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   rpc.call("transparent_transmission_init", {{"lookahead", 100}, {"t", 20}, {"smoothness", 0.1}}, 0.5);
   const nlohmann::json home = {0, -67.9, 56.93, 100.97, -90, 90, 0, 0};
-  EXPECT_THROW(rpc.call("moveByLine", {{"targetPos", home}, {"speed", 50}, {"speed_type", 0}}, 0.5), drivers::DriverError);
+  EXPECT_THROW(rpc.call("moveByLine", {{"targetPos", home}, {"speed", 50}, {"speed_type", 0}}, 0.5),
+               drivers::DriverError);
   rpc.call("stop", nlohmann::json::object(), 0.5);
   EXPECT_NO_THROW(rpc.call("moveByJoint", {{"targetPos", home}, {"speed", 10}}, 0.5));
   EXPECT_EQ(emu.robot_state(), 3);  // moving

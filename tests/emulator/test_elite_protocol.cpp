@@ -72,8 +72,8 @@ TEST(EliteRpc, DecodesStringResultsAndErrors) {
   EXPECT_DOUBLE_EQ(reply.result[0].get<double>(), 1.5);
   ASSERT_TRUE(drivers::parse_rpc_reply("{\"jsonrpc\":\"2.0\",\"result\":\"true\",\"id\":9}", reply, error));
   EXPECT_TRUE(drivers::rpc_bool(reply.result, "m"));
-  ASSERT_TRUE(drivers::parse_rpc_reply("{\"jsonrpc\":\"2.0\",\"error\":{\"code\":-1,\"message\":\"no\"},\"id\":3}", reply,
-                                       error));
+  ASSERT_TRUE(drivers::parse_rpc_reply("{\"jsonrpc\":\"2.0\",\"error\":{\"code\":-1,\"message\":\"no\"},\"id\":3}",
+                                       reply, error));
   EXPECT_FALSE(reply.ok);
   EXPECT_EQ(reply.error, "no");
   // The peer's text is escaped (it ends up in one line on a terminal).
@@ -133,7 +133,7 @@ TEST(EliteRobot, StartUpSequenceAndUnits) {
   ASSERT_NO_THROW(robot.connect());
   const std::vector<std::string> calls = emu.methods();
   // No clearAlarm: a latched alarm is the operator's to clear (faults_elite.cpp).
-  const std::vector<std::string> expected = {"getRobotMode", "getRobotState", "getMotorStatus", "syncMotorStatus",
+  const std::vector<std::string> expected = {"getRobotMode",   "getRobotState",  "getMotorStatus",  "syncMotorStatus",
                                              "getMotorStatus", "getServoStatus", "set_servo_status"};
   ASSERT_GE(calls.size(), expected.size());
   EXPECT_TRUE(std::equal(expected.begin(), expected.end(), calls.begin()));
@@ -194,13 +194,16 @@ TEST(EliteRobot, StreamsJointTargetsTheArmFollows) {
   Pose target = start.tcp_RB;
   const Vec3 goal = start.tcp_RB.p + Vec3(0.02, 0.0, -0.01);
   int ticks = 0;
-  run_loop(40, [&](int) {
-    RobotState s;
-    if (!robot.read_state(s)) return false;
-    const Vec3 step = goal - target.p;
-    target.p += step.norm() > 0.0015 ? (step.normalized() * 0.0015).eval() : step;
-    return robot.send_target(target);
-  }, &ticks);
+  run_loop(
+      40,
+      [&](int) {
+        RobotState s;
+        if (!robot.read_state(s)) return false;
+        const Vec3 step = goal - target.p;
+        target.p += step.norm() > 0.0015 ? (step.normalized() * 0.0015).eval() : step;
+        return robot.send_target(target);
+      },
+      &ticks);
   ASSERT_EQ(ticks, 40) << robot.last_error();
   RobotState end;
   ASSERT_TRUE(robot.read_state(end)) << robot.last_error();
@@ -229,11 +232,14 @@ std::pair<double, std::string> fault_latency(EcFault fault) {
   EXPECT_TRUE(robot.read_state(s0)) << robot.last_error();
   const Pose target = s0.tcp_RB;
   int ticks = 0;
-  const auto failed_at = run_loop(100, [&](int k) {
-    if (k == 10) emu.inject(fault);
-    RobotState s;
-    return robot.read_state(s) && robot.send_target(target);
-  }, &ticks);
+  const auto failed_at = run_loop(
+      100,
+      [&](int k) {
+        if (k == 10) emu.inject(fault);
+        RobotState s;
+        return robot.read_state(s) && robot.send_target(target);
+      },
+      &ticks);
   EXPECT_LT(ticks, 100) << "the fault was never reported";
   EXPECT_GE(ticks, 10) << "failed before the fault: " << robot.last_error();
   const auto injected = emu.fault_time();

@@ -28,10 +28,10 @@ using namespace testing;
 namespace fs = std::filesystem;
 using drivers::HapticVerdict;
 
-const char* const kVectorRows[] = {
-    "4852434802000000efcdab8967452301", "2a00000000000000000000000000f83f", "000000000000c03f000000000000d0bf",
-    "000000000000e03f000000000000e03f", "000000000000e03f000000000000e03f", "000000000000e03f0100000000000000",
-    "5ccdd130ac94eeceb41fcfe06d14c503", "d8fd113949b056d2087c62d9623d4389"};
+const char* const kVectorRows[] = {"4852434802000000efcdab8967452301", "2a00000000000000000000000000f83f",
+                                   "000000000000c03f000000000000d0bf", "000000000000e03f000000000000e03f",
+                                   "000000000000e03f000000000000e03f", "000000000000e03f0100000000000000",
+                                   "5ccdd130ac94eeceb41fcfe06d14c503", "d8fd113949b056d2087c62d9623d4389"};
 const char* const kVectorMac = "5ccdd130ac94eeceb41fcfe06d14c503d8fd113949b056d2087c62d9623d4389";
 const char* const kVectorV1 =
     "48524348010000002a00000000000000000000000000f83f000000000000c03f000000000000d0bf000000000000e03f000000000000e0"
@@ -270,8 +270,8 @@ TEST(Keygen, WritesA0600KeyAtomicallyAndRefusesToOverwrite) {
   EXPECT_EQ(st.st_mode & 0777, 0600u);
   // Nothing but the key is left behind (no temporary files).
   long files = 0;
-  for (const auto& entry : fs::directory_iterator(dir)) files += entry.path().filename() != "stderr.txt" &&
-                                                                 entry.path().filename() != "stdout.txt";
+  for (const auto& entry : fs::directory_iterator(dir))
+    files += entry.path().filename() != "stderr.txt" && entry.path().filename() != "stdout.txt";
   EXPECT_EQ(files, 1);
   {
     HrcscanProcess p("keygen", {"--help"}, dir);
@@ -290,8 +290,8 @@ TEST(Keygen, WritesA0600KeyAtomicallyAndRefusesToOverwrite) {
 
 struct BadHaptic {
   std::string name;
-  std::string haptic;   ///< the haptic section's lines
-  std::string expect;   ///< in the one stderr line
+  std::string haptic;  ///< the haptic section's lines
+  std::string expect;  ///< in the one stderr line
 };
 
 TEST(DeployHapticConfig, BadHapticSettingsExitTwoWithOneLine) {

@@ -135,11 +135,14 @@ TEST(HapticUdpDeviceFaults, SilentDevice) {
   HapticEmulator emu(eo);
   device.wait_for_first();
   int ticks = 0;
-  const auto failed_at = run_loop(50, [&](int k) {
-    if (k == 5) emu.go_silent();
-    HapticReading r;
-    return device.read(r);
-  }, &ticks);
+  const auto failed_at = run_loop(
+      50,
+      [&](int k) {
+        if (k == 5) emu.go_silent();
+        HapticReading r;
+        return device.read(r);
+      },
+      &ticks);
   ASSERT_GE(ticks, 5) << "failed before the fault: " << device.last_error();
   ASSERT_LT(ticks, 50);
   const double latency = seconds_between(*emu.silence_start(), failed_at);

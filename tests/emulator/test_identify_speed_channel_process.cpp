@@ -35,7 +35,8 @@ TEST(IdentifyLatencySpeedChannel, RecoversTheEmulatorsDelayAndAccelerationLimit)
                           << "\n  monitor_port: " << ec.monitor_port() << "\n  urdf: " << ec66_urdf()
                           << "\n  monitor_stale_s: 0.5\n  reply_timeout_s: 2.0\n  command_channel: speed\n"
                           << "  speed_acc_m_s2: 5.0\n  speed_t_s: 0.06\n  speed_delay_s: " << s.delay_s << "\n";
-    HrcscanProcess p("identify-latency", {"--robot", config.string(), "--out", out.string(), "--channel", "speed"}, dir);
+    HrcscanProcess p("identify-latency", {"--robot", config.string(), "--out", out.string(), "--channel", "speed"},
+                     dir);
     ASSERT_TRUE(p.started());
     const int code = p.wait(120.0);
     const std::string err = p.stderr_text();
@@ -43,10 +44,11 @@ TEST(IdentifyLatencySpeedChannel, RecoversTheEmulatorsDelayAndAccelerationLimit)
     EXPECT_GT(ec.calls("moveBySpeedl"), 100);
     EXPECT_EQ(ec.calls("transparent_transmission_init"), 0);
     const RobotTiming t = load_robot_timing(out);
-    std::printf("| speed channel, emulator delay %.0f ms, acc limit %.2f m/s^2 | fitted %.2f ms (%+.2f ms), %.3f m/s^2 "
-                "(%+.1f %%) |\n",
-                s.delay_s * 1e3, s.acc_m_s2, t.speed_delay_s * 1e3, (t.speed_delay_s - s.delay_s) * 1e3,
-                t.speed_acc_m_s2, 100.0 * (t.speed_acc_m_s2 / s.acc_m_s2 - 1.0));
+    std::printf(
+        "| speed channel, emulator delay %.0f ms, acc limit %.2f m/s^2 | fitted %.2f ms (%+.2f ms), %.3f m/s^2 "
+        "(%+.1f %%) |\n",
+        s.delay_s * 1e3, s.acc_m_s2, t.speed_delay_s * 1e3, (t.speed_delay_s - s.delay_s) * 1e3, t.speed_acc_m_s2,
+        100.0 * (t.speed_acc_m_s2 / s.acc_m_s2 - 1.0));
     EXPECT_EQ(t.command_channel, CommandChannel::kSpeed);
     EXPECT_NEAR(t.speed_delay_s, s.delay_s, 0.005) << err;
     EXPECT_NEAR(t.speed_acc_m_s2, s.acc_m_s2, 0.1 * s.acc_m_s2) << err;

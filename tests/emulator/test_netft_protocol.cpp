@@ -161,11 +161,14 @@ TEST(NetFtSensorFaults, PacketsLostFor50ms) {
   NetFtSensor sensor(o);
   sensor.start();
   int ticks = 0;
-  const auto failed_at = run_loop(50, [&](int k) {
-    if (k == 5) emu.silence_for(0.05);
-    FtSample s;
-    return sensor.read(s);
-  }, &ticks);
+  const auto failed_at = run_loop(
+      50,
+      [&](int k) {
+        if (k == 5) emu.silence_for(0.05);
+        FtSample s;
+        return sensor.read(s);
+      },
+      &ticks);
   ASSERT_GE(ticks, 5) << "failed before the fault: " << sensor.last_error();
   ASSERT_LT(ticks, 50) << "50 ms without records went unnoticed";
   const auto start = emu.silence_start();

@@ -113,7 +113,7 @@ drivers::HapticUdpOptions receiver_options(Clock::time_point epoch) {
   o.bind_address = "127.0.0.1";
   o.port = 0;
   o.sender_address = "127.0.0.1";
-  o.stale_s = 2.0;           // a behaviour check, not a latency one: a loaded machine may stall
+  o.stale_s = 2.0;  // a behaviour check, not a latency one: a loaded machine may stall
   o.start_timeout_s = 30.0;
   o.epoch = epoch;
   return o;
@@ -172,10 +172,10 @@ TEST(TouchBridge, StreamsTheScriptedStylusInMetresAtAboutOneKilohertz) {
     std::this_thread::sleep_for(std::chrono::milliseconds(3));
   }
   const drivers::HapticUdpStats stats = rx.stats();
-  std::printf("touch bridge: %.0f packets/s; %d samples checked (%d pressed); position error %.2g m, "
-              "orientation error %.2g rad; sample-to-arrival %.3f..%.3f ms; %ld packets, %ld lost\n",
-              rate, checked, pressed, max_p_error, max_q_error, min_lag * 1e3, max_lag * 1e3, stats.packets,
-              stats.lost);
+  std::printf(
+      "touch bridge: %.0f packets/s; %d samples checked (%d pressed); position error %.2g m, "
+      "orientation error %.2g rad; sample-to-arrival %.3f..%.3f ms; %ld packets, %ld lost\n",
+      rate, checked, pressed, max_p_error, max_q_error, min_lag * 1e3, max_lag * 1e3, stats.packets, stats.lost);
 
   EXPECT_GE(rate, 500.0);
   EXPECT_GE(checked, 100);
@@ -255,8 +255,7 @@ TEST(TouchBridge, DeviceThatFailsToInitialiseExitsOneNamingTheError) {
     EXPECT_EQ(bridge.wait(15.0), 1) << bridge.stderr_text();
     const std::string err = bridge.stderr_text();
     EXPECT_EQ(count_lines(err), 1) << err;
-    EXPECT_NE(err.find("cannot open the haptic device 'Left Touch': Device fault (HD error 0x300)"),
-              std::string::npos)
+    EXPECT_NE(err.find("cannot open the haptic device 'Left Touch': Device fault (HD error 0x300)"), std::string::npos)
         << err;
   }
 }
@@ -346,8 +345,8 @@ TEST(TouchBridge, KeyProblemsAndAnUnsignedRemoteReceiverExitTwo) {
 }
 
 TEST(TouchBridge, AnUncalibratedDeviceSendsNothingAndExitsOneNamingIt) {
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {"update", "HD_CALIBRATION_NEEDS_UPDATE"}, {"manual", "HD_CALIBRATION_NEEDS_MANUAL_INPUT"}};
+  const std::vector<std::pair<std::string, std::string>> cases = {{"update", "HD_CALIBRATION_NEEDS_UPDATE"},
+                                                                  {"manual", "HD_CALIBRATION_NEEDS_MANUAL_INPUT"}};
   for (const auto& [mode, name] : cases) {
     SCOPED_TRACE(mode);
     const Clock::time_point epoch = Clock::now();

@@ -54,17 +54,20 @@ TEST(TtModel, SimulatorPlaybackMatchesTheEcEmulatorsArm) {
       samples.push_back(s);
     };
     int ticks = 0;
-    run_loop(40, [&](int k) {
-      if (k < 20) target.p.z() -= 0.0005;
-      if (k == 20) target.p.x() += 0.003;
-      if (!robot.send_target(target)) return false;
-      // Sample the arm a few times within the tick.
-      for (int i = 0; i < 3; ++i) {
-        sample();
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-      }
-      return true;
-    }, &ticks);
+    run_loop(
+        40,
+        [&](int k) {
+          if (k < 20) target.p.z() -= 0.0005;
+          if (k == 20) target.p.x() += 0.003;
+          if (!robot.send_target(target)) return false;
+          // Sample the arm a few times within the tick.
+          for (int i = 0; i < 3; ++i) {
+            sample();
+            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+          }
+          return true;
+        },
+        &ticks);
     ASSERT_EQ(ticks, 40) << robot.last_error();
     // Keep sampling while the buffer drains.
     for (int i = 0; i < 40; ++i) {

@@ -24,8 +24,10 @@ std::filesystem::path write_batch(const std::string& name, const std::string& bo
 std::string product_batch() {
   return "name: product\ntemplate: " + kData +
          "/scenarios/tune_belly.yaml\nphantoms: [belly, chest]\noperators: [volunteer_a, volunteer_c, volunteer_d]\n"
-         "modes: [hybrid, teleoperation]\ngains:\n  paper: " + kData +
-         "/params/paper.yaml\n  soft: {kp: 0.1, ki: 1.0, kd: 0.0, damping_ns_per_m: 100}\nseeds: {first: 3, count: 2}\n";
+         "modes: [hybrid, teleoperation]\ngains:\n  paper: " +
+         kData +
+         "/params/paper.yaml\n  soft: {kp: 0.1, ki: 1.0, kd: 0.0, damping_ns_per_m: 100}\nseeds: {first: 3, count: "
+         "2}\n";
 }
 
 TEST(BatchSpec, ProductOfEveryAxisWithDistinctIds) {
@@ -81,7 +83,8 @@ TEST(BatchSpec, MalformedBatchNamesTheKey) {
 TEST(BatchRunner, ShardsThenResumeAggregatesEveryRunOnce) {
   const auto path = write_batch("mini.yaml", "name: mini\ntemplate: " + kData +
                                                  "/scenarios/tune_belly.yaml\nphantoms: [belly]\n"
-                                                 "operators: [volunteer_a]\ngains:\n  paper: " + kData +
+                                                 "operators: [volunteer_a]\ngains:\n  paper: " +
+                                                 kData +
                                                  "/params/paper.yaml\n  soft: {kp: 0.1, ki: 1.0, kd: 0.0, "
                                                  "damping_ns_per_m: 100}\nseeds: [21]\n");
   const BatchSpec spec = load_batch_spec(path);

@@ -29,7 +29,8 @@ TEST(GainTuning, UnitMappingRoundTrips) {
   EXPECT_NEAR(back.kd, g.kd, 1e-12);
   EXPECT_NEAR(back.damping_ns_per_m, g.damping_ns_per_m, 1e-9);
   // ki and b are logarithmic: the geometric mean of the bounds maps to 0.5.
-  const auto x = to_unit(ForceGains{0, std::sqrt(b.lo.ki * b.hi.ki), 0, std::sqrt(b.lo.damping_ns_per_m * b.hi.damping_ns_per_m)}, b);
+  const auto x = to_unit(
+      ForceGains{0, std::sqrt(b.lo.ki * b.hi.ki), 0, std::sqrt(b.lo.damping_ns_per_m * b.hi.damping_ns_per_m)}, b);
   EXPECT_NEAR(x[1], 0.5, 1e-12);
   EXPECT_NEAR(x[3], 0.5, 1e-12);
 }

@@ -25,7 +25,8 @@ RunTrace make_trace(long n, double t_contact, F f, A angle_deg) {
 }
 
 TEST(RunMetrics, ConstantAtTheDesiredForceSettlesAtFirstContact) {
-  const RunTrace tr = make_trace(1500, 2.0, [](double t) { return t < 2.0 ? 0.0 : -5.0; }, [](double) { return 3.0; });
+  const RunTrace tr = make_trace(
+      1500, 2.0, [](double t) { return t < 2.0 ? 0.0 : -5.0; }, [](double) { return 3.0; });
   const RunSummary s = summarize(tr);
   EXPECT_NEAR(s.first_contact_s, 2.0, 1e-12);
   EXPECT_NEAR(s.settling_time_s, 0.0, 1e-12);
@@ -45,8 +46,9 @@ TEST(RunMetrics, ExponentialApproachSettlesWhenTheErrorEntersTheBand) {
   // f = −5 − 4·exp(−(t − 1)/τ) after contact at 1 s: |e| = 4·exp(−(t − 1)/τ) <= 1
   // from t − 1 = τ·ln 4 on; the first tick at or after that is the settling tick.
   const double tau = 0.7;
-  const RunTrace tr = make_trace(1500, 1.0, [&](double t) { return t < 1.0 ? 0.0 : -5.0 - 4.0 * std::exp(-(t - 1.0) / tau); },
-                                 [](double) { return 0.0; });
+  const RunTrace tr = make_trace(
+      1500, 1.0, [&](double t) { return t < 1.0 ? 0.0 : -5.0 - 4.0 * std::exp(-(t - 1.0) / tau); },
+      [](double) { return 0.0; });
   const RunSummary s = summarize(tr);
   const double exact = tau * std::log(4.0);
   EXPECT_GE(s.settling_time_s, exact - 1e-12);
@@ -70,7 +72,8 @@ TEST(RunMetrics, SettlingNeedsTheBandHeldForOneSecond) {
 TEST(RunMetrics, NoSettlingWhenTheHoldRunsPastTheEnd) {
   // Enters the band 0.5 s before the end: the 1 s hold cannot be verified.
   const long n = 500;  // 10 s
-  const RunTrace tr = make_trace(n, 1.0, [](double t) { return t < 9.5 ? -8.0 : -5.0; }, [](double) { return 0.0; });
+  const RunTrace tr = make_trace(
+      n, 1.0, [](double t) { return t < 9.5 ? -8.0 : -5.0; }, [](double) { return 0.0; });
   const RunSummary s = summarize(tr);
   EXPECT_TRUE(std::isnan(s.settling_time_s));
   // Steady figures then cover everything after first contact: 25 of 450 ticks in the band.
@@ -81,10 +84,13 @@ TEST(RunMetrics, NoSettlingWhenTheHoldRunsPastTheEnd) {
 TEST(RunMetrics, SquareWaveErrorGivesItsRmsAndBandFractions) {
   // After contact the error alternates +0.5, −1.5 N tick by tick (never settles
   // in the 1 N band for 1 s? it does not: every other tick is 1.5 N off).
-  const RunTrace tr = make_trace(1000, 0.0, [](double t) {
-    const long k = std::lround(t / kDt);
-    return -5.0 + (k % 2 == 0 ? 0.5 : -1.5);
-  }, [](double) { return 0.0; });
+  const RunTrace tr = make_trace(
+      1000, 0.0,
+      [](double t) {
+        const long k = std::lround(t / kDt);
+        return -5.0 + (k % 2 == 0 ? 0.5 : -1.5);
+      },
+      [](double) { return 0.0; });
   const RunSummary s = summarize(tr);
   EXPECT_TRUE(std::isnan(s.settling_time_s));
   EXPECT_NEAR(s.steady_rms_error_n, std::sqrt((0.25 + 2.25) / 2.0), 1e-12);
@@ -136,7 +142,8 @@ TEST(RunMetrics, ScanWindowEndsAtTheFirstStop) {
 }
 
 TEST(RunMetrics, NeverTouching) {
-  const RunTrace tr = make_trace(100, 1e9, [](double) { return 0.0; }, [](double) { return 0.0; });
+  const RunTrace tr = make_trace(
+      100, 1e9, [](double) { return 0.0; }, [](double) { return 0.0; });
   const RunSummary s = summarize(tr);
   EXPECT_TRUE(std::isnan(s.first_contact_s));
   EXPECT_TRUE(std::isnan(s.settling_time_s));
@@ -144,7 +151,8 @@ TEST(RunMetrics, NeverTouching) {
 }
 
 TEST(RunMetrics, RealTimeFactorAndJsonKeys) {
-  RunTrace tr = make_trace(1500, 0.0, [](double) { return -5.0; }, [](double) { return 0.0; });
+  RunTrace tr = make_trace(
+      1500, 0.0, [](double) { return -5.0; }, [](double) { return 0.0; });
   tr.wall_time_s = 0.5;
   const RunSummary s = summarize(tr);
   EXPECT_NEAR(s.real_time_factor, 60.0, 1e-9);
@@ -156,7 +164,8 @@ TEST(RunMetrics, RealTimeFactorAndJsonKeys) {
 }
 
 TEST(RunMetrics, MismatchedColumnsThrow) {
-  RunTrace tr = make_trace(10, 0.0, [](double) { return -5.0; }, [](double) { return 0.0; });
+  RunTrace tr = make_trace(
+      10, 0.0, [](double) { return -5.0; }, [](double) { return 0.0; });
   tr.angle_rad.pop_back();
   EXPECT_THROW(summarize(tr), std::invalid_argument);
 }

@@ -89,15 +89,14 @@ TEST(Scenario, MalformedScenarioNamesTheKey) {
   EXPECT_NE(error_of(replace(v, "kp: 0.2", "kp: x")).find("kp"), std::string::npos);
   EXPECT_NE(error_of(v + "colour: red\n").find("colour"), std::string::npos);
   EXPECT_NE(error_of(replace(v, "phantom: chest\n", "")).find("phantom"), std::string::npos);
-  EXPECT_NE(error_of("controller: nowhere.yaml\n" + replace(v, "controller: {ft_filter: {cutoff_hz: 3.5}, safety: {max_force_n: 25}}\n", ""))
+  EXPECT_NE(error_of("controller: nowhere.yaml\n" +
+                     replace(v, "controller: {ft_filter: {cutoff_hz: 3.5}, safety: {max_force_n: 25}}\n", ""))
                 .find("controller"),
             std::string::npos);
   EXPECT_NE(error_of("a: [1, 2").find("bad.yaml"), std::string::npos);
 }
 
-TEST(Scenario, MissingFileIsAnInputError) {
-  EXPECT_THROW(load_scenario("/nonexistent/scenario.yaml"), InputError);
-}
+TEST(Scenario, MissingFileIsAnInputError) { EXPECT_THROW(load_scenario("/nonexistent/scenario.yaml"), InputError); }
 
 }  // namespace
 }  // namespace hrcscan::experiments

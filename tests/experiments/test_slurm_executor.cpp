@@ -381,7 +381,8 @@ TEST(AtomicFile, AWriteTheFileSystemRefusesThrowsAndLeavesNothing) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path path = dir / "big.trace";
-  struct sigaction ignore {}, old {};
+  struct sigaction ignore {
+  }, old{};
   ignore.sa_handler = SIG_IGN;
   sigaction(SIGXFSZ, &ignore, &old);
   rlimit before{};

@@ -72,7 +72,7 @@ TEST_F(TunedGains, NeverStopAndApproachSlowlyAtEveryLatency) {
       SCOPED_TRACE(r.scenario + " @" + std::to_string(std::lround(r.lookahead_s[l] * 1000)) + " ms");
       const RunSummary& s = r.per_run[l];
       EXPECT_EQ(s.safety_stops, 0);
-      EXPECT_LE(s.approach_speed_m_s, 0.021);  // the approach is bounded whatever the gains
+      EXPECT_LE(s.approach_speed_m_s, 0.021);   // the approach is bounded whatever the gains
       EXPECT_LE(s.first_contact_peak_n, 10.0);  // the touch itself: ≤ 7.5 N but on the ribs (README)
     }
 }

@@ -12,8 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text = hrcscan::fuzz::text_of(data, size);
   const std::filesystem::path base = std::filesystem::path(HRCSCAN_DATA_DIR) / "deploy";
   hrcscan::fuzz::expect_only_input_error([&] { (void)hrcscan::deploy::parse_deploy_config(text, "fuzz.yaml", base); });
-  hrcscan::fuzz::expect_only_input_error([&] {
-    (void)hrcscan::read_deploy_timing(hrcscan::YamlReader::parse(text, "fuzz.yaml"), base);
-  });
+  hrcscan::fuzz::expect_only_input_error(
+      [&] { (void)hrcscan::read_deploy_timing(hrcscan::YamlReader::parse(text, "fuzz.yaml"), base); });
   return 0;
 }

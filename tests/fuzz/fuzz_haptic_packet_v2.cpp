@@ -52,10 +52,17 @@ void one(std::vector<std::uint8_t>& bytes, std::uint8_t mode, HapticReceiverStat
       std::abort();
   }
   switch ((mode >> 2) & 3u) {
-    case 1: bytes.resize(haptic_packet::kV2Bytes - 1 - mode % 32); break;  // a cut MAC
-    case 2: bytes.resize(haptic_packet::kV2Bytes + 1, 0); break;          // one byte too many
-    case 3: state.session_locked = true; break;
-    default: break;
+    case 1:
+      bytes.resize(haptic_packet::kV2Bytes - 1 - mode % 32);
+      break;  // a cut MAC
+    case 2:
+      bytes.resize(haptic_packet::kV2Bytes + 1, 0);
+      break;  // one byte too many
+    case 3:
+      state.session_locked = true;
+      break;
+    default:
+      break;
   }
   const HapticReceiverState before = state;
   HapticPacket packet;
@@ -91,8 +98,7 @@ void one(std::vector<std::uint8_t>& bytes, std::uint8_t mode, HapticReceiverStat
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   HapticReceiverState state;  // fresh for every input
-  hrcscan::fuzz::for_each_datagram(data, size, [&](std::uint8_t mode, std::vector<std::uint8_t>& bytes) {
-    one(bytes, mode, state);
-  });
+  hrcscan::fuzz::for_each_datagram(
+      data, size, [&](std::uint8_t mode, std::vector<std::uint8_t>& bytes) { one(bytes, mode, state); });
   return 0;
 }

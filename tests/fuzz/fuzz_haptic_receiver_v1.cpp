@@ -83,8 +83,7 @@ void one(std::vector<std::uint8_t>& bytes, std::uint8_t mode, HapticReceiverStat
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   HapticReceiverState state;  // fresh for every input
-  hrcscan::fuzz::for_each_datagram(data, size, [&](std::uint8_t mode, std::vector<std::uint8_t>& bytes) {
-    one(bytes, mode, state);
-  });
+  hrcscan::fuzz::for_each_datagram(
+      data, size, [&](std::uint8_t mode, std::vector<std::uint8_t>& bytes) { one(bytes, mode, state); });
   return 0;
 }

@@ -35,13 +35,18 @@ Framing reference(const std::string& text, std::size_t max) {
     for (; j < text.size(); ++j) {
       const char c = text[j];
       if (in_string) {
-        if (escape) escape = false;
-        else if (c == '\\') escape = true;
-        else if (c == '"') in_string = false;
+        if (escape)
+          escape = false;
+        else if (c == '\\')
+          escape = true;
+        else if (c == '"')
+          in_string = false;
         continue;
       }
-      if (c == '"') in_string = true;
-      else if (c == '{' || c == '[') ++depth;
+      if (c == '"')
+        in_string = true;
+      else if (c == '{' || c == '[')
+        ++depth;
       else if ((c == '}' || c == ']') && --depth == 0) {
         closed = true;
         break;

@@ -57,8 +57,7 @@ TEST(LeastSquaresCalibration, MeetsTargetsOnNoisyCleanData) {
   const auto o = clean(11);
   const auto r = calibrate_least_squares(synthesize_calibration(o).samples);
   const auto e = load_errors(r.load, o.truth);
-  EXPECT_TRUE(within_targets(e)) << e.gravity_rel << " " << e.com_m << " " << e.force_bias_n << " "
-                                 << e.torque_bias_nm;
+  EXPECT_TRUE(within_targets(e)) << e.gravity_rel << " " << e.com_m << " " << e.force_bias_n << " " << e.torque_bias_nm;
   // Residuals at the noise level.
   EXPECT_NEAR(r.rms_force_n, 0.05, 0.01);
   EXPECT_NEAR(r.rms_torque_nm, 0.002, 0.0005);

@@ -50,8 +50,7 @@ TEST(LatencyFit, StepDelayIsRecovered) {
   for (const double d : {0.02, 0.063, 0.12, 0.3}) {
     const double a = 0.0175, s_step = 0.2;
     const JointSeries cmd = stream(60, 0.0, [&](int k) { return k * kT >= s_step - 1e-12 ? a : 0.0; });
-    const JointSeries meas =
-        frames(0.0, 1.2 + d, 0.0013, [&](double tau) { return step_response(tau, s_step, d, a); });
+    const JointSeries meas = frames(0.0, 1.2 + d, 0.0013, [&](double tau) { return step_response(tau, s_step, d, a); });
     const DelayFit fit = fit_tt_delay(cmd, q0, meas, kT);
     EXPECT_NEAR(fit.delay_s, d, 2e-5) << d;
     EXPECT_LT(fit.residual_rms, 1e-9) << d;
@@ -90,9 +89,8 @@ TEST(LatencyFit, RampLagIsTheDelay) {
       up.command_t_s.push_back(k * kT);
       up.command_q.push_back(a * k * kT);
     }
-    const JointSeries m = frames(0.0, 1.0 + d + 0.2, 0.003, [&](double tau) {
-      return std::clamp(a * (tau - d), 0.0, a * 1.0);
-    });
+    const JointSeries m =
+        frames(0.0, 1.0 + d + 0.2, 0.003, [&](double tau) { return std::clamp(a * (tau - d), 0.0, a * 1.0); });
     up.measured_t_s = m.t_s;
     up.measured_q.assign(m.q.data(), m.q.data() + m.q.size());
     // The same ramp back down, 2 s later.

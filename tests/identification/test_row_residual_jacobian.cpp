@@ -40,8 +40,8 @@ TEST(RowResidualJacobian, MatchesCentralDifferences) {
         cost.Evaluate(params, rm.data(), nullptr);
         blocks[b][i] = keep;
         const Eigen::Matrix<double, 6, 1> numeric = (rp - rm) / (2.0 * h);
-        const Eigen::Matrix<double, 6, 1> analytic = b == 0 ? Eigen::Matrix<double, 6, 1>(J0.col(i))
-                                                            : Eigen::Matrix<double, 6, 1>(J1.col(i));
+        const Eigen::Matrix<double, 6, 1> analytic =
+            b == 0 ? Eigen::Matrix<double, 6, 1>(J0.col(i)) : Eigen::Matrix<double, 6, 1>(J1.col(i));
         EXPECT_LT((numeric - analytic).norm(), 1e-6 * std::max(1.0, analytic.norm()))
             << "block " << b << " column " << i << " tilt " << tilt.transpose();
       }

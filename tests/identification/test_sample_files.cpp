@@ -96,9 +96,7 @@ TEST(FrictionSamplesFile, RoundTripsAndReportsBadCells) {
   o.samples = 10;
   const auto syn = synthesize_friction(o);
   const auto dir = testing::scratch_dir("friction_file");
-  {
-    std::ofstream(dir / "F.csv") << friction_samples_csv(syn.samples.samples);
-  }
+  { std::ofstream(dir / "F.csv") << friction_samples_csv(syn.samples.samples); }
   const auto back = read_friction_samples(dir / "F.csv");
   ASSERT_EQ(back.samples.size(), 10u);
   for (std::size_t i = 0; i < 10; ++i) {

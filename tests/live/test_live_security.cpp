@@ -64,7 +64,8 @@ std::string http_exchange(int port, const std::string& request) {
 
 /// The status code of the answer to GET `path` with these header lines.
 int status_of(int port, const std::string& path, const std::string& headers) {
-  const std::string answer = http_exchange(port, "GET " + path + " HTTP/1.1\r\n" + headers + "Connection: close\r\n\r\n");
+  const std::string answer =
+      http_exchange(port, "GET " + path + " HTTP/1.1\r\n" + headers + "Connection: close\r\n\r\n");
   if (answer.rfind("HTTP/1.1 ", 0) != 0) return -1;
   return std::stoi(answer.substr(9, 3));
 }
@@ -103,11 +104,11 @@ TEST(LiveHostHeader, OnlyTheBoundAddressTheDialledOneOrLocalhostWithThePort) {
   EXPECT_FALSE(host_header_names_us("evil.example:8088", "127.0.0.1", 8088, "127.0.0.1"));
   EXPECT_FALSE(host_header_names_us("evil.example:8088", "0.0.0.0", 8088, "192.168.1.20"));
   EXPECT_FALSE(host_header_names_us("localhost.evil.example:8088", "127.0.0.1", 8088, "127.0.0.1"));
-  EXPECT_FALSE(host_header_names_us("127.0.0.1", "127.0.0.1", 8088, "127.0.0.1"));        // port 80 is not ours
+  EXPECT_FALSE(host_header_names_us("127.0.0.1", "127.0.0.1", 8088, "127.0.0.1"));  // port 80 is not ours
   EXPECT_FALSE(host_header_names_us("127.0.0.1:8089", "127.0.0.1", 8088, "127.0.0.1"));
   EXPECT_FALSE(host_header_names_us("127.0.0.1:08088x", "127.0.0.1", 8088, "127.0.0.1"));
   EXPECT_FALSE(host_header_names_us("0.0.0.0:8088", "0.0.0.0", 8088, "192.168.1.20"));
-  EXPECT_FALSE(host_header_names_us("10.0.0.9:8088", "0.0.0.0", 8088, "192.168.1.20"));    // not the address dialled
+  EXPECT_FALSE(host_header_names_us("10.0.0.9:8088", "0.0.0.0", 8088, "192.168.1.20"));  // not the address dialled
   EXPECT_FALSE(host_header_names_us("[::1]:8088", "127.0.0.1", 8088, "127.0.0.1"));
   EXPECT_FALSE(host_header_names_us("", "127.0.0.1", 8088, "127.0.0.1"));
   EXPECT_FALSE(host_header_names_us(":8088", "127.0.0.1", 8088, "127.0.0.1"));
@@ -192,8 +193,8 @@ TEST(LiveServer, APageIsServedWhile200IdleAndSlowClientsAreConnected) {
   std::vector<double> more;
   for (int i = 0; i < 5; ++i) more.push_back(timed([&] { EXPECT_EQ(get_page(port), 200); }));
   const double worst = std::max(first, *std::max_element(more.begin(), more.end()));
-  std::printf("figure: GET / with %zu idle/slow connections open: first %.1f ms, worst of 6 %.1f ms\n",
-              idle.size(), first * 1e3, worst * 1e3);
+  std::printf("figure: GET / with %zu idle/slow connections open: first %.1f ms, worst of 6 %.1f ms\n", idle.size(),
+              first * 1e3, worst * 1e3);
   EXPECT_LT(worst, 5.0) << "a page took " << worst << " s";
   for (const int fd : idle) ::close(fd);
 }
@@ -238,7 +239,8 @@ TEST(LiveServer, AClientThatReadsAnAnswerSlowlyIsDroppedAtTheResponseDeadline) {
   o.min_rate_bytes_per_s = 16e6;  // /log's deadline: 1 s more for its 16 MB
   o.idle_timeout_s = 120.0;       // a connection closed in time was closed by the deadline
   LiveServer server(o);
-  server.set_log("{\"records\":[" + std::string(16000000, ' ') + "],\"counters\":{}}");  // more than socket buffers hold
+  server.set_log("{\"records\":[" + std::string(16000000, ' ') +
+                 "],\"counters\":{}}");  // more than socket buffers hold
   server.start();
   const int port = server.port();
   const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);

@@ -79,7 +79,10 @@ TEST(LiveServer, SseFramesCarryEveryTickOfTheRingInOrder) {
     for (const auto& r : f["records"]) records.push_back(r);
     EXPECT_EQ(f["counters"]["ft_records_dropped"], 7);
     EXPECT_TRUE(f["counters"]["haptic_packets_lost"].is_null());
-    if (frames == 2) producer = std::thread([&] { for (std::uint64_t i = 100; i < 200; ++i) push(ring, i); });
+    if (frames == 2)
+      producer = std::thread([&] {
+        for (std::uint64_t i = 100; i < 200; ++i) push(ring, i);
+      });
     return records.size() < 200;
   });
   producer.join();
@@ -217,8 +220,7 @@ TEST(LiveServer, AStalledClientNeverHoldsTheProducerBack) {
   a.sin_port = htons(static_cast<std::uint16_t>(server.port()));
   ::inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
   ASSERT_EQ(::connect(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a), 0);
-  const std::string request =
-      "GET /events HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(server.port()) + "\r\n\r\n";
+  const std::string request = "GET /events HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(server.port()) + "\r\n\r\n";
   ASSERT_EQ(::send(fd, request.data(), request.size(), 0), static_cast<ssize_t>(request.size()));
   // The producer pushes for a while, as a control thread would; every push succeeds.
   const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(1500);

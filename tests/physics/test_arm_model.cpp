@@ -70,13 +70,15 @@ TEST(ArmModel, RejectsWhatIsNotASerialRevoluteChain) {
 
   std::string no_tip = good;
   replace(no_tip, R"(<geometry><sphere radius="0.015"/></geometry>
-    </collision>)", R"(<geometry><box size="0.03 0.03 0.03"/></geometry>
+    </collision>)",
+          R"(<geometry><box size="0.03 0.03 0.03"/></geometry>
     </collision>)");
   replace(no_tip, R"(<geometry><sphere radius="0.001"/></geometry>
     </collision>
   </link>
 
-  <joint)", R"(<geometry><box size="0.001 0.001 0.001"/></geometry>
+  <joint)",
+          R"(<geometry><box size="0.001 0.001 0.001"/></geometry>
     </collision>
   </link>
 

@@ -27,9 +27,9 @@
 namespace hrcscan::sim {
 namespace {
 
-
 struct Pair {
-  Pair(const ArmModel& model, const Phantom* skin) : ref(model, skin, reference()), fast(model, skin, PhysicsOptions{}) {}
+  Pair(const ArmModel& model, const Phantom* skin)
+      : ref(model, skin, reference()), fast(model, skin, PhysicsOptions{}) {}
   static PhysicsOptions reference() {
     PhysicsOptions o;
     o.bullet_joint_feedback = true;
@@ -52,13 +52,15 @@ struct Stats {
     worst_q = std::max(worst_q, (p.ref.q() - p.fast.q()).cwiseAbs().maxCoeff());
     worst_qd = std::max(worst_qd, (p.ref.qd() - p.fast.qd()).cwiseAbs().maxCoeff());
     const JointVector dtau = p.ref.motor_torques() - p.fast.motor_torques();
-    for (int i = 0; i < 6; ++i) worst_effort = std::max(worst_effort, std::abs(dtau[i]) / p.fast.model().bodies[i].effort_nm);
+    for (int i = 0; i < 6; ++i)
+      worst_effort = std::max(worst_effort, std::abs(dtau[i]) / p.fast.model().bodies[i].effort_nm);
   }
   bool same_motion() const { return worst_q < 1e-12 && worst_qd < 1e-10 && worst_effort < 1e-10; }
   void print(const char* what) const {
-    std::printf("%-10s |dq| %.2g rad, |dqd| %.2g rad/s, |dtau| %.2g of the limit; |dF| %.3g N (RMS %.3g), |dT| %.3g N m\n",
-                what, worst_q, worst_qd, worst_effort, worst_force_n, std::sqrt(sum_sq_force / std::max(1L, n)),
-                worst_torque_nm);
+    std::printf(
+        "%-10s |dq| %.2g rad, |dqd| %.2g rad/s, |dtau| %.2g of the limit; |dF| %.3g N (RMS %.3g), |dT| %.3g N m\n",
+        what, worst_q, worst_qd, worst_effort, worst_force_n, std::sqrt(sum_sq_force / std::max(1L, n)),
+        worst_torque_nm);
   }
 };
 
@@ -134,23 +136,32 @@ TEST(ArmPhysicsPaths, PressAndSlideSameMotionAndWrench) {
   Pose pressed = rig.home;
   pressed.p.z() = s.position_RB.z() - 0.006;
   Stats press, hold, slide;
-  follow(p, rig.chain, rig.q, [&](double t) {
-    Pose x = rig.home;
-    const double u = std::min(1.0, t / 0.8);
-    x.p = rig.home.p + u * u * (3 - 2 * u) * (pressed.p - rig.home.p);
-    return x;
-  }, 1.0, [&](double) { press.add(p); });
-  follow(p, rig.chain, rig.q, [&](double) { return pressed; }, 0.5, [&](double t) {
-    if (t > 0.3) hold.add(p);
-  });
+  follow(
+      p, rig.chain, rig.q,
+      [&](double t) {
+        Pose x = rig.home;
+        const double u = std::min(1.0, t / 0.8);
+        x.p = rig.home.p + u * u * (3 - 2 * u) * (pressed.p - rig.home.p);
+        return x;
+      },
+      1.0, [&](double) { press.add(p); });
+  follow(
+      p, rig.chain, rig.q, [&](double) { return pressed; }, 0.5,
+      [&](double t) {
+        if (t > 0.3) hold.add(p);
+      });
   const Vec3 dir = Vec3(1, 1, 0).normalized();
-  follow(p, rig.chain, rig.q, [&](double t) {
-    Pose x = pressed;
-    x.p += dir * 0.02 * t;
-    return x;
-  }, 1.5, [&](double t) {
-    if (t > 0.5) slide.add(p);
-  });
+  follow(
+      p, rig.chain, rig.q,
+      [&](double t) {
+        Pose x = pressed;
+        x.p += dir * 0.02 * t;
+        return x;
+      },
+      1.5,
+      [&](double t) {
+        if (t > 0.5) slide.add(p);
+      });
   ASSERT_TRUE(p.fast.contact().in_contact);
   EXPECT_GT(p.fast.contact().normal_force_n, 4.0);
   EXPECT_TRUE(press.same_motion() && hold.same_motion() && slide.same_motion());
@@ -220,18 +231,22 @@ TEST(ArmPhysicsPaths, TurningProbeReadsMassTimesGravityMinusAcceleration) {
   const double dt = p.fast.dt(), w = 2.0 * 3.14159265358979323846 * 1.0;
   const double m = rig.model.load_mass_kg();
   std::vector<Vec3> com, fast, ref;
-  follow(p, rig.chain, rig.q, [&](double t) {
-    Pose x = rig.home;
-    const Vec3 axis = rig.home.q * Vec3::UnitX();
-    x.q = (Quat(Eigen::AngleAxisd(0.3 * std::sin(w * t), axis)) * rig.home.q).normalized();
-    return x;
-  }, 3.0, [&](double) {
-    const Pose probe = p.fast.probe_pose_RB();
-    com.push_back(probe.p + probe.q * rig.model.bodies.back().com);
-    const Mat3 R_RB_SS = probe.q.toRotationMatrix() * rig.model.R_probe_SS();
-    fast.push_back(R_RB_SS * p.fast.sensor_wrench_SS().force);
-    ref.push_back(R_RB_SS * p.ref.sensor_wrench_SS().force);
-  });
+  follow(
+      p, rig.chain, rig.q,
+      [&](double t) {
+        Pose x = rig.home;
+        const Vec3 axis = rig.home.q * Vec3::UnitX();
+        x.q = (Quat(Eigen::AngleAxisd(0.3 * std::sin(w * t), axis)) * rig.home.q).normalized();
+        return x;
+      },
+      3.0,
+      [&](double) {
+        const Pose probe = p.fast.probe_pose_RB();
+        com.push_back(probe.p + probe.q * rig.model.bodies.back().com);
+        const Mat3 R_RB_SS = probe.q.toRotationMatrix() * rig.model.R_probe_SS();
+        fast.push_back(R_RB_SS * p.fast.sensor_wrench_SS().force);
+        ref.push_back(R_RB_SS * p.ref.sensor_wrench_SS().force);
+      });
   double err_fast = 0.0, err_ref = 0.0, peak_inertia = 0.0;
   for (std::size_t k = 1000; k + 1 < com.size(); ++k) {
     const Vec3 a = (com[k + 1] - 2.0 * com[k] + com[k - 1]) / (dt * dt);

@@ -57,8 +57,10 @@ TEST(Hertz, LinearLawIsBitForBitTheStiffness) {
 }
 
 std::string phantom_error(const std::string& contact) {
-  const std::string yaml = "name: t\npose: {position_m: [0.4, 0.1, 0.1]}\nskin: {half_length_u_m: 0.1, half_length_v_m: 0.1}\n"
-                           "contact: " + contact + "\n";
+  const std::string yaml =
+      "name: t\npose: {position_m: [0.4, 0.1, 0.1]}\nskin: {half_length_u_m: 0.1, half_length_v_m: 0.1}\n"
+      "contact: " +
+      contact + "\n";
   try {
     parse_phantom_spec(yaml, "p.yaml");
   } catch (const InputError& e) {
@@ -75,7 +77,8 @@ TEST(PhantomFile, ContactLaw) {
   EXPECT_EQ(h.contact_law, ContactLaw::kHertz);
   EXPECT_EQ(h.elastic_modulus_pa, 50000.0);
   EXPECT_EQ(load_shipped_phantom("belly").contact_law, ContactLaw::kLinear);
-  const std::string bad = phantom_error("{contact_law: maxwell, stiffness_n_per_m: 600, damping_ns_per_m: 2, friction_mu: 0.6}");
+  const std::string bad =
+      phantom_error("{contact_law: maxwell, stiffness_n_per_m: 600, damping_ns_per_m: 2, friction_mu: 0.6}");
   EXPECT_NE(bad.find("p.yaml"), std::string::npos) << bad;
   EXPECT_NE(bad.find("contact_law"), std::string::npos) << bad;
   EXPECT_NE(bad.find("maxwell"), std::string::npos) << bad;
@@ -132,8 +135,10 @@ TEST(MujocoScene, MjcfIsBuiltFromTheArmModel) {
   EXPECT_EQ(skin.ncol, 33);  // 0.32 m at 10 mm
   EXPECT_EQ(skin.nrow, 25);  // 0.24 m
   // A sample is the analytic height at its grid point, normalised over [z_min, z_max].
-  const double u = (2.0 * 5 / (skin.ncol - 1) - 1.0) * skin.half_u_m, v = (2.0 * 7 / (skin.nrow - 1) - 1.0) * skin.half_v_m;
-  EXPECT_NEAR(skin.z_min_m + skin.elevation[7 * skin.ncol + 5] * (skin.z_max_m - skin.z_min_m), belly.height_PH(u, v), 1e-8);
+  const double u = (2.0 * 5 / (skin.ncol - 1) - 1.0) * skin.half_u_m,
+               v = (2.0 * 7 / (skin.nrow - 1) - 1.0) * skin.half_v_m;
+  EXPECT_NEAR(skin.z_min_m + skin.elevation[7 * skin.ncol + 5] * (skin.z_max_m - skin.z_min_m), belly.height_PH(u, v),
+              1e-8);
   const std::string x = make_mujoco_mjcf(model, &belly, &skin, MujocoSceneOptions{});
   for (int i = 0; i < 6; ++i) {
     const std::string joint = "<joint name=\"" + model.bodies[i].joint_name + "\" type=\"hinge\"";
@@ -187,10 +192,10 @@ TEST(MujocoPhysics, ContactRowsAreWhatTheMappingAssumes) {
   MujocoPhysics arm(model, &flat, PhysicsOptions{});
   for (int k = 0; k < 50; ++k) arm.step();
   const auto d = arm.diagnostics();
-  ASSERT_GT(d.raw_contacts, 1);  // MuJoCo's height field makes one contact per prism ...
+  ASSERT_GT(d.raw_contacts, 1);           // MuJoCo's height field makes one contact per prism ...
   ASSERT_TRUE(arm.contact().in_contact);  // ... of which one is kept
   EXPECT_EQ(d.truncated_steps, 0);
-  EXPECT_NEAR(d.efc_diag_approx, d.inv_weight, 1e-12 * d.inv_weight);               // Â = body_invweight0
+  EXPECT_NEAR(d.efc_diag_approx, d.inv_weight, 1e-12 * d.inv_weight);                      // Â = body_invweight0
   EXPECT_NEAR(d.efc_R, (1.0 - d.impedance) / d.impedance * d.inv_weight, 1e-9 * d.efc_R);  // R = (1 − d)/d·Â
   EXPECT_EQ(d.impratio, kMujocoImpratio);
   EXPECT_NEAR(d.efc_R_friction, d.efc_R / d.impratio, 1e-9 * d.efc_R / d.impratio);  // friction: R/impratio

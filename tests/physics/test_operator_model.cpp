@@ -110,7 +110,7 @@ TEST(OperatorModel, TeleoperationCorrectsHeightAndTiltBySight) {
   const TeleoperationConfig map;
   OperatorModel op(p, ScanMode::kTeleoperation, map, 100.0, 0.001, 1);
   OperatorObservation above;
-  above.gap_m = 0.02;  // 2 cm above the skin
+  above.gap_m = 0.02;                                                        // 2 cm above the skin
   above.tool_z_RB = Eigen::AngleAxisd(0.2, Vec3::UnitX()) * Vec3(0, 0, -1);  // tilted 0.2 rad
   above.normal_RB = Vec3::UnitZ();
   op.sample(0.0);

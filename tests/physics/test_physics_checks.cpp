@@ -12,8 +12,8 @@ namespace {
 void expect_pass(const std::string& name) {
   const CheckResult r = run_physics_check(name);
   EXPECT_EQ(r.name, name);
-  EXPECT_TRUE(r.pass) << name << ": measured " << r.measured << ", expected " << r.expected << " ± "
-                      << r.tolerance << " — " << r.detail;
+  EXPECT_TRUE(r.pass) << name << ": measured " << r.measured << ", expected " << r.expected << " ± " << r.tolerance
+                      << " — " << r.detail;
 }
 
 TEST(PhysicsChecks, HookeContact) { expect_pass("hooke_contact"); }

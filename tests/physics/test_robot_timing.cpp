@@ -47,7 +47,8 @@ TEST(TtPlayback, ARampLagsByExactlyTheLookahead) {
     tt.push(t, joints(v * t));
     if (t > L + 2 * T) {
       // The set-point at t is the command of t − L: a lag of L, i.e. v·L behind.
-      for (double tau = t; tau < t + T; tau += 0.001) worst = std::max(worst, std::abs(setpoint_at(tt, tau) - v * (tau - L)));
+      for (double tau = t; tau < t + T; tau += 0.001)
+        worst = std::max(worst, std::abs(setpoint_at(tt, tau) - v * (tau - L)));
     }
   }
   EXPECT_LT(worst, 1e-12);

@@ -53,7 +53,7 @@ TEST(SensorInertia, ReadingIsMassTimesGravityMinusAcceleration) {
     peak_inertia = std::max(peak_inertia, m * a.norm());
   }
   EXPECT_GT(peak_inertia, 0.5 * m * amp * w * w);  // the shaking is really felt ...
-  EXPECT_LT(worst, 0.02 * peak_inertia);            // ... and it is m·(g − a)
+  EXPECT_LT(worst, 0.02 * peak_inertia);           // ... and it is m·(g − a)
 }
 
 }  // namespace
@@ -106,8 +106,8 @@ TEST(SensorInertia, ControllerInertiaCompensationRemovesMostOfTheLoadsInertialFo
   std::printf("free-space |F_e| RMS: %.4f N uncompensated, %.4f N with the inertia compensation\n", off, on);
   EXPECT_EQ(touched_off, 0.0);  // really free space
   EXPECT_EQ(touched_on, 0.0);
-  EXPECT_GT(off, 0.05);        // the operator's motion is felt ...
-  EXPECT_LT(on, 0.5 * off);    // ... and mostly removed
+  EXPECT_GT(off, 0.05);      // the operator's motion is felt ...
+  EXPECT_LT(on, 0.5 * off);  // ... and mostly removed
 }
 
 }  // namespace

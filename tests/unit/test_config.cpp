@@ -50,8 +50,7 @@ TEST(ControllerConfigFile, ErrorsNameFileAndKey) {
             std::string::npos);
   EXPECT_NE(error_of("mode: autonomous").find("key mode: expected one of hybrid, teleoperation"), std::string::npos);
   EXPECT_NE(error_of("force: {desired_forc_n: 3}").find("key force.desired_forc_n: unknown key"), std::string::npos);
-  EXPECT_NE(error_of("teleoperation: {R_RE_TB: [[1,0,0],[0,1,0],[0,0,2]]}").find("rotation matrix"),
-            std::string::npos);
+  EXPECT_NE(error_of("teleoperation: {R_RE_TB: [[1,0,0],[0,1,0],[0,0,2]]}").find("rotation matrix"), std::string::npos);
   EXPECT_NE(error_of("ft_filter: {window: 2.5}").find("ft_filter.window: expected an integer"), std::string::npos);
   EXPECT_NE(error_of("orientation: {contact_on_n: 1, contact_off_n: 2}").find("contact_off_n"), std::string::npos);
   EXPECT_NE(error_of("orientation: {gain: 1.5}").find("gain"), std::string::npos);
@@ -59,9 +58,9 @@ TEST(ControllerConfigFile, ErrorsNameFileAndKey) {
   EXPECT_NE(error_of("orientation: {filter: {type: kalman}}").find("type"), std::string::npos);
   EXPECT_NE(error_of("force: {compensate_latency_beyond_s: -0.01}").find("force.compensate_latency_beyond_s"),
             std::string::npos);
-  EXPECT_EQ(parse_controller_config("force: {compensate_latency_beyond_s: 0.04}", "c.yaml")
-                .force.compensate_latency_beyond_s,
-            0.04);
+  EXPECT_EQ(
+      parse_controller_config("force: {compensate_latency_beyond_s: 0.04}", "c.yaml").force.compensate_latency_beyond_s,
+      0.04);
   EXPECT_NE(error_of("safety: [1, 2]").find("key safety: expected a mapping"), std::string::npos);
   EXPECT_NE(error_of("a: [1, 2").find("c.yaml:"), std::string::npos);  // syntax error with a line number
 }
@@ -72,16 +71,16 @@ TEST(InputErrorText, ControlCharactersOfAQuotedValueAreEscapedSoTheMessageIsOneL
   EXPECT_STREQ(e.what(), "log.csv:3: expected a number, got 'a\\nb\\x1b[2J\\t\\x7f'");
   EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
   EXPECT_EQ(escape_control_characters("plain: 5 N, \xc2\xb0"), "plain: 5 N, \xc2\xb0");  // UTF-8 passes
-  EXPECT_NE(error_of("mode: \"a\\nb\"").find("a\\nb"), std::string::npos);  // a YAML value with a newline
+  EXPECT_NE(error_of("mode: \"a\\nb\"").find("a\\nb"), std::string::npos);               // a YAML value with a newline
 }
 
 TEST(ControllerConfigFile, DegreesAreConverted) {
   const ControllerConfig c = parse_controller_config("orientation: {max_step_deg: 1.0}", "c.yaml");
   EXPECT_NEAR(c.orientation.max_step_rad, M_PI / 180.0, 1e-15);
-  EXPECT_EQ(c.orientation.gain, 0.2);       // the default (Eq. 45 literally is 1)
+  EXPECT_EQ(c.orientation.gain, 0.2);      // the default (Eq. 45 literally is 1)
   EXPECT_FALSE(c.orientation.own_filter);  // the paper: the direction of F_e itself
-  const ControllerConfig o = parse_controller_config(
-      "orientation: {gain: 0.2, filter: {type: lowpass, cutoff_hz: 2}}", "c.yaml");
+  const ControllerConfig o =
+      parse_controller_config("orientation: {gain: 0.2, filter: {type: lowpass, cutoff_hz: 2}}", "c.yaml");
   EXPECT_EQ(o.orientation.gain, 0.2);
   EXPECT_TRUE(o.orientation.own_filter);
   EXPECT_EQ(o.orientation.filter.type, FtFilterType::kLowPass);
@@ -171,9 +170,9 @@ TEST(ParametersFile, GainsStateWhatTheyWereValidatedFor) {
             std::string::npos);
   EXPECT_NE(parameters_error("gains: {validated: {latency_s: [0.1]}}\n").find("key gains.validated.latency_s"),
             std::string::npos);
-  EXPECT_NE(parameters_error("gains: {validated: {latency: [0, 0.1]}}\n")
-                .find("key gains.validated.latency: unknown key"),
-            std::string::npos)
+  EXPECT_NE(
+      parameters_error("gains: {validated: {latency: [0, 0.1]}}\n").find("key gains.validated.latency: unknown key"),
+      std::string::npos)
       << parameters_error("gains: {validated: {latency: [0, 0.1]}}\n");
 }
 
@@ -181,7 +180,8 @@ TEST(ParametersFile, ALatencyScheduleRoundTripsAndErrorsNameTheKey) {
   const std::string text =
       "gains:\n  kp: 1.3\n  ki: 32\n  kd: 0\n  damping_ns_per_m: 23\n  reference_latency_s: 0.02\n"
       "  by_latency:\n"
-      "    - {reference_latency_s: 0.06, kp: 1.4, ki: 0.5, kd: 0.05, damping_ns_per_m: 100, reference_stiffness_n_per_m: 1000}\n"
+      "    - {reference_latency_s: 0.06, kp: 1.4, ki: 0.5, kd: 0.05, damping_ns_per_m: 100, "
+      "reference_stiffness_n_per_m: 1000}\n"
       "    - {reference_latency_s: 0.12, kp: 0.1, ki: 0.8, kd: 0.05, damping_ns_per_m: 124}\n"
       "  validated: {latency_s: [0.02, 0.12]}\n";
   const Parameters p = parse_parameters(text, "p.yaml");

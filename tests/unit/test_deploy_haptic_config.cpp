@@ -43,7 +43,8 @@ TEST(DeployHapticConfig, KeyFileIsReadRelativeToTheYaml) {
 TEST(DeployHapticConfig, LoopbackWithoutAKeyStaysVersionOne) {
   const deploy::DeployConfig c = deploy::parse_deploy_config(controller(), "deploy.yaml", ".");
   EXPECT_FALSE(c.haptic.key.has_value());
-  const deploy::DeployConfig d = deploy::parse_deploy_config(controller() + "haptic:\n  bind_address: 127.0.0.5\n", "deploy.yaml", ".");
+  const deploy::DeployConfig d =
+      deploy::parse_deploy_config(controller() + "haptic:\n  bind_address: 127.0.0.5\n", "deploy.yaml", ".");
   EXPECT_FALSE(d.haptic.key.has_value());
 }
 

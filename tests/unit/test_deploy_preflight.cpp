@@ -51,9 +51,8 @@ TEST(DeployPreflight, DefaultValuesThatCameFromNoFileAreRefused) {
 TEST(DeployPreflight, ExplicitChoicesTakeEffectAndAreReported) {
   deploy::DeployConfig c = from_files();
   c.params.from_file.friction.clear();
-  const auto notes = deploy::apply_deploy_preflight(c, RobotTiming{}, {.no_load_compensation = true,
-                                                               .no_friction_compensation = true},
-                                            "deploy.yaml");
+  const auto notes = deploy::apply_deploy_preflight(
+      c, RobotTiming{}, {.no_load_compensation = true, .no_friction_compensation = true}, "deploy.yaml");
   ASSERT_EQ(notes.size(), 2u);
   EXPECT_EQ(c.params.load.gravity_n, 0.0);  // the file's load is not used
   EXPECT_FALSE(c.controller.friction.enabled);
@@ -91,8 +90,8 @@ TEST(DeployPreflight, PrintsTheComputedMarginOverTheValidatedStiffness) {
   c.params.gains_validated.stiffness_n_per_m = ValidatedRange{300.0, 3000.0};
   const std::string line = stability_margin_in_use(c, t);
   const double dampings[] = {0.0};
-  const WorstMargin w = worst_force_loop_margin(c.params.gains, c.controller, 0.06, t.ft_period_s, {300.0, 3000.0},
-                                                dampings, 0.0);
+  const WorstMargin w =
+      worst_force_loop_margin(c.params.gains, c.controller, 0.06, t.ft_period_s, {300.0, 3000.0}, dampings, 0.0);
   char figure[64];
   std::snprintf(figure, sizeof figure, "gain margin %.3g", w.margins.gain_margin);
   EXPECT_EQ(line.find("stability (undamped contact): "), 0u) << line;

@@ -151,8 +151,8 @@ TEST(EliteMonitorReassembler, SizesJustOutsideTheRangeFailAndJustInsidePass) {
     std::uint32_t size;
     bool ok;
   };
-  for (const Case c : {Case{365, false}, Case{366, true}, Case{65536, true}, Case{65537, false},
-                       Case{0xffffffffu, false}}) {
+  for (const Case c :
+       {Case{365, false}, Case{366, true}, Case{65536, true}, Case{65537, false}, Case{0xffffffffu, false}}) {
     EliteMonitorReassembler r;
     const std::size_t body = c.ok ? c.size : 16;
     const Bytes f = frame_bytes(body, 5, c.size);

@@ -216,10 +216,10 @@ struct Case {
 };
 
 struct Trajectory {
-  double early_rms_n = 0.0;  ///< |f − f_d| RMS over 5–10 s
-  double late_rms_n = 0.0;   ///< over the last 5 s
-  bool blew_up = false;      ///< |f − f_d| passed 1e30 N (the run ended there)
-  double ring_hz = 0.0;      ///< sign changes of f − f_d over the later half (at most 5 s), as Hz
+  double early_rms_n = 0.0;    ///< |f − f_d| RMS over 5–10 s
+  double late_rms_n = 0.0;     ///< over the last 5 s
+  bool blew_up = false;        ///< |f − f_d| passed 1e30 N (the run ended there)
+  double ring_hz = 0.0;        ///< sign changes of f − f_d over the later half (at most 5 s), as Hz
   double ring_window_s = 0.0;  ///< the span they were counted over
 };
 
@@ -325,15 +325,31 @@ TEST(ForceLoopMargin, PredictsWhetherTheControllerDivergesOnADelayedSpring) {
   const GainSet pi{0.5, 2.0, 0.0, 400.0, 0.0, 0.0};  // a PI law
   const GainSet pid{3.0, 0.8, 0.09, 115.0, 0.0, 0.0};
   const std::vector<Case> cases = {
-      {pi, 0.04, 1000.0, 0.0, lp2},   {pi, 0.04, 3000.0, 0.0, lp2},   {pi, 0.10, 3000.0, 0.0, lp2},
-      {pi, 0.20, 3000.0, 0.0, lp2},   {pi, 0.12, 1000.0, 40.0, none}, {pi, 0.3, 3000.0, 40.0, none},
-      {pid, 0.04, 2000.0, 40.0, lp2}, {pid, 0.06, 3000.0, 40.0, lp2}, {pid, 0.03, 600.0, 0.0, lp2},
-      {pid, 0.10, 3000.0, 0.0, lp2},  {paper, 0.02, 300.0, 0.0, lp2}, {paper, 0.02, 3000.0, 0.0, none},
+      {pi, 0.04, 1000.0, 0.0, lp2},
+      {pi, 0.04, 3000.0, 0.0, lp2},
+      {pi, 0.10, 3000.0, 0.0, lp2},
+      {pi, 0.20, 3000.0, 0.0, lp2},
+      {pi, 0.12, 1000.0, 40.0, none},
+      {pi, 0.3, 3000.0, 40.0, none},
+      {pid, 0.04, 2000.0, 40.0, lp2},
+      {pid, 0.06, 3000.0, 40.0, lp2},
+      {pid, 0.03, 600.0, 0.0, lp2},
+      {pid, 0.10, 3000.0, 0.0, lp2},
+      {paper, 0.02, 300.0, 0.0, lp2},
+      {paper, 0.02, 3000.0, 0.0, none},
       // near the boundary, both sides
-      {pi, 0.06, 3000.0, 0.0, lp2},   {pi, 0.08, 3000.0, 0.0, lp2},   {pid, 0.03, 2000.0, 40.0, lp2},
-      {pid, 0.05, 2000.0, 40.0, lp2}, {pid, 0.04, 3000.0, 40.0, lp2}, {pid, 0.035, 3000.0, 40.0, lp2},
-      {paper, 0.02, 500.0, 0.0, none}, {paper, 0.02, 250.0, 0.0, none}, {pi, 0.12, 3000.0, 0.0, lp2},
-      {pi, 0.10, 3000.0, 0.0, lp2},   {paper, 0.02, 800.0, 0.0, none}, {paper, 0.02, 650.0, 0.0, none},
+      {pi, 0.06, 3000.0, 0.0, lp2},
+      {pi, 0.08, 3000.0, 0.0, lp2},
+      {pid, 0.03, 2000.0, 40.0, lp2},
+      {pid, 0.05, 2000.0, 40.0, lp2},
+      {pid, 0.04, 3000.0, 40.0, lp2},
+      {pid, 0.035, 3000.0, 40.0, lp2},
+      {paper, 0.02, 500.0, 0.0, none},
+      {paper, 0.02, 250.0, 0.0, none},
+      {pi, 0.12, 3000.0, 0.0, lp2},
+      {pi, 0.10, 3000.0, 0.0, lp2},
+      {paper, 0.02, 800.0, 0.0, none},
+      {paper, 0.02, 650.0, 0.0, none},
   };
   int below = 0, above = 0, rings_checked = 0;
   for (const Case& cs : cases) {
@@ -342,14 +358,15 @@ TEST(ForceLoopMargin, PredictsWhetherTheControllerDivergesOnADelayedSpring) {
     // Clear of the boundary only: within ±10 % of 1 the 60 s run may not yet tell.
     if (std::abs(gm - 1.0) < 0.1) continue;
     const Trajectory tr = run_closed_loop(cs, 60.0);
-    std::printf("  kp %.3g ki %.3g kd %.3g b %.4g, L %.3f s, k %.0f N/m, c %.0f N·s/m: margin %.3f, RMS 5-10 s %.3g N, "
-                "last 5 s %.3g N%s, rings at %.3g Hz (dominant pole %.3g Hz)\n",
-                cs.gains.kp, cs.gains.ki, cs.gains.kd, cs.gains.damping_ns_per_m, cs.latency_s, cs.k, cs.c, gm,
-                tr.early_rms_n, tr.late_rms_n, tr.blew_up ? " (blew up)" : "", tr.ring_hz, lm.dominant_pole_hz);
+    std::printf(
+        "  kp %.3g ki %.3g kd %.3g b %.4g, L %.3f s, k %.0f N/m, c %.0f N·s/m: margin %.3f, RMS 5-10 s %.3g N, "
+        "last 5 s %.3g N%s, rings at %.3g Hz (dominant pole %.3g Hz)\n",
+        cs.gains.kp, cs.gains.ki, cs.gains.kd, cs.gains.damping_ns_per_m, cs.latency_s, cs.k, cs.c, gm, tr.early_rms_n,
+        tr.late_rms_n, tr.blew_up ? " (blew up)" : "", tr.ring_hz, lm.dominant_pole_hz);
     if (gm < 1.0) {
       ++below;
-      EXPECT_TRUE(tr.blew_up || tr.late_rms_n > 10.0 * tr.early_rms_n) << "margin " << gm << " at " << cs.latency_s << " s, k "
-                                                      << cs.k << ": expected to diverge";
+      EXPECT_TRUE(tr.blew_up || tr.late_rms_n > 10.0 * tr.early_rms_n)
+          << "margin " << gm << " at " << cs.latency_s << " s, k " << cs.k << ": expected to diverge";
       // ... at the frequency of the closed loop's dominant pole (counted over 5 periods at least).
       if (tr.ring_window_s * lm.dominant_pole_hz >= 5.0) {
         ++rings_checked;
@@ -359,8 +376,8 @@ TEST(ForceLoopMargin, PredictsWhetherTheControllerDivergesOnADelayedSpring) {
     } else {
       ++above;
       EXPECT_FALSE(tr.blew_up);
-      EXPECT_LT(tr.late_rms_n, 0.1 * tr.early_rms_n + 1e-6) << "margin " << gm << " at " << cs.latency_s << " s, k "
-                                                            << cs.k << ": expected to converge";
+      EXPECT_LT(tr.late_rms_n, 0.1 * tr.early_rms_n + 1e-6)
+          << "margin " << gm << " at " << cs.latency_s << " s, k " << cs.k << ": expected to converge";
     }
   }
   // Both sides of the boundary are exercised.

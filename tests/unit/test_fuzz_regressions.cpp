@@ -76,11 +76,9 @@ TEST(FuzzRegression, AFileThatIsADirectoryIsAnInputErrorNamingIt) {
   const std::filesystem::path dir = HRCSCAN_DATA_DIR;
   EXPECT_NE(input_error_of([&] { (void)YamlReader::load(dir); }).find("is a directory"), std::string::npos);
   EXPECT_NE(input_error_of([&] { (void)CsvTable::read(dir); }).find("is a directory"), std::string::npos);
-  EXPECT_NE(input_error_of([&] { (void)SerialChain::from_urdf_file(dir); }).find("is a directory"),
-            std::string::npos);
+  EXPECT_NE(input_error_of([&] { (void)SerialChain::from_urdf_file(dir); }).find("is a directory"), std::string::npos);
   // A device is not a file either (/dev/zero would never end).
-  EXPECT_NE(input_error_of([] { (void)YamlReader::load("/dev/zero"); }).find("not a regular file"),
-            std::string::npos);
+  EXPECT_NE(input_error_of([] { (void)YamlReader::load("/dev/zero"); }).find("not a regular file"), std::string::npos);
 }
 
 // fuzz_parameters, corpus/parameters/regress-list-key.yaml: a mapping key that is not
@@ -97,7 +95,8 @@ TEST(FuzzRegression, AKeyThatIsAListIsAnInputErrorNamingThePlace) {
   // The same through an overlay (a deploy file's inline controller keys on controller.yaml).
   const std::filesystem::path deploy_dir = std::filesystem::path(HRCSCAN_DATA_DIR) / "deploy";
   const std::string overlay = input_error_of([&] {
-    (void)deploy::parse_deploy_config("controller: {file: ../config/controller.yaml, {x: 1}: 2}\n", "d.yaml", deploy_dir);
+    (void)deploy::parse_deploy_config("controller: {file: ../config/controller.yaml, {x: 1}: 2}\n", "d.yaml",
+                                      deploy_dir);
   });
   EXPECT_NE(overlay.find("expected a key name, got a mapping"), std::string::npos) << overlay;
 }

@@ -216,7 +216,7 @@ TEST(HybridController, RunsTheSetOfItsLatencyFromALatencySchedule) {
     c.command_latency_s = latency;
     HybridController h(c, p);
     std::vector<double> z;
-    Pose tcp = start_pose();  // the robot one tick behind its targets
+    Pose tcp = start_pose();         // the robot one tick behind its targets
     for (int k = 0; k < 200; ++k) {  // free space, then pressing on a 2000 N/m surface below 0.298 m
       const double depth = std::max(0.0, 0.298 - tcp.p.z());
       const ControllerOutput out = h.step(make_input(k * kDt, tcp, Vec3(0, 0, -2000.0 * depth)), kDt);
@@ -226,7 +226,8 @@ TEST(HybridController, RunsTheSetOfItsLatencyFromALatencySchedule) {
     return z;
   };
   for (const double latency : {0.0, 0.01, 0.02}) EXPECT_EQ(run(schedule, latency), run(first, latency)) << latency;
-  for (const double latency : {0.021, 0.04, 0.06, 0.2}) EXPECT_EQ(run(schedule, latency), run(second, latency)) << latency;
+  for (const double latency : {0.021, 0.04, 0.06, 0.2})
+    EXPECT_EQ(run(schedule, latency), run(second, latency)) << latency;
   EXPECT_NE(run(first, 0.06), run(second, 0.06));
 }
 
@@ -240,7 +241,7 @@ TEST(HybridController, FrictionOfEitherSignIsRemovedBeforeTheFilterSoTheToolStay
   // Sliding back and forth on a flat surface under Coulomb friction (Eq. 21), with the
   // default low-pass filter: the friction estimate must match the force of the same tick,
   // or the orientation adjustment chases friction at every reversal.
-  ControllerConfig cfg;  // default: 2 Hz low-pass
+  ControllerConfig cfg;        // default: 2 Hz low-pass
   cfg.orientation.gain = 1.0;  // Eq. (45) literally, 0.5° per tick: the figures below are for these
   cfg.orientation.max_step_rad = 0.5 * M_PI / 180.0;
   Parameters p;

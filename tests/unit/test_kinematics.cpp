@@ -30,9 +30,7 @@ using Iso = Eigen::Isometry3d;
 Iso trans(double x, double y, double z) { return Iso(Eigen::Translation3d(x, y, z)); }
 Iso rot(const Vec3& axis, double angle) { return Iso(Eigen::AngleAxisd(angle, axis.normalized())); }
 /// URDF rpy: fixed-axis roll about X, then pitch about Y, then yaw about Z.
-Iso rpy(double r, double p, double y) {
-  return rot(Vec3::UnitZ(), y) * rot(Vec3::UnitY(), p) * rot(Vec3::UnitX(), r);
-}
+Iso rpy(double r, double p, double y) { return rot(Vec3::UnitZ(), y) * rot(Vec3::UnitY(), p) * rot(Vec3::UnitX(), r); }
 
 /// The EC66 of DESIGN.md ("Robot model"), composed by hand, plus the tool
 /// offset of the shipped URDF (tcp 0.12 m out along the flange Z).
@@ -68,10 +66,10 @@ std::filesystem::path write_temp(const std::string& stem, const std::string& tex
 }
 
 std::string link(const std::string& name) { return "<link name=\"" + name + "\"/>"; }
-std::string joint(const std::string& name, const std::string& type, const std::string& parent,
-                  const std::string& child, const std::string& extra = "") {
-  return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent + "\"/><child link=\"" +
-         child + "\"/><origin xyz=\"0 0 0.1\" rpy=\"0 0 0\"/><axis xyz=\"0 0 1\"/>" + extra + "</joint>";
+std::string joint(const std::string& name, const std::string& type, const std::string& parent, const std::string& child,
+                  const std::string& extra = "") {
+  return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent + "\"/><child link=\"" + child +
+         "\"/><origin xyz=\"0 0 0.1\" rpy=\"0 0 0\"/><axis xyz=\"0 0 1\"/>" + extra + "</joint>";
 }
 const std::string kLimit = "<limit lower=\"-1\" upper=\"1\" velocity=\"1\" effort=\"1\"/>";
 std::string robot(const std::string& body) { return "<?xml version=\"1.0\"?><robot name=\"r\">" + body + "</robot>"; }
@@ -187,8 +185,8 @@ TEST_F(Ec66, InverseKinematicsRoundTripsOverRandomReachablePoses) {
     converged += ok ? 1 : 0;
     EXPECT_TRUE(ok) << "pose " << k;
     const Pose reached = chain.fk(q);
-    EXPECT_LT((reached.p - target.p).norm(), 1e-4) << "pose " << k;                              // 0.1 mm
-    EXPECT_LT(rotation_angle(reached.q, target.q), 0.1 * kPi / 180.0) << "pose " << k;          // 0.1°
+    EXPECT_LT((reached.p - target.p).norm(), 1e-4) << "pose " << k;                     // 0.1 mm
+    EXPECT_LT(rotation_angle(reached.q, target.q), 0.1 * kPi / 180.0) << "pose " << k;  // 0.1°
     for (int i = 0; i < 6; ++i) {
       EXPECT_GE(q(i), chain.joints()[static_cast<std::size_t>(i)].lower_rad);
       EXPECT_LE(q(i), chain.joints()[static_cast<std::size_t>(i)].upper_rad);
@@ -271,8 +269,8 @@ TEST(SerialChainUrdf, RpyAndAxisOfAnyOriginMatchTheUrdfConvention) {
   const SerialChain chain = SerialChain::from_urdf_string(xml, "skew.urdf");
   EXPECT_EQ(chain.tip_link(), "c");
   for (const double angle : {-0.9, 0.0, 0.4}) {
-    const Iso expected = trans(0.1, -0.2, 0.3) * rpy(0.3, -0.7, 1.1) * rot(Vec3(1, 2, -2), angle) *
-                         trans(0, 0.05, 0) * rpy(-1.2, 0.4, 2.5);
+    const Iso expected = trans(0.1, -0.2, 0.3) * rpy(0.3, -0.7, 1.1) * rot(Vec3(1, 2, -2), angle) * trans(0, 0.05, 0) *
+                         rpy(-1.2, 0.4, 2.5);
     const Pose p = chain.fk(Eigen::VectorXd::Constant(1, angle));
     EXPECT_LT((p.p - expected.translation()).norm(), 1e-12);
     EXPECT_LT(rotation_angle(p.q, Quat(expected.rotation())), 1e-9);
@@ -321,15 +319,14 @@ TEST(SerialChainUrdf, MissingTipOrNoJointsIsRejected) {
     (void)SerialChain::from_urdf_string(two, "inline.urdf", "nowhere");
     ADD_FAILURE() << "no InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("inline.urdf: base link 'nowhere' not found"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("inline.urdf: base link 'nowhere' not found"), std::string::npos) << e.what();
   }
 }
 
 TEST(SerialChainUrdf, MalformedXmlNamesTheFile) {
   expect_file_error("malformed", "<robot name=\"r\"><link name=\"a\"></robot", "malformed URDF");
-  expect_file_error("undefined_parent",
-                    robot(link("b") + joint("j1", "revolute", "ghost", "b", kLimit)), "malformed URDF");
+  expect_file_error("undefined_parent", robot(link("b") + joint("j1", "revolute", "ghost", "b", kLimit)),
+                    "malformed URDF");
   const std::filesystem::path missing = std::filesystem::temp_directory_path() / "hrcscan_no_such_robot.urdf";
   try {
     (void)SerialChain::from_urdf_file(missing);
@@ -346,14 +343,14 @@ TEST(SerialChainUrdf, MalformedHomeAnnotationIsRejected) {
   ASSERT_EQ(ok.home_q().size(), 1);
   EXPECT_DOUBLE_EQ(ok.home_q()(0), 0.25);
   EXPECT_EQ(SerialChain::from_urdf_string(robot(body), "h.urdf").home_q().size(), 0);
-  EXPECT_THROW((void)SerialChain::from_urdf_string(
-                   "<?xml version=\"1.0\"?><!-- hrcscan: home_q_rad: [x] --><robot name=\"r\">" + body + "</robot>",
-                   "h.urdf"),
-               InputError);
-  EXPECT_THROW((void)SerialChain::from_urdf_string(
-                   "<?xml version=\"1.0\"?><!-- hrcscan: home_q_rad: [2.0] --><robot name=\"r\">" + body + "</robot>",
-                   "h.urdf"),
-               InputError);  // outside [-1, 1]
+  EXPECT_THROW(
+      (void)SerialChain::from_urdf_string(
+          "<?xml version=\"1.0\"?><!-- hrcscan: home_q_rad: [x] --><robot name=\"r\">" + body + "</robot>", "h.urdf"),
+      InputError);
+  EXPECT_THROW(
+      (void)SerialChain::from_urdf_string(
+          "<?xml version=\"1.0\"?><!-- hrcscan: home_q_rad: [2.0] --><robot name=\"r\">" + body + "</robot>", "h.urdf"),
+      InputError);  // outside [-1, 1]
 }
 
 }  // namespace

@@ -199,12 +199,12 @@ ForceGains schedule() {
 
 TEST(LatencyGainSchedule, TheRobotRunsTheSetForTheSmallestReferenceAtOrAboveItsLatency) {
   const ForceGains g = schedule();
-  EXPECT_EQ(latency_set(g, 0.02).damping_ns_per_m, 23.0);   // at its own latency
+  EXPECT_EQ(latency_set(g, 0.02).damping_ns_per_m, 23.0);  // at its own latency
   EXPECT_EQ(latency_set(g, 0.021).damping_ns_per_m, 100.0);
   EXPECT_EQ(latency_set(g, 0.06).damping_ns_per_m, 100.0);
   EXPECT_EQ(latency_set(g, 0.09).damping_ns_per_m, 124.0);
   EXPECT_EQ(latency_set(g, 0.12).damping_ns_per_m, 124.0);
-  EXPECT_EQ(latency_set(g, 0.5).damping_ns_per_m, 124.0);   // beyond the last: the last
+  EXPECT_EQ(latency_set(g, 0.5).damping_ns_per_m, 124.0);  // beyond the last: the last
   // Below the first set's latency, or the latency unknown: the first set.
   EXPECT_EQ(latency_set(g, 0.01).damping_ns_per_m, 23.0);
   EXPECT_EQ(latency_set(g, 0.0).damping_ns_per_m, 23.0);

@@ -85,8 +85,9 @@ TEST(OptionsValidate, EliteNamesTheKey) {
   EXPECT_NO_THROW(drivers::EliteRobotOptions{}.validate());
   drivers::EliteRobotOptions o;
   o.lookahead_s = 0.0105;  // the controller takes whole milliseconds
-  EXPECT_NE(input_error_of([&] { o.validate("d.yaml"); }).find("d.yaml: robot.lookahead_s: expected whole milliseconds"),
-            std::string::npos);
+  EXPECT_NE(
+      input_error_of([&] { o.validate("d.yaml"); }).find("d.yaml: robot.lookahead_s: expected whole milliseconds"),
+      std::string::npos);
   o = {};
   o.period_s = 0.0;
   EXPECT_NE(input_error_of([&] { o.validate(); }).find("period_s: expected whole milliseconds within 2-100 ms"),

@@ -82,9 +82,9 @@ int run_cli(const std::string& args) {
 TEST(ReplayCli, WritesOutputAndRejectsBadInputWithExitCode2) {
   const auto out = tmp("cli_out.csv");
   std::filesystem::remove(out);
-  ASSERT_EQ(run_cli("replay --params " + kData + "/params/example.yaml --input " + kExample + " --output " +
-                    out.string()),
-            0);
+  ASSERT_EQ(
+      run_cli("replay --params " + kData + "/params/example.yaml --input " + kExample + " --output " + out.string()),
+      0);
   const CsvTable t = CsvTable::read(out);
   t.require(tick_log_input_columns());
   t.require(tick_log_output_columns());

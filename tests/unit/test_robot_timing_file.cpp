@@ -91,8 +91,7 @@ TEST(RobotTimingFile, EachBadValueNamesFileAndKey) {
   EXPECT_NE(error_of("timing: {lookahead_s: 1.5}\n").find("key timing.lookahead_s"), std::string::npos);
   EXPECT_EQ(error_of("timing: {lookahead_s: 0.01}\n"), "");
   EXPECT_EQ(error_of("timing: {lookahead_s: 1.0}\n"), "");
-  EXPECT_NE(error_of("timing: {lookahead: 0.1}\n").find("t.yaml: key timing.lookahead: unknown key"),
-            std::string::npos)
+  EXPECT_NE(error_of("timing: {lookahead: 0.1}\n").find("t.yaml: key timing.lookahead: unknown key"), std::string::npos)
       << error_of("timing: {lookahead: 0.1}\n");
   EXPECT_NE(error_of("nottiming: {}\n").find("t.yaml: key timing"), std::string::npos) << error_of("nottiming: {}\n");
 }
@@ -116,8 +115,9 @@ TEST(RobotTimingFile, TheSpeedChannelsKeysRoundTripAndOldFilesReadAsTt) {
   // Gains are chosen for one period more (a tick's twist moves the arm during the period after it).
   EXPECT_DOUBLE_EQ(u.equivalent_latency_s(0.02), 0.037 + 0.002 + 0.02);
   // A timing file written before the speed channel: TT, its latency the lookahead.
-  const RobotTiming old = parse("timing: {lookahead_s: 0.2, monitor_period_s: 0.008, monitor_age_s: 0, "
-                                "ft_period_s: 0.001, jitter_s: 0, tt_clear_ends: true}\n");
+  const RobotTiming old = parse(
+      "timing: {lookahead_s: 0.2, monitor_period_s: 0.008, monitor_age_s: 0, "
+      "ft_period_s: 0.001, jitter_s: 0, tt_clear_ends: true}\n");
   EXPECT_EQ(old.command_channel, CommandChannel::kTt);
   EXPECT_DOUBLE_EQ(old.command_latency_s(), 0.2);
   EXPECT_DOUBLE_EQ(old.equivalent_latency_s(0.02), 0.2);

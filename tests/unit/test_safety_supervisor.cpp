@@ -144,8 +144,7 @@ TEST_F(Safety, InfiniteTorque) {
 
 TEST_F(Safety, ForceBeyondSensorRange) {
   HybridController c(config_, params_);
-  EXPECT_EQ(after_good_ticks(c, make_input(0.04, start_pose(), Vec3(0, 0, 1000))).safety,
-            SafetyReason::kFtInvalid);
+  EXPECT_EQ(after_good_ticks(c, make_input(0.04, start_pose(), Vec3(0, 0, 1000))).safety, SafetyReason::kFtInvalid);
 }
 
 TEST_F(Safety, StaleForce) {
@@ -182,8 +181,7 @@ TEST_F(Safety, NanHaptic) {
   HybridController c(config_, params_);
   HapticSample h;
   h.p_TB.z() = kNaN;
-  EXPECT_EQ(after_good_ticks(c, make_input(0.04, start_pose(), Vec3::Zero(), h)).safety,
-            SafetyReason::kHapticInvalid);
+  EXPECT_EQ(after_good_ticks(c, make_input(0.04, start_pose(), Vec3::Zero(), h)).safety, SafetyReason::kHapticInvalid);
   expect_latched(c, SafetyReason::kHapticInvalid, start_pose());
 }
 

@@ -89,7 +89,9 @@ std::vector<Row> rows_of(std::stringstream& log) {
   std::vector<std::string> names;
   std::stringstream hs(line);
   for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
-  const auto col = [&](const char* n) { return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin()); };
+  const auto col = [&](const char* n) {
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin());
+  };
   const std::size_t it = col("t"), il = col("tick_late_s"), id = col("tick_dur_s"), is = col("tick_skipped"),
                     isafe = col("safety");
   std::vector<Row> rows;
@@ -308,8 +310,8 @@ class StallingWorld final : public RobotInterface, public ForceTorqueSensor, pub
  public:
   double now() override { return std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_).count(); }
   void sleep_until(double t) override {
-    std::this_thread::sleep_until(epoch_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                               std::chrono::duration<double>(t)));
+    std::this_thread::sleep_until(
+        epoch_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(t)));
   }
   bool wall_time() const override { return true; }
   bool read_state(RobotState& s) override {

@@ -69,7 +69,8 @@ TEST(TickLog, RejectsBadFiles) {
   expect_error("", "empty file");
   expect_error(header() + "\n", "no data rows");
   expect_error("t,px\n0,1\n", "missing column(s): py");
-  expect_error(header() + "\n" + row(0.0) + "\n" + row(0.02, "abc") + "\n", ":3: column 'fx': expected a number, got 'abc'");
+  expect_error(header() + "\n" + row(0.0) + "\n" + row(0.02, "abc") + "\n",
+               ":3: column 'fx': expected a number, got 'abc'");
   expect_error(header() + "\n" + row(0.02) + "\n" + row(0.0) + "\n", ":3: column 't': time must increase");
   expect_error(header() + "\n" + row(0.0, "0", "2") + "\n", "column 'button': expected 0 or 1");
   expect_error(header() + "\n0,1\n", ":2: expected 22 cells, got 2");

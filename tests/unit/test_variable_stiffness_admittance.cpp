@@ -96,8 +96,7 @@ TEST_P(SpringEnvironment, PaperGainsReachTheDesiredForceWithZeroSteadyError) {
 INSTANTIATE_TEST_SUITE_P(PaperPeriod, SpringEnvironment,
                          ::testing::Values(SpringCase{500, 0.02}, SpringCase{2000, 0.02}));
 INSTANTIATE_TEST_SUITE_P(OneKilohertz, SpringEnvironment,
-                         ::testing::Values(SpringCase{500, 0.001}, SpringCase{2000, 0.001},
-                                           SpringCase{10000, 0.001}));
+                         ::testing::Values(SpringCase{500, 0.001}, SpringCase{2000, 0.001}, SpringCase{10000, 0.001}));
 
 TEST(VariableStiffnessAdmittance, StiffSpringAtTwentyMillisecondsLimitCyclesAsDesignPredicts) {
   // DESIGN.md: with Δḟ a backward difference at 20 ms the loop is unstable once k_d·k_e/b ≫ 1
@@ -244,8 +243,8 @@ namespace {
 // A 1-D spring behind `delay_ticks` of command delay (as LongApproach above: the robot
 // plays x_c delay_ticks + 1 ticks after it is computed, counting the tick the force is
 // read in); returns the true contact force from the touch on.
-std::vector<double> spring_run(const ForceGains& g, double k_e, int delay_ticks, int reference_ticks,
-                               int extra_ticks, int ticks, double* stiffness_estimate = nullptr) {
+std::vector<double> spring_run(const ForceGains& g, double k_e, int delay_ticks, int reference_ticks, int extra_ticks,
+                               int ticks, double* stiffness_estimate = nullptr) {
   VariableStiffnessAdmittance a(g, ForceControlConfig{}, reference_ticks, extra_ticks, FtFilterConfig{});
   FtFilter filter(FtFilterConfig{});
   std::vector<double> x_c(delay_ticks + 1, 0.0);

@@ -27,10 +27,9 @@ void script_transform(double t, HDdouble m[16]) {
   const double a[3] = {1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0};
   const double th = 0.7 * t;
   const double c = std::cos(th), s = std::sin(th), v = 1.0 - c;
-  const double R[3][3] = {
-      {c + a[0] * a[0] * v, a[0] * a[1] * v - a[2] * s, a[0] * a[2] * v + a[1] * s},
-      {a[1] * a[0] * v + a[2] * s, c + a[1] * a[1] * v, a[1] * a[2] * v - a[0] * s},
-      {a[2] * a[0] * v - a[1] * s, a[2] * a[1] * v + a[0] * s, c + a[2] * a[2] * v}};
+  const double R[3][3] = {{c + a[0] * a[0] * v, a[0] * a[1] * v - a[2] * s, a[0] * a[2] * v + a[1] * s},
+                          {a[1] * a[0] * v + a[2] * s, c + a[1] * a[1] * v, a[1] * a[2] * v - a[0] * s},
+                          {a[2] * a[0] * v - a[1] * s, a[2] * a[1] * v + a[0] * s, c + a[2] * a[2] * v}};
   for (int col = 0; col < 3; ++col) {
     for (int row = 0; row < 3; ++row) m[col * 4 + row] = R[row][col];  // column-major
     m[col * 4 + 3] = 0.0;
@@ -205,16 +204,26 @@ HDErrorInfo hdGetError(void) {
 
 HDstring hdGetErrorString(HDerror errorCode) {
   switch (errorCode) {
-    case HD_SUCCESS: return "No error";
-    case HD_INVALID_ENUM: return "Invalid enumerant";
-    case HD_INVALID_VALUE: return "Invalid value";
-    case HD_INVALID_OPERATION: return "Invalid operation";
-    case HD_BAD_HANDLE: return "Invalid device handle";
-    case HD_DEVICE_FAULT: return "Device fault";
-    case HD_DEVICE_ALREADY_INITIATED: return "Device already initiated";
-    case HD_ILLEGAL_BEGIN: return "Illegal begin frame";
-    case HD_ILLEGAL_END: return "Illegal end frame";
-    default: return "Unknown error";
+    case HD_SUCCESS:
+      return "No error";
+    case HD_INVALID_ENUM:
+      return "Invalid enumerant";
+    case HD_INVALID_VALUE:
+      return "Invalid value";
+    case HD_INVALID_OPERATION:
+      return "Invalid operation";
+    case HD_BAD_HANDLE:
+      return "Invalid device handle";
+    case HD_DEVICE_FAULT:
+      return "Device fault";
+    case HD_DEVICE_ALREADY_INITIATED:
+      return "Device already initiated";
+    case HD_ILLEGAL_BEGIN:
+      return "Illegal begin frame";
+    case HD_ILLEGAL_END:
+      return "Illegal end frame";
+    default:
+      return "Unknown error";
   }
 }
 
@@ -288,9 +297,7 @@ void hdStartScheduler(void) {
   d.thread = std::thread([&d] { scheduler_loop(d); });
 }
 
-void hdStopScheduler(void) {
-  stop_scheduler(dev());
-}
+void hdStopScheduler(void) { stop_scheduler(dev()); }
 
 void hdUnschedule(HDSchedulerHandle hHandle) {
   FakeDevice& d = dev();

@@ -30,8 +30,8 @@ struct CliRun {
 /// Runs build/bin/hrcscan with `args` (already quoted), capturing stdout and stderr.
 CliRun hrcscan(const std::string& args, const fs::path& dir) {
   const fs::path err_file = dir / "stderr.txt";
-  const std::string cmd = std::string("\"") + HRCSCAN_BINARY_DIR + "/bin/hrcscan\" " + args + " 2>\"" +
-                          err_file.string() + "\"";
+  const std::string cmd =
+      std::string("\"") + HRCSCAN_BINARY_DIR + "/bin/hrcscan\" " + args + " 2>\"" + err_file.string() + "\"";
   CliRun r;
   FILE* pipe = ::popen(cmd.c_str(), "r");
   if (pipe == nullptr) return r;
@@ -75,16 +75,16 @@ TEST_F(IdentificationCli, CalibrateThenIdentifyFrictionEndToEnd) {
   f.load = c.truth;
   write(dir_ / "F.csv", friction_samples_csv(synthesize_friction(f).samples.samples));
   const CliRun fr = hrcscan("identify-friction --samples " + path("F.csv") + " --load " + path("load.yaml") +
-                             " --out " + path("friction.yaml"),
-                         dir_);
+                                " --out " + path("friction.yaml"),
+                            dir_);
   ASSERT_EQ(fr.exit_code, 0) << fr.err;
-  EXPECT_TRUE(fr.out.empty());                               // summary goes to stderr without --json
+  EXPECT_TRUE(fr.out.empty());  // summary goes to stderr without --json
   EXPECT_NE(fr.err.find("mu_k"), std::string::npos) << fr.err;
   EXPECT_NEAR(load_parameters(dir_ / "friction.yaml").friction.mu_k, f.mu_k, 0.02);
 
   const CliRun paper = hrcscan("identify-friction --method paper --json --samples " + path("F.csv") + " --load " +
-                                path("load.yaml") + " --out " + path("friction_paper.yaml"),
-                            dir_);
+                                   path("load.yaml") + " --out " + path("friction_paper.yaml"),
+                               dir_);
   ASSERT_EQ(paper.exit_code, 0) << paper.err;
   EXPECT_EQ(nlohmann::json::parse(paper.out)["friction_identification"]["method"], "paper");
 }
@@ -148,16 +148,17 @@ TEST_F(IdentificationCli, UnobservableOrientationsExitTwo) {
 TEST_F(IdentificationCli, IdentifyFrictionRejectsBadInput) {
   write(dir_ / "noload.yaml", "gains: {kp: 0.1}\n");
   write(dir_ / "F.csv", "qw,qx,qy,qz,vx,vy,fx,fy,fz,tx,ty,tz\n1,0,0,0,0.01,0,1,0,-3,0,0,0\n");
-  CliRun r = hrcscan("identify-friction --samples " + path("F.csv") + " --load " + path("noload.yaml") + " --out " +
-                      path("fr.yaml"),
-                  dir_);
+  CliRun r = hrcscan(
+      "identify-friction --samples " + path("F.csv") + " --load " + path("noload.yaml") + " --out " + path("fr.yaml"),
+      dir_);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("noload.yaml"), std::string::npos) << r.err;
   write(dir_ / "load.yaml", "load: {gravity_n: 0}\n");
-  write(dir_ / "G.csv", "qw,qx,qy,qz,vx,vy,fx,fy,fz,tx,ty,tz\n1,0,0,0,0.01,0,1,0,-3,0,0,0\n1,0,0,0,0.01,0,1,?,-3,0,0,0\n");
-  r = hrcscan("identify-friction --samples " + path("G.csv") + " --load " + path("load.yaml") + " --out " +
-                  path("fr.yaml"),
-              dir_);
+  write(dir_ / "G.csv",
+        "qw,qx,qy,qz,vx,vy,fx,fy,fz,tx,ty,tz\n1,0,0,0,0.01,0,1,0,-3,0,0,0\n1,0,0,0,0.01,0,1,?,-3,0,0,0\n");
+  r = hrcscan(
+      "identify-friction --samples " + path("G.csv") + " --load " + path("load.yaml") + " --out " + path("fr.yaml"),
+      dir_);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("G.csv:3"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("'fy'"), std::string::npos) << r.err;
@@ -165,9 +166,8 @@ TEST_F(IdentificationCli, IdentifyFrictionRejectsBadInput) {
 }
 
 TEST_F(IdentificationCli, CollectInTheSimulatorThenIdentify) {
-  const CliRun cal = hrcscan("collect-calibration --robot sim --poses 8 --settle 0.3 --average 0.2 --out " +
-                                 path("S.csv"),
-                             dir_);
+  const CliRun cal =
+      hrcscan("collect-calibration --robot sim --poses 8 --settle 0.3 --average 0.2 --out " + path("S.csv"), dir_);
   ASSERT_EQ(cal.exit_code, 0) << cal.err;
   EXPECT_NE(cal.err.find("condition number"), std::string::npos) << cal.err;
   EXPECT_EQ(read_calibration_samples(dir_ / "S.csv").samples.size(), 8u);
@@ -176,9 +176,10 @@ TEST_F(IdentificationCli, CollectInTheSimulatorThenIdentify) {
   const LoadParameters load = load_parameters(dir_ / "load.yaml").load;
   EXPECT_NEAR(load.gravity_n, 0.5 * 9.81, 0.025);  // the URDF's 0.5 kg probe (+ 0.2 g of frame links)
 
-  const CliRun fr = hrcscan("collect-friction --robot sim --slide 1 --phantom \"" HRCSCAN_DATA_DIR
-                            "/phantoms/belly.yaml\" --load " + path("load.yaml") + " --out " + path("F.csv"),
-                            dir_);
+  const CliRun fr =
+      hrcscan("collect-friction --robot sim --slide 1 --phantom \"" HRCSCAN_DATA_DIR "/phantoms/belly.yaml\" --load " +
+                  path("load.yaml") + " --out " + path("F.csv"),
+              dir_);
   ASSERT_EQ(fr.exit_code, 0) << fr.err;
   const CliRun id = hrcscan("identify-friction --json --samples " + path("F.csv") + " --load " + path("load.yaml") +
                                 " --out " + path("friction.yaml"),
@@ -212,13 +213,15 @@ class TuneCli : public ::testing::Test {
 TEST_F(TuneCli, RejectsAReversedLatencyRangeAndRecordsWhatItTunedFor) {
   const std::string scen = std::string(HRCSCAN_DATA_DIR) + "/scenarios/tune_belly.yaml";
   const fs::path out = dir_ / "gains.yaml";
-  CliRun bad = hrcscan("tune --scenarios \"" + scen + "\" --latency 0.12,0.02 --budget 8 --out \"" + out.string() + "\"",
-                       dir_);
+  CliRun bad =
+      hrcscan("tune --scenarios \"" + scen + "\" --latency 0.12,0.02 --budget 8 --out \"" + out.string() + "\"", dir_);
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--latency"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(out));
-  CliRun ok = hrcscan("tune --scenarios \"" + scen + "\" --latency 0.02,0.04 --stiff 0 --heights 0.005 --seeds 1 "
-                      "--budget 8 --duration 5 --no-boundary --validate-seeds 1001 --out \"" + out.string() + "\"",
+  CliRun ok = hrcscan("tune --scenarios \"" + scen +
+                          "\" --latency 0.02,0.04 --stiff 0 --heights 0.005 --seeds 1 "
+                          "--budget 8 --duration 5 --no-boundary --validate-seeds 1001 --out \"" +
+                          out.string() + "\"",
                       dir_);
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
   const Parameters p = load_parameters(out);
@@ -227,14 +230,16 @@ TEST_F(TuneCli, RejectsAReversedLatencyRangeAndRecordsWhatItTunedFor) {
   EXPECT_DOUBLE_EQ(p.gains_validated.latency_s->max, 0.04);
   ASSERT_TRUE(p.gains_validated.stiffness_n_per_m.has_value());
   EXPECT_DOUBLE_EQ(p.gains_validated.stiffness_n_per_m->min, 600.0);  // the belly's own k_0
-  EXPECT_NE(ok.out.find("@40 ms"), std::string::npos) << ok.out;  // the table's latency columns
+  EXPECT_NE(ok.out.find("@40 ms"), std::string::npos) << ok.out;      // the table's latency columns
 }
 
 TEST_F(TuneCli, LatencyPointsTuneOneSetEachAndValidateBetweenThem) {
   const std::string scen = std::string(HRCSCAN_DATA_DIR) + "/scenarios/tune_belly.yaml";
   const fs::path out = dir_ / "schedule.yaml";
-  const std::string base = "tune --scenarios \"" + scen + "\" --stiff 0 --heights 0.005 --seeds 1 --budget 8 "
-                           "--duration 5 --no-boundary --validate-seeds 1001 --out \"" + out.string() + "\" ";
+  const std::string base = "tune --scenarios \"" + scen +
+                           "\" --stiff 0 --heights 0.005 --seeds 1 --budget 8 "
+                           "--duration 5 --no-boundary --validate-seeds 1001 --out \"" +
+                           out.string() + "\" ";
   for (const std::string& bad : {std::string("--latency-points 0.04,0.02"), std::string("--latency-points 0.02,0.02"),
                                  std::string("--latency-points 0.002"), std::string("--latency-points 0.02,x"),
                                  std::string("--latency-points 0.02,0.04 --latency 0.02,0.04"),

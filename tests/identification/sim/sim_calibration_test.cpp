@@ -29,8 +29,8 @@ struct SimRig {
   Eigen::VectorXd q0 = Eigen::VectorXd::Zero(6);
   Quat start_q_RB_SS;
 
-  explicit SimRig(std::uint64_t seed) : config(sim::make_world_config("belly", "volunteer_a",
-                                                                      sim::ScanMode::kHybrid, seed)) {
+  explicit SimRig(std::uint64_t seed)
+      : config(sim::make_world_config("belly", "volunteer_a", sim::ScanMode::kHybrid, seed)) {
     config.start_height_m = 0.25;  // free space: no orientation brings the probe near the phantom
     world = std::make_unique<sim::World>(config);
     const auto& arm = world->arm();

@@ -29,9 +29,8 @@ TEST(SimFriction, CollectAndIdentifyTheKineticCoefficient) {
         options);
     const auto robust = identify_friction_robust(samples, load);
     const auto paper = identify_friction_paper(samples, load);
-    std::printf("sim mu %.2f: robust %.4f ± %.4f (%zu of %zu sliding rows), paper %.4f; %zu rows\n", mu,
-                robust.mu_k, robust.mu_k_std, robust.rows_used, robust.sliding_rows, paper.mu_k,
-                samples.samples.size());
+    std::printf("sim mu %.2f: robust %.4f ± %.4f (%zu of %zu sliding rows), paper %.4f; %zu rows\n", mu, robust.mu_k,
+                robust.mu_k_std, robust.rows_used, robust.sliding_rows, paper.mu_k, samples.samples.size());
     EXPECT_NEAR(robust.mu_k, mu, 0.02);
     EXPECT_NEAR(paper.mu_k, mu, 0.02);
     // The dwell rows are static and excluded; the slides are not.

@@ -27,7 +27,7 @@ struct Bench {
   Bench() {
     cfg.ft_filter.cutoff_hz = 0.5;
     cfg.orientation.enabled = false;
-    cfg.target_base = TargetBase::kCurrentPose;  // the pose is fixed: keep the targets by it
+    cfg.target_base = TargetBase::kCurrentPose;                      // the pose is fixed: keep the targets by it
     params.load.force_bias_SS = sim::FtSensorConfig{}.force_bias_n;  // an identified bias
     params.load.torque_bias_SS = sim::FtSensorConfig{}.torque_bias_nm;
     pose.p = Vec3(0.45, 0.0, 0.3);

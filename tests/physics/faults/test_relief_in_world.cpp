@@ -85,8 +85,10 @@ Relief run_relief(double lookahead_s, StopInContact action) {
     r.peak_normal_n = std::max(r.peak_normal_n, f_n);
     if (std::isnan(r.cross_t) && f > r.max_force_n) r.cross_t = t;
     if (!std::isnan(r.stop_t) && t > r.stop_t) {
-      if (std::isnan(r.release_t) && f < 1.0) r.release_t = t;
-      else if (!std::isnan(r.release_t)) r.max_after_release_n = std::max(r.max_after_release_n, f);
+      if (std::isnan(r.release_t) && f < 1.0)
+        r.release_t = t;
+      else if (!std::isnan(r.release_t))
+        r.max_after_release_n = std::max(r.max_after_release_n, f);
     }
     if (tail_from > 0.0 && t > tail_from) {
       tail_f += f;
@@ -123,11 +125,12 @@ Relief run_relief(double lookahead_s, StopInContact action) {
 }
 
 void print_row(const char* condition, const Relief& r) {
-  std::printf("| sim %-22s | reaction %4.1f ticks | true peak %5.1f N (normal %5.1f) | |F| < 1 N %s%5.0f ms | "
-              "left %5.1f N | %s |\n",
-              condition, (r.stop_t - r.cross_t) / 0.02, r.peak_n, r.peak_normal_n,
-              std::isnan(r.release_t) ? "never " : "after ",
-              std::isnan(r.release_t) ? 0.0 : 1e3 * (r.release_t - r.stop_t), r.left_n, r.result.stop_figure.c_str());
+  std::printf(
+      "| sim %-22s | reaction %4.1f ticks | true peak %5.1f N (normal %5.1f) | |F| < 1 N %s%5.0f ms | "
+      "left %5.1f N | %s |\n",
+      condition, (r.stop_t - r.cross_t) / 0.02, r.peak_n, r.peak_normal_n,
+      std::isnan(r.release_t) ? "never " : "after ", std::isnan(r.release_t) ? 0.0 : 1e3 * (r.release_t - r.stop_t),
+      r.left_n, r.result.stop_figure.c_str());
 }
 
 class ReliefInWorld : public ::testing::TestWithParam<double> {};

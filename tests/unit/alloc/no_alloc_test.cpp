@@ -53,8 +53,8 @@ TEST(RealTime, StepAllocatesNothingInEveryMode) {
       run_ticks(c, mode, 500);
       c.trigger_stop(SafetyReason::kDriverFault);  // and in the stopped path
       run_ticks(c, mode, 10);
-      EXPECT_EQ(g_allocations.load() - before, 0) << "mode " << static_cast<int>(mode) << " filter "
-                                                  << static_cast<int>(filter);
+      EXPECT_EQ(g_allocations.load() - before, 0)
+          << "mode " << static_cast<int>(mode) << " filter " << static_cast<int>(filter);
     }
   }
 }

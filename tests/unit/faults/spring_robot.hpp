@@ -24,25 +24,25 @@ class SpringRobotWorld final : public RobotInterface, public ForceTorqueSensor, 
  public:
   // Configuration.
   double stiffness_n_per_m = 20000.0;
-  double surface_z0_m = 0.29;           ///< surface height at t = 0 (RB z)
-  double surface_speed_m_per_s = 0.0;   ///< the surface moving up (a patient) at this speed
-  int delay_ticks = 0;                  ///< extra ticks before a target starts to play
+  double surface_z0_m = 0.29;          ///< surface height at t = 0 (RB z)
+  double surface_speed_m_per_s = 0.0;  ///< the surface moving up (a patient) at this speed
+  int delay_ticks = 0;                 ///< extra ticks before a target starts to play
   double period_s = 0.02;
   double fail_ft_at_s = -1.0, fail_robot_at_s = -1.0, fail_haptic_at_s = -1.0;
-  double nan_pose_at_s = -1.0;          ///< from then on the robot reports a NaN pose
+  double nan_pose_at_s = -1.0;  ///< from then on the robot reports a NaN pose
   /// The operator: clutch held and the haptic tip moving along TB y at this speed
   /// (the paper's R_RB_TB maps TB y to RB z; ×4 scale: −2.5 mm/s pushes down at 10 mm/s).
   bool haptic_button = false;
   double haptic_y_speed_m_per_s = 0.0;
 
   // Ground truth, recorded at every 1 kHz step.
-  double true_peak_n = 0.0;             ///< largest true contact force magnitude
+  double true_peak_n = 0.0;                                    ///< largest true contact force magnitude
   double stop_t_s = std::numeric_limits<double>::quiet_NaN();  ///< set by the test
   double true_peak_after_stop_n = 0.0;
   double first_below_1n_after_stop_s = std::numeric_limits<double>::quiet_NaN();
   double hold_t_s = std::numeric_limits<double>::quiet_NaN();  ///< first hold()
   int targets = 0, holds = 0, targets_after_hold = 0;
-  double max_target_step_m = 0.0;       ///< largest |Δ| between consecutive targets after the stop
+  double max_target_step_m = 0.0;  ///< largest |Δ| between consecutive targets after the stop
 
   explicit SpringRobotWorld(const Pose& start = start_pose()) : z_(start.p.z()), start_(start) {
     from_z_ = to_z_ = z_;

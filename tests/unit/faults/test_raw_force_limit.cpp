@@ -104,7 +104,7 @@ TEST_F(ImpactBehindSlowFilter, StopsInTheTickTheImpactBegins) {
   EXPECT_STREQ(safety_reason_name(out.safety), "force_limit_raw");
   EXPECT_NEAR(out.safety_value, 45.0, 0.5);  // the figure: the bound on the compensated force
   EXPECT_NEAR(out.force_bound_n, out.safety_value, 1e-12);
-  EXPECT_LT(out.external_SS.force.norm(), 20.0);  // the filtered view had not seen it
+  EXPECT_LT(out.external_SS.force.norm(), 20.0);     // the filtered view had not seen it
   EXPECT_EQ(out.stop_action, StopAction::kRetract);  // a force stop relieves the contact
 }
 

@@ -172,10 +172,12 @@ TEST(StopConfig, KeysParseAndAreValidated) {
   EXPECT_EQ(c.safety.retract_max_m, 0.005);
   EXPECT_EQ(c.safety.retract_release_force_n, 0.5);
   EXPECT_EQ(c.safety.retract_settle_s, 1.0);
-  EXPECT_NE(config_error("safety: {on_stop_in_contact: flee}").find("key safety.on_stop_in_contact: expected one of retract, hold"),
+  EXPECT_NE(config_error("safety: {on_stop_in_contact: flee}")
+                .find("key safety.on_stop_in_contact: expected one of retract, hold"),
             std::string::npos);
-  EXPECT_NE(config_error("safety: {retract_speed_m_per_s: 1}").find("safety.retract_speed_m_per_s: expected a number in"),
-            std::string::npos);
+  EXPECT_NE(
+      config_error("safety: {retract_speed_m_per_s: 1}").find("safety.retract_speed_m_per_s: expected a number in"),
+      std::string::npos);
   EXPECT_NE(config_error("safety: {retract_max_m: 0.2}").find("safety.retract_max_m"), std::string::npos);
   EXPECT_NE(config_error("safety: {retract_release_force_n: 25}").find("must be below max_force_n"), std::string::npos);
   EXPECT_NE(config_error("period_s: 0.5\nsafety: {retract_speed_m_per_s: 0.1}").find("max_translation_per_tick_m"),
@@ -264,7 +266,8 @@ TEST(DeploySummary, NamesTheReflexAndItsFigureAndIsWrittenAtomically) {
   EXPECT_EQ(streams["haptic"]["rejected"], 4);  // bad MAC + replayed
   EXPECT_EQ(streams["haptic"]["bad_mac"], 3);
   extras.gains = "the set for 0.12 s of the 4 in the latency schedule of tuned.yaml";
-  EXPECT_EQ(nlohmann::json::parse(deploy::deploy_summary_json(SessionResult{}, 0.02, log, extras))["gains"], extras.gains);
+  EXPECT_EQ(nlohmann::json::parse(deploy::deploy_summary_json(SessionResult{}, 0.02, log, extras))["gains"],
+            extras.gains);
   std::filesystem::remove_all(dir);
 }
 

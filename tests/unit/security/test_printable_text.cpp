@@ -21,7 +21,11 @@ TEST(PrintableExcerpt, EscapesControlsAndNonAsciiAndCuts) {
   EXPECT_EQ(printable_excerpt("plain text", 40), "plain text");
   EXPECT_EQ(printable_excerpt("a\nb\r\tc\\", 40), "a\\nb\\r\\tc\\\\");
   EXPECT_EQ(printable_excerpt("\x1b[2J\x07", 40), "\\x1b[2J\\x07");
-  EXPECT_EQ(printable_excerpt(std::string("\x9b" "31m\x7f", 5), 40), "\\x9b31m\\x7f");  // C1 CSI, DEL
+  EXPECT_EQ(printable_excerpt(std::string("\x9b"
+                                          "31m\x7f",
+                                          5),
+                              40),
+            "\\x9b31m\\x7f");  // C1 CSI, DEL
   EXPECT_EQ(printable_excerpt(std::string("a\0b", 3), 40), "a\\x00b");
   EXPECT_EQ(printable_excerpt("0123456789", 4), "0123...");
   EXPECT_EQ(printable_excerpt("", 4), "");

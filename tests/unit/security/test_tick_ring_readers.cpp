@@ -46,7 +46,7 @@ bool consistent(const TickRecord& r) {
 }
 
 TEST(TickRingReaders, LossyReadersRacingTheProducerSeeWholeRecordsOnly) {
-  TickRing ring(8);  // small: the producer laps the readers all the time
+  TickRing ring(8);                          // small: the producer laps the readers all the time
   constexpr std::uint64_t kRecords = 20000;  // laps the 8 slots 2500 times (and quick under TSan)
   std::atomic<bool> done{false};
   std::atomic<long> torn{0}, seen{0}, backwards{0};
