@@ -17,6 +17,7 @@
 
 #include "tests/emulator/deploy_process.hpp"
 #include "tests/emulator/deploy_rig.hpp"
+#include "tests/emulator/hil_figures.hpp"
 
 namespace hrcscan::emulator {
 namespace {
@@ -64,33 +65,11 @@ TEST_P(DeploySpeedHil, HoldsTheForceFromTwentyMillimetres) {
 
   const std::vector<SurfaceSample> truth = rig.surface_samples();
   ASSERT_GT(truth.size(), 1000u);
-  const auto seconds = [&](const SurfaceSample& s) {
-    return std::chrono::duration<double>(s.t - truth.front().t).count();
-  };
-  double touch_s = -1.0, peak = 0.0, approach = 0.0;
-  std::size_t back = 0;
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    const SurfaceSample& s = truth[i];
-    peak = std::max(peak, s.force_n);
-    if (touch_s < 0.0 && s.force_n > 0.0) touch_s = seconds(s);
-    if (touch_s >= 0.0) continue;
-    while (seconds(truth[back]) < seconds(s) - 0.05) ++back;
-    const double dt = seconds(s) - seconds(truth[back]);
-    if (dt > 0.04) approach = std::max(approach, (truth[back].tcp_z_m - s.tcp_z_m) / dt);
-  }
-  ASSERT_GE(touch_s, 0.0) << "never touched\n" << err;
-  double sum_sq = 0.0;
-  long n = 0, within = 0;
-  for (const SurfaceSample& s : truth) {
-    if (seconds(s) < touch_s + 2.0) continue;
-    const double e = s.force_n - 5.0;
-    sum_sq += e * e;
-    within += std::fabs(e) <= 1.0 ? 1 : 0;
-    ++n;
-  }
-  ASSERT_GT(n, 1000) << "less than 1 s held after settling";
-  const double rms = std::sqrt(sum_sq / static_cast<double>(n));
-  const double share = static_cast<double>(within) / static_cast<double>(n);
+  const HilFigures f = hil_figures(truth);
+  ASSERT_GE(f.touch_s, 0.0) << "never touched\n" << err;
+  ASSERT_GT(f.held_samples, 1000) << "less than 1 s held after settling";
+  const double touch_s = f.touch_s, peak = f.peak_n, approach = f.approach_m_s, rms = f.rms_n;
+  const double share = f.within_share;
   std::printf(
       "| speed channel, delay 20 ms | %5.0f N/m | touch at %4.2f s | true peak %5.2f N | RMS %4.2f N | "
       "within 1 N %5.1f %% | approach %4.1f mm/s |\n",
