@@ -3,7 +3,8 @@
 // and back) on the chosen joints through the EliteRobot driver, records what
 // was commanded (send time, joints) and what the monitor reported (frame
 // stamp, joints), fits the delay of the TT model and the ramp's lag
-// (identification/latency_fit.hpp) and writes the timing block
+// (identification/latency_fit.hpp; the plan, the collection and the rule of when a fit is
+// believed are identification/latency_collection.hpp) and writes the timing block
 // (core/config/robot_timing_file.hpp) with lookahead_s from the fit. The arm
 // ends where it started. Ctrl-C holds it and writes nothing.
 
@@ -22,82 +23,13 @@
 #include "experiments/cli/interrupt_guard.hpp"
 #include "experiments/cli/verb.hpp"
 #include "core/deploy/deploy_devices.hpp"
-#include "identification/latency_fit.hpp"
+#include "identification/latency_collection.hpp"
 
 namespace hrcscan::cli {
 
 namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-/// The streamed joint targets, one per control period, and where the ramps are.
-struct LatencyPlan {
-  std::vector<JointVector> targets;
-  struct Ramp {
-    int joint;                ///< 0-based
-    std::size_t first, last;  ///< target indices: the hold before the ramp .. its end
-    std::size_t window_end;   ///< measured samples until this target's send time belong to it
-  };
-  std::vector<Ramp> ramps;
-};
-
-struct PlanOptions {
-  std::vector<int> joints;  ///< 0-based
-  double step_rad = 1.0 * kDeg;
-  double ramp_rad = 3.0 * kDeg;
-  double ramp_speed_rad_s = 3.0 * kDeg;
-  double settle_s = 0.3;
-  double hold_s = 0.5;
-  double period_s = 0.02;
-};
-
-LatencyPlan plan_latency_moves(const JointVector& q0, const PlanOptions& o) {
-  LatencyPlan plan;
-  const auto ticks = [&](double s) { return std::max(1, static_cast<int>(std::ceil(s / o.period_s - 1e-9))); };
-  const auto hold = [&](JointVector q, int n) {  // by value: q may be an element of plan.targets
-    for (int i = 0; i < n; ++i) plan.targets.push_back(q);
-  };
-  hold(q0, ticks(o.settle_s));
-  for (const int j : o.joints) {
-    JointVector up = q0, down = q0;
-    up[j] += o.step_rad;
-    down[j] -= o.step_rad;
-    for (const JointVector* q : std::initializer_list<const JointVector*>{&up, &q0, &down, &q0})
-      hold(*q, ticks(o.hold_s));
-    const int n = ticks(o.ramp_rad / o.ramp_speed_rad_s);
-    for (const double sign : {1.0, -1.0}) {
-      LatencyPlan::Ramp ramp{j, plan.targets.size() - 1, 0, 0};
-      for (int k = 1; k <= n; ++k) {
-        JointVector q = q0;
-        const double f = static_cast<double>(k) / n;
-        q[j] += o.ramp_rad * (sign > 0 ? f : 1.0 - f);
-        plan.targets.push_back(q);
-      }
-      ramp.last = plan.targets.size() - 1;
-      hold(plan.targets.back(), ticks(o.hold_s));
-      ramp.window_end = plan.targets.size() - 1;
-      plan.ramps.push_back(ramp);
-    }
-  }
-  return plan;
-}
-
-/// The p-quantile (0–1) of `v` (copied).
-double quantile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  const auto k = static_cast<long>(std::floor(p * static_cast<double>(v.size() - 1)));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[static_cast<std::size_t>(k)];
-}
-
-/// Median spacing of increasing stamps (s).
-double median_interval(const std::vector<double>& t) {
-  std::vector<double> d;
-  for (std::size_t i = 1; i < t.size(); ++i) d.push_back(t[i] - t[i - 1]);
-  if (d.empty()) return 0.0;
-  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
-  return d[d.size() / 2];
-}
 
 }  // namespace
 
@@ -143,7 +75,7 @@ class IdentifyLatencyVerb final : public Verb {
       so.axis = axis_ == "x" ? 0 : axis_ == "y" ? 1 : 2;
       return identify_speed_channel(cfg, so);
     }
-    PlanOptions po;
+    identification::LatencyPlanOptions po;
     po.period_s = cfg.period_s;
     po.step_rad = step_deg_ * kDeg;
     po.ramp_rad = ramp_deg_ * kDeg;
@@ -186,7 +118,7 @@ class IdentifyLatencyVerb final : public Verb {
                                  " rad: the moves would leave its limits [" + std::to_string(joint.lower_rad) + ", " +
                                  std::to_string(joint.upper_rad) + "] rad; move the arm first (nothing written)");
     }
-    const LatencyPlan plan = plan_latency_moves(start.q, po);
+    const identification::LatencyPlan plan = identification::plan_latency_moves(start.q, po);
     std::fprintf(stderr,
                  "hrcscan identify-latency: %zu targets (%.1f s): steps of +-%.3g deg and a %.3g deg ramp at %.3g "
                  "deg/s on joint(s)",
@@ -195,54 +127,17 @@ class IdentifyLatencyVerb final : public Verb {
     for (const int j : joints_) std::fprintf(stderr, " %d", j);
     std::fprintf(stderr, "; TT lookahead %.3f s\n", cfg.robot.lookahead_s);
 
-    std::vector<double> sent_t, late_s, meas_t;  // late_s: each send behind its slot on the period grid
-    std::vector<JointVector> meas_q;
-    collect_interruptibly(robot, [&](RobotInterface& r) {
-      drivers::WallClock& clock = devices.clock();
-      const auto tcp_of = [&](const JointVector& q) {
-        const Pose tip = robot.chain().fk(Eigen::VectorXd(q));
-        const Pose& tool = robot.options().tool_in_tip;
-        Pose tcp;
-        tcp.q = (tip.q * tool.q).normalized();
-        tcp.p = tip.p + tip.q * tool.p;
-        return tcp;
-      };
-      RobotState s;
-      double last_stamp = -1.0;
-      const auto poll = [&] {
-        if (!r.read_state(s)) throw std::runtime_error("robot: " + r.last_error());
-        if (s.stamp_s != last_stamp) {
-          last_stamp = s.stamp_s;
-          meas_t.push_back(s.stamp_s);
-          meas_q.push_back(s.q);
-        }
-      };
-      const double t0 = clock.now() + po.period_s;
-      for (std::size_t k = 0; k < plan.targets.size(); ++k) {
-        const double due = t0 + static_cast<double>(k) * po.period_s;
-        for (;;) {  // the monitor's 8 ms frames, each caught: poll every millisecond until the tick
-          poll();
-          const double now = clock.now();
-          if (now >= due) break;
-          clock.sleep_until(std::min(due, now + 0.001));
-        }
-        if (!r.send_target(tcp_of(plan.targets[k]))) throw std::runtime_error("robot: " + r.last_error());
-        sent_t.push_back(clock.now());
-        late_s.push_back(sent_t.back() - due);
-      }
-      // The plan ends holding the start for hold_s (> the lookahead): the return has played by now.
-      // Then the TT probe, harmless in free space with the arm still: a brake (the clear deploy
-      // sends at the touch) and holding targets for a while; the driver reads TT's state after the
-      // clear and, if it ended TT, initialises it again (what deploy will meet).
-      if (!r.brake()) throw std::runtime_error("robot: the TT probe's clear: " + r.last_error());
-      const double probe_end = clock.now() + std::max(1.0, 2.0 * cfg.robot.lookahead_s + 0.5);
-      for (double due = clock.now() + po.period_s; due < probe_end; due += po.period_s) {
-        poll();
-        clock.sleep_until(due);
-        if (!r.send_target(tcp_of(start.q))) throw std::runtime_error("robot: " + r.last_error());
-      }
-      poll();
-      return 0;
+    const auto tcp_of = [&](const JointVector& q) {
+      const Pose tip = robot.chain().fk(Eigen::VectorXd(q));
+      const Pose& tool = robot.options().tool_in_tip;
+      Pose tcp;
+      tcp.q = (tip.q * tool.q).normalized();
+      tcp.p = tip.p + tip.q * tool.p;
+      return tcp;
+    };
+    const identification::LatencyRecording recording = collect_interruptibly(robot, [&](RobotInterface& r) {
+      return identification::collect_latency(r, devices.clock(), plan, po.period_s, tcp_of, start.q,
+                                             std::max(1.0, 2.0 * cfg.robot.lookahead_s + 0.5));
     });
     const bool clear_ends = robot.tt_clears_ended() > 0;
     const int state_after_init = robot.state_after_init();
@@ -254,43 +149,10 @@ class IdentifyLatencyVerb final : public Verb {
     devices.close();
 
     // The fits, on the moved joints only.
-    using namespace identification;
-    const auto cols = static_cast<Eigen::Index>(po.joints.size());
-    JointSeries cmd, meas;
-    cmd.t_s = sent_t;
-    cmd.q.resize(static_cast<Eigen::Index>(sent_t.size()), cols);
-    for (std::size_t k = 0; k < sent_t.size(); ++k)
-      for (Eigen::Index c = 0; c < cols; ++c)
-        cmd.q(static_cast<Eigen::Index>(k), c) = plan.targets[k][po.joints[static_cast<std::size_t>(c)]];
-    meas.t_s = meas_t;
-    meas.q.resize(static_cast<Eigen::Index>(meas_t.size()), cols);
-    for (std::size_t i = 0; i < meas_t.size(); ++i)
-      for (Eigen::Index c = 0; c < cols; ++c)
-        meas.q(static_cast<Eigen::Index>(i), c) = meas_q[i][po.joints[static_cast<std::size_t>(c)]];
-    Eigen::RowVectorXd q_start(cols);
-    for (Eigen::Index c = 0; c < cols; ++c) q_start[c] = start.q[po.joints[static_cast<std::size_t>(c)]];
-    const DelayFit delay = fit_tt_delay(cmd, q_start, meas, po.period_s);
-
-    std::vector<RampSegment> segments;
-    for (const auto& ramp : plan.ramps) {
-      RampSegment seg;
-      for (std::size_t k = ramp.first; k <= ramp.last; ++k) {
-        seg.command_t_s.push_back(sent_t[k]);
-        seg.command_q.push_back(plan.targets[k][ramp.joint]);
-      }
-      for (std::size_t i = 0; i < meas_t.size(); ++i) {
-        if (meas_t[i] < sent_t[ramp.first] || meas_t[i] > sent_t[ramp.window_end]) continue;
-        seg.measured_t_s.push_back(meas_t[i]);
-        seg.measured_q.push_back(meas_q[i][ramp.joint]);
-      }
-      segments.push_back(std::move(seg));
-    }
-    const RampLagFit lag = fit_ramp_lag(segments);
-    const double frame_s = median_interval(meas_t);
-    // Late sends build a TT backlog (due_k = max(s_k + d, due_(k−1) + t)): the ramp lag is d plus it.
-    // The timing block models that as arrival jitter, uniform in [0, jitter_s], whose backlog tends to
-    // jitter_s: the sends' whole spread (the backlog is set by the latest send, not a typical one).
-    const double jitter_s = std::clamp(quantile(late_s, 1.0) - quantile(late_s, 0.0), 0.0, 0.5);
+    const identification::LatencyFits fits = identification::fit_latency_recording(plan, po, start.q, recording);
+    const identification::DelayFit& delay = fits.delay;
+    const identification::RampLagFit& lag = fits.lag;
+    const double jitter_s = fits.jitter_s, frame_s = fits.frame_s;
     std::fprintf(stderr,
                  "hrcscan identify-latency: command delay %.4f s (TT-model fit, residual %.4f mrad RMS, %zu monitor "
                  "samples); ramp lag %.4f s (+- %.4f s RMS, %zu samples: the delay plus the TT backlog of late "
@@ -298,25 +160,9 @@ class IdentifyLatencyVerb final : public Verb {
                  delay.delay_s, delay.residual_rms * 1e3, delay.samples, lag.lag_s, lag.residual_rms_s, lag.samples,
                  jitter_s, frame_s);
 
-    // What the fit must satisfy before it is believed.
-    if (delay.samples < 50)
-      throw std::runtime_error("only " + std::to_string(delay.samples) + " monitor samples: nothing written");
-    if (delay.residual_rms > 0.25 * po.step_rad)
-      throw std::runtime_error("the TT model does not explain the motion (residual " +
-                               std::to_string(delay.residual_rms * 1e3) + " mrad RMS for steps of " +
-                               std::to_string(po.step_rad * 1e3) + " mrad): nothing written");
-    if (delay.delay_s < kMinLookaheadS || delay.delay_s > kMaxLookaheadS)
-      throw std::runtime_error("the fitted delay " + std::to_string(delay.delay_s) +
-                               " s is outside the lookahead range the timing block accepts [0.01, 1] s: nothing "
-                               "written");
-
-    RobotTiming timing;
-    timing.lookahead_s = delay.delay_s;
-    if (frame_s >= 1e-4 && frame_s <= 1.0) timing.monitor_period_s = frame_s;
-    timing.jitter_s = jitter_s;
-    timing.tt_clear_ends = clear_ends;
-    if (clear_ends && std::isfinite(reinit_s)) timing.tt_reinit_s = std::clamp(reinit_s, 0.0, 5.0);
-    timing.tt_state_after_init = state_after_init == 0 ? 0 : 3;
+    // What the fit must satisfy before it is believed (identification/latency_collection.hpp).
+    identification::accept_latency_fit(fits, po.step_rad);
+    const RobotTiming timing = identification::latency_timing(fits, clear_ends, reinit_s, state_after_init);
     std::ostringstream o;
     char line[1024];
     const std::time_t now = std::time(nullptr);
