@@ -13,5 +13,7 @@ if(NOT HRCSCAN_SANITIZE AND NOT HRCSCAN_TSAN)
   add_test(NAME robot_only_build
     COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/robot_only
             -DWERROR=${HRCSCAN_WERROR} -DJOBS=${HRCSCAN_NPROC} -P ${CMAKE_CURRENT_SOURCE_DIR}/robot_only_build.cmake)
-  set_tests_properties(robot_only_build PROPERTIES LABELS integration TIMEOUT 1200 RUN_SERIAL TRUE)
+  # ccache with the release build's base folder (scripts/build's): what the two builds share hits.
+  set_tests_properties(robot_only_build PROPERTIES LABELS integration TIMEOUT 1200 RUN_SERIAL TRUE
+    ENVIRONMENT "CCACHE_BASEDIR=${PROJECT_SOURCE_DIR};CCACHE_NOHASHDIR=true")
 endif()
