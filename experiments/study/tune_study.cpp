@@ -6,6 +6,7 @@
 
 #include "core/config/parameters_file.hpp"
 #include "core/control/force_loop_margin.hpp"
+#include "core/io/csv_table.hpp"
 #include "core/io/input_error.hpp"
 #include "experiments/study/tuning_cost.hpp"
 
