@@ -82,13 +82,13 @@ TEST(DeployPreflight, TheCommandLatencyIncludesHalfTheJitter) {
 }
 
 TEST(DeployPreflight, PrintsTheComputedMarginOverTheValidatedStiffness) {
-  DeployConfig c = from_files(0.02, 0.12);
+  deploy::DeployConfig c = from_files(0.02, 0.12);
   RobotTiming t;
   t.lookahead_s = 0.06;
-  EXPECT_TRUE(apply_deploy_preflight(c, t, {}, "deploy.yaml").empty());  // a figure, not a choice
-  EXPECT_EQ(stability_margin_in_use(c, t), "");  // no validated stiffness range: nothing to compute over
+  EXPECT_TRUE(deploy::apply_deploy_preflight(c, t, {}, "deploy.yaml").empty());  // a figure, not a choice
+  EXPECT_EQ(deploy::stability_margin_in_use(c, t), "");  // no validated stiffness range: nothing to compute over
   c.params.gains_validated.stiffness_n_per_m = ValidatedRange{300.0, 3000.0};
-  const std::string line = stability_margin_in_use(c, t);
+  const std::string line = deploy::stability_margin_in_use(c, t);
   const double dampings[] = {0.0};
   const WorstMargin w =
       worst_force_loop_margin(c.params.gains, c.controller, 0.06, t.ft_period_s, {300.0, 3000.0}, dampings, 0.0);
