@@ -13,9 +13,12 @@ file(GLOB HRCSCAN_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 # and the live view; no hrcscan_experiments (the simulator's runs and studies). The verbs that
 # can also collect on the simulator (`--robot sim`) refuse it there, naming the build.
 if(HRCSCAN_ROBOT_ONLY)
-  set(HRCSCAN_ROBOT_CLI_SOURCES cli/main.cpp cli/interrupt_guard.cpp cli/live_options.cpp)
-  foreach(verb deploy identify_latency collect_calibration calibrate collect_friction identify_friction keygen view)
-    list(APPEND HRCSCAN_ROBOT_CLI_SOURCES cli/verb_${verb}.cpp)
+  # Every CLI source but the simulation's verbs and their options (a new simulation verb goes
+  # here too: the robot_only_build test fails on a sim/ or experiments/ include otherwise).
+  set(HRCSCAN_ROBOT_CLI_SOURCES ${HRCSCAN_CLI_SOURCES})
+  foreach(sim_only verb_batch verb_compare_gains verb_replay verb_report verb_run verb_run_task verb_tune
+          verb_verify_physics common_options)
+    list(REMOVE_ITEM HRCSCAN_ROBOT_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/${sim_only}.cpp)
   endforeach()
   add_subdirectory(live)
   add_executable(hrcscan ${HRCSCAN_ROBOT_CLI_SOURCES})
