@@ -59,6 +59,15 @@ LatencyPlan plan_latency_moves(const JointVector& q0, const LatencyPlanOptions& 
   return plan;
 }
 
+void poll_until(Clock& clock, double due, const std::function<void()>& poll) {
+  for (;;) {
+    poll();
+    const double now = clock.now();
+    if (now >= due) break;
+    clock.sleep_until(std::min(due, now + 0.001));
+  }
+}
+
 LatencyRecording collect_latency(RobotInterface& r, Clock& clock, const LatencyPlan& plan, double period_s,
                                  const std::function<Pose(const JointVector&)>& tcp_of, const JointVector& q_hold,
                                  double probe_s) {
@@ -76,12 +85,7 @@ LatencyRecording collect_latency(RobotInterface& r, Clock& clock, const LatencyP
   const double t0 = clock.now() + period_s;
   for (std::size_t k = 0; k < plan.targets.size(); ++k) {
     const double due = t0 + static_cast<double>(k) * period_s;
-    for (;;) {  // the monitor's 8 ms frames, each caught: poll every millisecond until the tick
-      poll();
-      const double now = clock.now();
-      if (now >= due) break;
-      clock.sleep_until(std::min(due, now + 0.001));
-    }
+    poll_until(clock, due, poll);
     if (!r.send_target(tcp_of(plan.targets[k]))) throw std::runtime_error("robot: " + r.last_error());
     rec.sent_t.push_back(clock.now());
     rec.late_s.push_back(rec.sent_t.back() - due);

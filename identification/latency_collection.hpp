@@ -42,6 +42,10 @@ struct LatencyPlanOptions {
 /// Every target is within one step or the ramp's amplitude of q0, and the plan ends at q0.
 LatencyPlan plan_latency_moves(const JointVector& q0, const LatencyPlanOptions& o);
 
+/// Calls `poll` once, then every millisecond until the clock reaches `due`: between two commands
+/// of a collection, every monitor frame (8 ms apart) is caught.
+void poll_until(Clock& clock, double due, const std::function<void()>& poll);
+
 /// What the collection recorded.
 struct LatencyRecording {
   std::vector<double> sent_t;      ///< each target's send time (s, the clock's)

@@ -15,6 +15,7 @@
 #include "core/io/atomic_file.hpp"
 #include "experiments/cli/interrupt_guard.hpp"
 #include "core/deploy/deploy_devices.hpp"
+#include "identification/latency_collection.hpp"
 #include "identification/speed_channel_fit.hpp"
 
 namespace hrcscan::cli {
@@ -59,13 +60,7 @@ int identify_speed_channel(deploy::DeployConfig cfg, const SpeedIdentifyOptions&
     Pose target = s.tcp_RB;
     const double t0 = clock.now() + T;
     for (std::size_t k = 0; k < plan_v.size(); ++k) {
-      const double due = t0 + static_cast<double>(k) * T;
-      for (;;) {
-        poll();
-        const double now = clock.now();
-        if (now >= due) break;
-        clock.sleep_until(std::min(due, now + 0.001));
-      }
+      identification::poll_until(clock, t0 + static_cast<double>(k) * T, poll);
       target.p[o.axis] += plan_v[k] * T;
       if (!r.send_target(target)) throw std::runtime_error("robot: " + r.last_error());
       steps.sent_s.push_back(clock.now());
