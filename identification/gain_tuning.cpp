@@ -38,8 +38,8 @@ class Tracker {
     step.gains = from_unit(x, options_.bounds);
     step.value = cost_(step.gains);
     if (!std::isfinite(step.value.cost)) step.value.cost = kInfeasiblePenalty;
-    const double excess = step.value.peak_force_n - options_.peak_limit_n;
-    const bool feasible = excess <= 0.0;
+    const double excess = std::max(step.value.peak_force_n - options_.peak_limit_n, 0.0) + step.value.shortfall;
+    const bool feasible = step.value.peak_force_n <= options_.peak_limit_n && !(step.value.shortfall > 0.0);
     step.penalised = step.value.cost + (feasible ? 0.0 : kInfeasiblePenalty + excess);
     if (feasible && (!have_best_ || step.penalised < best_.penalised)) {
       best_ = step;
@@ -92,6 +92,12 @@ double peak_constraint(const std::vector<double>& x, std::vector<double>& grad, 
   auto* d = static_cast<PhaseData*>(data);
   if (!grad.empty()) throw std::invalid_argument("derivative-free algorithms only");
   return d->tracker->at(x, d->phase).value.peak_force_n - d->options->peak_limit_n;  // <= 0
+}
+
+double shortfall_constraint(const std::vector<double>& x, std::vector<double>& grad, void* data) {
+  auto* d = static_cast<PhaseData*>(data);
+  if (!grad.empty()) throw std::invalid_argument("derivative-free algorithms only");
+  return d->tracker->at(x, d->phase).value.shortfall;  // <= 0
 }
 
 void run_phase(nlopt::opt& opt, std::vector<double>& x) {
@@ -161,7 +167,10 @@ GainTuningResult tune_gains(const GainCost& cost, const GainTuningOptions& optio
     local.set_initial_step(0.08);
     PhaseData ldata{&tracker, "local", &options};
     local.set_min_objective(objective, &ldata);
-    if (options.local == LocalAlgorithm::kCobyla) local.add_inequality_constraint(peak_constraint, &ldata, 1e-6);
+    if (options.local == LocalAlgorithm::kCobyla) {
+      local.add_inequality_constraint(peak_constraint, &ldata, 1e-6);
+      local.add_inequality_constraint(shortfall_constraint, &ldata, 1e-9);
+    }
     run_phase(local, x0);
   }
 
@@ -177,11 +186,11 @@ GainTuningResult tune_gains(const GainCost& cost, const GainTuningOptions& optio
 std::string tuning_history_csv(const std::vector<TuningStep>& history) {
   std::ostringstream out;
   out.precision(17);
-  out << "index,phase,kp,ki,kd,b,cost,peak_force_n,penalised,best\n";
+  out << "index,phase,kp,ki,kd,b,cost,peak_force_n,shortfall,penalised,best\n";
   for (const auto& s : history)
     out << s.index << "," << s.phase << "," << s.gains.kp << "," << s.gains.ki << "," << s.gains.kd << ","
-        << s.gains.damping_ns_per_m << "," << s.value.cost << "," << s.value.peak_force_n << "," << s.penalised << ","
-        << s.best << "\n";
+        << s.gains.damping_ns_per_m << "," << s.value.cost << "," << s.value.peak_force_n << "," << s.value.shortfall
+        << "," << s.penalised << "," << s.best << "\n";
   return out.str();
 }
 

@@ -9,7 +9,9 @@
 // Search space: kp and kd linear, ki and b logarithmic, each mapped to [0, 1].
 // The peak-force constraint peak <= limit: in the global phase (whose
 // algorithms take bounds only) an infeasible point costs
-// kInfeasiblePenalty + its excess; COBYLA sees it as a constraint.
+// kInfeasiblePenalty + its excess; COBYLA sees it as a constraint. A cost may also report a
+// shortfall on a requirement it computes (GainEvaluation::shortfall), a second constraint
+// treated the same way.
 
 #include <cstdint>
 #include <functional>
@@ -30,6 +32,9 @@ struct GainBounds {
 struct GainEvaluation {
   double cost = 0.0;          ///< to be minimised (finite)
   double peak_force_n = 0.0;  ///< the largest |f_ez| over all runs (N), for the constraint
+  /// How far a computed requirement (e.g. the loop's gain margin, tune_study) is missed, in its
+  /// own units: > 0 makes the point infeasible like a peak above the limit (0: met).
+  double shortfall = 0.0;
 };
 
 /// Evaluates a gain set. May run in parallel inside; called from one thread.
@@ -62,7 +67,7 @@ struct TuningStep {
 struct GainTuningResult {
   ForceGains best;
   GainEvaluation best_value;
-  bool feasible = false;  ///< the best point meets the peak constraint
+  bool feasible = false;  ///< the best point meets the peak constraint (and has no shortfall)
   int evaluations = 0;
   std::vector<TuningStep> history;
 };
@@ -80,7 +85,7 @@ GainTuningResult tune_gains(const GainCost& cost, const GainTuningOptions& optio
 std::vector<double> to_unit(const ForceGains& g, const GainBounds& bounds);
 ForceGains from_unit(const std::vector<double>& x, const GainBounds& bounds);
 
-/// The history as CSV (index,phase,kp,ki,kd,b,cost,peak_force_n,penalised,best).
+/// The history as CSV (index,phase,kp,ki,kd,b,cost,peak_force_n,shortfall,penalised,best).
 std::string tuning_history_csv(const std::vector<TuningStep>& history);
 
 }  // namespace hrcscan::identification

@@ -31,9 +31,10 @@ GainValidation read_validation(const YamlReader& g) {
   GainValidation out;
   if (!g.has("validated")) return out;
   const YamlReader v = g.child("validated");
-  v.reject_unknown({"latency_s", "stiffness_n_per_m"});
+  v.reject_unknown({"latency_s", "stiffness_n_per_m", "command_channel"});
   out.latency_s = read_range(v, "latency_s", 0.0, 10.0);
   out.stiffness_n_per_m = read_range(v, "stiffness_n_per_m", 0.0, 1e9);
+  if (v.has("command_channel")) out.command_channel = v.choice_or("command_channel", "tt", {"tt", "speed"});
   return out;
 }
 
@@ -121,6 +122,7 @@ std::string validated_yaml(const GainValidation& v) {
   if (v.latency_s) s += "latency_s: " + range_yaml(*v.latency_s);
   if (v.stiffness_n_per_m)
     s += (s.empty() ? "" : ", ") + std::string("stiffness_n_per_m: ") + range_yaml(*v.stiffness_n_per_m);
+  if (!v.command_channel.empty()) s += (s.empty() ? "" : ", ") + std::string("command_channel: ") + v.command_channel;
   return "{" + s + "}";
 }
 
@@ -188,7 +190,8 @@ std::string parameters_yaml(const Parameters& p, bool load, bool friction, bool 
       for (int i = 0; i < p.gains.by_latency_count; ++i)
         o << "    - {" << gain_set_yaml(p.gains.by_latency[static_cast<std::size_t>(i)], "", ", ", true) << "}\n";
     }
-    if (p.gains_validated.latency_s || p.gains_validated.stiffness_n_per_m)
+    if (p.gains_validated.latency_s || p.gains_validated.stiffness_n_per_m ||
+        !p.gains_validated.command_channel.empty())
       o << "  validated: " << validated_yaml(p.gains_validated) << "\n";
   }
   return o.str();
@@ -210,10 +213,11 @@ nlohmann::json parameters_json(const Parameters& p, bool load, bool friction, bo
     for (int i = 0; i < p.gains.by_latency_count; ++i)
       j["gains"]["by_latency"].push_back(gain_set_json(p.gains.by_latency[static_cast<std::size_t>(i)]));
     const GainValidation& v = p.gains_validated;
-    if (v.latency_s || v.stiffness_n_per_m) {
+    if (v.latency_s || v.stiffness_n_per_m || !v.command_channel.empty()) {
       nlohmann::json val = nlohmann::json::object();
       if (v.latency_s) val["latency_s"] = {v.latency_s->min, v.latency_s->max};
       if (v.stiffness_n_per_m) val["stiffness_n_per_m"] = {v.stiffness_n_per_m->min, v.stiffness_n_per_m->max};
+      if (!v.command_channel.empty()) val["command_channel"] = v.command_channel;
       j["gains"]["validated"] = val;
     }
   }

@@ -43,6 +43,9 @@ struct ValidatedRange {
 struct GainValidation {
   std::optional<ValidatedRange> latency_s;          ///< command latency (RobotTiming::command_latency_s)
   std::optional<ValidatedRange> stiffness_n_per_m;  ///< surface stiffness k_e
+  /// The command channel the runs went through: "tt" or "speed" (RobotTiming::command_channel);
+  /// "": not stated (files tuned before the speed channel existed: TT).
+  std::string command_channel;
 };
 
 /// One set of gains of the variable-stiffness admittance, Eqs. (35)–(37), with its

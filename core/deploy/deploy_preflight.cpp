@@ -66,6 +66,17 @@ std::vector<std::string> apply_deploy_preflight(DeployConfig& c, const RobotTimi
     gains_problem = "the gains of " + c.params.from_file.gains +
                     " state no validated latency range (gains.validated.latency_s), its command latency is " +
                     seconds(latency);
+  } else if (const std::string channel =
+                 c.params.gains_validated.command_channel.empty() ? "tt" : c.params.gains_validated.command_channel;
+             channel != command_channel_name(timing.command_channel)) {
+    // A speed twist and a TT point do not move the arm alike (sim/speed_playback.hpp): gains
+    // validated through one channel are not through the other.
+    gains_problem = "the gains of " + c.params.from_file.gains + " were validated through the " + channel +
+                    " command channel (gains.validated.command_channel" +
+                    (c.params.gains_validated.command_channel.empty() ? ": not stated, so tt" : "") +
+                    "), the robot is commanded through " + command_channel_name(timing.command_channel) +
+                    " (robot.command_channel); tune a set for it: `hrcscan tune --channel " +
+                    command_channel_name(timing.command_channel) + " ... --out gains.yaml`";
   } else if (!c.params.gains_validated.latency_s->contains(latency)) {
     gains_problem =
         "the gains of " + c.params.from_file.gains + " were validated for a command latency of " +

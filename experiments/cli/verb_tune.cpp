@@ -60,6 +60,18 @@ class TuneVerb final : public Verb {
     app.add_option("--stiff", stiff_,
                    "phantom stiffnesses, N/m, comma-separated; 0 = the phantom's own (default 300,0,3000)");
     app.add_option("--heights", heights_, "start heights above the skin, m, comma-separated (default 0.005,0.2)");
+    app.add_option("--damping", damping_,
+                   "contact dampings, N·s/m, comma-separated; own = the phantom's, 0 = an undamped spring "
+                   "(default own)");
+    app.add_option("--channel", channel_,
+                   "the command channel of the runs: tt (TT lookahead) | speed (moveBySpeedl: the latencies are its "
+                   "delay; acc, arot and t from --timing or the scenarios' timing). Default: the scenarios' (tt)")
+        ->check(CLI::IsMember({"tt", "speed"}));
+    app.add_option("--min-gain-margin", min_gain_margin_,
+                   "a constraint of the search: each set's computed gain margin on the linearised force loop at its "
+                   "latency over the stiffness range, undamped and with the phantoms' damping "
+                   "(core/control/force_loop_margin.hpp), at least this (e.g. 2; default 0: none)")
+        ->check(CLI::Range(0.0, 100.0));
     app.add_option("--latency-reference", latency_reference_,
                    "schedule the gains on the robot's command latency, tuned at this one (s; "
                    "core/control/latency_schedule.hpp); default: the upper end of --latency when it is a range; "
@@ -139,13 +151,24 @@ class TuneVerb final : public Verb {
     experiments::RunConditions conditions;
     std::vector<double> points;  // --latency-points: one gain set tuned at each
     if (!latency_points_.empty()) {
-      if (!deploy_.empty() || !timing_.empty() || latency_reference_ >= 0.0 || latency_given_)
-        throw InputError("--latency-points", "replaces --latency, --deploy, --timing and --latency-reference");
+      if (!deploy_.empty() || latency_reference_ >= 0.0 || latency_given_)
+        throw InputError("--latency-points", "replaces --latency, --deploy and --latency-reference");
+      if (!timing_.empty()) {
+        // The robot's identified timing, its latency replaced by the points.
+        const RobotTiming t = load_robot_timing(timing_);
+        for (auto& sc : scenarios) sc.world.timing = t;
+      }
       points = experiments::parse_number_list(latency_points_, "--latency-points");
+      const bool speed =
+          channel_ == "speed" || (channel_.empty() && !timing_.empty() &&
+                                  scenarios.front().world.timing.command_channel == CommandChannel::kSpeed);
+      const double lowest = speed ? 0.0 : 0.01;
       for (std::size_t i = 0; i < points.size(); ++i)
-        if (!(points[i] >= 0.01 && points[i] <= 1.0) || (i > 0 && !(points[i] > points[i - 1])))
+        if (!(points[i] >= lowest && points[i] <= 1.0) || (i > 0 && !(points[i] > points[i - 1])))
           throw InputError("--latency-points",
-                           "expected ascending TT lookaheads within 0.01-1 s, got '" + latency_points_ + "'");
+                           std::string("expected ascending ") +
+                               (speed ? "speed-channel delays within 0-1 s" : "TT lookaheads within 0.01-1 s") +
+                               ", got '" + latency_points_ + "'");
       if (points.size() > static_cast<std::size_t>(ForceGains::kMaxLatencySets) + 1)
         throw InputError("--latency-points", "expected at most " + std::to_string(ForceGains::kMaxLatencySets + 1) +
                                                  " latencies, got " + std::to_string(points.size()));
@@ -154,7 +177,7 @@ class TuneVerb final : public Verb {
       if (!deploy_.empty() && !timing_.empty()) throw InputError("--deploy/--timing", "give one of them, not both");
       const RobotTiming t = !deploy_.empty() ? load_deploy_timing(deploy_) : load_robot_timing(timing_);
       for (auto& sc : scenarios) sc.world.timing = t;
-      conditions.lookahead_s = {t.lookahead_s};
+      conditions.lookahead_s = {t.command_channel == CommandChannel::kSpeed ? t.speed_delay_s : t.lookahead_s};
     } else {
       const std::vector<double> range = experiments::parse_number_list(latency_, "--latency");
       if (range.size() != 2 || !(range[0] <= range[1]))
@@ -174,6 +197,8 @@ class TuneVerb final : public Verb {
                        "expected one value, or one per --latency-points latency (" + std::to_string(n_sets) + ")");
     conditions.stiffness_n_per_m = experiments::parse_number_list(stiff_, "--stiff");
     conditions.start_height_m = experiments::parse_number_list(heights_, "--heights");
+    if (!damping_.empty()) conditions.contact_damping_ns_per_m = experiments::parse_damping_list(damping_, "--damping");
+    if (!channel_.empty()) conditions.channel = channel_ == "speed" ? CommandChannel::kSpeed : CommandChannel::kTt;
     conditions.duration_after_contact_s = duration_;
     const double l_lo = conditions.lookahead_s.front(), l_hi = conditions.lookahead_s.back();
 
@@ -186,6 +211,7 @@ class TuneVerb final : public Verb {
     study.latency_reference = latency_reference_ >= 0.0 ? latency_reference_ : (l_hi > l_lo ? l_hi : 0.0);
     study.schedule_reference = schedule_reference;
     study.boundary = !no_boundary_;
+    study.min_gain_margin = min_gain_margin_;
     study.start = start_.empty() ? scenarios.front().params.gains : load_parameters(start_).gains;
     study.global =
         global_ == "crs2" ? identification::GlobalAlgorithm::kCrs2 : identification::GlobalAlgorithm::kDirectL;
@@ -207,10 +233,10 @@ class TuneVerb final : public Verb {
     };
     observer.step = [&](const std::string& label, const identification::TuningStep& s) {
       char note[128];
-      // Until a set meets the first-contact peak limit there is no best cost to show.
+      // Until a set meets the first-contact peak limit (and the margin) there is no best cost to show.
       if (std::isnan(s.best))
-        std::snprintf(note, sizeof note, "%snone within the %.1f N peak yet (%s)", label.c_str(), peak_limit_n,
-                      s.phase.c_str());
+        std::snprintf(note, sizeof note, "%snone within the %.1f N peak%s yet (%s)", label.c_str(), peak_limit_n,
+                      min_gain_margin_ > 0.0 ? " and the margin" : "", s.phase.c_str());
       else
         std::snprintf(note, sizeof note, "%sbest cost %.4f (%s)", label.c_str(), s.best, s.phase.c_str());
       bar->update(s.index, note);
@@ -267,7 +293,8 @@ class TuneVerb final : public Verb {
   std::string out_;
   double duration_ = 8.0;
   std::string latency_ = "0.02,0.12", deploy_, timing_, stiff_ = "300,0,3000", heights_ = "0.005,0.2";
-  std::string latency_points_;
+  std::string latency_points_, damping_, channel_;
+  double min_gain_margin_ = 0.0;
   bool latency_given_ = false;
   std::vector<double> schedule_reference_;  ///< empty: 1000 N/m
   double latency_reference_ = -1.0;         ///< < 0: the default (see --latency-reference)

@@ -77,6 +77,7 @@ nlohmann::json run_recipe(const RunJob& job) {
         {"speed_t_s", t.speed_t_s}}},
       {"stiffness_scale", s.world.stiffness_scale},
       {"stiffness_override_n_per_m", s.world.stiffness_override_n_per_m},
+      {"contact_damping_ns_per_m", s.world.phantom.damping_ns_per_m},
       {"start_height_m", s.world.start_height_m},
       {"stroke_start_s", s.world.stroke_start_s},
       {"duration_s", s.duration_s},
@@ -126,6 +127,8 @@ RunJob job_from_recipe(const nlohmann::json& j) {
   }
   s.world.stiffness_scale = number(j, "stiffness_scale");
   s.world.stiffness_override_n_per_m = number(j, "stiffness_override_n_per_m");
+  // Absent in recipes written before the damping condition: the phantom's own.
+  if (j.contains("contact_damping_ns_per_m")) s.world.phantom.damping_ns_per_m = number(j, "contact_damping_ns_per_m");
   s.world.start_height_m = number(j, "start_height_m");
   s.world.stroke_start_s = number(j, "stroke_start_s");
   s.duration_s = number(j, "duration_s");

@@ -17,10 +17,21 @@ void say(const TuneObserver& observer, const std::string& line) {
   if (observer.log) observer.log(line);
 }
 
-/// One tuned set: over `own` (the variants at its latencies), for `latency_reference`.
+/// The contact dampings a set's margin is computed on: undamped, and each phantom's own.
+std::vector<double> margin_dampings(const std::vector<Scenario>& scenarios) {
+  std::vector<double> dampings = {0.0};
+  for (const auto& sc : scenarios)
+    if (std::find(dampings.begin(), dampings.end(), sc.world.phantom.damping_ns_per_m) == dampings.end())
+      dampings.push_back(sc.world.phantom.damping_ns_per_m);
+  return dampings;
+}
+
+/// One tuned set: over `own` (the variants at its latencies), for `latency_reference`; its
+/// computed margin over [k_lo, k_hi] behind `margin_latency` (s, equivalent TT lookahead) at
+/// least o.min_gain_margin.
 TunedSet tune_set(const TuneStudyOptions& o, const std::vector<ConditionedScenario>& own, double latency_lo,
-                  double latency_reference, double stiffness_reference, double k_hi, double peak_limit_n,
-                  const std::string& label, RunExecutor& executor, const TuneObserver& observer) {
+                  double latency_reference, double margin_latency, double stiffness_reference, double k_lo, double k_hi,
+                  double peak_limit_n, const std::string& label, RunExecutor& executor, const TuneObserver& observer) {
   identification::GainTuningOptions options;
   options.budget = o.budget;
   options.global_fraction = o.global_fraction;
@@ -38,9 +49,22 @@ TunedSet tune_set(const TuneStudyOptions& o, const std::vector<ConditionedScenar
   options.seed = o.seed;
   options.start = o.start;
   options.peak_limit_n = peak_limit_n;
+  const std::vector<double> dampings = margin_dampings(o.scenarios);
+  const ControllerConfig& controller = o.scenarios.front().controller;
+  const double ft_period_s = o.scenarios.front().world.timing.ft_period_s;
   const auto cost = [&](ForceGains g) {
     g.reference_stiffness_n_per_m = stiffness_reference;
     g.reference_latency_s = latency_reference;
+    if (o.min_gain_margin > 0.0) {
+      // The computed requirement first: a set that misses it is not simulated (a loop that is
+      // expected to ring costs the search nothing but this check).
+      const WorstMargin w = worst_force_loop_margin(g, controller, margin_latency, ft_period_s,
+                                                    {std::max(k_lo, 1.0), k_hi}, dampings, 0.0);
+      const double gm = w.margins.stable ? w.margins.gain_margin : 0.0;
+      if (!(gm >= o.min_gain_margin))
+        return identification::GainEvaluation{identification::kInfeasiblePenalty, 0.0,
+                                              o.min_gain_margin - (std::isfinite(gm) ? gm : 0.0)};
+    }
     return evaluate_gains(g, own, o.seeds, executor);
   };
   if (observer.set_started) observer.set_started(label);
@@ -106,6 +130,8 @@ TuneStudyResult run_tune_study(const TuneStudyOptions& o, RunExecutor& executor,
     k_hi = std::max(k_hi, v.stiffness_n_per_m);
   }
   const double l_lo = o.conditions.lookahead_s.front(), l_hi = o.conditions.lookahead_s.back();
+  const double period_s = o.scenarios.front().controller.period_s;
+  const CommandChannel channel = o.conditions.channel.value_or(o.scenarios.front().world.timing.command_channel);
   const double peak_limit_n = 1.5 * std::abs(o.scenarios.front().controller.force.desired_force_n);
   {
     char line[320];
@@ -121,8 +147,8 @@ TuneStudyResult run_tune_study(const TuneStudyOptions& o, RunExecutor& executor,
   TuneStudyResult out;
   std::vector<TunedSet>& sets = out.sets;
   if (points.empty()) {
-    sets.push_back(tune_set(o, variants, l_lo, o.latency_reference, o.schedule_reference.front(), k_hi, peak_limit_n,
-                            "", executor, observer));
+    sets.push_back(tune_set(o, variants, l_lo, o.latency_reference, equivalent_latency(channel, l_hi, period_s),
+                            o.schedule_reference.front(), k_lo, k_hi, peak_limit_n, "", executor, observer));
   } else {
     for (std::size_t i = 0; i < points.size(); ++i) {
       std::vector<ConditionedScenario> own;
@@ -130,8 +156,9 @@ TuneStudyResult run_tune_study(const TuneStudyOptions& o, RunExecutor& executor,
         if (v.lookahead_s == points[i]) own.push_back(v);
       char label[64];
       std::snprintf(label, sizeof label, "set %zu/%zu (%.0f ms): ", i + 1, points.size(), points[i] * 1000);
-      sets.push_back(tune_set(o, own, points[i], points[i], o.schedule_reference[i], k_hi, peak_limit_n, label,
-                              executor, observer));
+      const double latency = equivalent_latency(channel, points[i], period_s);
+      sets.push_back(tune_set(o, own, points[i], latency, latency, o.schedule_reference[i], k_lo, k_hi, peak_limit_n,
+                              label, executor, observer));
     }
   }
   // The schedule: the first set, and each further one for its latency.
@@ -177,6 +204,21 @@ TuneStudyResult run_tune_study(const TuneStudyOptions& o, RunExecutor& executor,
                 o.heights_text.c_str(),
                 o.schedule_reference.front() > 0.0 ? ", b scheduled on the estimated stiffness" : "");
   header += line;
+  if (channel == CommandChannel::kSpeed) {
+    const RobotTiming& t = o.scenarios.front().world.timing;
+    std::snprintf(line, sizeof line,
+                  "# Through the speed channel (moveBySpeedl; acc %g m/s^2, arot %g rad/s^2, t %g s): the latencies "
+                  "are its delay; deploy chooses a set by the delay + one period (%g s).\n",
+                  t.speed_acc_m_s2, t.speed_arot_rad_s2, t.speed_t_s, period_s);
+    header += line;
+  }
+  if (o.min_gain_margin > 0.0) {
+    std::snprintf(line, sizeof line,
+                  "# Constraint: a computed gain margin >= %g at each set's latency over the stiffness range "
+                  "(undamped and the phantoms' damping).\n",
+                  o.min_gain_margin);
+    header += line;
+  }
   for (const TunedSet& t : sets) {
     const std::string at = points.empty() ? "" : "At " + std::to_string(std::lround(t.latency_lo * 1000)) + " ms: c";
     std::snprintf(line, sizeof line,
@@ -193,15 +235,12 @@ TuneStudyResult run_tune_study(const TuneStudyOptions& o, RunExecutor& executor,
     header += line;
     // The computed stability margin at the set's latency over the tuned stiffness range, on
     // undamped contact and the phantoms' own damping (core/control/force_loop_margin.hpp).
-    std::vector<double> dampings = {0.0};
-    for (const auto& sc : o.scenarios)
-      if (std::find(dampings.begin(), dampings.end(), sc.world.phantom.damping_ns_per_m) == dampings.end())
-        dampings.push_back(sc.world.phantom.damping_ns_per_m);
-    header +=
-        "# Computed: " +
-        force_loop_margin_text(t.result.best, o.scenarios.front().controller, t.latency_lo,
-                               o.scenarios.front().world.timing.ft_period_s, {std::max(k_lo, 1.0), k_hi}, dampings) +
-        ".\n";
+    header += "# Computed: " +
+              force_loop_margin_text(t.result.best, o.scenarios.front().controller,
+                                     equivalent_latency(channel, t.latency_lo, period_s),
+                                     o.scenarios.front().world.timing.ft_period_s, {std::max(k_lo, 1.0), k_hi},
+                                     margin_dampings(o.scenarios)) +
+              ".\n";
   }
   header += "# Validation on seeds not used for tuning (targets met of " + std::to_string(out.rows.size()) + " runs):";
   for (std::size_t l = 0; l < L; ++l) {
@@ -214,8 +253,13 @@ TuneStudyResult run_tune_study(const TuneStudyOptions& o, RunExecutor& executor,
   if (!out.stopped_at.empty()) header += "# A validation run stopped at " + out.stopped_at + ".\n";
 
   out.params.gains = tuned;
-  if (clean > 0) out.params.gains_validated.latency_s = ValidatedRange{l_lo, validation.lookahead_s[clean - 1]};
+  // In the latency deploy chooses gains by (RobotTiming::equivalent_latency_s).
+  if (clean > 0)
+    out.params.gains_validated.latency_s =
+        ValidatedRange{equivalent_latency(channel, l_lo, period_s),
+                       equivalent_latency(channel, validation.lookahead_s[clean - 1], period_s)};
   out.params.gains_validated.stiffness_n_per_m = ValidatedRange{k_lo, k_hi};
+  out.params.gains_validated.command_channel = command_channel_name(channel);
   return out;
 }
 

@@ -35,7 +35,11 @@ struct TuneStudyOptions {
   double latency_reference = 0.0;          ///< one set: scheduled on the latency, tuned at this (0: none)
   std::vector<double> schedule_reference;  ///< per set: b scheduled on the stiffness (N/m; 0: fixed b)
   bool boundary = true;                    ///< bisect each set's stability boundary
-  ForceGains start;                        ///< the search's start
+  /// A set must keep at least this gain margin (core/control/force_loop_margin.hpp) on the
+  /// linearised loop at its latency over the tuned stiffness range, on undamped contact and the
+  /// phantoms' own damping: a constraint of the search, checked before any run (0: none).
+  double min_gain_margin = 0.0;
+  ForceGains start;  ///< the search's start
   identification::GlobalAlgorithm global = identification::GlobalAlgorithm::kCrs2;
   identification::LocalAlgorithm local = identification::LocalAlgorithm::kCobyla;
   std::string global_name = "crs2", local_name = "cobyla";  ///< for the header

@@ -76,10 +76,7 @@ double stability_boundary(const ForceGains& gains, const std::vector<Conditioned
                           RunExecutor& executor) {
   auto stable_at = [&](double lookahead) {
     std::vector<ConditionedScenario> at = variants;
-    for (auto& v : at) {
-      v.scenario.world.timing.lookahead_s = lookahead;
-      v.lookahead_s = lookahead;
-    }
+    for (auto& v : at) set_command_latency(v, lookahead);
     for (const auto& r : run_all(gains, at, seeds, executor))
       if (!run_is_stable(r.summary)) return false;
     return true;

@@ -16,6 +16,14 @@ if(TARGET hrcscan)
   add_dependencies(hrcscan_emulator_tests hrcscan)
 endif()
 
+# Issue 22's HIL figures over the undamped stiffness range at every validated latency, in the
+# default EC model only (the models' differences are test_deploy_hil.cpp's, under conformance).
+hrcscan_add_test(NAME hrcscan_hil_range_tests LABEL emulator TIMEOUT 120 SOURCES hil_stiffness_range.cpp
+  LIBS hrcscan_emulators)
+if(TARGET hrcscan)
+  add_dependencies(hrcscan_hil_range_tests hrcscan)
+endif()
+
 # The fault reflexes (ctest -L faults): each fault injected into an emulator, through the
 # driver or the `hrcscan deploy` process, must stop with its reason and send `stop`.
 file(GLOB HRCSCAN_FAULT_TESTS CONFIGURE_DEPENDS faults_*.cpp)

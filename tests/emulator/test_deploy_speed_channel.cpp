@@ -1,9 +1,9 @@
 // `hrcscan deploy` with robot.command_channel speed (issue 22) against the EC emulator's speed
 // channel (a 20 ms command delay, 2 m/s² and 10 rad/s² acceleration limits): the shipped
-// tuned.yaml and controller, the probe 20 mm above a spring surface (600 and 2500 N/m)
-// hold, on 600 N/m, the HIL figures of issue 10 (no stop, RMS of f − 5 N ≤ 0.6 N and within ±1 N ≥ 90 % once settled,
-// true peak ≤ 7.5 N, approach ≤ 25 mm/s; the rig's truth); 2500 N/m: no stop (the TT channel's
-// known miss at the same latency, see below). And killed with SIGKILL mid-scan, in
+// tuned_speed.yaml (tuned through the speed channel) and controller, the probe 20 mm above an
+// undamped spring (300 to 10 000 N/m), hold the HIL figures of issue 10 (no stop, RMS of
+// f − 5 N ≤ 0.6 N and within ±1 N ≥ 90 % once settled, true peak ≤ 7.5 N, approach ≤ 25 mm/s;
+// the rig's truth). And killed with SIGKILL mid-scan, in
 // contact on 600 N/m, the deploy leaves the arm to the controller's own timeout: at rest within t + one
 // period (the emulator's delay is 10 ms there, so that delay + deceleration fit in the period).
 
@@ -17,7 +17,7 @@
 
 #include "tests/emulator/deploy_process.hpp"
 #include "tests/emulator/deploy_rig.hpp"
-#include "tests/emulator/hil_figures.hpp"
+#include "tests/emulator/hil_run.hpp"
 
 namespace hrcscan::emulator {
 namespace {
@@ -42,7 +42,7 @@ DeployRigOptions speed_rig(double stiffness, double delay_s) {
 }
 
 const std::string kTunedParams = std::string("params: [") + HRCSCAN_DATA_DIR + "/params/emulator.yaml, " +
-                                 HRCSCAN_DATA_DIR + "/params/tuned.yaml]\n";
+                                 HRCSCAN_DATA_DIR + "/params/tuned_speed.yaml]\n";
 
 class DeploySpeedHil : public ::testing::TestWithParam<double> {};
 
@@ -53,41 +53,18 @@ TEST_P(DeploySpeedHil, HoldsTheForceFromTwentyMillimetres) {
   const double stiffness = GetParam();
   DeployRig rig("speed_hil_" + std::to_string(std::lround(stiffness)), speed_rig(stiffness, 0.02));
   rig.params_line = kTunedParams;
-  const auto config = rig.write_config(0.05, speed_robot_lines());
   const double run_s = 8.0;
-  DeployProcess deploy({"--config", config.string(), "--duration", std::to_string(run_s), "--quiet"}, rig.dir());
-  ASSERT_TRUE(deploy.started());
-  const int code = deploy.wait(run_s + 30.0);
-  const std::string err = deploy.stderr_text();
-  ASSERT_EQ(code, 0) << err;  // no stop
+  const HilRun r = run_hil(rig, {"--config", rig.write_config(0.05, speed_robot_lines()).string()}, run_s);
+  assert_held(r);
   EXPECT_EQ(rig.ec().calls("transparent_transmission_init"), 0);
-  EXPECT_GT(rig.ec().calls("moveBySpeedl"), static_cast<long>(0.8 * run_s / kPeriod)) << err;
-
-  const std::vector<SurfaceSample> truth = rig.surface_samples();
-  ASSERT_GT(truth.size(), 1000u);
-  const HilFigures f = hil_figures(truth);
-  ASSERT_GE(f.touch_s, 0.0) << "never touched\n" << err;
-  ASSERT_GT(f.held_samples, 1000) << "less than 1 s held after settling";
-  const double touch_s = f.touch_s, peak = f.peak_n, approach = f.approach_m_s, rms = f.rms_n;
-  const double share = f.within_share;
-  std::printf(
-      "| speed channel, delay 20 ms | %5.0f N/m | touch at %4.2f s | true peak %5.2f N | RMS %4.2f N | "
-      "within 1 N %5.1f %% | approach %4.1f mm/s |\n",
-      stiffness, touch_s, peak, rms, 100.0 * share, approach * 1e3);
-  EXPECT_LE(approach, 0.025 + 0.001);
-  if (stiffness > 2000.0) {
-    // Known miss, the TT channel's own at the same latency (test_deploy_hil.cpp): the speed
-    // channel at a 20 ms delay acts as 40 ms of TT lookahead (RobotTiming::equivalent_latency_s),
-    // where the shipped 40 ms set (b fixed, tuned on damped phantoms) rings at ~5 Hz on this
-    // undamped spring. Gains for the channel are issue 22's items 4-5; no stop is what holds here.
-    return;
-  }
-  EXPECT_LE(peak, 7.5);
-  EXPECT_LE(rms, 0.6);
-  EXPECT_GE(share, 0.9);
+  EXPECT_GT(rig.ec().calls("moveBySpeedl"), static_cast<long>(0.8 * run_s / kPeriod)) << r.err;
+  char what[64];
+  std::snprintf(what, sizeof what, "speed channel, delay 20 ms | %5.0f N/m", stiffness);
+  print_hil_row(what, r.figures);
+  expect_hil_targets(r.figures);
 }
 
-INSTANTIATE_TEST_SUITE_P(Stiffness, DeploySpeedHil, ::testing::Values(600.0, 2500.0),
+INSTANTIATE_TEST_SUITE_P(Stiffness, DeploySpeedHil, ::testing::Values(300.0, 600.0, 2500.0, 10000.0),
                          [](const ::testing::TestParamInfo<double>& i) {
                            return std::to_string(std::lround(i.param)) + "Npm";
                          });

@@ -2,6 +2,7 @@
 # the paper's experiments reproduced in simulation.
 hrcscan_add_test(NAME test_run_metrics LABEL experiments SOURCES test_run_metrics.cpp LIBS hrcscan_experiments)
 hrcscan_add_test(NAME test_scenario LABEL experiments SOURCES test_scenario.cpp LIBS hrcscan_experiments)
+hrcscan_add_test(NAME test_run_conditions LABEL experiments SOURCES test_run_conditions.cpp LIBS hrcscan_experiments)
 hrcscan_add_test(NAME test_paper_reproduction LABEL experiments SOURCES test_paper_reproduction.cpp
   LIBS hrcscan_experiments TIMEOUT 600)
 hrcscan_add_test(NAME test_gain_tuning LABEL experiments SOURCES test_gain_tuning.cpp LIBS hrcscan_identification)

@@ -86,6 +86,27 @@ TEST(GainTuning, PeakConstraintHoldsAtTheConstrainedOptimum) {
   EXPECT_NEAR(r.best.kp, 0.6, 0.02);
 }
 
+TEST(GainTuning, ShortfallConstraintHoldsAtTheConstrainedOptimum) {
+  // The same bowl, but a computed requirement (e.g. a gain margin) asks kp <= 0.5: the cost
+  // reports the shortfall kp - 0.5 and no peak; the best feasible point lies on kp = 0.5.
+  GainTuningOptions o;
+  o.budget = 300;
+  const auto inner = bowl(ForceGains{1.0, 2.0, 0.05, 80.0}, o.bounds);
+  const GainCost cost = [&](const ForceGains& g) {
+    GainEvaluation e = inner(g);
+    e.shortfall = std::max(g.kp - 0.5, 0.0);
+    return e;
+  };
+  const GainTuningResult r = tune_gains(cost, o);
+  EXPECT_TRUE(r.feasible);
+  EXPECT_LE(r.best.kp, 0.5 + 1e-9);
+  EXPECT_NEAR(r.best.kp, 0.5, 0.02);
+  for (const TuningStep& s : r.history)
+    if (s.value.shortfall > 0.0) {
+      EXPECT_GE(s.penalised, kInfeasiblePenalty);  // never the best
+    }
+}
+
 TEST(GainTuning, SameSeedSameResult) {
   GainTuningOptions o;
   o.budget = 60;
@@ -110,7 +131,7 @@ TEST(GainTuning, HistoryCsvHasOneRowPerEvaluation) {
   const auto r = tune_gains(bowl(ForceGains{}, o.bounds), o);
   const std::string csv = tuning_history_csv(r.history);
   EXPECT_EQ(static_cast<long>(std::count(csv.begin(), csv.end(), '\n')), r.evaluations + 1);
-  EXPECT_EQ(csv.rfind("index,phase,kp,ki,kd,b,cost,peak_force_n,penalised,best\n", 0), 0u);
+  EXPECT_EQ(csv.rfind("index,phase,kp,ki,kd,b,cost,peak_force_n,shortfall,penalised,best\n", 0), 0u);
 }
 
 }  // namespace

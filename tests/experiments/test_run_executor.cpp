@@ -82,9 +82,11 @@ TEST(RunRecipe, RebuiltJobRunsBitIdenticalToTheConditionedOne) {
   c.lookahead_s = {0.06};
   c.stiffness_n_per_m = {3000.0};
   c.start_height_m = {0.01};
+  c.contact_damping_ns_per_m = {0.0};  // an undamped spring travels too
   c.duration_after_contact_s = 5.0;
   const auto variants = expand_conditions({load_scenario(kData + "/scenarios/tune_belly.yaml")}, c);
   ASSERT_EQ(variants.size(), 1u);
+  EXPECT_EQ(variants[0].scenario.world.phantom.damping_ns_per_m, 0.0);
   RunJob job{variants[0].scenario, true, ForceGains{0.5, 2.0, 0.0, 800.0, 1000.0, 0.06}};
   job.gains.by_latency[0] = GainSet{0.4, 1.0, 0.01, 900.0, 1000.0, 0.1};  // a latency schedule travels too
   job.gains.by_latency_count = 1;
@@ -96,6 +98,7 @@ TEST(RunRecipe, RebuiltJobRunsBitIdenticalToTheConditionedOne) {
   EXPECT_EQ(back.scenario.world.seed, 9u);
   EXPECT_EQ(back.scenario.world.timing.lookahead_s, 0.06);
   EXPECT_EQ(back.scenario.world.stiffness_override_n_per_m, 3000.0);
+  EXPECT_EQ(back.scenario.world.phantom.damping_ns_per_m, 0.0);
   EXPECT_EQ(back.scenario.duration_s, job.scenario.duration_s);
   EXPECT_EQ(back.scenario.world.stroke_start_s, 1.5);
   EXPECT_EQ(back.gains.reference_stiffness_n_per_m, 1000.0);

@@ -156,6 +156,13 @@ TEST(ParametersFile, GainsStateWhatTheyWereValidatedFor) {
   EXPECT_TRUE(q.gains_validated.latency_s->contains(0.12));
   EXPECT_FALSE(q.gains_validated.latency_s->contains(0.121));
   EXPECT_EQ(parameters_json(p)["gains"]["validated"]["latency_s"][1], 0.12);
+  EXPECT_EQ(q.gains_validated.command_channel, "");  // not stated: files from before the speed channel
+  p.gains_validated.command_channel = "speed";
+  EXPECT_EQ(parse_parameters(parameters_yaml(p), "p.yaml").gains_validated.command_channel, "speed");
+  EXPECT_EQ(parameters_json(p)["gains"]["validated"]["command_channel"], "speed");
+  EXPECT_NE(parameters_error("gains: {validated: {command_channel: udp}}\n")
+                .find("key gains.validated.command_channel: expected one of tt, speed"),
+            std::string::npos);
 
   // Bad ranges name the key.
   EXPECT_NE(parameters_error("gains: {validated: {latency_s: [0.12, 0.02]}}\n")

@@ -81,6 +81,27 @@ TEST(DeployPreflight, TheCommandLatencyIncludesHalfTheJitter) {
   EXPECT_NE(notes[0].find("--allow-unvalidated-gains"), std::string::npos);
 }
 
+TEST(DeployPreflight, GainsValidatedThroughAnotherChannelAreRefused) {
+  RobotTiming speed;
+  speed.command_channel = CommandChannel::kSpeed;
+  speed.speed_delay_s = 0.03;  // chosen by 0.03 + one period = 0.05 s
+  // A file that states no channel was tuned on TT.
+  std::string err = refusal(from_files(0.02, 0.12), speed);
+  EXPECT_NE(err.find("validated through the tt command channel (gains.validated.command_channel: not stated, so tt)"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("hrcscan tune --channel speed"), std::string::npos) << err;
+  deploy::DeployConfig c = from_files(0.02, 0.12);
+  c.params.gains_validated.command_channel = "speed";
+  EXPECT_EQ(refusal(c, speed), "");
+  EXPECT_NE(refusal(c, RobotTiming{}).find("through the speed command channel"), std::string::npos);
+  // The explicit escape is a note, as for the latency.
+  deploy::DeployConfig d = from_files(0.02, 0.12);
+  const auto notes = deploy::apply_deploy_preflight(d, speed, {.allow_unvalidated_gains = true}, "deploy.yaml");
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("command channel"), std::string::npos) << notes[0];
+}
+
 TEST(DeployPreflight, PrintsTheComputedMarginOverTheValidatedStiffness) {
   deploy::DeployConfig c = from_files(0.02, 0.12);
   RobotTiming t;

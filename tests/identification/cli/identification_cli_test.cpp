@@ -275,5 +275,41 @@ TEST_F(TuneCli, LatencyPointsTuneOneSetEachAndValidateBetweenThem) {
   EXPECT_NE(text.find("by_latency:"), std::string::npos) << text;
 }
 
+TEST_F(TuneCli, AMarginConstraintAndTheSpeedChannelReachTheGainsFile) {
+  // Through the speed channel at a 20 ms delay (chosen by 40 ms: the delay + one period), on an
+  // undamped belly too, with a computed gain margin of at least 2 a constraint of the search.
+  const std::string scen = std::string(HRCSCAN_DATA_DIR) + "/scenarios/tune_belly.yaml";
+  const fs::path out = dir_ / "speed.yaml";
+  CliRun ok = hrcscan("tune --scenarios \"" + scen +
+                          "\" --channel speed --latency-points 0.02 --damping own,0 --min-gain-margin 2 --stiff 0 "
+                          "--heights 0.005 --seeds 1 --budget 10 --duration 5 --no-boundary --validate-seeds 1001 "
+                          "--out \"" +
+                          out.string() + "\"",
+                      dir_);
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  const Parameters p = load_parameters(out);
+  EXPECT_EQ(p.gains_validated.command_channel, "speed");
+  EXPECT_DOUBLE_EQ(p.gains.reference_latency_s, 0.04);
+  if (p.gains_validated.latency_s) EXPECT_DOUBLE_EQ(p.gains_validated.latency_s->min, 0.04);
+  EXPECT_NE(ok.out.find("c 0 N·s/m"), std::string::npos) << ok.out;  // the undamped variant ran
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("# Through the speed channel"), std::string::npos) << text;
+  EXPECT_NE(text.find("# Constraint: a computed gain margin >= 2"), std::string::npos) << text;
+  // The margin the header computes for the tuned set meets the constraint (unless no evaluated
+  // set did, which the tune warns about).
+  const auto at = text.find("# Computed: gain margin ");
+  ASSERT_NE(at, std::string::npos) << text;
+  const double gm = std::stod(text.substr(at + std::string("# Computed: gain margin ").size()));
+  if (ok.err.find("no evaluated gain set met") == std::string::npos) EXPECT_GE(gm, 2.0) << text;
+  // A damping list that is not one is refused, nothing written.
+  fs::remove(out);
+  CliRun bad =
+      hrcscan("tune --scenarios \"" + scen + "\" --damping soft --budget 8 --out \"" + out.string() + "\"", dir_);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--damping"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 }  // namespace
 }  // namespace hrcscan::identification

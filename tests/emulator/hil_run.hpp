@@ -1,0 +1,65 @@
+#pragma once
+// One HIL run through `hrcscan deploy` against the rig (its config among `args`), and the
+// checks of issue 10's HIL targets on its figures: shared by the TT, the speed channel's and
+// the stiffness-range HIL tests.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "tests/emulator/deploy_process.hpp"
+#include "tests/emulator/deploy_rig.hpp"
+#include "tests/emulator/hil_figures.hpp"
+
+namespace hrcscan::emulator::testing {
+
+struct HilRun {
+  int code = -1;       ///< deploy's exit code (0: no stop)
+  std::string err;     ///< its stderr
+  HilFigures figures;  ///< of the rig's truth
+  std::size_t samples = 0;
+};
+
+/// Deploys for `run_s` s and takes the figures of the surface's truth.
+inline HilRun run_hil(DeployRig& rig, std::vector<std::string> args, double run_s) {
+  args.insert(args.end(), {"--duration", std::to_string(run_s), "--quiet"});
+  DeployProcess deploy(args, rig.dir());
+  HilRun r;
+  if (!deploy.started()) return r;
+  r.code = deploy.wait(run_s + 30.0);
+  r.err = deploy.stderr_text();
+  const std::vector<SurfaceSample> truth = rig.surface_samples();
+  r.samples = truth.size();
+  r.figures = hil_figures(truth);
+  return r;
+}
+
+/// The run held: no stop, a touch, at least 1 s held after settling (fatal failures).
+inline void assert_held(const HilRun& r) {
+  ASSERT_EQ(r.code, 0) << r.err;  // no stop
+  ASSERT_GT(r.samples, 1000u);
+  ASSERT_GE(r.figures.touch_s, 0.0) << "never touched\n" << r.err;
+  ASSERT_GT(r.figures.held_samples, 1000) << "less than 1 s held after settling";
+}
+
+/// One table row for the note and the README.
+inline void print_hil_row(const std::string& what, const HilFigures& f) {
+  std::printf(
+      "| %s | touch at %4.2f s | true peak %5.2f N | RMS %4.2f N | within 1 N %5.1f %% | approach %4.1f mm/s |\n",
+      what.c_str(), f.touch_s, f.peak_n, f.rms_n, 100.0 * f.within_share, f.approach_m_s * 1e3);
+}
+
+/// Issue 10's HIL targets: approach <= 25 mm/s (+ the 50 ms window's rounding), true peak
+/// <= 7.5 N, RMS of f - 5 N <= 0.6 N and within ±1 N >= 90 % once settled.
+inline void expect_hil_targets(const HilFigures& f, bool approach = true, bool peak = true, bool hold = true) {
+  if (approach) EXPECT_LE(f.approach_m_s, 0.025 + 0.001);
+  if (peak) EXPECT_LE(f.peak_n, 7.5);
+  if (hold) {
+    EXPECT_LE(f.rms_n, 0.6);
+    EXPECT_GE(f.within_share, 0.9);
+  }
+}
+
+}  // namespace hrcscan::emulator::testing

@@ -1,0 +1,54 @@
+// Issue 22's HIL targets over the stiffness range: `hrcscan deploy` with the shipped
+// tuned.yaml and controller against the EC emulator (its default TT model; the models'
+// differences are test_deploy_hil.cpp's, under ctest -L conformance), the probe 20 mm above an
+// undamped spring from 300 to 10 000 N/m, at TT lookaheads across tuned.yaml's validated
+// range. Targets: no stop, RMS of f − 5 N ≤ 0.6 N and within ±1 N ≥ 90 % once settled, true
+// peak ≤ 7.5 N, approach ≤ 25 mm/s (the rig's truth).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <tuple>
+
+#include "tests/emulator/deploy_rig.hpp"
+#include "tests/emulator/hil_run.hpp"
+
+namespace hrcscan::emulator {
+namespace {
+
+using namespace testing;
+
+class DeployHilStiffnessRange : public ::testing::TestWithParam<std::tuple<double, double>> {};
+
+TEST_P(DeployHilStiffnessRange, HoldsTheForceOnAnUndampedSpring) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "sanitizer build: control figures are measured in the release build";
+#endif
+  const auto [lookahead, stiffness] = GetParam();
+  DeployRigOptions o;
+  o.surface_stiffness_n_per_m = stiffness;
+  o.surface_gap_m = 0.02;
+  DeployRig rig(
+      "hil_range_" + std::to_string(std::lround(lookahead * 1e3)) + "_" + std::to_string(std::lround(stiffness)), o);
+  rig.lookahead_s = lookahead;
+  rig.params_line = std::string("params: [") + HRCSCAN_DATA_DIR + "/params/emulator.yaml, " + HRCSCAN_DATA_DIR +
+                    "/params/tuned.yaml]\n";
+  const HilRun r = run_hil(rig, {"--config", rig.write_config().string()}, 8.0);
+  assert_held(r);
+  char what[64];
+  std::snprintf(what, sizeof what, "lookahead %3.0f ms | %5.0f N/m", lookahead * 1e3, stiffness);
+  print_hil_row(what, r.figures);
+  expect_hil_targets(r.figures);
+}
+
+INSTANTIATE_TEST_SUITE_P(LookaheadStiffness, DeployHilStiffnessRange,
+                         ::testing::Combine(::testing::Values(0.03, 0.11, 0.2, 0.4),
+                                            ::testing::Values(300.0, 5000.0, 10000.0)),
+                         [](const ::testing::TestParamInfo<std::tuple<double, double>>& i) {
+                           return std::to_string(std::lround(std::get<0>(i.param) * 1e3)) + "ms_" +
+                                  std::to_string(std::lround(std::get<1>(i.param))) + "Npm";
+                         });
+
+}  // namespace
+}  // namespace hrcscan::emulator
