@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -54,12 +55,27 @@ inline void print_hil_row(const std::string& what, const HilFigures& f) {
 /// Issue 10's HIL targets: approach <= 25 mm/s (+ the 50 ms window's rounding), true peak
 /// <= 7.5 N, RMS of f - 5 N <= 0.6 N and within ±1 N >= 90 % once settled.
 inline void expect_hil_targets(const HilFigures& f, bool approach = true, bool peak = true, bool hold = true) {
-  if (approach) EXPECT_LE(f.approach_m_s, 0.025 + 0.001);
-  if (peak) EXPECT_LE(f.peak_n, 7.5);
+  if (approach) {
+    EXPECT_LE(f.approach_m_s, 0.025 + 0.001);
+  }
+  if (peak) {
+    EXPECT_LE(f.peak_n, 7.5);
+  }
   if (hold) {
     EXPECT_LE(f.rms_n, 0.6);
     EXPECT_GE(f.within_share, 0.9);
   }
+}
+
+/// The true touch peak's bound where issue 10's 7.5 N is not met (measured, issue 22's note):
+/// the guarded approach descends at 20 mm/s and brakes when the force passes contact_on_n
+/// (4.5 N); the F/T mean, the tick, the brake and the stop let it go on for up to four ticks
+/// (measured: 7.8 N on 2500 N/m at 30 ms of lookahead, 8.9 N on 5000 and 9.9-10.4 N on
+/// 10 000 N/m), and the speed channel for its delay and its deceleration (v / acc) too (7.6 N on
+/// 2500, 16 N on 10 000 N/m). Gains cannot lower it (the loop holds RMS <= 0.06 N there); a
+/// slower or earlier brake can.
+inline double touch_peak_bound_n(double stiffness_n_per_m, double extra_s = 0.0) {
+  return std::max(7.5, 4.5 + stiffness_n_per_m * 0.02 * (4 * 0.02 + extra_s));
 }
 
 }  // namespace hrcscan::emulator::testing

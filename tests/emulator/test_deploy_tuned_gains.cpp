@@ -35,7 +35,7 @@ void holds_the_force_behind_the_shipped_lookahead(double stiffness_n_per_m) {
   const int code = deploy.wait(run_s + 30.0);
   const std::string err = deploy.stderr_text();
   ASSERT_EQ(code, 0) << err;
-  EXPECT_NE(err.find("the set for 0.12 s of the 4 in the latency schedule"), std::string::npos) << err;
+  EXPECT_NE(err.find("the set for 0.12 s of the 6 in the latency schedule"), std::string::npos) << err;
 
   const std::vector<SurfaceSample> truth = rig.surface_samples();
   ASSERT_GT(truth.size(), 1000u);
