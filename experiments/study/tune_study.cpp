@@ -136,9 +136,10 @@ TuneStudyResult run_tune_study(const TuneStudyOptions& o, RunExecutor& executor,
   {
     char line[320];
     std::snprintf(line, sizeof line,
-                  "tuning %zu gain set(s) on %zu variant(s) (%zu scenario(s) x %zu stiffness x %zu start height x %zu "
-                  "latency) x %zu seed(s), budget %d evaluations each, first-contact peak <= %g N",
+                  "tuning %zu gain set(s) on %zu variant(s) (%zu scenario(s) x %zu stiffness x %zu damping x %zu start "
+                  "height x %zu latency) x %zu seed(s), budget %d evaluations each, first-contact peak <= %g N",
                   n_sets, variants.size() / n_sets, o.scenarios.size(), o.conditions.stiffness_n_per_m.size(),
+                  std::max<std::size_t>(1, o.conditions.contact_damping_ns_per_m.size()),
                   o.conditions.start_height_m.size(), points.empty() ? o.conditions.lookahead_s.size() : 1,
                   o.seeds.size(), o.budget, peak_limit_n);
     say(observer, line);
