@@ -28,6 +28,7 @@ CalibrationPlan plan_calibration_poses(const SerialChain& chain, const Eigen::Ve
   std::vector<Quat> cand;
   std::vector<Eigen::VectorXd> cand_q;
   CalibrationPlan plan;
+  ChainWorkspace ws(chain);
   Eigen::VectorXd q(chain.dof());
   for (double tilt : options.tilts_rad) {
     const int headings = tilt == 0.0 ? 1 : options.azimuths;
@@ -38,7 +39,7 @@ CalibrationPlan plan_calibration_poses(const SerialChain& chain, const Eigen::Ve
         const double roll = 2.0 * std::numbers::pi * r / options.rolls;
         const Quat o = Quat(Eigen::AngleAxisd(tilt, axis)) * down * Quat(Eigen::AngleAxisd(roll, Vec3::UnitZ()));
         ++plan.candidates;
-        if (!chain.ik(tcp_pose_for_sensor(p_SS_RB, o, tcp_in_SS), q_start, q)) continue;
+        if (!chain.ik(ws, tcp_pose_for_sensor(p_SS_RB, o, tcp_in_SS), q_start, q)) continue;
         cand.push_back(o.normalized());
         cand_q.push_back(q);
       }

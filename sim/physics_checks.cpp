@@ -59,7 +59,7 @@ PhantomSpec flat_skin(const Vec3& centre, double k, double damping, double mu) {
 /// not the World's 20 ms interpolation), calling `each` after every step.
 class TcpDriver {
  public:
-  TcpDriver(PhysicsEngine& arm, const SerialChain& chain) : arm_(arm), chain_(chain), q_(6), out_(6) {
+  TcpDriver(PhysicsEngine& arm, const SerialChain& chain) : arm_(arm), chain_(chain), ws_(chain), q_(6), out_(6) {
     const JointVector q = arm.q();
     for (int i = 0; i < 6; ++i) q_[i] = q[i];
   }
@@ -69,7 +69,7 @@ class TcpDriver {
     const long n = std::lround(duration / dt);
     for (long k = 1; k <= n; ++k) {
       const double t = k * dt;
-      if (!chain_.ik(path(t), q_, out_)) return false;
+      if (!chain_.ik(ws_, path(t), q_, out_)) return false;
       JointVector q, qd;
       for (int i = 0; i < 6; ++i) {
         q[i] = out_[i];
@@ -86,6 +86,7 @@ class TcpDriver {
  private:
   PhysicsEngine& arm_;
   const SerialChain& chain_;
+  ChainWorkspace ws_;
   Eigen::VectorXd q_, out_;
 };
 
@@ -116,7 +117,8 @@ Rig make_rig(const std::filesystem::path& urdf) {
   Rig r{load_arm_model(urdf), SerialChain::from_urdf_file(urdf, "", "tcp"), Pose()};
   Eigen::VectorXd q(6);
   for (int i = 0; i < 6; ++i) q[i] = r.model.home_q[i];
-  r.home = r.chain.fk(q);
+  ChainWorkspace ws(r.chain);
+  r.home = r.chain.fk(ws, q);
   return r;
 }
 
@@ -417,6 +419,7 @@ CheckResult determinism(const std::filesystem::path& urdf) {
 // ---- ik_roundtrip -----------------------------------------------------------
 CheckResult ik_roundtrip(const std::filesystem::path& urdf) {
   const Rig rig = make_rig(urdf);
+  ChainWorkspace ws(rig.chain);
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(-0.6, 0.6);
   Eigen::VectorXd q(6), seed(6), out(6);
@@ -427,9 +430,9 @@ CheckResult ik_roundtrip(const std::filesystem::path& urdf) {
       q[i] = rig.model.home_q[i] + u(rng);
       seed[i] = q[i] + 0.3 * u(rng);  // a nearby start, as the servo's previous solution would be
     }
-    const Pose target = rig.chain.fk(q);
-    if (!rig.chain.ik(target, seed, out)) ++failed;
-    const Pose got = rig.chain.fk(out);
+    const Pose target = rig.chain.fk(ws, q);
+    if (!rig.chain.ik(ws, target, seed, out)) ++failed;
+    const Pose got = rig.chain.fk(ws, out);
     worst_p = std::max(worst_p, (got.p - target.p).norm());
     worst_r = std::max(worst_r, got.q.angularDistance(target.q));
   }

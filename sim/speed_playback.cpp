@@ -4,6 +4,7 @@ namespace hrcscan::sim {
 
 SpeedPlayback::SpeedPlayback(const SerialChain& chain, const RobotTiming& timing, const JointVector& q0, double t0_s)
     : chain_(chain),
+      ws_(chain_),
       timing_(timing),
       channel_(SpeedChannelLimits{timing.speed_delay_s, timing.speed_acc_m_s2, timing.speed_arot_rad_s2}),
       q_(q0),
@@ -11,7 +12,7 @@ SpeedPlayback::SpeedPlayback(const SerialChain& chain, const RobotTiming& timing
       seed_(Eigen::VectorXd::Zero(6)),
       out_(Eigen::VectorXd::Zero(6)) {
   for (int i = 0; i < 6; ++i) seed_[i] = q0[i];
-  tcp_ = chain_.fk(seed_);
+  tcp_ = chain_.fk(ws_, seed_);
   channel_.reset(t0_s);
 }
 
@@ -32,7 +33,7 @@ void SpeedPlayback::setpoint(double tau_s, JointVector& q, JointVector& qd) {
       const double a = dth.norm();
       if (a > 0.0) tcp_.q = (Quat(Eigen::AngleAxisd(a, dth / a)) * tcp_.q).normalized();
       for (int i = 0; i < 6; ++i) seed_[i] = q_[i];
-      if (chain_.ik(tcp_, seed_, out_)) {
+      if (chain_.ik(ws_, tcp_, seed_, out_)) {
         JointVector next;
         for (int i = 0; i < 6; ++i) next[i] = out_[i];
         qd = (next - q_) / (tau_s - t_);

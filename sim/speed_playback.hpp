@@ -13,7 +13,7 @@ namespace hrcscan::sim {
 
 class SpeedPlayback {
  public:
-  /// \param[in] chain  the arm (borrowed; outlives this), its tip the TCP
+  /// \param[in] chain  the arm, its tip the TCP (the model is shared; the IK's workspace is this one's)
   /// \param[in] timing the speed channel's delay, accelerations (the commands' and the limit) and t
   SpeedPlayback(const SerialChain& chain, const RobotTiming& timing, const JointVector& q0, double t0_s);
 
@@ -26,7 +26,8 @@ class SpeedPlayback {
   bool moving() const { return channel_.moving(); }
 
  private:
-  const SerialChain& chain_;
+  SerialChain chain_;
+  ChainWorkspace ws_;
   RobotTiming timing_;
   SpeedChannel channel_;
   Pose tcp_;

@@ -1,6 +1,7 @@
 #include "sim/world.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "core/io/input_error.hpp"
 #include "sim/phantom_file.hpp"
@@ -24,13 +25,10 @@ PhantomSpec effective_spec(const WorldConfig& c) {
   if (c.stiffness_override_n_per_m > 0.0) s.stiffness_n_per_m = c.stiffness_override_n_per_m;
   return s;
 }
-
-std::filesystem::path urdf_path(const WorldConfig& c) {
-  return c.urdf.empty() ? shipped_data_dir() / "robots" / "elite_ec66.urdf" : c.urdf;
-}
 }  // namespace
 
-World::World(const WorldConfig& config) : config_(config) {
+World::World(const WorldConfig& config, std::shared_ptr<const RobotModel> robot)
+    : config_(config), robot_(std::move(robot)) {
   const double ratio = config.control_period_s / config.physics_dt_s;
   steps_per_tick_ = std::lround(ratio);
   if (config.physics_dt_s <= 0.0 || steps_per_tick_ < 1 || std::abs(ratio - steps_per_tick_) > 1e-6)
@@ -42,16 +40,22 @@ World::World(const WorldConfig& config) : config_(config) {
       !std::isfinite(timing.lookahead_s + timing.monitor_period_s + timing.monitor_age_s + timing.jitter_s))
     throw InputError("world config", "timing: lookahead and monitor period must be > 0, age and jitter >= 0");
 
-  const auto urdf = urdf_path(config);
-  ArmModel model = load_arm_model(urdf, config.tcp_link, config.ft_joint);
+  if (!robot_) {
+    robot_ = load_robot_model(config);
+  } else if (!robot_model_matches(*robot_, config)) {
+    throw std::invalid_argument("sim::World: the shared robot model was read from " + robot_->urdf.string() +
+                                " (tool " + robot_->tcp_link + ", F/T joint " + robot_->ft_joint +
+                                "), not from the config's " + world_urdf_path(config).string());
+  }
+  ArmModel model = robot_->arm;
   ArmBody& load = model.bodies.back();
   if (config.load_mass_kg > 0.0) {
     load.inertia *= config.load_mass_kg / load.mass_kg;
     load.mass_kg = config.load_mass_kg;
   }
   if (config.load_com_SS.allFinite()) load.com = model.R_probe_SS() * config.load_com_SS;
-  chain_ = std::make_unique<SerialChain>(SerialChain::from_urdf_file(urdf, "", config.tcp_link));
-  if (chain_->dof() != 6) throw InputError(urdf.string(), "expected a 6-DoF chain to the tool");
+  const SerialChain& chain = robot_->chain;
+  ws_ = std::make_unique<ChainWorkspace>(chain);
   phantom_ =
       std::make_unique<Phantom>(effective_spec(config), derive_seed(config.seed, kPhantomPose), config.stiffness_scale);
   PhysicsOptions opt;
@@ -74,7 +78,7 @@ World::World(const WorldConfig& config) : config_(config) {
   start.p = Vec3(x, y, skin.point_RB.z() + config.start_height_m);
   start.q = Quat(Mat3(Vec3(1, -1, -1).asDiagonal()));
   for (int i = 0; i < 6; ++i) ik_seed_[i] = model.home_q[i];
-  if (!chain_->ik(start, ik_seed_, ik_out_))
+  if (!chain.ik(*ws_, start, ik_seed_, ik_out_))
     throw InputError("world config", "start pose not reachable (start_height_m / start_x_m / start_y_m)");
   for (int i = 0; i < 6; ++i) start_q_[i] = ik_out_[i];
   physics_->reset(start_q_);
@@ -82,7 +86,7 @@ World::World(const WorldConfig& config) : config_(config) {
   tt_ = std::make_unique<TtPlayback>(timing.lookahead_s, config.control_period_s, start_q_, -config.settle_s);
   tt_->set_behaviour(timing.tt_clear_ends, timing.tt_reinit_s, timing.tt_underflow_ends);
   if (timing.command_channel == CommandChannel::kSpeed)
-    speed_ = std::make_unique<SpeedPlayback>(*chain_, timing, start_q_, -config.settle_s);
+    speed_ = std::make_unique<SpeedPlayback>(chain, timing, start_q_, -config.settle_s);
   monitor_ = std::make_unique<MonitorFrames>(timing.monitor_period_s, timing.monitor_age_s, config.physics_dt_s);
 
   // Settle at the start pose, then start the clock at 0 with one tick's mean ready.
@@ -95,10 +99,10 @@ World::World(const WorldConfig& config) : config_(config) {
   steps_ = 0;
   tt_ = std::make_unique<TtPlayback>(timing.lookahead_s, config.control_period_s, start_q_, 0.0);
   tt_->set_behaviour(timing.tt_clear_ends, timing.tt_reinit_s, timing.tt_underflow_ends);
-  if (speed_) speed_ = std::make_unique<SpeedPlayback>(*chain_, timing, start_q_, 0.0);
+  if (speed_) speed_ = std::make_unique<SpeedPlayback>(chain, timing, start_q_, 0.0);
   speed_ref_measured_ = true;
   for (int i = 0; i < 6; ++i) ik_seed_[i] = start_q_[i];
-  measured_tcp_ = chain_->fk(ik_seed_);
+  measured_tcp_ = chain.fk(*ws_, ik_seed_);
   monitor_->reset(0.0, physics_->q());
 }
 
@@ -180,7 +184,7 @@ bool World::read_state(RobotState& state) {
   }
   state.stamp_s = stamp;
   for (int i = 0; i < 6; ++i) ik_seed_[i] = state.q[i];
-  state.tcp_RB = chain_->fk(ik_seed_);
+  state.tcp_RB = robot_->chain.fk(*ws_, ik_seed_);
   measured_tcp_ = state.tcp_RB;
   return true;
 }
@@ -205,8 +209,8 @@ bool World::send_target(const Pose& tcp_RB) {
   }
   const JointVector& seed = tt_->last_target();
   for (int i = 0; i < 6; ++i) ik_seed_[i] = seed[i];
-  if (!chain_->ik(tcp_RB, ik_seed_, ik_out_)) {
-    const Pose reached = chain_->fk(ik_out_);
+  if (!robot_->chain.ik(*ws_, tcp_RB, ik_seed_, ik_out_)) {
+    const Pose reached = robot_->chain.fk(*ws_, ik_out_);
     const double dp = (reached.p - tcp_RB.p).norm();
     const double dr = reached.q.angularDistance(tcp_RB.q);
     if (dp > 1e-4 || dr > 1e-3) {

@@ -10,7 +10,8 @@
 // there for the metrics.
 //
 // The engine (WorldConfig::engine: Bullet, or MuJoCo where built) stays behind
-// PhysicsEngine. Not thread-safe: one World per thread.
+// PhysicsEngine. Not thread-safe: one World per thread. The robot's URDF, read once
+// (sim/robot_model.hpp), may be shared by any number of Worlds on any threads.
 //
 //   sim::WorldConfig cfg = sim::make_world_config("belly", "volunteer_a", sim::ScanMode::kHybrid, seed);
 //   cfg.start_height_m = 0.01;          // tip above the true skin at t = 0
@@ -34,6 +35,7 @@
 #include "sim/monitor_frames.hpp"
 #include "sim/operator_model.hpp"
 #include "sim/phantom.hpp"
+#include "sim/robot_model.hpp"
 #include "sim/speed_playback.hpp"
 #include "sim/tt_playback.hpp"
 #include "sim/world_config.hpp"
@@ -52,8 +54,10 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
  public:
   /// Builds the arm, the phantom (its pose perturbed by the seed), the sensor
   /// and the operator; puts the probe at the start pose and lets it settle.
-  /// Throws InputError for a bad URDF or an unreachable start pose.
-  explicit World(const WorldConfig& config);
+  /// `robot`: the config's robot already read (RobotModelCache::get(config)); null: read
+  /// here (load_robot_model). Throws InputError for a bad URDF or an unreachable start
+  /// pose, std::invalid_argument if `robot` was read from another URDF, tool or F/T joint.
+  explicit World(const WorldConfig& config, std::shared_ptr<const RobotModel> robot = nullptr);
   ~World() override;
   World(const World&) = delete;
   World& operator=(const World&) = delete;
@@ -108,7 +112,8 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
   const WorldConfig& config() const { return config_; }
   const Phantom& phantom() const { return *phantom_; }
   const ArmModel& arm() const { return physics_->model(); }
-  const SerialChain& chain() const { return *chain_; }
+  const SerialChain& chain() const { return robot_->chain; }
+  const std::shared_ptr<const RobotModel>& robot_model() const { return robot_; }
   PhysicsEngine& physics() { return *physics_; }
   OperatorModel& operator_model() { return *operator_; }
   long physics_steps() const { return steps_; }
@@ -122,7 +127,8 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
 
   WorldConfig config_;
   std::unique_ptr<Phantom> phantom_;
-  std::unique_ptr<SerialChain> chain_;
+  std::shared_ptr<const RobotModel> robot_;
+  std::unique_ptr<ChainWorkspace> ws_;  ///< this World's IK and FK scratch
   std::unique_ptr<PhysicsEngine> physics_;
   std::unique_ptr<FtSensorModel> sensor_;
   std::unique_ptr<OperatorModel> operator_;

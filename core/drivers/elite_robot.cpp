@@ -151,7 +151,7 @@ EliteRobotOptions validated(EliteRobotOptions options) {
 }  // namespace
 
 EliteRobot::EliteRobot(EliteRobotOptions options)
-    : options_(validated(std::move(options))), chain_(load_chain(options_)), monitor_(options_.epoch) {
+    : options_(validated(std::move(options))), chain_(load_chain(options_)), ws_(chain_), monitor_(options_.epoch) {
   q_seed_ = Eigen::VectorXd::Zero(6);
   q_solution_ = Eigen::VectorXd::Zero(6);
   q_measured_ = Eigen::VectorXd::Zero(6);
@@ -182,8 +182,8 @@ EliteRobot::EliteRobot(EliteRobotOptions options)
 
 EliteRobot::~EliteRobot() { close(); }
 
-Pose EliteRobot::tcp_from_joints(const Eigen::VectorXd& q_rad) const {
-  const Pose tip = chain_.fk(q_rad);
+Pose EliteRobot::tcp_from_joints(const Eigen::VectorXd& q_rad) {
+  const Pose tip = chain_.fk(ws_, q_rad);
   Pose tcp;
   tcp.q = (tip.q * options_.tool_in_tip.q).normalized();
   tcp.p = tip.p + tip.q * options_.tool_in_tip.p;
@@ -698,7 +698,7 @@ bool EliteRobot::send_target(const Pose& tcp_RB) {
   Pose tip;
   tip.q = (tcp_RB.q * options_.tool_in_tip.q.conjugate()).normalized();
   tip.p = tcp_RB.p - tip.q * options_.tool_in_tip.p;
-  if (!chain_.ik(tip, q_seed_, q_solution_, options_.ik))
+  if (!chain_.ik(ws_, tip, q_seed_, q_solution_, options_.ik))
     return fail("IK did not converge for the target " + format_pose(tcp_RB));
   for (int i = 0; i < 6; ++i) {
     if (std::fabs(q_solution_[i] - q_seed_[i]) > max_step_rad_[i]) {
@@ -911,7 +911,7 @@ bool EliteRobot::relieve(const Pose& tcp_RB, double speed_m_s) {
   Pose tip;
   tip.q = (tcp_RB.q * options_.tool_in_tip.q.conjugate()).normalized();
   tip.p = tcp_RB.p - tip.q * options_.tool_in_tip.p;
-  if (!chain_.ik(tip, q_measured_, q_relief_, options_.ik))
+  if (!chain_.ik(ws_, tip, q_measured_, q_relief_, options_.ik))
     return fail("relief: IK did not converge for the relief pose " + format_pose(tcp_RB));
   const Pose from = tcp_from_joints(q_measured_);
   relief_speed_mm_s_ = std::clamp(speed_m_s * 1e3, 1.0, 3000.0);  // moveByLine's range (mm/s)

@@ -215,6 +215,7 @@ class EliteRobot final : public RobotInterface {
   /// Closes both connections (holding first if streaming).
   void close();
 
+  /// The arm's kinematic model: immutable, safe to use from any thread with a ChainWorkspace of its own.
   const SerialChain& chain() const { return chain_; }
   long targets_sent() const { return targets_sent_; }
   const EliteRobotOptions& options() const { return options_; }
@@ -251,11 +252,12 @@ class EliteRobot final : public RobotInterface {
   bool speed() const { return options_.command_channel == CommandChannel::kSpeed; }
   void check_alarm_at_start();
   void send_hold_request(const char* method, const char* params, long& id, std::string& outcome);
-  Pose tcp_from_joints(const Eigen::VectorXd& q_rad) const;
+  Pose tcp_from_joints(const Eigen::VectorXd& q_rad);
 
   EliteRobotOptions options_;
   SerialChain chain_;
-  std::mutex mutex_;  ///< serialises the calls (hold() may come from another thread)
+  ChainWorkspace ws_;  ///< the driver's own FK/IK scratch (under mutex_)
+  std::mutex mutex_;   ///< serialises the calls (hold() may come from another thread)
   EliteRpcClient rpc_;
   EliteMonitorStream monitor_;
   bool streaming_ = false;

@@ -3,11 +3,12 @@
 // recursive solvers give FK and the Jacobian; IK is damped least squares with
 // joint-limit clamping.
 //
-// Allocation: all KDL solvers and scratch (joint array, Jacobian, IK vectors)
-// are built once per SerialChain. fk(), fk_link() and ik() allocate nothing
+// Allocation: the model (SerialChain::Model) is built once and never changes;
+// all KDL solvers and scratch (joint array, Jacobian, IK vectors) are built once
+// per ChainWorkspace. fk(), fk_link(), jacobian() and ik() allocate nothing
 // (KDL's ChainFkSolverPos_recursive::JntToCart and ChainJntToJacSolver::JntToJac
-// work in place; the 6x6 DLS system is fixed size); jacobian() allocates only
-// the Eigen::MatrixXd it returns, and ik() resizes `q` only if its size differs.
+// work in place; the 6x6 DLS system is fixed size); ik() resizes `q` only if its
+// size differs (tests/unit/alloc/kinematics_no_alloc_test.cpp).
 
 #include "core/robot/kinematics.hpp"
 
@@ -162,7 +163,9 @@ Eigen::VectorXd parse_home_annotation(const std::string& xml, const std::string&
 
 }  // namespace
 
-struct SerialChain::Impl {
+/// The immutable part: what the URDF says. Shared by every copy of a SerialChain
+/// and by its workspaces (whose solvers reference `chain`).
+struct SerialChain::Model {
   std::string name;  ///< file name (or caller's name) for messages
   std::string base;
   std::string tip;
@@ -174,53 +177,36 @@ struct SerialChain::Impl {
   /// Link name -> number of chain segments up to and including that link (0 = base).
   std::map<std::string, int, std::less<>> segments_to_link;
 
-  // Solvers reference `chain`: build them after it, rebuild them on copy.
-  std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk_solver;
-  std::unique_ptr<KDL::ChainJntToJacSolver> jac_solver;
+  /// Builds the chain from `base_link` to `tip_link` of a parsed model (empty:
+  /// root and single leaf); throws InputError naming `name`.
+  void build_chain(const urdf::ModelInterface& model, std::string base_link, std::string tip_link);
+};
 
-  // Scratch, sized once.
-  KDL::JntArray q_kdl;
-  KDL::Frame frame;
-  KDL::Jacobian jac;
-  Eigen::VectorXd q_try;
-  Eigen::VectorXd dq;
-
-  Impl() = default;
-  Impl(const Impl& o)
-      : name(o.name),
-        base(o.base),
-        tip(o.tip),
-        chain(o.chain),
-        joints(o.joints),
-        lower(o.lower),
-        upper(o.upper),
-        home(o.home),
-        segments_to_link(o.segments_to_link) {
-    build_solvers();
-  }
-  Impl& operator=(const Impl&) = delete;
-
-  void build_solvers() {
-    fk_solver = std::make_unique<KDL::ChainFkSolverPos_recursive>(chain);
-    jac_solver = std::make_unique<KDL::ChainJntToJacSolver>(chain);
-    const unsigned n = chain.getNrOfJoints();
+/// One thread's solvers and scratch, sized once for `model`.
+struct ChainWorkspace::Data {
+  explicit Data(std::shared_ptr<const SerialChain::Model> m)
+      : model(std::move(m)), fk_solver(model->chain), jac_solver(model->chain) {
+    const unsigned n = model->chain.getNrOfJoints();
     q_kdl.resize(n);
     jac.resize(n);
     q_try.resize(n);
     dq.resize(n);
   }
 
-  void check_size(const Eigen::VectorXd& q, const char* what) const {
-    if (q.size() != static_cast<Eigen::Index>(joints.size()))
-      throw std::invalid_argument(std::string("SerialChain::") + what + ": q has " + std::to_string(q.size()) +
-                                  " entries, the chain has " + std::to_string(joints.size()) + " joints");
-  }
+  std::shared_ptr<const SerialChain::Model> model;  ///< the solvers reference model->chain
+  KDL::ChainFkSolverPos_recursive fk_solver;
+  KDL::ChainJntToJacSolver jac_solver;
+  KDL::JntArray q_kdl;
+  KDL::Frame frame;
+  KDL::Jacobian jac;
+  Eigen::VectorXd q_try;
+  Eigen::VectorXd dq;
 
   const KDL::Frame& fk_frame(const Eigen::VectorXd& q, int segment_count) {
     q_kdl.data = q;
     if (segment_count == 0) {
       frame = KDL::Frame::Identity();
-    } else if (fk_solver->JntToCart(q_kdl, frame, segment_count) < 0) {
+    } else if (fk_solver.JntToCart(q_kdl, frame, segment_count) < 0) {
       throw std::runtime_error("SerialChain: KDL forward kinematics failed");
     }
     return frame;
@@ -237,21 +223,35 @@ struct SerialChain::Impl {
     e.tail<3>() = aa.angle() * aa.axis();
     return e;
   }
-
-  /// Builds the chain from `base_link` to `tip_link` of a parsed model (empty:
-  /// root and single leaf); throws InputError naming `name`.
-  void build_chain(const urdf::ModelInterface& model, std::string base_link, std::string tip_link);
 };
 
-SerialChain::SerialChain() : impl_(std::make_unique<Impl>()) {}
-SerialChain::SerialChain(const SerialChain& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
-SerialChain& SerialChain::operator=(const SerialChain& other) {
-  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
+namespace {
+
+/// The workspace's data after checking it was built for `model` and `q` has one entry per joint.
+ChainWorkspace::Data& checked(ChainWorkspace::Data* ws, const SerialChain::Model& model, const Eigen::VectorXd& q,
+                              const char* what) {
+  if (!ws || ws->model.get() != &model)
+    throw std::invalid_argument(std::string("SerialChain::") + what + ": the workspace was built for another chain");
+  if (q.size() != static_cast<Eigen::Index>(model.joints.size()))
+    throw std::invalid_argument(std::string("SerialChain::") + what + ": q has " + std::to_string(q.size()) +
+                                " entries, the chain has " + std::to_string(model.joints.size()) + " joints");
+  return *ws;
+}
+
+}  // namespace
+
+SerialChain::SerialChain(std::shared_ptr<const Model> model) : model_(std::move(model)) {}
+
+ChainWorkspace::ChainWorkspace(const SerialChain& chain) : data_(std::make_unique<Data>(chain.model_)) {}
+ChainWorkspace::ChainWorkspace(const ChainWorkspace& other)
+    : data_(other.data_ ? std::make_unique<Data>(other.data_->model) : nullptr) {}
+ChainWorkspace& ChainWorkspace::operator=(const ChainWorkspace& other) {
+  if (this != &other) data_ = other.data_ ? std::make_unique<Data>(other.data_->model) : nullptr;
   return *this;
 }
-SerialChain::SerialChain(SerialChain&&) noexcept = default;
-SerialChain& SerialChain::operator=(SerialChain&&) noexcept = default;
-SerialChain::~SerialChain() = default;
+ChainWorkspace::ChainWorkspace(ChainWorkspace&&) noexcept = default;
+ChainWorkspace& ChainWorkspace::operator=(ChainWorkspace&&) noexcept = default;
+ChainWorkspace::~ChainWorkspace() = default;
 
 SerialChain SerialChain::from_urdf_file(const std::filesystem::path& path, const std::string& base_link,
                                         const std::string& tip_link) {
@@ -261,16 +261,16 @@ SerialChain SerialChain::from_urdf_file(const std::filesystem::path& path, const
 SerialChain SerialChain::from_urdf_string(const std::string& xml, const std::string& name, const std::string& base_link,
                                           const std::string& tip_link) {
   const urdf::ModelInterfaceSharedPtr model = parse_urdf(xml, name);
-  SerialChain result;
-  Impl& impl = *result.impl_;
+  auto built = std::make_shared<Model>();
+  Model& impl = *built;
   impl.name = name;
   impl.build_chain(*model, base_link, tip_link);
-  impl.build_solvers();
 
   Eigen::VectorXd home = parse_home_annotation(xml, name);
   const bool full_chain = impl.base == model->getRoot()->name;
-  if (home.size() == result.dof() && full_chain) {
-    for (int i = 0; i < result.dof(); ++i) {
+  const int dof = static_cast<int>(impl.joints.size());
+  if (home.size() == dof && full_chain) {
+    for (int i = 0; i < dof; ++i) {
       if (home(i) < impl.lower(i) || home(i) > impl.upper(i))
         throw InputError(name, "annotation `hrcscan: home_q_rad:`: entry " + std::to_string(i + 1) + " (" +
                                    std::to_string(home(i)) + " rad) is outside the limits of joint '" +
@@ -278,10 +278,10 @@ SerialChain SerialChain::from_urdf_string(const std::string& xml, const std::str
     }
     impl.home = home;
   }
-  return result;
+  return SerialChain(std::move(built));
 }
 
-void SerialChain::Impl::build_chain(const urdf::ModelInterface& model, std::string base_link, std::string tip_link) {
+void SerialChain::Model::build_chain(const urdf::ModelInterface& model, std::string base_link, std::string tip_link) {
   const urdf::LinkConstSharedPtr root = model.getRoot();
   if (!root) throw InputError(name, "URDF has no root link");
   if (base_link.empty()) base_link = root->name;
@@ -377,43 +377,41 @@ void SerialChain::Impl::build_chain(const urdf::ModelInterface& model, std::stri
   this->upper = Eigen::Map<const Eigen::VectorXd>(upper_limits.data(), static_cast<Eigen::Index>(upper_limits.size()));
 }
 
-int SerialChain::dof() const { return static_cast<int>(impl_->joints.size()); }
-const std::vector<ChainJoint>& SerialChain::joints() const { return impl_->joints; }
-const std::string& SerialChain::base_link() const { return impl_->base; }
-const std::string& SerialChain::tip_link() const { return impl_->tip; }
-const Eigen::VectorXd& SerialChain::home_q() const { return impl_->home; }
+int SerialChain::dof() const { return static_cast<int>(model_->joints.size()); }
+const std::vector<ChainJoint>& SerialChain::joints() const { return model_->joints; }
+const std::string& SerialChain::base_link() const { return model_->base; }
+const std::string& SerialChain::tip_link() const { return model_->tip; }
+const Eigen::VectorXd& SerialChain::home_q() const { return model_->home; }
 
-Pose SerialChain::fk(const Eigen::VectorXd& q) const {
-  impl_->check_size(q, "fk");
-  return to_pose(impl_->fk_frame(q, -1));
+Pose SerialChain::fk(ChainWorkspace& ws, const Eigen::VectorXd& q) const {
+  return to_pose(checked(ws.data_.get(), *model_, q, "fk").fk_frame(q, -1));
 }
 
-Pose SerialChain::fk_link(const Eigen::VectorXd& q, const std::string& link) const {
-  impl_->check_size(q, "fk_link");
-  const auto it = impl_->segments_to_link.find(link);
-  if (it == impl_->segments_to_link.end())
-    throw std::invalid_argument("SerialChain::fk_link: link '" + link + "' is not on the chain from '" + impl_->base +
-                                "' to '" + impl_->tip + "'");
-  return to_pose(impl_->fk_frame(q, it->second));
+Pose SerialChain::fk_link(ChainWorkspace& ws, const Eigen::VectorXd& q, const std::string& link) const {
+  ChainWorkspace::Data& m = checked(ws.data_.get(), *model_, q, "fk_link");
+  const auto it = model_->segments_to_link.find(link);
+  if (it == model_->segments_to_link.end())
+    throw std::invalid_argument("SerialChain::fk_link: link '" + link + "' is not on the chain from '" + model_->base +
+                                "' to '" + model_->tip + "'");
+  return to_pose(m.fk_frame(q, it->second));
 }
 
-Eigen::MatrixXd SerialChain::jacobian(const Eigen::VectorXd& q) const {
-  impl_->check_size(q, "jacobian");
-  Impl& m = *impl_;
+const ChainJacobian& SerialChain::jacobian(ChainWorkspace& ws, const Eigen::VectorXd& q) const {
+  ChainWorkspace::Data& m = checked(ws.data_.get(), *model_, q, "jacobian");
   m.q_kdl.data = q;
-  if (m.jac_solver->JntToJac(m.q_kdl, m.jac) < 0) throw std::runtime_error("SerialChain: KDL Jacobian failed");
+  if (m.jac_solver.JntToJac(m.q_kdl, m.jac) < 0) throw std::runtime_error("SerialChain: KDL Jacobian failed");
   return m.jac.data;  // rows [v; ω], reference point at the tip, base-frame axes
 }
 
-bool SerialChain::ik(const Pose& target, const Eigen::VectorXd& seed, Eigen::VectorXd& q,
+bool SerialChain::ik(ChainWorkspace& ws, const Pose& target, const Eigen::VectorXd& seed, Eigen::VectorXd& q,
                      const IkOptions& options) const {
-  impl_->check_size(seed, "ik");
-  Impl& m = *impl_;
+  ChainWorkspace::Data& m = checked(ws.data_.get(), *model_, seed, "ik");
+  const Model& model = *model_;
   constexpr double kMaxJointStep = 0.5;  // rad per iteration: keeps far seeds from jumping branches
   constexpr double kMinDamping = 1e-9;   // near convergence: Gauss-Newton, quadratic even near singularities
   constexpr double kMaxDamping = 1e6;
   if (q.size() != seed.size()) q.resize(seed.size());
-  q = seed.cwiseMax(m.lower).cwiseMin(m.upper);
+  q = seed.cwiseMax(model.lower).cwiseMin(model.upper);
 
   const auto converged = [&](const Eigen::Matrix<double, 6, 1>& e) {
     return e.head<3>().norm() <= options.position_tolerance_m &&
@@ -426,7 +424,7 @@ bool SerialChain::ik(const Pose& target, const Eigen::VectorXd& seed, Eigen::Vec
   for (int it = 0; it < options.max_iterations; ++it) {
     if (converged(e)) return true;
     m.q_kdl.data = q;
-    if (m.jac_solver->JntToJac(m.q_kdl, m.jac) < 0) return false;
+    if (m.jac_solver.JntToJac(m.q_kdl, m.jac) < 0) return false;
     // Damped least squares: dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e.
     Eigen::Matrix<double, 6, 6> A;
     A.noalias() = m.jac.data * m.jac.data.transpose();
@@ -435,7 +433,7 @@ bool SerialChain::ik(const Pose& target, const Eigen::VectorXd& seed, Eigen::Vec
     m.dq.noalias() = m.jac.data.transpose() * y;
     const double largest = m.dq.cwiseAbs().maxCoeff();
     if (largest > kMaxJointStep) m.dq *= kMaxJointStep / largest;
-    m.q_try = (q + m.dq).cwiseMax(m.lower).cwiseMin(m.upper);
+    m.q_try = (q + m.dq).cwiseMax(model.lower).cwiseMin(model.upper);
     m.dq = m.q_try - q;  // the step actually taken, after clamping
     const Eigen::Matrix<double, 6, 1> e_try = m.pose_error(target, m.q_try);
     const double cost_try = e_try.squaredNorm();

@@ -38,6 +38,7 @@ double joint_safe_angular_speed(const SerialChain& chain, const Eigen::VectorXd&
   constexpr double kStepRad = 0.01;  // path resolution
   constexpr double kProfilePeak = 1.5, kMargin = 0.8;
   double worst = 0.0;  // max over paths and joints of |dq_i/dθ| / limit_i (s)
+  ChainWorkspace ws(chain);
   Eigen::VectorXd q, next;
   for (std::size_t n = 0; n < orientations.size(); ++n) {
     const double angle = start.angularDistance(orientations[n]);
@@ -45,7 +46,7 @@ double joint_safe_angular_speed(const SerialChain& chain, const Eigen::VectorXd&
     q = q_start;
     for (int k = 1; k <= steps; ++k) {
       const Quat qk = start.slerp(static_cast<double>(k) / steps, orientations[n]);
-      if (!chain.ik(identification::tcp_pose_for_sensor(p_SS_RB, qk, tip_in_SS), q, next))
+      if (!chain.ik(ws, identification::tcp_pose_for_sensor(p_SS_RB, qk, tip_in_SS), q, next))
         throw std::runtime_error("no IK solution on the way to orientation " + std::to_string(n + 1));
       for (int i = 0; i < static_cast<int>(q.size()); ++i) {
         const double v = chain.joints()[static_cast<std::size_t>(i)].velocity_rad_s;
@@ -140,13 +141,14 @@ class CollectCalibrationVerb final : public Verb {
     for (int i = 0; i < 6; ++i) q0[i] = state.q[i];
 
     // SS from the URDF; the planner's IK works on the chain's tip, the driver's on the TCP.
+    ChainWorkspace ws(robot.chain());
     Pose ss;
     try {
-      ss = robot.chain().fk_link(q0, sensor_link_);
+      ss = robot.chain().fk_link(ws, q0, sensor_link_);
     } catch (const std::invalid_argument& e) {
       throw InputError("--sensor-link", e.what());
     }
-    const Pose tip = robot.chain().fk(q0);
+    const Pose tip = robot.chain().fk(ws, q0);
     if (ss.q.angularDistance(state.tcp_RB.q) > 1e-3 || ss.q.angularDistance(tip.q) > 1e-3)
       throw InputError("--sensor-link", "link '" + sensor_link_ + "' is not aligned with the TCP and the chain's " +
                                             "tip (SS must have RE's axes, DESIGN.md)");

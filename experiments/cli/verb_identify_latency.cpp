@@ -127,8 +127,9 @@ class IdentifyLatencyVerb final : public Verb {
     for (const int j : joints_) std::fprintf(stderr, " %d", j);
     std::fprintf(stderr, "; TT lookahead %.3f s\n", cfg.robot.lookahead_s);
 
+    ChainWorkspace ws(robot.chain());  // tcp_of runs on this thread only
     const auto tcp_of = [&](const JointVector& q) {
-      const Pose tip = robot.chain().fk(Eigen::VectorXd(q));
+      const Pose tip = robot.chain().fk(ws, Eigen::VectorXd(q));
       const Pose& tool = robot.options().tool_in_tip;
       Pose tcp;
       tcp.q = (tip.q * tool.q).normalized();

@@ -72,7 +72,7 @@ BENCHMARK(BM_BellyScanOneSimulatedSecond)->Unit(benchmark::kMillisecond);
 void BM_ArmPhysicsStepPressed(benchmark::State& state) {
   const auto urdf = sim::shipped_data_dir() / "robots" / "elite_ec66.urdf";
   const sim::ArmModel model = sim::load_arm_model(urdf);
-  const SerialChain chain = SerialChain::from_urdf_file(urdf, "", "tcp");
+  ChainKinematics chain(SerialChain::from_urdf_file(urdf, "", "tcp"));
   Eigen::VectorXd q(6), pressed_q(6);
   for (int i = 0; i < 6; ++i) q[i] = model.home_q[i];
   const Pose home = chain.fk(q);

@@ -154,7 +154,7 @@ class CollectRig {
     return w;
   }
 
-  SerialChain chain_;  // FK on the emulator's F/T thread only
+  ChainKinematics chain_;  // FK on the emulator's F/T thread only
   std::optional<Surface> surface_;
   fs::path dir_;
   std::unique_ptr<EcControllerEmulator> ec_;
@@ -209,7 +209,8 @@ TEST(CollectOnEmulators, CalibrationRecoversTheLoadAndBiases) {
 // starts and ends of slides, and the force loop ripples F_n. 0.02 bounds those with margin.
 TEST(CollectOnEmulators, FrictionRecoversMu) {
   Surface surface;
-  surface.z_RB = SerialChain::from_urdf_file(ec66_urdf()).fk(Eigen::VectorXd(ec66_home())).p.z() - 0.003;
+  surface.z_RB =
+      ChainKinematics(SerialChain::from_urdf_file(ec66_urdf())).fk(Eigen::VectorXd(ec66_home())).p.z() - 0.003;
   CollectRig rig("friction", surface);
   const fs::path config = rig.write_config(), true_load = rig.write_load_yaml();
   const fs::path samples = rig.dir() / "F.csv", mu = rig.dir() / "mu.yaml";

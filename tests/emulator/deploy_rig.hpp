@@ -158,7 +158,7 @@ class DeployRig {
     return w;
   }
 
-  SerialChain chain_;
+  ChainKinematics chain_;
   double load_gravity_n_ = 0.0;
   double stiffness_n_per_m_ = 500.0;
   double surface_z_m_ = 0.345;

@@ -238,7 +238,7 @@ std::string EcControllerEmulator::start_move(const std::string& method, const nl
   } else {
     if (!(speed > 0.0 && speed <= 100.0)) return method + ": speed must be in (0, 100] %";
     for (int i = 0; i < 6; ++i) {
-      const double v = chain_.joints()[static_cast<std::size_t>(i)].velocity_rad_s;
+      const double v = chain_.chain().joints()[static_cast<std::size_t>(i)].velocity_rad_s;
       duration = std::max(duration, std::fabs(target[i] - q_now_[i]) / ((v > 0.0 ? v : 3.0) * speed * 0.01));
     }
   }

@@ -222,7 +222,7 @@ class EcControllerEmulator {
   double seconds(Clock::time_point t) const { return std::chrono::duration<double>(t - start_).count(); }
 
   EcEmulatorOptions options_;
-  SerialChain chain_;
+  ChainKinematics chain_;  ///< under mutex_
   Clock::time_point start_;
   drivers::Socket command_listener_;
   drivers::Socket monitor_listener_;

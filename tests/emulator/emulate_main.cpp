@@ -39,7 +39,7 @@ int main() {
     eo.command_port = 8055;
     eo.monitor_port = 8056;
     EcControllerEmulator ec(eo);
-    const SerialChain chain = SerialChain::from_urdf_file(urdf);
+    ChainKinematics chain(SerialChain::from_urdf_file(urdf));
     const double surface_z = chain.fk(Eigen::VectorXd(home)).p.z() - 0.005;
     NetFtEmulatorOptions fo;
     fo.port = 49152;

@@ -84,7 +84,7 @@ void run_deploy_once(const experiments::Scenario& scenario, const experiments::R
   fs::remove_all(dir);
   fs::create_directories(dir);
   sim::World world(scenario.world);
-  const SerialChain chain = SerialChain::from_urdf_file(ec66_urdf());
+  ChainKinematics chain(SerialChain::from_urdf_file(ec66_urdf()));
 
   EcEmulatorOptions eo;
   eo.urdf = ec66_urdf();

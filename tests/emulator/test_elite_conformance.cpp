@@ -44,7 +44,7 @@ EcEmulatorOptions model(const std::string& name) {
 
 /// The TCP `dz` along base Z from the home pose (tool Z down: dz > 0 backs off).
 Pose home_offset(const EliteRobot& robot, double dz) {
-  Pose p = robot.chain().fk(Eigen::VectorXd(ec66_home()));
+  Pose p = ChainKinematics(robot.chain()).fk(Eigen::VectorXd(ec66_home()));
   p.p.z() += dz;
   return p;
 }
@@ -168,7 +168,7 @@ TEST_P(EliteConformance, ReliefMovesByLineAfterABrakeInEveryModel) {
   ASSERT_TRUE(ok) << GetParam() << ": " << robot.last_error();
   EXPECT_EQ(emu.calls("moveByLine"), 1);
   const JointVector q = emu.joints_rad();
-  const Pose reached = robot.chain().fk(Eigen::VectorXd(q));
+  const Pose reached = ChainKinematics(robot.chain()).fk(Eigen::VectorXd(q));
   // 10 mm above where the relief started, on the line (x, y kept).
   EXPECT_NEAR(reached.p.z(), from.p.z() + 0.01, 1e-4);
   EXPECT_NEAR((reached.p - from.p).head<2>().norm(), 0.0, 1e-4);

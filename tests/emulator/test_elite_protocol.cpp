@@ -214,7 +214,7 @@ TEST(EliteRobot, StreamsJointTargetsTheArmFollows) {
   ASSERT_EQ(targets.size(), 40u);
   Eigen::VectorXd q(6);
   for (int i = 0; i < 6; ++i) q[i] = targets.back()[static_cast<std::size_t>(i)] * kDeg;
-  EXPECT_LT((robot.chain().fk(q).p - goal).norm(), 1e-5);
+  EXPECT_LT((ChainKinematics(robot.chain()).fk(q).p - goal).norm(), 1e-5);
   EXPECT_EQ(robot.targets_sent(), 40);
   // The TT state was polled while streaming, and the driver holds on request.
   const auto calls = emu.methods();

@@ -13,9 +13,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const hrcscan::SerialChain chain = hrcscan::SerialChain::from_urdf_string(xml, "fuzz.urdf");
     Eigen::VectorXd q = chain.home_q();
     if (q.size() != chain.dof()) q = Eigen::VectorXd::Zero(chain.dof());
-    (void)chain.fk(q);
-    (void)chain.jacobian(q);
-    (void)chain.fk_link(q, chain.tip_link());
+    hrcscan::ChainWorkspace ws(chain);
+    (void)chain.fk(ws, q);
+    (void)chain.jacobian(ws, q);
+    (void)chain.fk_link(ws, q, chain.tip_link());
   });
   return 0;
 }

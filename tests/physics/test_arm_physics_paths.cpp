@@ -65,7 +65,7 @@ struct Stats {
 };
 
 /// Drives both arms' TCP along path(t) with the IK at every step; `each` after every step.
-void follow(Pair& p, const SerialChain& chain, Eigen::VectorXd& q, const std::function<Pose(double)>& path,
+void follow(Pair& p, ChainKinematics& chain, Eigen::VectorXd& q, const std::function<Pose(double)>& path,
             double duration, const std::function<void(double)>& each) {
   const double dt = p.fast.dt();
   Eigen::VectorXd out(6);
@@ -89,7 +89,7 @@ void follow(Pair& p, const SerialChain& chain, Eigen::VectorXd& q, const std::fu
 struct Rig {
   std::filesystem::path urdf = shipped_data_dir() / "robots" / "elite_ec66.urdf";
   ArmModel model = load_arm_model(urdf);
-  SerialChain chain = SerialChain::from_urdf_file(urdf, "", "tcp");
+  ChainKinematics chain{SerialChain::from_urdf_file(urdf, "", "tcp")};
   Eigen::VectorXd q = Eigen::VectorXd(6);
   Pose home;
   Rig() {

@@ -19,7 +19,7 @@ namespace {
 TEST(SensorInertia, ReadingIsMassTimesGravityMinusAcceleration) {
   const auto urdf = shipped_data_dir() / "robots" / "elite_ec66.urdf";
   const ArmModel model = load_arm_model(urdf);
-  const SerialChain chain = SerialChain::from_urdf_file(urdf, "", "tcp");
+  ChainKinematics chain(SerialChain::from_urdf_file(urdf, "", "tcp"));
   ArmPhysics arm(model, nullptr, PhysicsOptions{});
   Eigen::VectorXd q(6), out(6);
   for (int i = 0; i < 6; ++i) q[i] = model.home_q[i];

@@ -4,6 +4,9 @@ hrcscan_add_test(NAME hrcscan_unit_tests LABEL unit SOURCES ${HRCSCAN_UNIT_TESTS
   LIBS hrcscan_experiments)
 # The zero-allocation proof replaces the global operator new, so it gets its own binary.
 hrcscan_add_test(NAME hrcscan_no_alloc_test LABEL unit SOURCES alloc/no_alloc_test.cpp LIBS hrcscan_core)
+# fk/ik with a workspace, the same way (and malloc counted too: Eigen's dynamic types use it).
+hrcscan_add_test(NAME hrcscan_kinematics_no_alloc_test LABEL unit SOURCES alloc/kinematics_no_alloc_test.cpp
+  LIBS hrcscan_core)
 # Protective stops under faults (raw force limit, retract, stop bookkeeping): labels unit and faults.
 file(GLOB HRCSCAN_FAULT_UNIT_TESTS CONFIGURE_DEPENDS faults/test_*.cpp)
 hrcscan_add_test(NAME hrcscan_unit_fault_tests LABEL unit faults SOURCES ${HRCSCAN_FAULT_UNIT_TESTS}

@@ -1,16 +1,20 @@
 // SerialChain (URDF -> KDL) against independent closed forms: FK against
 // homogeneous transforms composed by hand from DESIGN.md's numbers (Eigen only),
 // the Jacobian against finite differences of FK, IK round trips, joint limits,
-// and the InputErrors for URDFs that are not serial revolute chains.
+// the InputErrors for URDFs that are not serial revolute chains, and the model
+// shared by threads, each with a ChainWorkspace of its own.
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <random>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <unistd.h>
 
@@ -92,7 +96,8 @@ void expect_file_error(const std::string& stem, const std::string& xml, const st
 
 class Ec66 : public ::testing::Test {
  protected:
-  SerialChain chain = SerialChain::from_urdf_file(kUrdf);
+  const SerialChain chain = SerialChain::from_urdf_file(kUrdf);
+  ChainWorkspace ws{chain};
 };
 
 TEST_F(Ec66, ReadsTheJointsOfDesignMd) {
@@ -119,33 +124,33 @@ TEST_F(Ec66, ForwardKinematicsMatchesHandComposedTransforms) {
   for (int k = 0; k < 200; ++k) {
     const Eigen::VectorXd q = random_q(chain, rng);
     const Iso expected = ec66_closed_form(q, 0.12);
-    const Pose tcp = chain.fk(q);
+    const Pose tcp = chain.fk(ws, q);
     EXPECT_LT((tcp.p - expected.translation()).norm(), 1e-12);
     EXPECT_LT(rotation_angle(tcp.q, Quat(expected.rotation())), 1e-9);
     const Iso flange = ec66_closed_form(q, 0.0);
-    const Pose f = chain.fk_link(q, "flange");
+    const Pose f = chain.fk_link(ws, q, "flange");
     EXPECT_LT((f.p - flange.translation()).norm(), 1e-12);
     EXPECT_LT(rotation_angle(f.q, Quat(flange.rotation())), 1e-9);
     // SS and the probe frame sit at the flange, aligned with it and with RE.
-    const Pose ss = chain.fk_link(q, "ft_sensor");
+    const Pose ss = chain.fk_link(ws, q, "ft_sensor");
     EXPECT_LT((ss.p - flange.translation()).norm(), 1e-12);
     EXPECT_LT(rotation_angle(ss.q, tcp.q), 1e-9);
   }
-  const Pose base = chain.fk_link(Eigen::VectorXd::Zero(6), "base_link");
+  const Pose base = chain.fk_link(ws, Eigen::VectorXd::Zero(6), "base_link");
   EXPECT_LT(base.p.norm(), 1e-15);
   EXPECT_LT(rotation_angle(base.q, Quat::Identity()), 1e-15);
 }
 
 TEST_F(Ec66, HomeConfigurationPointsTheToolStraightDown) {
   ASSERT_EQ(chain.home_q().size(), 6);
-  const Pose home = chain.fk(chain.home_q());
+  const Pose home = chain.fk(ws, chain.home_q());
   const Mat3 R = home.q.toRotationMatrix();
   EXPECT_LT((R.col(2) - Vec3(0, 0, -1)).norm(), 1e-6);  // tool Z = -Z of RB
   EXPECT_LT((R.col(0) - Vec3(1, 0, 0)).norm(), 1e-6);   // tool X = X of RB
   EXPECT_NEAR(home.p.x(), 0.45, 1e-6);
   EXPECT_NEAR(home.p.z(), 0.35, 1e-6);
   // The tcp is 0.12 m below the sensing plane along tool Z.
-  const Pose ss = chain.fk_link(chain.home_q(), "ft_sensor");
+  const Pose ss = chain.fk_link(ws, chain.home_q(), "ft_sensor");
   EXPECT_LT((ss.p + 0.12 * R.col(2) - home.p).norm(), 1e-12);
 }
 
@@ -154,14 +159,14 @@ TEST_F(Ec66, JacobianMatchesFiniteDifferencesOfFk) {
   const double h = 1e-6;
   for (int k = 0; k < 20; ++k) {
     const Eigen::VectorXd q = random_q(chain, rng, h);
-    const Eigen::MatrixXd J = chain.jacobian(q);
+    const Eigen::MatrixXd J = chain.jacobian(ws, q);
     ASSERT_EQ(J.rows(), 6);
     ASSERT_EQ(J.cols(), 6);
     for (int i = 0; i < 6; ++i) {
       Eigen::VectorXd qp = q, qm = q;
       qp(i) += h;
       qm(i) -= h;
-      const Pose a = chain.fk(qp), b = chain.fk(qm);
+      const Pose a = chain.fk(ws, qp), b = chain.fk(ws, qm);
       const Vec3 v = (a.p - b.p) / (2 * h);
       const Eigen::AngleAxisd d(a.q * b.q.conjugate());  // rotation over 2h, in the base frame
       const Vec3 w = d.angle() * d.axis() / (2 * h);
@@ -177,14 +182,14 @@ TEST_F(Ec66, InverseKinematicsRoundTripsOverRandomReachablePoses) {
   int converged = 0;
   for (int k = 0; k < 100; ++k) {
     const Eigen::VectorXd q_true = random_q(chain, rng);
-    const Pose target = chain.fk(q_true);
+    const Pose target = chain.fk(ws, q_true);
     Eigen::VectorXd seed = q_true;
     for (int i = 0; i < 6; ++i) seed(i) += nudge(rng);
     Eigen::VectorXd q;
-    const bool ok = chain.ik(target, seed, q);
+    const bool ok = chain.ik(ws, target, seed, q);
     converged += ok ? 1 : 0;
     EXPECT_TRUE(ok) << "pose " << k;
-    const Pose reached = chain.fk(q);
+    const Pose reached = chain.fk(ws, q);
     EXPECT_LT((reached.p - target.p).norm(), 1e-4) << "pose " << k;                     // 0.1 mm
     EXPECT_LT(rotation_angle(reached.q, target.q), 0.1 * kPi / 180.0) << "pose " << k;  // 0.1°
     for (int i = 0; i < 6; ++i) {
@@ -198,12 +203,12 @@ TEST_F(Ec66, InverseKinematicsRoundTripsOverRandomReachablePoses) {
 TEST_F(Ec66, InverseKinematicsFollowsSmallStepsFromHome) {
   // The simulator's use: each tick's target a few millimetres from the last solution.
   Eigen::VectorXd q = chain.home_q();
-  Pose target = chain.fk(q);
+  Pose target = chain.fk(ws, q);
   for (int k = 0; k < 50; ++k) {
     target.p += Vec3(0.002, -0.001, -0.001);
     target.q = (target.q * Quat(Eigen::AngleAxisd(0.002, Vec3::UnitX()))).normalized();
     Eigen::VectorXd next;
-    ASSERT_TRUE(chain.ik(target, q, next)) << "step " << k;
+    ASSERT_TRUE(chain.ik(ws, target, q, next)) << "step " << k;
     EXPECT_LT((next - q).cwiseAbs().maxCoeff(), 0.05) << "no branch jump at step " << k;
     q = next;
   }
@@ -213,13 +218,13 @@ TEST_F(Ec66, InverseKinematicsRespectsJointLimitsAndReportsFailure) {
   // j3's limit is ±2.7925: a pose that needs j3 = 3.0 cannot be reached.
   Eigen::VectorXd q_beyond = chain.home_q();
   q_beyond(2) = 3.0;
-  const Pose target = chain.fk(q_beyond);
+  const Pose target = chain.fk(ws, q_beyond);
   Eigen::VectorXd seed = q_beyond;
   seed(2) = 2.7;
   Eigen::VectorXd q;
   IkOptions options;
   options.max_iterations = 30;
-  EXPECT_FALSE(chain.ik(target, seed, q, options));
+  EXPECT_FALSE(chain.ik(ws, target, seed, q, options));
   for (int i = 0; i < 6; ++i) {
     EXPECT_GE(q(i), chain.joints()[static_cast<std::size_t>(i)].lower_rad);
     EXPECT_LE(q(i), chain.joints()[static_cast<std::size_t>(i)].upper_rad);
@@ -227,35 +232,87 @@ TEST_F(Ec66, InverseKinematicsRespectsJointLimitsAndReportsFailure) {
   // Out of reach (2 m away): false, within limits.
   Pose far;
   far.p = Vec3(2.0, 0.0, 0.5);
-  EXPECT_FALSE(chain.ik(far, chain.home_q(), q, options));
+  EXPECT_FALSE(chain.ik(ws, far, chain.home_q(), q, options));
   EXPECT_LE(std::abs(q(2)), 2.7925);
   // A seed outside the limits is clamped first.
   Eigen::VectorXd wild = chain.home_q();
   wild(2) = 10.0;
-  chain.ik(chain.fk(chain.home_q()), wild, q, options);
+  chain.ik(ws, chain.fk(ws, chain.home_q()), wild, q, options);
   EXPECT_LE(std::abs(q(2)), 2.7925);
 }
 
-TEST_F(Ec66, CopiesAreIndependent) {
+TEST_F(Ec66, CopiesShareTheModelAndWorkspacesKeepItAlive) {
   auto copy = std::make_unique<SerialChain>(chain);
   SerialChain assigned = SerialChain::from_urdf_file(kUrdf, "base_link", "flange");
   assigned = *copy;
-  copy.reset();
+  ChainWorkspace copy_ws(*copy);
+  copy.reset();  // the workspace and `assigned` still hold the model
   const Eigen::VectorXd q = chain.home_q();
-  EXPECT_LT((assigned.fk(q).p - chain.fk(q).p).norm(), 1e-15);
+  EXPECT_EQ(assigned.fk(copy_ws, q).p, chain.fk(ws, q).p);  // a copy's workspace serves every copy
   EXPECT_EQ(assigned.tip_link(), "tcp");
   SerialChain moved = std::move(assigned);
-  EXPECT_LT((moved.fk(q).p - chain.fk(q).p).norm(), 1e-15);
+  ChainWorkspace ws_copy = ws;  // a new workspace for the same chain
+  EXPECT_EQ(moved.fk(ws_copy, q).p, chain.fk(ws, q).p);
+  ChainKinematics kin(moved);
+  EXPECT_EQ(kin.fk(q).p, chain.fk(ws, q).p);
+  ChainKinematics kin_copy = kin;
+  EXPECT_EQ(kin_copy.jacobian(q), chain.jacobian(ws, q));
+}
+
+TEST_F(Ec66, AnotherChainsWorkspaceIsRefused) {
+  const SerialChain other = SerialChain::from_urdf_file(kUrdf);  // the same file, another model
+  ChainWorkspace other_ws(other);
+  const Eigen::VectorXd q = chain.home_q();
+  EXPECT_THROW((void)chain.fk(other_ws, q), std::invalid_argument);
+  EXPECT_THROW((void)chain.jacobian(other_ws, q), std::invalid_argument);
+  Eigen::VectorXd out;
+  EXPECT_THROW((void)chain.ik(other_ws, chain.fk(ws, q), q, out), std::invalid_argument);
+  ChainWorkspace moved_from(chain);
+  ChainWorkspace taken = std::move(moved_from);
+  EXPECT_THROW((void)chain.fk(moved_from, q), std::invalid_argument);  // NOLINT(bugprone-use-after-move)
+  EXPECT_NO_THROW((void)chain.fk(taken, q));
+}
+
+TEST_F(Ec66, ThreadsShareOneChainEachWithItsOwnWorkspace) {
+  // What one thread computes alone, bit for bit, while three others use the same chain.
+  std::mt19937 rng(15);
+  std::vector<Eigen::VectorXd> qs;
+  for (int k = 0; k < 50; ++k) qs.push_back(random_q(chain, rng));
+  std::vector<Pose> alone;
+  std::vector<Eigen::VectorXd> alone_ik;
+  for (const auto& q : qs) {
+    alone.push_back(chain.fk(ws, q));
+    Eigen::VectorXd out;
+    chain.ik(ws, chain.fk(ws, q), chain.home_q(), out);
+    alone_ik.push_back(out);
+  }
+  std::atomic<int> mismatches{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&] {
+      ChainWorkspace mine(chain);
+      Eigen::VectorXd out;
+      for (int round = 0; round < 5; ++round)
+        for (std::size_t k = 0; k < qs.size(); ++k) {
+          const Pose p = chain.fk(mine, qs[k]);
+          chain.ik(mine, p, chain.home_q(), out);
+          if (p.p != alone[k].p || p.q.coeffs() != alone[k].q.coeffs() || out != alone_ik[k]) ++mismatches;
+        }
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(mismatches.load(), 0);
 }
 
 TEST_F(Ec66, SubChainToTheFlange) {
   const SerialChain flange = SerialChain::from_urdf_file(kUrdf, "", "flange");
+  ChainWorkspace flange_ws(flange);
   EXPECT_EQ(flange.tip_link(), "flange");
   std::mt19937 rng(14);
   const Eigen::VectorXd q = random_q(flange, rng);
-  EXPECT_LT((flange.fk(q).p - ec66_closed_form(q, 0.0).translation()).norm(), 1e-12);
-  EXPECT_THROW((void)flange.fk_link(q, "tcp"), std::invalid_argument);
-  EXPECT_THROW((void)flange.fk(Eigen::VectorXd::Zero(5)), std::invalid_argument);
+  EXPECT_LT((flange.fk(flange_ws, q).p - ec66_closed_form(q, 0.0).translation()).norm(), 1e-12);
+  EXPECT_THROW((void)flange.fk_link(flange_ws, q, "tcp"), std::invalid_argument);
+  EXPECT_THROW((void)flange.fk(flange_ws, Eigen::VectorXd::Zero(5)), std::invalid_argument);
 }
 
 TEST(SerialChainUrdf, RpyAndAxisOfAnyOriginMatchTheUrdfConvention) {
@@ -266,8 +323,8 @@ TEST(SerialChainUrdf, RpyAndAxisOfAnyOriginMatchTheUrdfConvention) {
                                 kLimit +
                                 "</joint><joint name=\"f\" type=\"fixed\"><parent link=\"b\"/><child link=\"c\"/>"
                                 "<origin xyz=\"0 0.05 0\" rpy=\"-1.2 0.4 2.5\"/></joint>");
-  const SerialChain chain = SerialChain::from_urdf_string(xml, "skew.urdf");
-  EXPECT_EQ(chain.tip_link(), "c");
+  ChainKinematics chain(SerialChain::from_urdf_string(xml, "skew.urdf"));
+  EXPECT_EQ(chain.chain().tip_link(), "c");
   for (const double angle : {-0.9, 0.0, 0.4}) {
     const Iso expected = trans(0.1, -0.2, 0.3) * rpy(0.3, -0.7, 1.1) * rot(Vec3(1, 2, -2), angle) * trans(0, 0.05, 0) *
                          rpy(-1.2, 0.4, 2.5);
@@ -278,10 +335,10 @@ TEST(SerialChainUrdf, RpyAndAxisOfAnyOriginMatchTheUrdfConvention) {
 }
 
 TEST(SerialChainUrdf, ContinuousJointsAreUnlimited) {
-  const SerialChain chain =
-      SerialChain::from_urdf_string(robot(link("a") + link("b") + joint("q", "continuous", "a", "b")), "c.urdf");
-  ASSERT_EQ(chain.dof(), 1);
-  EXPECT_TRUE(std::isinf(chain.joints()[0].upper_rad));
+  ChainKinematics chain(
+      SerialChain::from_urdf_string(robot(link("a") + link("b") + joint("q", "continuous", "a", "b")), "c.urdf"));
+  ASSERT_EQ(chain.chain().dof(), 1);
+  EXPECT_TRUE(std::isinf(chain.chain().joints()[0].upper_rad));
   Eigen::VectorXd q;
   Pose target;
   target.p = Vec3(0, 0, 0.1);

@@ -89,6 +89,7 @@ TEST(SimCalibration, CollectCalibrateAndCompensateOverNewPoses) {
   Quat at = rig.start_q_RB_SS;
   Eigen::VectorXd q_at = rig.q0;
   Eigen::VectorXd q(6);
+  ChainKinematics kin(rig.world->chain());
   while (fresh.size() < 100) {
     const Vec3 axis = Vec3(n01(rng), n01(rng), n01(rng)).normalized();
     const Quat o = (Quat(Eigen::AngleAxisd(0.15 + 0.45 * u01(rng), axis)) * at).normalized();
@@ -96,7 +97,7 @@ TEST(SimCalibration, CollectCalibrateAndCompensateOverNewPoses) {
     Eigen::VectorXd seed = q_at;
     bool ok = true;
     for (int k = 1; k <= 10 && ok; ++k) {
-      ok = rig.world->chain().ik(tcp_pose_for_sensor(rig.p_SS, at.slerp(0.1 * k, o), rig.tcp_in_SS), seed, q);
+      ok = kin.ik(tcp_pose_for_sensor(rig.p_SS, at.slerp(0.1 * k, o), rig.tcp_in_SS), seed, q);
       seed = q;
     }
     if (!ok) continue;
