@@ -10,13 +10,17 @@
 namespace hrcscan::experiments {
 
 std::vector<RunOutcome> run_jobs(const std::vector<RunJob>& jobs, int threads,
-                                 const std::function<void(std::size_t)>& on_done) {
-  if (!on_done) return run_jobs_each(jobs, threads, {});
-  return run_jobs_each(jobs, threads, [&on_done](std::size_t i, const RunOutcome&) { on_done(i); });
+                                 const std::function<void(std::size_t)>& on_done, sim::RobotModelCache* robots) {
+  if (!on_done) return run_jobs_each(jobs, threads, {}, robots);
+  return run_jobs_each(
+      jobs, threads, [&on_done](std::size_t i, const RunOutcome&) { on_done(i); }, robots);
 }
 
 std::vector<RunOutcome> run_jobs_each(const std::vector<RunJob>& jobs, int threads,
-                                      const std::function<void(std::size_t, const RunOutcome&)>& on_outcome) {
+                                      const std::function<void(std::size_t, const RunOutcome&)>& on_outcome,
+                                      sim::RobotModelCache* robots) {
+  sim::RobotModelCache own;
+  sim::RobotModelCache& cache = robots ? *robots : own;
   std::vector<RunOutcome> out(jobs.size());
   std::mutex mutex;
   std::exception_ptr error;
@@ -26,7 +30,8 @@ std::vector<RunOutcome> run_jobs_each(const std::vector<RunJob>& jobs, int threa
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
         try {
           const RunJob& job = jobs[i];
-          out[i] = run_scenario(job.scenario, nullptr, job.override_gains ? &job.gains : nullptr);
+          out[i] = run_scenario(job.scenario, nullptr, job.override_gains ? &job.gains : nullptr, nullptr,
+                                cache.get(job.scenario.world));
           if (on_outcome) {
             std::lock_guard<std::mutex> lock(mutex);
             on_outcome(i, out[i]);

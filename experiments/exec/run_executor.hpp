@@ -23,17 +23,19 @@ class RunExecutor {
                                       const std::function<void(std::size_t)>& on_done = {}) = 0;
 };
 
-/// Runs in this process on up to `threads` threads (<= 0: all cores): run_jobs().
+/// Runs in this process on up to `threads` threads (<= 0: all cores): run_jobs(), every
+/// robot's URDF read once for all the runs of this executor's life (a whole tune).
 class LocalExecutor final : public RunExecutor {
  public:
   explicit LocalExecutor(int threads = 0) : threads_(threads) {}
   std::vector<RunOutcome> run(const std::vector<RunJob>& jobs,
                               const std::function<void(std::size_t)>& on_done = {}) override {
-    return run_jobs(jobs, threads_, on_done);
+    return run_jobs(jobs, threads_, on_done, &robots_);
   }
 
  private:
   int threads_;
+  sim::RobotModelCache robots_;
 };
 
 }  // namespace hrcscan::experiments

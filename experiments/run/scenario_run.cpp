@@ -60,9 +60,10 @@ const std::vector<std::string>& truth_columns() {
   return cols;
 }
 
-RunOutcome run_scenario(const Scenario& scenario, std::ostream* log, const ForceGains* gains, TickTap* tap) {
+RunOutcome run_scenario(const Scenario& scenario, std::ostream* log, const ForceGains* gains, TickTap* tap,
+                        std::shared_ptr<const sim::RobotModel> robot) {
   const auto wall_start = std::chrono::steady_clock::now();
-  sim::World world(scenario.world);
+  sim::World world(scenario.world, std::move(robot));
   RunOutcome outcome;
   outcome.params = scenario.params;
   if (gains) outcome.params.gains = *gains;

@@ -3,6 +3,7 @@
 // Session, the tick log (DESIGN.md columns plus the simulator's ground truth)
 // and the per-tick trace the metrics use.
 
+#include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "experiments/run/run_metrics.hpp"
 #include "experiments/run/run_trace.hpp"
 #include "experiments/run/scenario.hpp"
+#include "sim/robot_model.hpp"
 
 namespace hrcscan::experiments {
 
@@ -39,10 +41,11 @@ struct RunOutcome {
 
 /// Runs `scenario` for its duration. `log` (may be null) receives the tick log
 /// CSV with the truth columns. `gains` (may be null) replaces the scenario's gains.
-/// `tap` (may be null) sees every tick.
+/// `tap` (may be null) sees every tick. `robot` (may be null: the World reads it) is the
+/// scenario's robot already read, shared with other runs (sim::RobotModelCache).
 /// A protective stop does not end the run: the controller holds, and the
 /// summary counts it. Throws InputError if the world cannot be built (start pose).
 RunOutcome run_scenario(const Scenario& scenario, std::ostream* log = nullptr, const ForceGains* gains = nullptr,
-                        TickTap* tap = nullptr);
+                        TickTap* tap = nullptr, std::shared_ptr<const sim::RobotModel> robot = nullptr);
 
 }  // namespace hrcscan::experiments

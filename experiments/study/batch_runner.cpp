@@ -24,15 +24,15 @@ namespace {
 std::filesystem::path run_dir(const std::filesystem::path& dir, const BatchRun& run) { return dir / "runs" / run.id; }
 
 /// Writes the run's files; summary.json last, so its presence means "finished".
-void execute(const BatchRun& run, const std::filesystem::path& d, bool write_logs) {
+void execute(const BatchRun& run, const std::filesystem::path& d, bool write_logs, sim::RobotModelCache& robots) {
   std::filesystem::create_directories(d);
   RunOutcome outcome;
   if (write_logs) {
     AtomicFile log(d / "log.csv");
-    outcome = run_scenario(run.scenario, &log.stream());
+    outcome = run_scenario(run.scenario, &log.stream(), nullptr, nullptr, robots.get(run.scenario.world));
     log.commit();
   } else {
-    outcome = run_scenario(run.scenario);
+    outcome = run_scenario(run.scenario, nullptr, nullptr, nullptr, robots.get(run.scenario.world));
   }
   write_file_atomically(d / "summary.json", summary_document(run.scenario, outcome));
 }
@@ -96,12 +96,13 @@ BatchReport run_batch(const BatchSpec& spec, const std::filesystem::path& dir, c
     std::mutex mutex;
     std::atomic<long> done{0}, failed{0};
     std::vector<std::string> errors;
+    sim::RobotModelCache robots;  // the URDF read once for the whole batch
     const auto start = std::chrono::steady_clock::now();
     tbb::task_arena arena(options.jobs > 0 ? options.jobs : tbb::task_arena::automatic);
     arena.execute([&] {
       tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t i) {
         try {
-          execute(*todo[i], run_dir(dir, *todo[i]), spec.write_logs);
+          execute(*todo[i], run_dir(dir, *todo[i]), spec.write_logs, robots);
         } catch (const std::exception& e) {
           ++failed;
           std::lock_guard<std::mutex> lock(mutex);
