@@ -68,6 +68,13 @@ void poll_until(Clock& clock, double due, const std::function<void()>& poll) {
   }
 }
 
+bool read_new_sample(RobotInterface& robot, RobotState& s, double& last_stamp) {
+  if (!robot.read_state(s)) throw std::runtime_error("robot: " + robot.last_error());
+  if (s.stamp_s == last_stamp) return false;
+  last_stamp = s.stamp_s;
+  return true;
+}
+
 LatencyRecording collect_latency(RobotInterface& r, Clock& clock, const LatencyPlan& plan, double period_s,
                                  const std::function<Pose(const JointVector&)>& tcp_of, const JointVector& q_hold,
                                  double probe_s) {
@@ -75,12 +82,9 @@ LatencyRecording collect_latency(RobotInterface& r, Clock& clock, const LatencyP
   RobotState s;
   double last_stamp = -1.0;
   const auto poll = [&] {
-    if (!r.read_state(s)) throw std::runtime_error("robot: " + r.last_error());
-    if (s.stamp_s != last_stamp) {
-      last_stamp = s.stamp_s;
-      rec.measured_t.push_back(s.stamp_s);
-      rec.measured_q.push_back(s.q);
-    }
+    if (!read_new_sample(r, s, last_stamp)) return;
+    rec.measured_t.push_back(s.stamp_s);
+    rec.measured_q.push_back(s.q);
   };
   const double t0 = clock.now() + period_s;
   for (std::size_t k = 0; k < plan.targets.size(); ++k) {

@@ -46,6 +46,11 @@ LatencyPlan plan_latency_moves(const JointVector& q0, const LatencyPlanOptions& 
 /// of a collection, every monitor frame (8 ms apart) is caught.
 void poll_until(Clock& clock, double due, const std::function<void()>& poll);
 
+/// Reads `robot`'s state into `s`; true if it is a new monitor sample (its stamp differs from
+/// `last_stamp`, which then takes it). Throws std::runtime_error("robot: <its last_error>")
+/// when the read fails.
+bool read_new_sample(RobotInterface& robot, RobotState& s, double& last_stamp);
+
 /// What the collection recorded.
 struct LatencyRecording {
   std::vector<double> sent_t;      ///< each target's send time (s, the clock's)

@@ -70,9 +70,9 @@ class IdentifyLatencyVerb final : public Verb {
       SpeedIdentifyOptions so;
       so.robot_option = robot_;
       so.out = out_;
-      so.speed_m_s = speed_mm_s_ * 1e-3;
-      if (hold_s_ > 0.0) so.hold_s = hold_s_;
-      so.axis = axis_ == "x" ? 0 : axis_ == "y" ? 1 : 2;
+      so.steps.speed_m_s = speed_mm_s_ * 1e-3;
+      if (hold_s_ > 0.0) so.steps.hold_s = hold_s_;
+      so.steps.axis = axis_ == "x" ? 0 : axis_ == "y" ? 1 : 2;
       return identify_speed_channel(cfg, so);
     }
     identification::LatencyPlanOptions po;

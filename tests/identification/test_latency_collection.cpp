@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "identification/latency_collection.hpp"
+#include "tests/identification/step_clock.hpp"
 
 namespace hrcscan::identification {
 namespace {
@@ -18,14 +19,7 @@ namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kT = 0.02;
 
-class StepClock final : public Clock {
- public:
-  double now() override { return t_; }
-  void sleep_until(double t_s) override { t_ = std::max(t_, t_s); }
-
- private:
-  double t_ = 0.0;
-};
+using testing::StepClock;
 
 /// Joint 6 only, carried in the pose's x (the test's tcp_of): target k, sent at s_k, is
 /// reached linearly during [s_k + d − T, s_k + d].
