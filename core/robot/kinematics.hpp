@@ -101,7 +101,7 @@ class SerialChain {
  private:
   friend class ChainWorkspace;
   explicit SerialChain(std::shared_ptr<const Model> model);
-  std::shared_ptr<const Model> model_;  ///< never null
+  std::shared_ptr<const Model> model_;  ///< null only once moved from
 };
 
 /// One thread's KDL solvers and scratch for a chain, all allocated here. It keeps

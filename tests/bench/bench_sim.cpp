@@ -2,8 +2,9 @@
 // F/T sensor, operator, controller), reported as the real-time factor
 // (`real_time_factor` = simulated seconds per CPU second; target >= 100 on one
 // core), one physics step of the arm pressing a skin on the fast path and on
-// Bullet's reference path, and the resident memory over a 10-minute simulated
-// scan (flat: no per-tick growth).
+// Bullet's reference path, building a World with and without the robot read once
+// and shared, and the resident memory over a 10-minute simulated scan (flat: no
+// per-tick growth).
 
 #include <benchmark/benchmark.h>
 #include <sched.h>
@@ -16,6 +17,7 @@
 #include "core/robot/kinematics.hpp"
 #include "sim/arm_physics.hpp"
 #include "sim/phantom_file.hpp"
+#include "sim/robot_model.hpp"
 #include "sim/world.hpp"
 
 namespace {
@@ -102,6 +104,26 @@ void BM_ArmPhysicsStepPressed(benchmark::State& state) {
   state.counters["cpu"] = sched_getcpu();
 }
 BENCHMARK(BM_ArmPhysicsStepPressed)->ArgName("reference")->Arg(0)->Arg(1);
+
+// Building a World, what a tune does thousands of times: Arg 0 reads the robot's URDF itself
+// (the arm and the chain), Arg 1 shares a RobotModel read once (sim/robot_model.hpp; what
+// LocalExecutor and run_jobs do). The settling at the start pose is in both.
+void BM_BuildWorld(benchmark::State& state) {
+  const sim::WorldConfig cfg = sim::make_world_config("belly", "volunteer_a", sim::ScanMode::kHybrid, 1);
+  const std::shared_ptr<const sim::RobotModel> robot = state.range(0) == 1 ? sim::load_robot_model(cfg) : nullptr;
+  for (auto _ : state) {
+    sim::World world(cfg, robot);
+    benchmark::DoNotOptimize(world.start_q());
+  }
+}
+BENCHMARK(BM_BuildWorld)->ArgName("shared")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// Reading the robot (both parses): what sharing saves per World.
+void BM_LoadRobotModel(benchmark::State& state) {
+  const sim::WorldConfig cfg = sim::make_world_config("belly", "volunteer_a", sim::ScanMode::kHybrid, 1);
+  for (auto _ : state) benchmark::DoNotOptimize(sim::load_robot_model(cfg));
+}
+BENCHMARK(BM_LoadRobotModel)->Unit(benchmark::kMillisecond);
 
 void BM_BellyScanTenMinutesMemory(benchmark::State& state) {
   for (auto _ : state) {

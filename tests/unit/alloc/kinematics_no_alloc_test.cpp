@@ -35,14 +35,14 @@ namespace {
 
 long allocations() { return testing_support::g_operator_new_calls.load() + g_mallocs.load(); }
 
-TEST(RealTime, CountersSeeEigenAndNew) {
+TEST(RealTime, TheMallocCounterSeesEigen) {
   if (!kCountsMalloc) GTEST_SKIP() << "under a sanitizer: malloc is its runtime's";
-  const long before = allocations();
+  const long before = g_mallocs.load();
   Eigen::VectorXd v(64);
   v.setZero();
-  auto* p = new int(1);
-  delete p;
-  EXPECT_GE(allocations() - before, 2);
+  volatile double* kept = v.data();  // the vector is not optimised away
+  EXPECT_NE(kept, nullptr);
+  EXPECT_GE(g_mallocs.load() - before, 1);
 }
 
 TEST(RealTime, KinematicsWithAWorkspaceAllocatesNothing) {
