@@ -4,7 +4,7 @@
 // joint-limit clamping.
 //
 // Allocation: the model (SerialChain::Model) is built once and never changes;
-// all KDL solvers and scratch (joint array, Jacobian, IK vectors) are built once
+// a copy of the KDL chain, all KDL solvers and scratch (joint array, Jacobian, IK vectors) are built once
 // per ChainWorkspace. fk(), fk_link(), jacobian() and ik() allocate nothing
 // (KDL's ChainFkSolverPos_recursive::JntToCart and ChainJntToJacSolver::JntToJac
 // work in place; the 6x6 DLS system is fixed size); ik() resizes `q` only if its
@@ -164,7 +164,7 @@ Eigen::VectorXd parse_home_annotation(const std::string& xml, const std::string&
 }  // namespace
 
 /// The immutable part: what the URDF says. Shared by every copy of a SerialChain
-/// and by its workspaces (whose solvers reference `chain`).
+/// and by its workspaces, which compute on copies of `chain`, never on it.
 struct SerialChain::Model {
   std::string name;  ///< file name (or caller's name) for messages
   std::string base;
@@ -185,15 +185,19 @@ struct SerialChain::Model {
 /// One thread's solvers and scratch, sized once for `model`.
 struct ChainWorkspace::Data {
   explicit Data(std::shared_ptr<const SerialChain::Model> m)
-      : model(std::move(m)), fk_solver(model->chain), jac_solver(model->chain) {
-    const unsigned n = model->chain.getNrOfJoints();
+      : model(std::move(m)), chain(model->chain), fk_solver(chain), jac_solver(chain) {
+    const unsigned n = chain.getNrOfJoints();
     q_kdl.resize(n);
     jac.resize(n);
     q_try.resize(n);
     dq.resize(n);
   }
 
-  std::shared_ptr<const SerialChain::Model> model;  ///< the solvers reference model->chain
+  std::shared_ptr<const SerialChain::Model> model;
+  /// This workspace's own copy of the model's chain, which the solvers reference: a
+  /// KDL::Joint caches its last pose in mutable members, so even a const KDL::Chain cannot
+  /// be computed on by two threads at once.
+  KDL::Chain chain;
   KDL::ChainFkSolverPos_recursive fk_solver;
   KDL::ChainJntToJacSolver jac_solver;
   KDL::JntArray q_kdl;

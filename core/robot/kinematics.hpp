@@ -104,8 +104,10 @@ class SerialChain {
   std::shared_ptr<const Model> model_;  ///< null only once moved from
 };
 
-/// One thread's KDL solvers and scratch for a chain, all allocated here. It keeps
-/// the chain's model alive. Copying gives a new workspace for the same chain.
+/// One thread's KDL chain, solvers and scratch for a chain, all allocated here (KDL
+/// caches each joint's last pose inside the chain: a workspace computes on a copy of
+/// its own). It keeps the chain's model alive. Copying gives a new workspace for the
+/// same chain.
 class ChainWorkspace {
  public:
   explicit ChainWorkspace(const SerialChain& chain);

@@ -274,7 +274,8 @@ TEST_F(Ec66, AnotherChainsWorkspaceIsRefused) {
 }
 
 TEST_F(Ec66, ThreadsShareOneChainEachWithItsOwnWorkspace) {
-  // What one thread computes alone, bit for bit, while three others use the same chain.
+  // What one thread computes alone, bit for bit, while three others use the same chain (KDL
+  // caches each joint's last pose inside its chain: shared, the threads' results would mix).
   std::mt19937 rng(15);
   std::vector<Eigen::VectorXd> qs;
   for (int k = 0; k < 50; ++k) qs.push_back(random_q(chain, rng));
@@ -292,7 +293,7 @@ TEST_F(Ec66, ThreadsShareOneChainEachWithItsOwnWorkspace) {
     threads.emplace_back([&] {
       ChainWorkspace mine(chain);
       Eigen::VectorXd out;
-      for (int round = 0; round < 5; ++round)
+      for (int round = 0; round < 20; ++round)
         for (std::size_t k = 0; k < qs.size(); ++k) {
           const Pose p = chain.fk(mine, qs[k]);
           chain.ik(mine, p, chain.home_q(), out);
