@@ -54,8 +54,12 @@ inline void print_hil_row(const std::string& what, const HilFigures& f) {
 /// Issue 10's HIL targets: approach <= 25 mm/s (+ the 50 ms window's rounding), true peak
 /// <= 7.5 N, RMS of f - 5 N <= 0.6 N and within ±1 N >= 90 % once settled.
 inline void expect_hil_targets(const HilFigures& f, bool approach = true, bool peak = true, bool hold = true) {
-  if (approach) EXPECT_LE(f.approach_m_s, 0.025 + 0.001);
-  if (peak) EXPECT_LE(f.peak_n, 7.5);
+  if (approach) {
+    EXPECT_LE(f.approach_m_s, 0.025 + 0.001);
+  }
+  if (peak) {
+    EXPECT_LE(f.peak_n, 7.5);
+  }
   if (hold) {
     EXPECT_LE(f.rms_n, 0.6);
     EXPECT_GE(f.within_share, 0.9);

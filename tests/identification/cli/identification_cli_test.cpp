@@ -290,7 +290,9 @@ TEST_F(TuneCli, AMarginConstraintAndTheSpeedChannelReachTheGainsFile) {
   const Parameters p = load_parameters(out);
   EXPECT_EQ(p.gains_validated.command_channel, "speed");
   EXPECT_DOUBLE_EQ(p.gains.reference_latency_s, 0.04);
-  if (p.gains_validated.latency_s) EXPECT_DOUBLE_EQ(p.gains_validated.latency_s->min, 0.04);
+  if (p.gains_validated.latency_s) {
+    EXPECT_DOUBLE_EQ(p.gains_validated.latency_s->min, 0.04);
+  }
   EXPECT_NE(ok.out.find("c 0 N·s/m"), std::string::npos) << ok.out;  // the undamped variant ran
   std::ifstream in(out);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -301,7 +303,9 @@ TEST_F(TuneCli, AMarginConstraintAndTheSpeedChannelReachTheGainsFile) {
   const auto at = text.find("# Computed: gain margin ");
   ASSERT_NE(at, std::string::npos) << text;
   const double gm = std::stod(text.substr(at + std::string("# Computed: gain margin ").size()));
-  if (ok.err.find("no evaluated gain set met") == std::string::npos) EXPECT_GE(gm, 2.0) << text;
+  if (ok.err.find("no evaluated gain set met") == std::string::npos) {
+    EXPECT_GE(gm, 2.0) << text;
+  }
   // A damping list that is not one is refused, nothing written.
   fs::remove(out);
   CliRun bad =
