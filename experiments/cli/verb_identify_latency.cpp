@@ -70,9 +70,9 @@ class IdentifyLatencyVerb final : public Verb {
       SpeedIdentifyOptions so;
       so.robot_option = robot_;
       so.out = out_;
-      so.speed_m_s = speed_mm_s_ * 1e-3;
-      if (hold_s_ > 0.0) so.hold_s = hold_s_;
-      so.axis = axis_ == "x" ? 0 : axis_ == "y" ? 1 : 2;
+      so.steps.speed_m_s = speed_mm_s_ * 1e-3;
+      if (hold_s_ > 0.0) so.steps.hold_s = hold_s_;
+      so.steps.axis = axis_ == "x" ? 0 : axis_ == "y" ? 1 : 2;
       return identify_speed_channel(cfg, so);
     }
     identification::LatencyPlanOptions po;
@@ -127,8 +127,9 @@ class IdentifyLatencyVerb final : public Verb {
     for (const int j : joints_) std::fprintf(stderr, " %d", j);
     std::fprintf(stderr, "; TT lookahead %.3f s\n", cfg.robot.lookahead_s);
 
+    ChainWorkspace ws(robot.chain());  // tcp_of runs on this thread only
     const auto tcp_of = [&](const JointVector& q) {
-      const Pose tip = robot.chain().fk(Eigen::VectorXd(q));
+      const Pose tip = robot.chain().fk(ws, Eigen::VectorXd(q));
       const Pose& tool = robot.options().tool_in_tip;
       Pose tcp;
       tcp.q = (tip.q * tool.q).normalized();
