@@ -32,4 +32,20 @@ Parameters ControllerOptions::load_params() const {
   return p;
 }
 
+void ConditionOptions::add_to(CLI::App& app, const std::string& channel_sources) {
+  app.add_option("--damping", damping,
+                 "contact dampings, N·s/m, comma-separated; own = the phantom's, 0 = an undamped spring "
+                 "(default own)");
+  app.add_option("--channel", channel,
+                 "the command channel of the runs: tt (TT lookahead) | speed (moveBySpeedl: the latencies are its "
+                 "delay; acc, arot and t from " +
+                     channel_sources + "). Default: the scenarios' (tt)")
+      ->check(CLI::IsMember({"tt", "speed"}));
+}
+
+void ConditionOptions::apply(experiments::RunConditions& c) const {
+  if (!damping.empty()) c.contact_damping_ns_per_m = experiments::parse_damping_list(damping, "--damping");
+  if (!channel.empty()) c.channel = channel == "speed" ? CommandChannel::kSpeed : CommandChannel::kTt;
+}
+
 }  // namespace hrcscan::cli

@@ -1,5 +1,6 @@
 #pragma once
-// Options shared by the verbs that run the controller: --config and --params.
+// Options shared by the verbs that run the controller (--config and --params), and by those
+// that run studies over conditions (--damping and --channel: tune, compare-gains).
 
 #include <CLI/CLI.hpp>
 #include <string>
@@ -7,6 +8,7 @@
 
 #include "core/control/controller_config.hpp"
 #include "core/control/parameters.hpp"
+#include "experiments/study/run_conditions.hpp"
 
 namespace hrcscan::cli {
 
@@ -17,6 +19,17 @@ struct ControllerOptions {
   void add_to(CLI::App& app);
   ControllerConfig load_config() const;
   Parameters load_params() const;
+};
+
+/// --damping (contact-damping variants) and --channel (the command channel of the runs).
+struct ConditionOptions {
+  std::string damping;  ///< as given; empty: the phantoms' own
+  std::string channel;  ///< tt | speed; empty: the scenarios'
+
+  /// `channel_sources`: where the speed channel's other keys come from, for the help text.
+  void add_to(CLI::App& app, const std::string& channel_sources = "the scenarios' timing");
+  /// Sets the conditions' damping list and channel (InputError naming --damping).
+  void apply(experiments::RunConditions& c) const;
 };
 
 /// The shipped data directory (HRCSCAN_DATA env var overrides the build-time path).

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "core/config/parameters_file.hpp"
+#include "experiments/cli/common_options.hpp"
 #include "experiments/cli/verb.hpp"
 #include "experiments/study/gain_comparison.hpp"
 #include "sim/physics_engine.hpp"
@@ -27,13 +28,7 @@ class CompareGainsVerb final : public Verb {
     app.add_option("--latency", latency_,
                    "command latencies, s, comma-separated: one column each (TT lookaheads, or the speed channel's "
                    "delays with --channel speed; default: the scenario's)");
-    app.add_option("--channel", channel_,
-                   "the command channel of the runs: tt | speed (moveBySpeedl; its acc, arot and t from the "
-                   "scenarios' timing); default: the scenarios'")
-        ->check(CLI::IsMember({"tt", "speed"}));
-    app.add_option("--damping", damping_,
-                   "contact dampings, N·s/m, comma-separated; own = the phantom's, 0 = an undamped spring "
-                   "(default: the phantom's)");
+    conditions_.add_to(app);
     app.add_option("--heights", heights_, "start heights above the skin, m, comma-separated (default: the scenario's)");
     app.add_option("--duration", duration_,
                    "simulated seconds after the expected first contact (default: the scenario's duration)")
@@ -53,8 +48,7 @@ class CompareGainsVerb final : public Verb {
     c.stiffness_n_per_m = experiments::parse_number_list(stiff_, "--stiff");
     if (!latency_.empty()) c.lookahead_s = experiments::parse_number_list(latency_, "--latency");
     if (!heights_.empty()) c.start_height_m = experiments::parse_number_list(heights_, "--heights");
-    if (!damping_.empty()) c.contact_damping_ns_per_m = experiments::parse_damping_list(damping_, "--damping");
-    if (!channel_.empty()) c.channel = channel_ == "speed" ? CommandChannel::kSpeed : CommandChannel::kTt;
+    conditions_.apply(c);
     c.duration_after_contact_s = duration_;
     const auto rows = experiments::compare_gains(sets, scenarios, seeds, c, jobs_);
     std::cout << experiments::gain_comparison_table(sets, rows) << std::flush;
@@ -64,7 +58,8 @@ class CompareGainsVerb final : public Verb {
  private:
   std::vector<std::string> scenarios_, gains_;
   std::vector<unsigned long> seeds_ = {1001, 1002, 1003};
-  std::string stiff_ = "0,3000", latency_, heights_, damping_, channel_;
+  std::string stiff_ = "0,3000", latency_, heights_;
+  ConditionOptions conditions_;
   double duration_ = 0.0;
   int jobs_ = 0;
   std::string engine_ = "bullet";

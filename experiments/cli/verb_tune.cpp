@@ -21,6 +21,7 @@
 #include "core/io/csv_table.hpp"
 #include "core/io/atomic_file.hpp"
 #include "core/io/input_error.hpp"
+#include "experiments/cli/common_options.hpp"
 #include "experiments/cli/verb.hpp"
 #include "experiments/study/gain_comparison.hpp"
 #include "experiments/report/plot_script.hpp"
@@ -60,13 +61,7 @@ class TuneVerb final : public Verb {
     app.add_option("--stiff", stiff_,
                    "phantom stiffnesses, N/m, comma-separated; 0 = the phantom's own (default 300,0,3000)");
     app.add_option("--heights", heights_, "start heights above the skin, m, comma-separated (default 0.005,0.2)");
-    app.add_option("--damping", damping_,
-                   "contact dampings, N·s/m, comma-separated; own = the phantom's, 0 = an undamped spring "
-                   "(default own)");
-    app.add_option("--channel", channel_,
-                   "the command channel of the runs: tt (TT lookahead) | speed (moveBySpeedl: the latencies are its "
-                   "delay; acc, arot and t from --timing or the scenarios' timing). Default: the scenarios' (tt)")
-        ->check(CLI::IsMember({"tt", "speed"}));
+    conditions_.add_to(app, "--timing or the scenarios' timing");
     app.add_option("--min-gain-margin", min_gain_margin_,
                    "a constraint of the search: each set's computed gain margin on the linearised force loop at its "
                    "latency over the stiffness range, undamped and with the phantoms' damping "
@@ -160,8 +155,8 @@ class TuneVerb final : public Verb {
       }
       points = experiments::parse_number_list(latency_points_, "--latency-points");
       const bool speed =
-          channel_ == "speed" || (channel_.empty() && !timing_.empty() &&
-                                  scenarios.front().world.timing.command_channel == CommandChannel::kSpeed);
+          conditions_.channel == "speed" || (conditions_.channel.empty() && !timing_.empty() &&
+                                             scenarios.front().world.timing.command_channel == CommandChannel::kSpeed);
       const double lowest = speed ? 0.0 : 0.01;
       for (std::size_t i = 0; i < points.size(); ++i)
         if (!(points[i] >= lowest && points[i] <= 1.0) || (i > 0 && !(points[i] > points[i - 1])))
@@ -197,8 +192,7 @@ class TuneVerb final : public Verb {
                        "expected one value, or one per --latency-points latency (" + std::to_string(n_sets) + ")");
     conditions.stiffness_n_per_m = experiments::parse_number_list(stiff_, "--stiff");
     conditions.start_height_m = experiments::parse_number_list(heights_, "--heights");
-    if (!damping_.empty()) conditions.contact_damping_ns_per_m = experiments::parse_damping_list(damping_, "--damping");
-    if (!channel_.empty()) conditions.channel = channel_ == "speed" ? CommandChannel::kSpeed : CommandChannel::kTt;
+    conditions_.apply(conditions);
     conditions.duration_after_contact_s = duration_;
     const double l_lo = conditions.lookahead_s.front(), l_hi = conditions.lookahead_s.back();
 
@@ -293,7 +287,8 @@ class TuneVerb final : public Verb {
   std::string out_;
   double duration_ = 8.0;
   std::string latency_ = "0.02,0.12", deploy_, timing_, stiff_ = "300,0,3000", heights_ = "0.005,0.2";
-  std::string latency_points_, damping_, channel_;
+  std::string latency_points_;
+  ConditionOptions conditions_;
   double min_gain_margin_ = 0.0;
   bool latency_given_ = false;
   std::vector<double> schedule_reference_;  ///< empty: 1000 N/m

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -35,6 +36,22 @@ inline HilRun run_hil(DeployRig& rig, std::vector<std::string> args, double run_
   r.samples = truth.size();
   r.figures = hil_figures(truth);
   return r;
+}
+
+/// The TT HIL deploy: the shipped tuned.yaml and controller (the emulators' truth for load and
+/// friction) behind the TT lookahead `lookahead_s`, the probe 20 mm above an undamped spring of
+/// `stiffness_n_per_m`, for `run_s` s. `name` prefixes the rig's folder.
+inline HilRun run_tt_hil(const std::string& name, double lookahead_s, double stiffness_n_per_m, double run_s = 8.0) {
+  DeployRigOptions o;
+  o.surface_stiffness_n_per_m = stiffness_n_per_m;
+  o.surface_gap_m = 0.02;
+  DeployRig rig(name + "_" + std::to_string(std::lround(lookahead_s * 1e3)) + "_" +
+                    std::to_string(std::lround(stiffness_n_per_m)),
+                o);
+  rig.lookahead_s = lookahead_s;
+  rig.params_line = std::string("params: [") + HRCSCAN_DATA_DIR + "/params/emulator.yaml, " + HRCSCAN_DATA_DIR +
+                    "/params/tuned.yaml]\n";
+  return run_hil(rig, {"--config", rig.write_config().string()}, run_s);
 }
 
 /// The run held: no stop, a touch, at least 1 s held after settling (fatal failures).

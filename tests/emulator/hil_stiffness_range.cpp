@@ -27,15 +27,7 @@ TEST_P(DeployHilStiffnessRange, HoldsTheForceOnAnUndampedSpring) {
   GTEST_SKIP() << "sanitizer build: control figures are measured in the release build";
 #endif
   const auto [lookahead, stiffness] = GetParam();
-  DeployRigOptions o;
-  o.surface_stiffness_n_per_m = stiffness;
-  o.surface_gap_m = 0.02;
-  DeployRig rig(
-      "hil_range_" + std::to_string(std::lround(lookahead * 1e3)) + "_" + std::to_string(std::lround(stiffness)), o);
-  rig.lookahead_s = lookahead;
-  rig.params_line = std::string("params: [") + HRCSCAN_DATA_DIR + "/params/emulator.yaml, " + HRCSCAN_DATA_DIR +
-                    "/params/tuned.yaml]\n";
-  const HilRun r = run_hil(rig, {"--config", rig.write_config().string()}, 8.0);
+  const HilRun r = run_tt_hil("hil_range", lookahead, stiffness);
   assert_held(r);
   char what[64];
   std::snprintf(what, sizeof what, "lookahead %3.0f ms | %5.0f N/m", lookahead * 1e3, stiffness);

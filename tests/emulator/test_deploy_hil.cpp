@@ -31,15 +31,7 @@ TEST_P(DeployHil, HoldsTheForceFromTwentyMillimetres) {
   GTEST_SKIP() << "sanitizer build: control figures are measured in the release build";
 #endif
   const auto [lookahead, stiffness] = GetParam();
-  DeployRigOptions o;
-  o.surface_stiffness_n_per_m = stiffness;
-  o.surface_gap_m = 0.02;
-  DeployRig rig("hil_" + std::to_string(std::lround(lookahead * 1e3)) + "_" + std::to_string(std::lround(stiffness)),
-                o);
-  rig.lookahead_s = lookahead;
-  rig.params_line = std::string("params: [") + HRCSCAN_DATA_DIR + "/params/emulator.yaml, " + HRCSCAN_DATA_DIR +
-                    "/params/tuned.yaml]\n";
-  const HilRun r = run_hil(rig, {"--config", rig.write_config().string()}, 8.0);
+  const HilRun r = run_tt_hil("hil", lookahead, stiffness);
   assert_held(r);
   char what[96];
   std::snprintf(what, sizeof what, "EC model %-7s | lookahead %3.0f ms | %5.0f N/m", ec_tt_model_name().c_str(),
