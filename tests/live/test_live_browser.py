@@ -221,13 +221,16 @@ try:
     dt.wait_event("Page.loadEventFired", 10)
     print("page load of hrcscan view (a second load, warm browser): %.3f s" % dt.eval(
         "performance.getEntriesByType('navigation')[0].loadEventEnd / 1000"))
-    deadline = time.time() + 10
+    # A wait, not a timing check (the time is printed): a loaded 2-core machine took 5-10 s.
+    t_view = time.time()
+    deadline = t_view + 30
     while True:
         s = dt.eval(SNAPSHOT)
         if s and s["loaded"]:
+            print("hrcscan view: the log loaded %.2f s after the load event" % (time.time() - t_view))
             break
         if time.time() > deadline:
-            fail("hrcscan view: the page did not load the log")
+            fail("hrcscan view: the page did not load the log (last snapshot: %s)" % (s,))
         time.sleep(0.1)
     if s["records"] != len(rows):
         fail("hrcscan view: the page holds %d records, the log %d rows" % (s["records"], len(rows)))
