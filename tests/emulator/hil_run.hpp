@@ -86,11 +86,12 @@ inline void expect_hil_targets(const HilFigures& f, bool approach = true, bool p
 
 /// The true touch peak's bound where issue 10's 7.5 N is not met (measured, issue 22's note):
 /// the guarded approach descends at 20 mm/s and brakes when the force passes contact_on_n
-/// (4.5 N); the F/T mean, the tick, the brake and the stop let it go on for up to four ticks
-/// (measured: 7.8 N on 2500 N/m at 30 ms of lookahead, 8.9 N on 5000 and 9.9-10.4 N on
-/// 10 000 N/m), and the speed channel for its delay and its deceleration (v / acc) too (7.6 N on
-/// 2500, 16 N on 10 000 N/m). Gains cannot lower it (the loop holds RMS <= 0.06 N there); a
-/// slower or earlier brake can.
+/// (4.5 N); the F/T mean, the tick, the brake and the stop let it go on for up to four ticks,
+/// and the speed channel for its delay and its deceleration (v / acc) too. Measured: 7.8 N on
+/// 2500 N/m and 8.9 N on 5000 N/m at 30 ms of lookahead, 8.0-10.4 N on 10 000 N/m; speed 7.6 N
+/// on 2500 and 16 N on 10 000 N/m. The loop holds (RMS <= 0.06 N). On 10 000 N/m a brake at
+/// 2.5 N lowers it (7.3 / 6.0 N at 30 / 110 ms); on 2500-5000 N/m at 30 ms it does not
+/// (8.0 / 8.9 N): there it is the transient after the touch, not yet explained.
 inline double touch_peak_bound_n(double stiffness_n_per_m, double extra_s = 0.0) {
   return std::max(7.5, 4.5 + stiffness_n_per_m * 0.02 * (4 * 0.02 + extra_s));
 }
