@@ -172,7 +172,7 @@ class TuneVerb final : public Verb {
       if (!deploy_.empty() && !timing_.empty()) throw InputError("--deploy/--timing", "give one of them, not both");
       const RobotTiming t = !deploy_.empty() ? load_deploy_timing(deploy_) : load_robot_timing(timing_);
       for (auto& sc : scenarios) sc.world.timing = t;
-      conditions.lookahead_s = {t.command_channel == CommandChannel::kSpeed ? t.speed_delay_s : t.lookahead_s};
+      conditions.lookahead_s = {experiments::command_latency_condition(t)};
     } else {
       const std::vector<double> range = experiments::parse_number_list(latency_, "--latency");
       if (range.size() != 2 || !(range[0] <= range[1]))

@@ -36,10 +36,10 @@ std::vector<ConditionedScenario> expand_conditions(const std::vector<Scenario>& 
       for (const double d : ds)
         for (const double h : hs)
           for (const double l : ls) {
-            ConditionedScenario v{base, base.name, base.world.timing.lookahead_s, 0.0};
+            ConditionedScenario v{base, base.name, 0.0, 0.0};
             Scenario& s = v.scenario;
             if (c.channel) s.world.timing.command_channel = *c.channel;
-            if (s.world.timing.command_channel == CommandChannel::kSpeed) v.lookahead_s = s.world.timing.speed_delay_s;
+            v.lookahead_s = command_latency_condition(s.world.timing);
             if (!std::isnan(k) && k > 0.0) {
               s.world.stiffness_override_n_per_m = k;
               s.world.stiffness_scale = 1.0;
@@ -66,6 +66,10 @@ std::vector<ConditionedScenario> expand_conditions(const std::vector<Scenario>& 
             out.push_back(std::move(v));
           }
   return out;
+}
+
+double command_latency_condition(const RobotTiming& t) {
+  return t.command_channel == CommandChannel::kSpeed ? t.speed_delay_s : t.lookahead_s;
 }
 
 void set_command_latency(ConditionedScenario& v, double latency_s) {

@@ -44,6 +44,9 @@ struct ConditionedScenario {
 /// nesting (lookahead innermost). Throws InputError for a value out of range.
 std::vector<ConditionedScenario> expand_conditions(const std::vector<Scenario>& scenarios, const RunConditions& c);
 
+/// A timing's latency condition (s): the TT lookahead, or the speed channel's delay when it
+/// commands through that channel (RobotTiming::command_latency_s() without the jitter).
+double command_latency_condition(const RobotTiming& t);
 /// Sets a variant's command latency: the TT lookahead, or the speed channel's delay when its
 /// scenario commands through that channel.
 void set_command_latency(ConditionedScenario& v, double latency_s);

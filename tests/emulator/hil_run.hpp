@@ -69,19 +69,15 @@ inline void print_hil_row(const std::string& what, const HilFigures& f) {
       what.c_str(), f.touch_s, f.peak_n, f.rms_n, 100.0 * f.within_share, f.approach_m_s * 1e3);
 }
 
-/// Issue 10's HIL targets: approach <= 25 mm/s (+ the 50 ms window's rounding), true peak
-/// <= 7.5 N, RMS of f - 5 N <= 0.6 N and within ±1 N >= 90 % once settled.
-inline void expect_hil_targets(const HilFigures& f, bool approach = true, bool peak = true, bool hold = true) {
-  if (approach) {
-    EXPECT_LE(f.approach_m_s, 0.025 + 0.001);
-  }
+/// Issue 10's HIL targets: approach <= 25 mm/s (+ the 50 ms window's rounding), RMS of f - 5 N
+/// <= 0.6 N and within ±1 N >= 90 % once settled, and, with `peak`, a true peak <= 7.5 N.
+inline void expect_hil_targets(const HilFigures& f, bool peak = true) {
+  EXPECT_LE(f.approach_m_s, 0.025 + 0.001);
   if (peak) {
     EXPECT_LE(f.peak_n, 7.5);
   }
-  if (hold) {
-    EXPECT_LE(f.rms_n, 0.6);
-    EXPECT_GE(f.within_share, 0.9);
-  }
+  EXPECT_LE(f.rms_n, 0.6);
+  EXPECT_GE(f.within_share, 0.9);
 }
 
 /// The true touch peak's bound where issue 10's 7.5 N is not met (measured, issue 22's note):

@@ -35,7 +35,7 @@ TEST_P(DeployHilStiffnessRange, HoldsTheForceOnAnUndampedSpring) {
   // The loop's targets everywhere; the touch's 7.5 N where the approach's brake keeps it
   // (measured: up to 5000 N/m from 110 ms, 300 N/m at 30 ms), its bound elsewhere.
   const bool peak_met = stiffness <= 300.0 || (stiffness <= 5000.0 && lookahead >= 0.1);
-  expect_hil_targets(r.figures, true, peak_met, true);
+  expect_hil_targets(r.figures, peak_met);
   EXPECT_LE(r.figures.peak_n, touch_peak_bound_n(stiffness));
 }
 

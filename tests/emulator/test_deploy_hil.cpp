@@ -39,7 +39,7 @@ TEST_P(DeployHil, HoldsTheForceFromTwentyMillimetres) {
   print_hil_row(what, r.figures);
   // The touch at 30 ms on 2500 N/m: 7.8 N, the approach's brake (hil_run.hpp); the loop holds.
   const bool peak_met = !(lookahead < 0.05 && stiffness > 2000.0);
-  expect_hil_targets(r.figures, true, peak_met, true);
+  expect_hil_targets(r.figures, peak_met);
   EXPECT_LE(r.figures.peak_n, touch_peak_bound_n(stiffness));
 }
 
