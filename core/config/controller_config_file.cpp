@@ -61,7 +61,8 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
   if (auto f = doc.optional_child("force")) {
     f->reject_unknown({"desired_force_n", "integral_limit_ns", "max_approach_speed_m_s", "max_retract_speed_m_s",
                        "max_press_rate_n_per_s", "contact_on_n", "contact_off_n", "stiffness_estimation",
-                       "compensate_latency_beyond_s"});
+                       "compensate_latency_beyond_s", "reseed_filter_at_touch",
+                       "touch_force_limit_n"});
     c.force.desired_force_n = f->number_or("desired_force_n", c.force.desired_force_n, -100.0, 100.0);
     c.force.integral_limit_ns = f->number_or("integral_limit_ns", c.force.integral_limit_ns, 0.0, 1e6);
     c.force.max_approach_speed_m_s = f->number_or("max_approach_speed_m_s", c.force.max_approach_speed_m_s, 0.0, 1.0);
@@ -69,13 +70,19 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
     c.force.max_press_rate_n_per_s = f->number_or("max_press_rate_n_per_s", c.force.max_press_rate_n_per_s, 0.0, 1e5);
     c.force.contact_on_n = f->number_or("contact_on_n", c.force.contact_on_n, 0.0, 100.0);
     c.force.contact_off_n = f->number_or("contact_off_n", c.force.contact_off_n, 0.0, c.force.contact_on_n);
+    c.force.reseed_filter_at_touch = f->boolean_or("reseed_filter_at_touch", c.force.reseed_filter_at_touch);
+    c.force.touch_force_limit_n = f->number_or("touch_force_limit_n", c.force.touch_force_limit_n, 0.0, 1e3);
+    if (c.force.touch_force_limit_n > 0.0 && c.force.touch_force_limit_n <= c.force.contact_on_n)
+      f->fail("touch_force_limit_n", "must exceed contact_on_n (or be 0: off)");
     c.force.compensate_latency_beyond_s =
         f->number_or("compensate_latency_beyond_s", c.force.compensate_latency_beyond_s, 0.0, 1.0);
     if (auto e = f->optional_child("stiffness_estimation")) {
       auto& k = c.force.stiffness_estimation;
-      e->reject_unknown({"forgetting", "fit_from_n", "initial_n_per_m", "min_n_per_m", "max_n_per_m"});
+      e->reject_unknown(
+          {"forgetting", "fit_from_n", "touch_tick_from_n", "initial_n_per_m", "min_n_per_m", "max_n_per_m"});
       k.forgetting = e->number_or("forgetting", k.forgetting, 0.5, 1.0);
       k.fit_from_n = e->number_or("fit_from_n", k.fit_from_n, 0.0, c.force.contact_on_n);
+      k.touch_tick_from_n = e->number_or("touch_tick_from_n", k.touch_tick_from_n, 0.0, 100.0);
       k.min_n_per_m = e->number_or("min_n_per_m", k.min_n_per_m, 1.0, 1e7);
       k.max_n_per_m = e->number_or("max_n_per_m", k.max_n_per_m, k.min_n_per_m, 1e7);
       k.initial_n_per_m = e->number_or("initial_n_per_m", k.initial_n_per_m, k.min_n_per_m, k.max_n_per_m);

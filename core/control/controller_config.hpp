@@ -53,6 +53,13 @@ struct StiffnessEstimationConfig {
   /// tick the probe touches is part free space, and the contact damping's c·v
   /// steps in at the touch (0.8 N on the phantoms at 0.02 m/s).
   double fit_from_n = 1.0;
+  /// A touch with fewer than two fitted ticks (over contact_on_n, or braked ahead of
+  /// it, within a tick of fit_from_n) is resolved from its last two tick means when the
+  /// earlier one exceeds this (N: part of that tick was in contact, well above the
+  /// F/T noise): on a spring at constant approach speed they fix k_e and the contact
+  /// point exactly (StiffnessEstimator::touch). At or below it the touch reads as
+  /// max_n_per_m. A value above fit_from_n switches the resolution off.
+  double touch_tick_from_n = 0.1;
   /// The estimate before any touch (a scan that starts in contact), and the range
   /// it is held to (N/m). Starting at the stiff end makes the unmeasured contact
   /// the slow, stable one; a touch stiffer than one tick can resolve reads as max.
@@ -79,7 +86,22 @@ struct ForceControlConfig {
   /// its rest value −f_d/k_i (so the law rests at f_d instead of first retreating to
   /// the force its proportional path alone would hold, k_p|f_d|/(k_p + 1)) and the
   /// robot is asked to brake (ControllerOutput::brake).
-  double contact_on_n = 4.5;
+  double contact_on_n = 4.5;  // on the end-of-tick force (see touch_force_limit_n)
+  /// At the touch (the tick the approach ends) the F/T filter restarts from that tick's
+  /// compensated force instead of carrying the approach's ramp (not in the paper). A
+  /// first-order low-pass of time constant τ reads a ramp of rate r = k_e·v late by τ·r:
+  /// 8 N on 5000 N/m at 20 mm/s behind the 2 Hz filter, so after the brake the law saw
+  /// ~2 N where the surface gave ~7 N and went on pressing (true peak 8.8 N against the
+  /// EC emulator at 30 ms of lookahead). false: the filter runs through the touch.
+  bool reseed_filter_at_touch = false;
+  /// The approach also ends a tick early when the force along f_d at the end of this
+  /// tick (its extreme record; the tick mean where the records' extremes are not
+  /// reported), above contact_off_n, plus its rise since the end of the last tick would
+  /// pass this (N; not in the paper): the arm brakes before the next tick adds another
+  /// k_e·v·T (4 N on 10 000 N/m at 20 mm/s and 50 Hz; 0.12 N on 300 N/m, where it
+  /// changes nothing), so the touch stays below about this plus one tick's rise of the
+  /// first partial tick. 0: off (the approach ends on contact_on_n alone).
+  double touch_force_limit_n = 0.0;
   /// Contact is lost when the force along f_d falls below this (N): the guarded
   /// approach resumes (∫Δf frozen).
   double contact_off_n = 0.5;

@@ -234,7 +234,16 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   compensated.force += inertia_.force_SS(R_RB_SS);
   contact_ = compensated.force.norm() >= config_.safety.retract_release_force_n || orientation_.in_contact();
   compensated.force = friction_.compensate(compensated.force, v_RE);
-  // The F/T filter (Sec. 3.2: F_e is the force after filtering and compensation).
+  // The F/T filter (Sec. 3.2: F_e is the force after filtering and compensation); at the
+  // touch, optionally restarted from this tick's force (ForceControlConfig::reseed_filter_at_touch).
+  // The contact force along tool Z at the tick's end: the compensated mean moved by the
+  // extreme record along f_d (a rising touch's last); the mean where extremes are not reported.
+  const double raw_end_z = config_.force.desired_force_n < 0.0 ? in.ft_force_min_SS.z() : in.ft_force_max_SS.z();
+  const double contact_end_z = std::isnan(raw_end_z) ? compensated.force.z()
+                                                      : compensated.force.z() + (raw_end_z - in.ft_SS.force.z());
+  if (config_.force.reseed_filter_at_touch && config_.mode == ControlMode::kHybrid &&
+      admittance_z_.touches(contact_end_z))
+    filter_.reset();
   const Wrench filtered = filter_.step(compensated, dt);
   const Vec3 F_e = filtered.force;
   // The force whose direction the tool follows (Eq. 43): F_e, or the same
@@ -266,7 +275,7 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   if (config_.mode == ControlMode::kHybrid) {
     // Eq. (40): ΔX_RE = (R_RE_TB·S·ΔX_TB + e)·λ' + ẋ_c·Δt·λ   (e enters as its change this tick)
     const Eigen::Vector2d e_xy = admittance_xy_.step(F_e.head<2>(), dt);
-    const double xdot_c = admittance_z_.step(F_e.z(), dt, compensated.force.z());
+    const double xdot_c = admittance_z_.step(F_e.z(), dt, compensated.force.z(), contact_end_z);
     out.stiffness_estimate_n_per_m = admittance_z_.stiffness_estimate();
     if (admittance_z_.touched()) {
       // First touch from the guarded approach: the robot discards its queued

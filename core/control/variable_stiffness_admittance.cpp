@@ -29,22 +29,24 @@ void VariableStiffnessAdmittance::reset() noexcept {
   stiffness_.reset();
   schedule();
   primed_ = false;
-  integral_ = df_prev_ = velocity_ = e_ = kv_ = correction_ = 0.0;
+  integral_ = df_prev_ = end_prev_ = velocity_ = e_ = kv_ = correction_ = 0.0;
   dead_time_.restart(0.0);
   limited_ = in_contact_ = touched_ = false;
 }
 
-double VariableStiffnessAdmittance::step(double f_e, double dt, double contact_f_e) noexcept {
+double VariableStiffnessAdmittance::step(double f_e, double dt, double contact_f_e, double contact_end_f_e) noexcept {
   const double f_d = config_.desired_force_n;
   // The guarded approach and the speed limits (departures from Eq. 37, see
   // ForceControlConfig): contact by the force along f_d, with hysteresis.
   const double f_contact = std::isnan(contact_f_e) ? f_e : contact_f_e;
-  const double pressing = f_d < 0.0 ? -f_contact : f_contact;
+  const double along_f_d = pressing(f_contact);
+  const double end_along_f_d = std::isnan(contact_end_f_e) ? along_f_d : pressing(contact_end_f_e);
   const bool was_in_contact = in_contact_;
+  touched_ = touches(std::isnan(contact_end_f_e) ? f_contact : contact_end_f_e);
   // The approach's force against the displacement commanded so far measures k_e.
-  if (!was_in_contact) stiffness_.approach_sample(pressing, e_);
-  in_contact_ = in_contact_ ? pressing > config_.contact_off_n : pressing > config_.contact_on_n;
-  touched_ = in_contact_ && !was_in_contact && config_.max_approach_speed_m_s > 0.0;
+  if (!was_in_contact)
+    stiffness_.approach_sample(along_f_d, e_, std::isnan(contact_end_f_e) ? contact_end_f_e : end_along_f_d);
+  in_contact_ = was_in_contact ? along_f_d > config_.contact_off_n : approach_ends(end_along_f_d);
   if (was_in_contact && !in_contact_) stiffness_.restart();
   // b follows the surface from the touch on (ForceGains::reference_stiffness_n_per_m).
   if (touched_) {
@@ -90,6 +92,7 @@ double VariableStiffnessAdmittance::step(double f_e, double dt, double contact_f
   if (config_.integral_limit_ns > 0.0)
     integral_ = std::clamp(integral_, -config_.integral_limit_ns, config_.integral_limit_ns);
   df_prev_ = df;
+  end_prev_ = end_along_f_d;
   primed_ = true;
   return velocity_;
 }

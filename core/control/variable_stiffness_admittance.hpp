@@ -31,10 +31,19 @@ class VariableStiffnessAdmittance {
   /// Δḟ the backward difference (0 on the first step).
   /// `contact_f_e` (N, along tool Z; NaN: f_e) is the force the guarded approach
   /// detects contact on — the unfiltered one, so the filter's lag does not add to
-  /// the command latency at first touch.
-  double step(double f_e, double dt, double contact_f_e = std::numeric_limits<double>::quiet_NaN()) noexcept;
+  /// the command latency at first touch — and `contact_end_f_e` (NaN: contact_f_e) the
+  /// same at the end of the tick (its extreme record along f_d), on which the approach
+  /// ends (ForceControlConfig::contact_on_n, touch_force_limit_n).
+  double step(double f_e, double dt, double contact_f_e = std::numeric_limits<double>::quiet_NaN(),
+              double contact_end_f_e = std::numeric_limits<double>::quiet_NaN()) noexcept;
   /// Whether the last step entered contact from the guarded approach (first touch).
   bool touched() const noexcept { return touched_; }
+  /// Whether a step now with `contact_end_f_e` (N, along tool Z: the force at the end of
+  /// the tick, see step) would be a touch: the controller asks before filtering
+  /// (ForceControlConfig::reseed_filter_at_touch).
+  bool touches(double contact_end_f_e) const noexcept {
+    return !in_contact_ && approach_ends(pressing(contact_end_f_e)) && config_.max_approach_speed_m_s > 0.0;
+  }
 
   double velocity() const noexcept { return velocity_; }
   /// Whether the last ẋ_c was held at a speed limit.
@@ -62,6 +71,15 @@ class VariableStiffnessAdmittance {
   void reset() noexcept;
 
  private:
+  /// The force along f_d (N): positive pressing whatever f_d's sign.
+  double pressing(double f) const noexcept { return config_.desired_force_n < 0.0 ? -f : f; }
+  /// Out of contact: whether the force along f_d at this tick's end ends the approach,
+  /// itself or with the next tick's rise (ForceControlConfig::touch_force_limit_n).
+  bool approach_ends(double end_along_f_d) const noexcept {
+    if (end_along_f_d > config_.contact_on_n) return true;
+    return config_.touch_force_limit_n > 0.0 && primed_ && end_along_f_d > config_.contact_off_n &&
+           end_along_f_d + (end_along_f_d - end_prev_) > config_.touch_force_limit_n;
+  }
   void schedule() noexcept;
 
   ForceGains gains_;
@@ -73,6 +91,7 @@ class VariableStiffnessAdmittance {
   bool primed_ = false;
   double integral_ = 0.0;
   double df_prev_ = 0.0;
+  double end_prev_ = 0.0;  ///< the last step's end-of-tick contact force along f_d (N)
   double velocity_ = 0.0;
   double e_ = 0.0;
   double kv_ = 0.0;

@@ -26,6 +26,11 @@ force:                       # Eqs. (32)-(37)
   contact_on_n: 4.5          # the approach ends above this force along f_d (90 % of |f_d|): the robot
                              #   brakes (its queued approach discarded), ∫Δf takes its rest value
                              #   −f_d/k_i, Eq. (37) closes the rest
+  reseed_filter_at_touch: true  # at the touch the F/T filter restarts from the tick's force: the
+                             #   low-pass reads the approach's ramp k_e·v late by k_e·v/(2π f_c), 8 N
+                             #   on 5000 N/m, and the law would press on after the brake. false: off
+  touch_force_limit_n: 7.0    # ... and a tick early when the force at the tick's end plus its last rise
+                             #   would pass this: on 10 000 N/m a tick of approach adds 4 N. 0: off
   contact_off_n: 0.5         # contact lost below this: the guarded approach resumes
   max_retract_speed_m_s: 0.05   # |ẋ_c| away from the surface; 0 = off
   max_press_rate_n_per_s: 75  # in contact ẋ_c into the surface also <= this / k̂_e (the stiffness

@@ -8,6 +8,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -24,6 +27,26 @@ struct HilRun {
   std::size_t samples = 0;
 };
 
+/// With HRCSCAN_HIL_TRACE_DIR set, a run's deploy log (DIR/<rig>_log.csv) and the surface's
+/// truth (DIR/<rig>_truth.csv: t_s from the first F/T record, force_n, tcp_z_m) are kept there
+/// for a look at the ticks (the rig's folder goes with the rig).
+inline void keep_hil_trace(const DeployRig& rig, const std::vector<SurfaceSample>& truth) {
+  const char* dir = std::getenv("HRCSCAN_HIL_TRACE_DIR");
+  if (dir == nullptr || *dir == '\0' || truth.empty()) return;
+  const std::filesystem::path out(dir);
+  std::filesystem::create_directories(out);
+  const std::string name = rig.dir().filename().string();
+  std::error_code ec;
+  std::filesystem::copy_file(rig.dir() / "log.csv", out / (name + "_log.csv"),
+                             std::filesystem::copy_options::overwrite_existing, ec);
+  std::ofstream csv(out / (name + "_truth.csv"));
+  csv << "t_s,force_n,tcp_z_m\n";
+  for (const SurfaceSample& s : truth) {
+    csv << std::chrono::duration<double>(s.t - truth.front().t).count() << ',' << s.force_n << ',' << s.tcp_z_m
+        << '\n';
+  }
+}
+
 /// Deploys for `run_s` s and takes the figures of the surface's truth.
 inline HilRun run_hil(DeployRig& rig, std::vector<std::string> args, double run_s) {
   args.insert(args.end(), {"--duration", std::to_string(run_s), "--quiet"});
@@ -35,6 +58,7 @@ inline HilRun run_hil(DeployRig& rig, std::vector<std::string> args, double run_
   const std::vector<SurfaceSample> truth = rig.surface_samples();
   r.samples = truth.size();
   r.figures = hil_figures(truth);
+  keep_hil_trace(rig, truth);
   return r;
 }
 
