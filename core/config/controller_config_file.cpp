@@ -61,8 +61,7 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
   if (auto f = doc.optional_child("force")) {
     f->reject_unknown({"desired_force_n", "integral_limit_ns", "max_approach_speed_m_s", "max_retract_speed_m_s",
                        "max_press_rate_n_per_s", "contact_on_n", "contact_off_n", "stiffness_estimation",
-                       "compensate_latency_beyond_s", "reseed_filter_at_touch",
-                       "touch_force_limit_n"});
+                       "compensate_latency_beyond_s", "reseed_filter_at_touch", "touch_force_limit_n"});
     c.force.desired_force_n = f->number_or("desired_force_n", c.force.desired_force_n, -100.0, 100.0);
     c.force.integral_limit_ns = f->number_or("integral_limit_ns", c.force.integral_limit_ns, 0.0, 1e6);
     c.force.max_approach_speed_m_s = f->number_or("max_approach_speed_m_s", c.force.max_approach_speed_m_s, 0.0, 1.0);

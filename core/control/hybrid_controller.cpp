@@ -239,8 +239,8 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   // The contact force along tool Z at the tick's end: the compensated mean moved by the
   // extreme record along f_d (a rising touch's last); the mean where extremes are not reported.
   const double raw_end_z = config_.force.desired_force_n < 0.0 ? in.ft_force_min_SS.z() : in.ft_force_max_SS.z();
-  const double contact_end_z = std::isnan(raw_end_z) ? compensated.force.z()
-                                                      : compensated.force.z() + (raw_end_z - in.ft_SS.force.z());
+  const double contact_end_z =
+      std::isnan(raw_end_z) ? compensated.force.z() : compensated.force.z() + (raw_end_z - in.ft_SS.force.z());
   if (config_.force.reseed_filter_at_touch && config_.mode == ControlMode::kHybrid &&
       admittance_z_.touches(contact_end_z))
     filter_.reset();

@@ -46,7 +46,7 @@ double StiffnessEstimator::two_tick_estimate() const noexcept {
   if (raw_n_ < 2 || !(D > 0.0) || !(m0 > config_.touch_tick_from_n) || !(m1 > m0))
     return std::numeric_limits<double>::quiet_NaN();
   const double r = m0 / m1;
-  if (r > 1.0 / 3.0) return (m1 - m0) / D;  // both ticks in contact: the line's slope
+  if (r > 1.0 / 3.0) return (m1 - m0) / D;          // both ticks in contact: the line's slope
   const double u = D * (r + std::sqrt(r * r + r));  // depth at the end of the partial tick
   return m1 / (u + 0.5 * D);
 }

@@ -42,8 +42,7 @@ inline void keep_hil_trace(const DeployRig& rig, const std::vector<SurfaceSample
   std::ofstream csv(out / (name + "_truth.csv"));
   csv << "t_s,force_n,tcp_z_m\n";
   for (const SurfaceSample& s : truth) {
-    csv << std::chrono::duration<double>(s.t - truth.front().t).count() << ',' << s.force_n << ',' << s.tcp_z_m
-        << '\n';
+    csv << std::chrono::duration<double>(s.t - truth.front().t).count() << ',' << s.force_n << ',' << s.tcp_z_m << '\n';
   }
 }
 

@@ -61,6 +61,14 @@ TEST(ControllerConfigFile, ErrorsNameFileAndKey) {
   EXPECT_EQ(
       parse_controller_config("force: {compensate_latency_beyond_s: 0.04}", "c.yaml").force.compensate_latency_beyond_s,
       0.04);
+  EXPECT_NE(error_of("force: {touch_force_limit_n: 4}").find("force.touch_force_limit_n: must exceed contact_on_n"),
+            std::string::npos);
+  const ControllerConfig touch = parse_controller_config(
+      "force: {touch_force_limit_n: 7, reseed_filter_at_touch: true, stiffness_estimation: {touch_tick_from_n: 0.2}}",
+      "c.yaml");
+  EXPECT_EQ(touch.force.touch_force_limit_n, 7.0);
+  EXPECT_TRUE(touch.force.reseed_filter_at_touch);
+  EXPECT_EQ(touch.force.stiffness_estimation.touch_tick_from_n, 0.2);
   EXPECT_NE(error_of("safety: [1, 2]").find("key safety: expected a mapping"), std::string::npos);
   EXPECT_NE(error_of("a: [1, 2").find("c.yaml:"), std::string::npos);  // syntax error with a line number
 }

@@ -36,6 +36,43 @@ TEST(HybridController, FreeSpaceApproachMovesAlongToolZTowardsTheSurface) {
   EXPECT_FALSE(out.in_contact);
 }
 
+// At the touch the F/T filter restarts from the tick's force (reseed_filter_at_touch):
+// the approach's ramp, 1 N a tick, reads some 3 N late behind the 2 Hz low-pass, and the
+// law would go on pressing on that; reseeded, F_e at the touch is the reading itself,
+// and the ticks after it filter on from there. The extreme record along f_d (the tick's
+// end on a rising touch) is what ends the approach.
+TEST(HybridController, AtTheTouchTheFilterRestartsFromTheTicksForce) {
+  auto run = [](bool reseed, bool extremes) {
+    ControllerConfig cfg;  // the default 2 Hz low-pass
+    cfg.force.reseed_filter_at_touch = reseed;
+    HybridController c(cfg, Parameters{});
+    std::vector<ControllerOutput> outs;
+    for (int k = 0; k < 12; ++k) {
+      ControllerInput in = make_input(k * kDt, start_pose(), Vec3(0, 0, -1.0 * k));  // pressing k N
+      if (extremes) {
+        in.ft_force_min_SS = Vec3(0, 0, -1.0 * k - 0.6);  // the tick's last record
+        in.ft_force_max_SS = Vec3(0, 0, -1.0 * k + 0.6);
+      }
+      outs.push_back(c.step(in, kDt));
+    }
+    return outs;
+  };
+  const auto lagged = run(false, false), reseeded = run(true, false), on_end = run(true, true);
+  const auto touch_tick = [](const std::vector<ControllerOutput>& o) {
+    return std::find_if(o.begin(), o.end(), [](const ControllerOutput& x) { return x.brake; }) - o.begin();
+  };
+  ASSERT_EQ(touch_tick(lagged), 5);  // the mean passes contact_on_n (4.5 N) at 5 N
+  ASSERT_EQ(touch_tick(reseeded), 5);
+  ASSERT_EQ(touch_tick(on_end), 4);  // a 4 N mean, but its end at 4.6 N: a tick earlier
+  EXPECT_LT(lagged[5].external_SS.force.z(), -1.0);
+  EXPECT_GT(lagged[5].external_SS.force.z(), -3.5);  // ~3 N behind the ramp
+  EXPECT_DOUBLE_EQ(reseeded[5].external_SS.force.z(), -5.0);
+  EXPECT_DOUBLE_EQ(on_end[4].external_SS.force.z(), -4.0);  // the mean, not the end record
+  for (int k = 0; k < 5; ++k) EXPECT_DOUBLE_EQ(reseeded[k].external_SS.force.z(), lagged[k].external_SS.force.z());
+  // After the touch: filtered on from the reseeded state, nearer the reading than before.
+  EXPECT_LT(std::abs(reseeded[6].external_SS.force.z() + 6.0), std::abs(lagged[6].external_SS.force.z() + 6.0));
+}
+
 TEST(HybridController, PressingHarderThanDesiredBacksOff) {
   HybridController c(plain_config(), Parameters{});
   const ControllerOutput out = c.step(make_input(0.0, start_pose(), Vec3(0, 0, -8.0)), kDt);

@@ -69,6 +69,90 @@ TEST(StiffnessEstimator, NonFiniteSamplesAreSkipped) {
   EXPECT_NEAR(e.touch(), 500.0, 1e-6);
 }
 
+// One tick of an approach at constant speed onto f = k·max(0, x − x_s) (+ c·v in
+// contact): the tick's mean force and its force at the end, integrated finely.
+struct TickForce {
+  double mean = 0.0, end = 0.0;
+};
+TickForce spring_tick(double k, double c, double v, double x_start, double x_s) {
+  constexpr int kSub = 2000;
+  TickForce t;
+  for (int i = 1; i <= kSub; ++i) {
+    const double x = x_start + v * kDt * i / kSub;
+    const double f = x > x_s ? k * (x - x_s) + c * v : 0.0;
+    t.mean += f / kSub;
+    t.end = f;
+  }
+  return t;
+}
+
+// A touch over contact_on within a tick of fit_from (one fitted sample): the last two
+// tick means fix k_e and the contact point on an undamped spring, whatever the phase of
+// the contact within the earlier tick; with contact damping the estimate errs high.
+TEST(StiffnessEstimator, AOneTickTouchIsResolvedFromTheLastTwoTickMeans) {
+  const StiffnessEstimationConfig c;
+  const double v = 0.02, D = v * kDt;
+  int cases = 0;
+  for (const double k : {2500.0, 5000.0, 10000.0, 20000.0}) {
+    for (const double phase : {0.15, 0.3, 0.5, 0.8, 0.99}) {
+      // the surface `phase` of a tick's travel before the end of tick 0
+      const double x_s = D * (1.0 - phase);
+      StiffnessEstimator e(c);
+      const TickForce t0 = spring_tick(k, 0.0, v, 0.0, x_s), t1 = spring_tick(k, 0.0, v, D, x_s);
+      // this case: the earlier tick above the noise floor but not fitted, the later fitted
+      if (t0.mean <= c.touch_tick_from_n || t0.mean >= c.fit_from_n || t1.mean < c.fit_from_n) continue;
+      ++cases;
+      e.approach_sample(spring_tick(k, 0.0, v, -D, x_s).mean, -D);
+      e.approach_sample(t0.mean, 0.0);
+      e.approach_sample(t1.mean, D);
+      EXPECT_NEAR(e.touch(), k, 1e-3 * k) << k << " " << phase;
+      EXPECT_EQ(e.samples(), 2);
+    }
+    if (k > 10000.0) continue;  // there the partial tick is itself fitted (the line's fit)
+    // Damped contact (the phantoms' 40 N·s/m): high, never low, and within 30 %.
+    StiffnessEstimator d(c);
+    const double x_s = D * 0.5;
+    d.approach_sample(spring_tick(k, 40.0, v, 0.0, x_s).mean, 0.0);
+    d.approach_sample(spring_tick(k, 40.0, v, D, x_s).mean, D);
+    const double kd = d.touch();
+    EXPECT_GE(kd, k) << k;
+    EXPECT_LE(kd, 1.3 * k) << k;
+  }
+  EXPECT_GE(cases, 8);
+}
+
+// Braked in its first partial tick (the earlier tick in free space): the tick's mean and
+// its force at the end give k_e (exact on a partial tick); without the end it reads max.
+TEST(StiffnessEstimator, ATouchBrakedInItsFirstTickIsResolvedFromItsMeanAndEnd) {
+  const StiffnessEstimationConfig c;
+  const double v = 0.02, D = v * kDt;
+  for (const double k : {5000.0, 10000.0, 20000.0}) {
+    for (const double phase : {0.3, 0.6, 0.95}) {
+      const double x_s = D * (1.0 - phase);
+      const TickForce t = spring_tick(k, 0.0, v, 0.0, x_s);
+      if (t.mean <= c.touch_tick_from_n) continue;  // within the noise: not resolved (below)
+      StiffnessEstimator e(c);
+      e.approach_sample(0.0, -D, 0.0);
+      e.approach_sample(t.mean, 0.0, t.end);
+      EXPECT_NEAR(e.touch(), std::min(k, c.max_n_per_m), 2e-3 * k) << k << " " << phase;
+      StiffnessEstimator no_end(c);
+      no_end.approach_sample(0.0, -D);
+      no_end.approach_sample(t.mean, 0.0);
+      EXPECT_DOUBLE_EQ(no_end.touch(), c.max_n_per_m);
+    }
+  }
+  // F/T noise in free space (below touch_tick_from_n) is not taken for a partial tick:
+  // the touch tick alone resolves it.
+  StiffnessEstimator n(c);
+  n.approach_sample(0.05, -D, 0.08);
+  n.approach_sample(6.0, 0.0, 9.0);
+  EXPECT_NEAR(n.touch(), 9.0 * 9.0 / (2.0 * 6.0 * D), 1e-6);
+  StiffnessEstimator q(c);
+  q.approach_sample(0.0, -D, 0.0);
+  q.approach_sample(0.05, 0.0, 0.09);  // a noisy tick alone: not a touch to resolve
+  EXPECT_DOUBLE_EQ(q.touch(), c.max_n_per_m);
+}
+
 struct ApproachRun {
   std::vector<double> force_n;  ///< the true spring-damper force along f_d, per tick
   std::vector<double> estimate_n_per_m;

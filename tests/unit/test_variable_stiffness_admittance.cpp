@@ -234,6 +234,54 @@ TEST(VariableStiffnessAdmittance, LongApproachTouchesAtTheLimitWithoutAFirstPeak
   }
 }
 
+// The touch on a stiff spring, the arm stopping at the brake (its force then is the
+// peak): the approach ends on the force at the tick's end, and with touch_force_limit_n
+// a tick early, so that over every phase of the contact within a tick the touch stays
+// below the limit plus the first partial tick's rise (7.5 N for 7 N on 10 000 N/m, where
+// a tick of approach is 4 N); without the limit it reaches contact_on + a tick, 8.5 N.
+// On 300 N/m (0.12 N a tick) the limit changes nothing. touches() foretells touched().
+double touch_peak(double k_e, double phase, double limit_n) {
+  ForceGains g;
+  g.kp = 1.0;
+  g.ki = 4.0;
+  g.damping_ns_per_m = 1500.0;
+  ForceControlConfig fc;
+  fc.touch_force_limit_n = limit_n;
+  VariableStiffnessAdmittance a(g, fc);
+  const double dt = 0.02, v = fc.max_approach_speed_m_s, D = v * dt;
+  const double x_s = 0.01 + D * (1.0 - phase);  // the contact `phase` of a tick before a tick's end
+  double x = 0.0;
+  for (int k = 0; k < 5000; ++k) {
+    double mean = 0.0, end = 0.0;
+    for (int i = 1; i <= 200; ++i) {  // the tick's records
+      const double xi = x + D * i / 200.0;
+      end = xi > x_s ? k_e * (xi - x_s) : 0.0;
+      mean += end / 200.0;
+    }
+    x += D;
+    const bool foretold = a.touches(-end);
+    a.step(-mean, dt, -mean, -end);
+    EXPECT_EQ(foretold, a.touched()) << k;
+    if (a.touched()) return end;  // braked: the arm stops here
+  }
+  return -1.0;
+}
+
+TEST(VariableStiffnessAdmittance, TheTouchStaysNearItsLimitOnStiffSpringsWhateverThePhase) {
+  double worst_on = 0.0, worst_off = 0.0;
+  for (double phase = 0.01; phase < 1.0; phase += 0.01) {
+    const double on = touch_peak(10000.0, phase, 7.0), off = touch_peak(10000.0, phase, 0.0);
+    ASSERT_GT(on, 0.0);
+    worst_on = std::max(worst_on, on);
+    worst_off = std::max(worst_off, off);
+    EXPECT_DOUBLE_EQ(touch_peak(300.0, phase, 7.0), touch_peak(300.0, phase, 0.0)) << phase;
+    EXPECT_GT(touch_peak(300.0, phase, 7.0), 4.5);
+  }
+  EXPECT_LE(worst_on, 7.5 + 1e-9);
+  EXPECT_GT(worst_off, 8.0);  // what the limit is for
+  EXPECT_LE(worst_off, 8.5 + 1e-9);
+}
+
 }  // namespace
 }  // namespace hrcscan
 
