@@ -88,7 +88,8 @@ struct ForceControlConfig {
   /// robot is asked to brake (ControllerOutput::brake).
   double contact_on_n = 4.5;  // on the end-of-tick force (see touch_force_limit_n)
   /// At the touch (the tick the approach ends) the F/T filter restarts from that tick's
-  /// compensated force instead of carrying the approach's ramp (not in the paper). A
+  /// compensated force (along tool Z its end, the extreme record, where the brake stops the
+  /// arm) instead of carrying the approach's ramp (not in the paper). A
   /// first-order low-pass of time constant τ reads a ramp of rate r = k_e·v late by τ·r:
   /// 8 N on 5000 N/m at 20 mm/s behind the 2 Hz filter, so after the brake the law saw
   /// ~2 N where the surface gave ~7 N and went on pressing (true peak 8.8 N against the

@@ -241,10 +241,15 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   const double raw_end_z = config_.force.desired_force_n < 0.0 ? in.ft_force_min_SS.z() : in.ft_force_max_SS.z();
   const double contact_end_z =
       std::isnan(raw_end_z) ? compensated.force.z() : compensated.force.z() + (raw_end_z - in.ft_SS.force.z());
+  // Reseeded, the filter starts from the force at the tick's end (where the brake stops the
+  // arm), not from the tick's mean, which lags a rising touch by half a tick.
+  Wrench to_filter = compensated;
   if (config_.force.reseed_filter_at_touch && config_.mode == ControlMode::kHybrid &&
-      admittance_z_.touches(contact_end_z))
+      admittance_z_.touches(contact_end_z)) {
     filter_.reset();
-  const Wrench filtered = filter_.step(compensated, dt);
+    to_filter.force.z() = contact_end_z;
+  }
+  const Wrench filtered = filter_.step(to_filter, dt);
   const Vec3 F_e = filtered.force;
   // The force whose direction the tool follows (Eq. 43): F_e, or the same
   // compensated force through the orientation loop's own filter.

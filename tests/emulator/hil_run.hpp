@@ -103,14 +103,12 @@ inline void expect_hil_targets(const HilFigures& f, bool peak = true) {
   EXPECT_GE(f.within_share, 0.9);
 }
 
-/// The true touch peak's bound where issue 10's 7.5 N is not met (measured, issue 22's note):
-/// the guarded approach descends at 20 mm/s and brakes when the force passes contact_on_n
-/// (4.5 N); the F/T mean, the tick, the brake and the stop let it go on for up to four ticks,
-/// and the speed channel for its delay and its deceleration (v / acc) too. Measured: 7.8 N on
-/// 2500 N/m and 8.9 N on 5000 N/m at 30 ms of lookahead, 8.0-10.4 N on 10 000 N/m; speed 7.6 N
-/// on 2500 and 16 N on 10 000 N/m. The loop holds (RMS <= 0.06 N). On 10 000 N/m a brake at
-/// 2.5 N lowers it (7.3 / 6.0 N at 30 / 110 ms); on 2500-5000 N/m at 30 ms it does not
-/// (8.0 / 8.9 N): there it is the transient after the touch, not yet explained.
+/// The true touch peak's bound on the speed channel, where issue 10's 7.5 N is not met
+/// (measured, issue 22's note): the guarded approach descends at 20 mm/s and brakes on the
+/// tick's end force (a tick early below force.touch_force_limit_n); on TT the brake drops the
+/// queue and the arm stops at once (7.5 N met at 300-10 000 N/m, 20-200 ms), on the speed channel
+/// the twist changes only after its delay and its deceleration (v / acc): up to four ticks of
+/// approach then. Measured: 7.0 N on 2500 and 12 N on 10 000 N/m at a 20 ms delay.
 inline double touch_peak_bound_n(double stiffness_n_per_m, double extra_s = 0.0) {
   return std::max(7.5, 4.5 + stiffness_n_per_m * 0.02 * (4 * 0.02 + extra_s));
 }

@@ -3,8 +3,10 @@
 // differences are test_deploy_hil.cpp's, under ctest -L conformance), the probe 20 mm above an
 // undamped spring from 300 to 10 000 N/m, at TT lookaheads across tuned.yaml's validated
 // range. Targets: no stop, RMS of f − 5 N ≤ 0.6 N and within ±1 N ≥ 90 % once settled, true
-// peak ≤ 7.5 N, approach ≤ 25 mm/s (the rig's truth). The peak is the approach's, not the
-// gains' (hil_run.hpp, touch_peak_bound_n): missed on 5000 N/m at 30 ms and on 10 000 N/m.
+// peak ≤ 7.5 N, approach ≤ 25 mm/s (the rig's truth) — the peak met everywhere since the touch
+// brakes on the tick's end force and a tick early (force.touch_force_limit_n) and the F/T
+// filter restarts at the touch (force.reseed_filter_at_touch; it was 8.9 N on 5000 N/m at 30 ms
+// and 8.0–10.4 N on 10 000 N/m before).
 
 #include <gtest/gtest.h>
 
@@ -32,15 +34,11 @@ TEST_P(DeployHilStiffnessRange, HoldsTheForceOnAnUndampedSpring) {
   char what[64];
   std::snprintf(what, sizeof what, "lookahead %3.0f ms | %5.0f N/m", lookahead * 1e3, stiffness);
   print_hil_row(what, r.figures);
-  // The loop's targets everywhere; the touch's 7.5 N where the approach's brake keeps it
-  // (measured: up to 5000 N/m from 110 ms, 300 N/m at 30 ms), its bound elsewhere.
-  const bool peak_met = stiffness <= 300.0 || (stiffness <= 5000.0 && lookahead >= 0.1);
-  expect_hil_targets(r.figures, peak_met);
-  EXPECT_LE(r.figures.peak_n, touch_peak_bound_n(stiffness));
+  expect_hil_targets(r.figures);
 }
 
 INSTANTIATE_TEST_SUITE_P(LookaheadStiffness, DeployHilStiffnessRange,
-                         ::testing::Combine(::testing::Values(0.03, 0.11, 0.2),
+                         ::testing::Combine(::testing::Values(0.02, 0.03, 0.11, 0.2),
                                             ::testing::Values(300.0, 5000.0, 10000.0)),
                          [](const ::testing::TestParamInfo<std::tuple<double, double>>& i) {
                            return std::to_string(std::lround(std::get<0>(i.param) * 1e3)) + "ms_" +

@@ -37,10 +37,9 @@ TEST_P(DeployHil, HoldsTheForceFromTwentyMillimetres) {
   std::snprintf(what, sizeof what, "EC model %-7s | lookahead %3.0f ms | %5.0f N/m", ec_tt_model_name().c_str(),
                 lookahead * 1e3, stiffness);
   print_hil_row(what, r.figures);
-  // The touch at 30 ms on 2500 N/m: 7.8 N, the approach's brake (hil_run.hpp); the loop holds.
-  const bool peak_met = !(lookahead < 0.05 && stiffness > 2000.0);
-  expect_hil_targets(r.figures, peak_met);
-  EXPECT_LE(r.figures.peak_n, touch_peak_bound_n(stiffness));
+  // The touch peak too (it was 7.8 N at 30 ms on 2500 N/m before the touch braked on the
+  // tick's end force and a tick early, and the F/T filter restarted at the touch).
+  expect_hil_targets(r.figures);
 }
 
 INSTANTIATE_TEST_SUITE_P(LookaheadStiffness, DeployHil,

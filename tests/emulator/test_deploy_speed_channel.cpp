@@ -62,7 +62,7 @@ TEST_P(DeploySpeedHil, HoldsTheForceFromTwentyMillimetres) {
   std::snprintf(what, sizeof what, "speed channel, delay 20 ms | %5.0f N/m", stiffness);
   print_hil_row(what, r.figures);
   // The touch: the speed channel has no queue for a brake to drop; the twist changes after the
-  // delay and at the acceleration limit, so the touch peak is 7.6 N on 2500 N/m (16 N on
+  // delay and at the acceleration limit, so the touch peak is 7.0 N on 2500 N/m (12 N on
   // 10 000 N/m, beyond tuned_speed.yaml's 300-5000 N/m) — the channel's boundary, measured.
   expect_hil_targets(r.figures, stiffness <= 600.0);
   EXPECT_LE(r.figures.peak_n, touch_peak_bound_n(stiffness, 0.02 + 0.02 / 1.0));  // delay + v / acc

@@ -40,7 +40,7 @@ TEST(HybridController, FreeSpaceApproachMovesAlongToolZTowardsTheSurface) {
 // the approach's ramp, 1 N a tick, reads some 3 N late behind the 2 Hz low-pass, and the
 // law would go on pressing on that; reseeded, F_e at the touch is the reading itself,
 // and the ticks after it filter on from there. The extreme record along f_d (the tick's
-// end on a rising touch) is what ends the approach.
+// end on a rising touch) is what ends the approach, and where the filter restarts.
 TEST(HybridController, AtTheTouchTheFilterRestartsFromTheTicksForce) {
   auto run = [](bool reseed, bool extremes) {
     ControllerConfig cfg;  // the default 2 Hz low-pass
@@ -67,7 +67,7 @@ TEST(HybridController, AtTheTouchTheFilterRestartsFromTheTicksForce) {
   EXPECT_LT(lagged[5].external_SS.force.z(), -1.0);
   EXPECT_GT(lagged[5].external_SS.force.z(), -3.5);  // ~3 N behind the ramp
   EXPECT_DOUBLE_EQ(reseeded[5].external_SS.force.z(), -5.0);
-  EXPECT_DOUBLE_EQ(on_end[4].external_SS.force.z(), -4.0);  // the mean, not the end record
+  EXPECT_DOUBLE_EQ(on_end[4].external_SS.force.z(), -4.6);  // from the tick's end, where the arm stops
   for (int k = 0; k < 5; ++k) EXPECT_DOUBLE_EQ(reseeded[k].external_SS.force.z(), lagged[k].external_SS.force.z());
   // After the touch: filtered on from the reseeded state, nearer the reading than before.
   EXPECT_LT(std::abs(reseeded[6].external_SS.force.z() + 6.0), std::abs(lagged[6].external_SS.force.z() + 6.0));
