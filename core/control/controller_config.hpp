@@ -103,6 +103,11 @@ struct ForceControlConfig {
   /// changes nothing), so the touch stays below about this plus one tick's rise of the
   /// first partial tick. 0: off (the approach ends on contact_on_n alone).
   double touch_force_limit_n = 0.0;
+  /// How long the arm goes on after a brake (s; RobotTiming::brake_coast_s, set with the
+  /// command latency from the robot's timing, not read from the controller's file): the early
+  /// touch of touch_force_limit_n looks that much further ahead, (1 + coast/T) ticks of rise.
+  /// TT 0; the speed channel its delay and deceleration (30 ms at 20 ms, 1 m/s², 20 mm/s).
+  double brake_coast_s = 0.0;
   /// Contact is lost when the force along f_d falls below this (N): the guarded
   /// approach resumes (∫Δf frozen).
   double contact_off_n = 0.5;

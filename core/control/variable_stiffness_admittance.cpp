@@ -93,6 +93,7 @@ double VariableStiffnessAdmittance::step(double f_e, double dt, double contact_f
     integral_ = std::clamp(integral_, -config_.integral_limit_ns, config_.integral_limit_ns);
   df_prev_ = df;
   end_prev_ = end_along_f_d;
+  coast_ticks_ = dt > 0.0 ? config_.brake_coast_s / dt : 0.0;
   primed_ = true;
   return velocity_;
 }

@@ -78,7 +78,7 @@ class VariableStiffnessAdmittance {
   bool approach_ends(double end_along_f_d) const noexcept {
     if (end_along_f_d > config_.contact_on_n) return true;
     return config_.touch_force_limit_n > 0.0 && primed_ && end_along_f_d > config_.contact_off_n &&
-           end_along_f_d + (end_along_f_d - end_prev_) > config_.touch_force_limit_n;
+           end_along_f_d + (1.0 + coast_ticks_) * (end_along_f_d - end_prev_) > config_.touch_force_limit_n;
   }
   void schedule() noexcept;
 
@@ -91,7 +91,8 @@ class VariableStiffnessAdmittance {
   bool primed_ = false;
   double integral_ = 0.0;
   double df_prev_ = 0.0;
-  double end_prev_ = 0.0;  ///< the last step's end-of-tick contact force along f_d (N)
+  double end_prev_ = 0.0;     ///< the last step's end-of-tick contact force along f_d (N)
+  double coast_ticks_ = 0.0;  ///< ForceControlConfig::brake_coast_s in ticks of the last step
   double velocity_ = 0.0;
   double e_ = 0.0;
   double kv_ = 0.0;

@@ -57,6 +57,7 @@ std::vector<std::string> apply_deploy_preflight(DeployConfig& c, const RobotTimi
 
   const double latency = timing.equivalent_latency_s(c.period_s);
   c.controller.command_latency_s = latency;  // gains that name a reference latency are scaled to it
+  c.controller.force.brake_coast_s = timing.brake_coast_s(c.controller.force.max_approach_speed_m_s);
   std::string gains_problem;
   if (c.params.from_file.gains.empty()) {
     gains_problem =

@@ -62,6 +62,14 @@ struct RobotTiming {
   double command_latency_s() const {
     return (command_channel == CommandChannel::kSpeed ? speed_delay_s : lookahead_s) + 0.5 * jitter_s;
   }
+  /// How long the arm goes on towards the surface after a brake while approaching at
+  /// `speed_m_s` (s): TT 0 (the brake drops the queue and the arm stops where it is: the
+  /// emulator's truth shows the force flat from the brake's tick); speed, the delay plus half
+  /// the jitter before the stop acts, plus half the deceleration's time, v / (2·acc).
+  double brake_coast_s(double speed_m_s) const {
+    if (command_channel != CommandChannel::kSpeed) return 0.0;
+    return speed_delay_s + 0.5 * jitter_s + (speed_acc_m_s2 > 0.0 ? 0.5 * speed_m_s / speed_acc_m_s2 : 0.0);
+  }
   /// The TT lookahead with the same effect, what gains are chosen by (s): TT, command_latency_s();
   /// speed, one control period more: a tick's twist moves the arm during the period after its
   /// delay, where a TT point due at lookahead is reached by then (the arm moving during the

@@ -78,6 +78,8 @@ RunOutcome run_scenario(const Scenario& scenario, std::ostream* log, const Force
   ControllerConfig controller_config = scenario.controller;
   controller_config.command_latency_s =
       scenario.world.timing.equivalent_latency_s(controller_config.period_s);  // the robot it runs on
+  controller_config.force.brake_coast_s =
+      scenario.world.timing.brake_coast_s(controller_config.force.max_approach_speed_m_s);
   HybridController controller(controller_config, outcome.params);
   const long ticks = std::lround(scenario.duration_s / scenario.world.control_period_s);
   outcome.trace.reserve(static_cast<std::size_t>(ticks));

@@ -108,7 +108,7 @@ inline void expect_hil_targets(const HilFigures& f, bool peak = true) {
 /// tick's end force (a tick early below force.touch_force_limit_n); on TT the brake drops the
 /// queue and the arm stops at once (7.5 N met at 300-10 000 N/m, 20-200 ms), on the speed channel
 /// the twist changes only after its delay and its deceleration (v / acc): up to four ticks of
-/// approach then. Measured: 7.0 N on 2500 and 12 N on 10 000 N/m at a 20 ms delay.
+/// approach then. Measured: 7.0 N on 2500, 6.7 N on 5000 and 12 N on 10 000 N/m at a 20 ms delay.
 inline double touch_peak_bound_n(double stiffness_n_per_m, double extra_s = 0.0) {
   return std::max(7.5, 4.5 + stiffness_n_per_m * 0.02 * (4 * 0.02 + extra_s));
 }

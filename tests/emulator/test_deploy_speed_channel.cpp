@@ -62,13 +62,15 @@ TEST_P(DeploySpeedHil, HoldsTheForceFromTwentyMillimetres) {
   std::snprintf(what, sizeof what, "speed channel, delay 20 ms | %5.0f N/m", stiffness);
   print_hil_row(what, r.figures);
   // The touch: the speed channel has no queue for a brake to drop; the twist changes after the
-  // delay and at the acceleration limit, so the touch peak is 7.0 N on 2500 N/m (12 N on
-  // 10 000 N/m, beyond tuned_speed.yaml's 300-5000 N/m) — the channel's boundary, measured.
-  expect_hil_targets(r.figures, stiffness <= 600.0);
+  // delay and at the acceleration limit (the early touch looks that far ahead: brake_coast_s),
+  // so the touch peak is 7.0 N on 2500 and 6.7 N on 5000 N/m, and 12 N on 10 000 N/m, beyond
+  // tuned_speed.yaml's 300-5000 N/m: there a tick of approach (4 N) and the 30 ms the arm goes
+  // on after the brake (6 N) are more than 7.5 N leaves — the channel's boundary, measured.
+  expect_hil_targets(r.figures, stiffness <= 5000.0);
   EXPECT_LE(r.figures.peak_n, touch_peak_bound_n(stiffness, 0.02 + 0.02 / 1.0));  // delay + v / acc
 }
 
-INSTANTIATE_TEST_SUITE_P(Stiffness, DeploySpeedHil, ::testing::Values(300.0, 600.0, 2500.0, 10000.0),
+INSTANTIATE_TEST_SUITE_P(Stiffness, DeploySpeedHil, ::testing::Values(300.0, 600.0, 2500.0, 5000.0, 10000.0),
                          [](const ::testing::TestParamInfo<double>& i) {
                            return std::to_string(std::lround(i.param)) + "Npm";
                          });

@@ -131,6 +131,20 @@ TEST(RobotTimingFile, TheSpeedChannelsKeysRoundTripAndOldFilesReadAsTt) {
       << error_of("timing: {command_channel: velocity}\n");
 }
 
+// After a brake: TT stops where it is (the queue dropped); the speed channel goes on for its
+// delay, half the jitter and half the deceleration's time.
+TEST(RobotTiming, TheBrakesCoastIsTheSpeedChannelsDelayAndDeceleration) {
+  RobotTiming t;
+  t.lookahead_s = 0.2;
+  t.jitter_s = 0.004;
+  EXPECT_EQ(t.brake_coast_s(0.02), 0.0);
+  t.command_channel = CommandChannel::kSpeed;
+  t.speed_delay_s = 0.02;
+  t.speed_acc_m_s2 = 0.5;
+  EXPECT_DOUBLE_EQ(t.brake_coast_s(0.02), 0.02 + 0.002 + 0.5 * 0.02 / 0.5);
+  EXPECT_DOUBLE_EQ(t.brake_coast_s(0.0), 0.022);
+}
+
 TEST(RobotTimingFile, DeployTimingTakesTheRobotsChannel) {
   const fs::path dir = test_dir("deploy_channel");
   std::ofstream(dir / "a.yaml") << "robot: {command_channel: speed, speed_t_s: 0.1}\ntiming: {speed_delay_s: 0.03}\n";

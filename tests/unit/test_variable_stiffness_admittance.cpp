@@ -240,13 +240,14 @@ TEST(VariableStiffnessAdmittance, LongApproachTouchesAtTheLimitWithoutAFirstPeak
 // below the limit plus the first partial tick's rise (7.5 N for 7 N on 10 000 N/m, where
 // a tick of approach is 4 N); without the limit it reaches contact_on + a tick, 8.5 N.
 // On 300 N/m (0.12 N a tick) the limit changes nothing. touches() foretells touched().
-double touch_peak(double k_e, double phase, double limit_n) {
+double touch_peak(double k_e, double phase, double limit_n, double coast_s = 0.0) {
   ForceGains g;
   g.kp = 1.0;
   g.ki = 4.0;
   g.damping_ns_per_m = 1500.0;
   ForceControlConfig fc;
   fc.touch_force_limit_n = limit_n;
+  fc.brake_coast_s = coast_s;
   VariableStiffnessAdmittance a(g, fc);
   const double dt = 0.02, v = fc.max_approach_speed_m_s, D = v * dt;
   const double x_s = 0.01 + D * (1.0 - phase);  // the contact `phase` of a tick before a tick's end
@@ -262,7 +263,7 @@ double touch_peak(double k_e, double phase, double limit_n) {
     const bool foretold = a.touches(-end);
     a.step(-mean, dt, -mean, -end);
     EXPECT_EQ(foretold, a.touched()) << k;
-    if (a.touched()) return end;  // braked: the arm stops here
+    if (a.touched()) return end + (coast_s / dt) * k_e * D;  // braked: the arm goes on for coast_s
   }
   return -1.0;
 }
@@ -280,6 +281,20 @@ TEST(VariableStiffnessAdmittance, TheTouchStaysNearItsLimitOnStiffSpringsWhateve
   EXPECT_LE(worst_on, 7.5 + 1e-9);
   EXPECT_GT(worst_off, 8.0);  // what the limit is for
   EXPECT_LE(worst_off, 8.5 + 1e-9);
+}
+
+// An arm that goes on 30 ms after the brake (the speed channel: its delay and deceleration):
+// the early touch looks as far ahead, (1 + coast/T) ticks, and holds 5000 N/m (2 N a tick, 3 N
+// of coast) within 7.5 N over every phase, where looking one tick ahead reaches 9 N.
+TEST(VariableStiffnessAdmittance, TheEarlyTouchLooksAheadByTheBrakesCoast) {
+  double worst = 0.0, worst_blind = 0.0;
+  for (double phase = 0.01; phase < 1.0; phase += 0.01) {
+    worst = std::max(worst, touch_peak(5000.0, phase, 7.0, 0.03));
+    // the same coast, but a controller that does not know it (coast 0 in its config)
+    worst_blind = std::max(worst_blind, touch_peak(5000.0, phase, 7.0, 0.0) + 1.5 * 5000.0 * 0.0004);
+  }
+  EXPECT_LE(worst, 7.5 + 1e-9);
+  EXPECT_GT(worst_blind, 8.5);
 }
 
 }  // namespace
