@@ -1,5 +1,6 @@
 #include "core/log/tick_log.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -63,12 +64,18 @@ void append_timing_cells(std::string& line, const TickTiming& timing) {
   line.append(buf, ec == std::errc() ? ptr : buf);
 }
 
+const std::vector<std::string>& tick_log_extreme_columns() {
+  static const std::vector<std::string> cols = {"fx_min", "fy_min", "fz_min", "fx_max", "fy_max", "fz_max"};
+  return cols;
+}
+
 std::string tick_log_header(const std::vector<std::string>& extra_columns, bool with_outputs) {
   std::string header;
   join_header(header, tick_log_input_columns());
   if (with_outputs) join_header(header, tick_log_output_columns());
   join_header(header, extra_columns);
   if (with_outputs) join_header(header, tick_log_timing_columns());
+  join_header(header, tick_log_extreme_columns());
   return header;
 }
 
@@ -81,6 +88,8 @@ void append_tick_row(std::string& line, const ControllerInput& in, const Control
     append_double(line, extra[i]);
   }
   if (with_outputs) append_timing_cells(line, timing);
+  for (int i = 0; i < 3; ++i) cell(line, in.ft_force_min_SS[i]);
+  for (int i = 0; i < 3; ++i) cell(line, in.ft_force_max_SS[i]);
   line += '\n';
 }
 
@@ -139,6 +148,11 @@ std::vector<ControllerInput> inputs_from_table(const CsvTable& table) {
   table.require(tick_log_input_columns());
   std::vector<std::size_t> idx;
   for (const auto& c : tick_log_input_columns()) idx.push_back(table.index(c));
+  const bool extremes = std::all_of(tick_log_extreme_columns().begin(), tick_log_extreme_columns().end(),
+                                    [&](const std::string& c) { return table.has(c); });
+  std::vector<std::size_t> ext;
+  if (extremes)
+    for (const auto& c : tick_log_extreme_columns()) ext.push_back(table.index(c));
   std::vector<ControllerInput> rows;
   rows.reserve(table.rows());
   for (std::size_t r = 0; r < table.rows(); ++r) {
@@ -162,6 +176,12 @@ std::vector<ControllerInput> inputs_from_table(const CsvTable& table) {
       throw InputError(table.name() + ":" + std::to_string(table.line(r)),
                        "column 'button': expected 0 or 1, got '" + table.text(r, idx[21]) + "'");
     in.haptic.button = b == 1.0;
+    if (extremes) {
+      for (int i = 0; i < 3; ++i) {
+        in.ft_force_min_SS[i] = table.number(r, ext[static_cast<std::size_t>(i)]);
+        in.ft_force_max_SS[i] = table.number(r, ext[static_cast<std::size_t>(3 + i)]);
+      }
+    }
     in.tcp_stamp = in.ft_stamp = in.haptic_stamp = in.t;
     rows.push_back(in);
   }

@@ -22,13 +22,20 @@ const std::vector<std::string>& tick_log_input_columns();
 /// (the tick's raw compensated force bound, N) and retract_m (m): extra columns, which
 /// readers of the DESIGN.md contract ignore.
 const std::vector<std::string>& tick_log_output_columns();
-/// Timing columns, last in a row with outputs (after any extra columns):
+/// Timing columns, in a row with outputs after any extra columns (then the extremes, below):
 /// tick_late_s (the tick's start after its deadline, s), tick_dur_s (its duration, s),
 /// tick_skipped (deadlines skipped just before it after an overrun). Measured on a
 /// wall clock (deploy); 0 on a simulated clock, so a simulated log stays bit-identical.
 const std::vector<std::string>& tick_log_timing_columns();
 
-/// The header row (no newline): inputs, outputs, `extra_columns`, timing (the last two with outputs only).
+/// The tick's raw force extremes, last in every row: fx_min,fy_min,fz_min,fx_max,fy_max,fz_max
+/// (N, SS; ControllerInput::ft_force_min/max_SS, NaN where the sensor reports none). The
+/// controller's raw force limit and its touch read them, so replay needs them to give the
+/// same outputs; a log without them replays as if none were reported.
+const std::vector<std::string>& tick_log_extreme_columns();
+
+/// The header row (no newline): inputs, outputs, `extra_columns`, timing (the last two with
+/// outputs only), then the extremes.
 std::string tick_log_header(const std::vector<std::string>& extra_columns, bool with_outputs = true);
 /// Appends one row in the header's order, with its newline (no allocation once `line` has capacity).
 void append_tick_row(std::string& line, const ControllerInput& in, const ControllerOutput& out,
@@ -53,7 +60,8 @@ class TickLogWriter final : public TickSink {
   std::string line_;
 };
 
-/// Reads the input columns of a tick log (extra columns are ignored). Stamps are
+/// Reads the input columns of a tick log, and the extremes where it has them (other extra
+/// columns are ignored). Stamps are
 /// set to t. Throws InputError naming file, line and column for a missing
 /// column, a non-numeric cell, a button that is not 0/1, or a time that does not increase.
 std::vector<ControllerInput> read_tick_log_inputs(const std::filesystem::path& path);

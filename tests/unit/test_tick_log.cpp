@@ -52,6 +52,31 @@ TEST(TickLog, RoundTripsBitForBit) {
   EXPECT_EQ(rows[0].ft_SS.force, in.ft_SS.force);
   EXPECT_EQ(rows[0].tcp_RB.q.coeffs(), in.tcp_RB.q.coeffs());
   EXPECT_TRUE(rows[0].haptic.button);
+  EXPECT_TRUE(rows[0].ft_force_min_SS.array().isNaN().all());  // none reported: none read back
+}
+
+// The tick's force extremes (the raw force limit and the touch read them) are the last six
+// columns, so a deploy log replays to the same outputs; a log written before them reads NaN.
+TEST(TickLog, TheForceExtremesRoundTripAndOldLogsReadNone) {
+  ControllerInput in;
+  in.t = 0.02;
+  in.tcp_RB.q = Quat::Identity();
+  in.haptic.q_TB_TT = Quat::Identity();
+  in.ft_force_min_SS = Vec3(-1.0 / 3.0, -2.5, -7.125);
+  in.ft_force_max_SS = Vec3(0.1 + 0.2, 2.5, -4.0);
+  std::stringstream ss;
+  TickLogWriter w(ss, {"truth_f"});
+  w.extra()[0] = 3.0;
+  w.write(in, ControllerOutput{});
+  const std::string text = ss.str();
+  EXPECT_NE(text.find("tick_skipped,fx_min,fy_min,fz_min,fx_max,fy_max,fz_max\n"), std::string::npos);
+  const auto rows = parse_tick_log_inputs(text, "log.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].ft_force_min_SS, in.ft_force_min_SS);
+  EXPECT_EQ(rows[0].ft_force_max_SS, in.ft_force_max_SS);
+  const auto old = parse_tick_log_inputs(header() + "\n" + row(0.0) + "\n", "old.csv");
+  EXPECT_TRUE(old[0].ft_force_min_SS.array().isNaN().all());
+  EXPECT_TRUE(old[0].ft_force_max_SS.array().isNaN().all());
 }
 
 void expect_error(const std::string& text, const std::string& fragment) {
