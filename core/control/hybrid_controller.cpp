@@ -234,15 +234,15 @@ ControllerOutput HybridController::step(const ControllerInput& in, double dt) no
   compensated.force += inertia_.force_SS(R_RB_SS);
   contact_ = compensated.force.norm() >= config_.safety.retract_release_force_n || orientation_.in_contact();
   compensated.force = friction_.compensate(compensated.force, v_RE);
-  // The F/T filter (Sec. 3.2: F_e is the force after filtering and compensation); at the
-  // touch, optionally restarted from this tick's force (ForceControlConfig::reseed_filter_at_touch).
-  // The contact force along tool Z at the tick's end: the compensated mean moved by the
-  // extreme record along f_d (a rising touch's last); the mean where extremes are not reported.
+  // The contact force along tool Z at the tick's end, on which the approach ends: the
+  // compensated mean moved by the extreme record along f_d (a rising touch's last); the mean
+  // where extremes are not reported.
   const double raw_end_z = config_.force.desired_force_n < 0.0 ? in.ft_force_min_SS.z() : in.ft_force_max_SS.z();
   const double contact_end_z =
       std::isnan(raw_end_z) ? compensated.force.z() : compensated.force.z() + (raw_end_z - in.ft_SS.force.z());
-  // Reseeded, the filter starts from the force at the tick's end (where the brake stops the
-  // arm), not from the tick's mean, which lags a rising touch by half a tick.
+  // The F/T filter (Sec. 3.2: F_e is the force after filtering and compensation). At the touch
+  // it may restart (ForceControlConfig::reseed_filter_at_touch), from the force at the tick's
+  // end (where the brake stops the arm), not from its mean, which lags a rising touch.
   Wrench to_filter = compensated;
   if (config_.force.reseed_filter_at_touch && config_.mode == ControlMode::kHybrid &&
       admittance_z_.touches(contact_end_z)) {
