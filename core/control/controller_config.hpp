@@ -85,8 +85,9 @@ struct ForceControlConfig {
   /// brake at this force leaves the law 0.5 N to close. At that tick ∫Δf is set to
   /// its rest value −f_d/k_i (so the law rests at f_d instead of first retreating to
   /// the force its proportional path alone would hold, k_p|f_d|/(k_p + 1)) and the
-  /// robot is asked to brake (ControllerOutput::brake).
-  double contact_on_n = 4.5;  // on the end-of-tick force (see touch_force_limit_n)
+  /// robot is asked to brake (ControllerOutput::brake). Compared with the force at the
+  /// tick's end (see touch_force_limit_n).
+  double contact_on_n = 4.5;
   /// At the touch (the tick the approach ends) the F/T filter restarts from that tick's
   /// compensated force (along tool Z its end, the extreme record, where the brake stops the
   /// arm) instead of carrying the approach's ramp (not in the paper). A

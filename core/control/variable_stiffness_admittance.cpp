@@ -39,13 +39,15 @@ double VariableStiffnessAdmittance::step(double f_e, double dt, double contact_f
   // The guarded approach and the speed limits (departures from Eq. 37, see
   // ForceControlConfig): contact by the force along f_d, with hysteresis.
   const double f_contact = std::isnan(contact_f_e) ? f_e : contact_f_e;
-  const double along_f_d = pressing(f_contact);
-  const double end_along_f_d = std::isnan(contact_end_f_e) ? along_f_d : pressing(contact_end_f_e);
+  const double f_end = std::isnan(contact_end_f_e) ? f_contact : contact_end_f_e;
+  const double along_f_d = pressing(f_contact), end_along_f_d = pressing(f_end);
   const bool was_in_contact = in_contact_;
-  touched_ = touches(std::isnan(contact_end_f_e) ? f_contact : contact_end_f_e);
-  // The approach's force against the displacement commanded so far measures k_e.
+  touched_ = touches(f_end);
+  // The approach's force against the displacement commanded so far measures k_e (its end
+  // only where it was reported: the mean is no end for the estimator's partial tick).
   if (!was_in_contact)
-    stiffness_.approach_sample(along_f_d, e_, std::isnan(contact_end_f_e) ? contact_end_f_e : end_along_f_d);
+    stiffness_.approach_sample(along_f_d, e_,
+                               std::isnan(contact_end_f_e) ? std::numeric_limits<double>::quiet_NaN() : end_along_f_d);
   in_contact_ = was_in_contact ? along_f_d > config_.contact_off_n : approach_ends(end_along_f_d);
   if (was_in_contact && !in_contact_) stiffness_.restart();
   // b follows the surface from the touch on (ForceGains::reference_stiffness_n_per_m).

@@ -55,9 +55,8 @@ std::vector<std::string> apply_deploy_preflight(DeployConfig& c, const RobotTimi
         "then --params friction.yaml; or choose --no-friction-compensation)");
   }
 
-  const double latency = timing.equivalent_latency_s(c.period_s);
-  c.controller.command_latency_s = latency;  // gains that name a reference latency are scaled to it
-  c.controller.force.brake_coast_s = timing.brake_coast_s(c.controller.force.max_approach_speed_m_s);
+  apply_robot_timing(c.controller, timing, c.period_s);  // gains that name a reference latency are scaled to it
+  const double latency = c.controller.command_latency_s;
   std::string gains_problem;
   if (c.params.from_file.gains.empty()) {
     gains_problem =

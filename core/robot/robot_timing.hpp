@@ -17,6 +17,8 @@
 // acceleration limits (`speed_acc_m_s2`, `speed_arot_rad_s2`) and held for `speed_t_s`, then
 // the arm decelerates to rest unless a newer command replaced it. The TT keys do not apply.
 
+#include "core/control/controller_config.hpp"
+
 namespace hrcscan {
 
 /// How targets reach the arm: transparent-transmission joint targets (TT, the default) or a
@@ -85,5 +87,13 @@ inline constexpr double kMaxLookaheadS = 1.0;
 
 /// "tt" / "speed".
 inline const char* command_channel_name(CommandChannel c) { return c == CommandChannel::kSpeed ? "speed" : "tt"; }
+
+/// The robot's timing as the controller takes it, for a control period of `period_s`: the
+/// command latency its gains are chosen and scaled by (RobotTiming::equivalent_latency_s) and
+/// how long the arm goes on after a brake at the approach speed (RobotTiming::brake_coast_s).
+inline void apply_robot_timing(ControllerConfig& c, const RobotTiming& timing, double period_s) {
+  c.command_latency_s = timing.equivalent_latency_s(period_s);
+  c.force.brake_coast_s = timing.brake_coast_s(c.force.max_approach_speed_m_s);
+}
 
 }  // namespace hrcscan

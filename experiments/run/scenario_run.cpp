@@ -76,10 +76,7 @@ RunOutcome run_scenario(const Scenario& scenario, std::ostream* log, const Force
     load.torque_bias_SS = scenario.world.ft.torque_bias_nm;
   }
   ControllerConfig controller_config = scenario.controller;
-  controller_config.command_latency_s =
-      scenario.world.timing.equivalent_latency_s(controller_config.period_s);  // the robot it runs on
-  controller_config.force.brake_coast_s =
-      scenario.world.timing.brake_coast_s(controller_config.force.max_approach_speed_m_s);
+  apply_robot_timing(controller_config, scenario.world.timing, controller_config.period_s);  // the robot it runs on
   HybridController controller(controller_config, outcome.params);
   const long ticks = std::lround(scenario.duration_s / scenario.world.control_period_s);
   outcome.trace.reserve(static_cast<std::size_t>(ticks));
