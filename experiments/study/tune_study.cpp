@@ -77,6 +77,7 @@ TunedSet tune_set(const TuneStudyOptions& o, const std::vector<ConditionedScenar
   t.result.best.reference_stiffness_n_per_m = stiffness_reference;
   t.result.best.reference_latency_s = latency_reference;
   t.latency_lo = latency_lo;
+  t.margin_latency_s = margin_latency;
   // The stability boundary: the largest lookahead at which the tuned gains stay
   // stable on the stiffest variants, from the short start, with the operator's hand
   // still — under the stroke the surface's own disturbance (the chest's ribs) leaves more
@@ -235,10 +236,10 @@ TuneStudyResult run_tune_study(const TuneStudyOptions& o, RunExecutor& executor,
                     t.boundary, k_hi);
     header += line;
     // The computed stability margin at the set's latency over the tuned stiffness range, on
-    // undamped contact and the phantoms' own damping (core/control/force_loop_margin.hpp).
+    // undamped contact and the phantoms' own damping (core/control/force_loop_margin.hpp): of a
+    // single set over a latency range at its highest, where the search constrained it.
     header += "# Computed: " +
-              force_loop_margin_text(t.result.best, o.scenarios.front().controller,
-                                     equivalent_latency(channel, t.latency_lo, period_s),
+              force_loop_margin_text(t.result.best, o.scenarios.front().controller, t.margin_latency_s,
                                      o.scenarios.front().world.timing.ft_period_s, {std::max(k_lo, 1.0), k_hi},
                                      margin_dampings(o.scenarios)) +
               ".\n";

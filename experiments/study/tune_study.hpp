@@ -54,6 +54,9 @@ struct TunedSet {
   identification::GainTuningResult result;
   double boundary = std::nan("");  ///< the stability boundary (s of lookahead; NaN: not computed)
   double latency_lo = 0.0;         ///< the lowest latency it was tuned at
+  /// The latency its computed margin is taken at (s, equivalent TT lookahead): its highest, the
+  /// worst for the margin — where the search constrains it and the header reports it.
+  double margin_latency_s = 0.0;
 };
 
 struct TuneStudyResult {

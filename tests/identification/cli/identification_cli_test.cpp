@@ -275,6 +275,27 @@ TEST_F(TuneCli, LatencyPointsTuneOneSetEachAndValidateBetweenThem) {
   EXPECT_NE(text.find("by_latency:"), std::string::npos) << text;
 }
 
+TEST_F(TuneCli, ASingleSetsMarginIsReportedAtTheHighestLatencyItIsConstrainedAt) {
+  // One set over 20-60 ms: the search constrains its margin behind 60 ms, the worst of the
+  // range, and the header reports it there (it had reported it behind 20 ms).
+  const std::string scen = std::string(HRCSCAN_DATA_DIR) + "/scenarios/tune_belly.yaml";
+  const fs::path out = dir_ / "single.yaml";
+  CliRun ok = hrcscan("tune --scenarios \"" + scen +
+                          "\" --latency 0.02,0.06 --min-gain-margin 2 --stiff 0 --heights 0.005 --seeds 1 --budget 8 "
+                          "--duration 5 --no-boundary --validate-seeds 1001 --out \"" +
+                          out.string() + "\"",
+                      dir_);
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find("# Computed: gain margin ");
+  ASSERT_NE(at, std::string::npos) << text;
+  EXPECT_NE(text.find("behind 0.06 s over", at), std::string::npos) << text;
+  if (ok.err.find("no evaluated gain set met") == std::string::npos) {
+    EXPECT_GE(std::stod(text.substr(at + std::string("# Computed: gain margin ").size())), 2.0) << text;
+  }
+}
+
 TEST_F(TuneCli, AMarginConstraintAndTheSpeedChannelReachTheGainsFile) {
   // Through the speed channel at a 20 ms delay (chosen by 40 ms: the delay + one period), on an
   // undamped belly too, with a computed gain margin of at least 2 a constraint of the search.
