@@ -113,7 +113,6 @@ class World final : public RobotInterface, public ForceTorqueSensor, public Hapt
   const Phantom& phantom() const { return *phantom_; }
   const ArmModel& arm() const { return physics_->model(); }
   const SerialChain& chain() const { return robot_->chain; }
-  const std::shared_ptr<const RobotModel>& robot_model() const { return robot_; }
   PhysicsEngine& physics() { return *physics_; }
   OperatorModel& operator_model() { return *operator_; }
   long physics_steps() const { return steps_; }

@@ -4,7 +4,9 @@
 
 #include "core/config/parameters_file.hpp"
 #include "core/io/atomic_file.hpp"
+#include "core/robot/robot_timing.hpp"
 #include "experiments/report/plot_script.hpp"
+#include "sim/physics_engine.hpp"
 
 namespace hrcscan::experiments {
 
@@ -15,6 +17,9 @@ std::string summary_document(const Scenario& scenario, const RunOutcome& outcome
   sc["phantom"] = scenario.phantom;
   sc["operator"] = scenario.operator_name;
   sc["mode"] = scan_mode_name(scenario.world.mode);
+  sc["engine"] = sim::engine_name(scenario.world.engine);
+  sc["command_channel"] = command_channel_name(scenario.world.timing.command_channel);
+  sc["command_latency_s"] = scenario.world.timing.command_latency_s();  // the channel's, with half the jitter
   sc["seed"] = scenario.world.seed;
   sc["duration_s"] = scenario.duration_s;
   sc["start_height_m"] = scenario.world.start_height_m;

@@ -8,6 +8,7 @@
 #include "core/io/csv_table.hpp"
 #include "core/log/tick_log.hpp"
 #include "experiments/run/run_output.hpp"
+#include "sim/physics_engine.hpp"
 
 namespace hrcscan::experiments {
 namespace {
@@ -39,6 +40,10 @@ TEST(RunOutput, LogSummaryAndPlot) {
                           "safety_stops", "sim_time_s", "wall_time_s", "real_time_factor"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["scenario"]["name"], "belly_hrc");
+  // What it ran on: the engine and the robot's command channel and latency.
+  EXPECT_EQ(j["scenario"]["engine"], sim::engine_name(s.world.engine));
+  EXPECT_EQ(j["scenario"]["command_channel"], "tt");
+  EXPECT_DOUBLE_EQ(j["scenario"]["command_latency_s"].get<double>(), s.world.timing.command_latency_s());
   EXPECT_DOUBLE_EQ(j["peak_force_n"].get<double>(), outcome.summary.peak_force_n);
   if (can_plot) {
     EXPECT_TRUE(files.plotted) << files.plot_error;
