@@ -61,7 +61,8 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
   if (auto f = doc.optional_child("force")) {
     f->reject_unknown({"desired_force_n", "integral_limit_ns", "max_approach_speed_m_s", "max_retract_speed_m_s",
                        "max_press_rate_n_per_s", "contact_on_n", "contact_off_n", "stiffness_estimation",
-                       "compensate_latency_beyond_s", "reseed_filter_at_touch", "touch_force_limit_n"});
+                       "compensate_latency_beyond_s", "reseed_filter_at_touch", "touch_force_limit_n",
+                       "touch_stiffness_n_per_m", "touch_peak_n"});
     c.force.desired_force_n = f->number_or("desired_force_n", c.force.desired_force_n, -100.0, 100.0);
     c.force.integral_limit_ns = f->number_or("integral_limit_ns", c.force.integral_limit_ns, 0.0, 1e6);
     c.force.max_approach_speed_m_s = f->number_or("max_approach_speed_m_s", c.force.max_approach_speed_m_s, 0.0, 1.0);
@@ -73,6 +74,17 @@ ControllerConfig read_controller_config(const YamlReader& doc) {
     c.force.touch_force_limit_n = f->number_or("touch_force_limit_n", c.force.touch_force_limit_n, 0.0, 1e3);
     if (c.force.touch_force_limit_n > 0.0 && c.force.touch_force_limit_n <= c.force.contact_on_n)
       f->fail("touch_force_limit_n", "must exceed contact_on_n (or be 0: off)");
+    c.force.touch_stiffness_n_per_m =
+        f->number_or("touch_stiffness_n_per_m", c.force.touch_stiffness_n_per_m, 0.0, 1e7);
+    c.force.touch_peak_n = f->number_or("touch_peak_n", c.force.touch_peak_n, 0.0, 1e3);
+    if ((c.force.touch_stiffness_n_per_m > 0.0) != (c.force.touch_peak_n > 0.0))
+      f->fail(c.force.touch_peak_n > 0.0 ? "touch_peak_n" : "touch_stiffness_n_per_m",
+              "the touch's bound takes both touch_stiffness_n_per_m and touch_peak_n (or neither)");
+    if (c.force.touch_stiffness_n_per_m > 0.0 && !(c.force.touch_force_limit_n > 0.0))
+      f->fail("touch_stiffness_n_per_m",
+              "bounds the early touch of touch_force_limit_n, which is off (set it, or this 0)");
+    if (c.force.touch_peak_n > 0.0 && c.force.touch_peak_n < c.force.touch_force_limit_n)
+      f->fail("touch_peak_n", "must be at least touch_force_limit_n");
     c.force.compensate_latency_beyond_s =
         f->number_or("compensate_latency_beyond_s", c.force.compensate_latency_beyond_s, 0.0, 1.0);
     if (auto e = f->optional_child("stiffness_estimation")) {

@@ -3,6 +3,8 @@
 // are the paper's Section 6 where the paper gives a value; otherwise the choice
 // is explained. data/config/controller.yaml spells out the same values.
 
+#include <algorithm>
+
 #include "core/control/types.hpp"
 
 namespace hrcscan {
@@ -109,6 +111,27 @@ struct ForceControlConfig {
   /// touch of touch_force_limit_n looks that much further ahead, (1 + coast/T) ticks of rise.
   /// TT 0; the speed channel its delay and deceleration (30 ms at 20 ms, 1 m/s², 20 mm/s).
   double brake_coast_s = 0.0;
+  /// The touch's bound (not in the paper; both > 0 and touch_force_limit_n on, else off): out of
+  /// contact the tool approaches no faster than keeps the worst touch on a spring of
+  /// touch_stiffness_n_per_m within touch_peak_n. The first tick that feels the surface sees only
+  /// part of a tick's rise, so the approach may go on to the next tick's end (the early touch
+  /// holds that tick's force to L/(2 + c), L = touch_force_limit_n) and the arm then for
+  /// brake_coast_s, c = coast/T ticks at a control period T: the worst touch is
+  /// L/(2 + c) + (1 + c)·k·v·T, so v ≤ (touch_peak_n − L/(2 + c)) / ((1 + c)·k·T). For 7 N, 7.5 N
+  /// and 10 000 N/m at 50 Hz: TT (no coast) 20 mm/s, the speed channel (30 ms of coast) 11 mm/s,
+  /// where 20 mm/s had made a 12 N touch.
+  double touch_stiffness_n_per_m = 0.0;  ///< the stiffest surface the touch is bounded on (N/m)
+  double touch_peak_n = 0.0;             ///< the worst touch allowed there (N; at least touch_force_limit_n)
+
+  /// The speed of the guarded approach at a control period of `dt` (m/s):
+  /// max_approach_speed_m_s, no faster than the touch's bound allows (touch_stiffness_n_per_m).
+  double approach_speed_m_s(double dt) const noexcept {
+    if (!(touch_stiffness_n_per_m > 0.0 && touch_peak_n > 0.0 && touch_force_limit_n > 0.0 && dt > 0.0))
+      return max_approach_speed_m_s;
+    const double c = brake_coast_s / dt;
+    const double room = touch_peak_n - touch_force_limit_n / (2.0 + c);
+    return std::min(max_approach_speed_m_s, room / ((1.0 + c) * touch_stiffness_n_per_m * dt));
+  }
   /// Contact is lost when the force along f_d falls below this (N): the guarded
   /// approach resumes (∫Δf frozen).
   double contact_off_n = 0.5;

@@ -73,7 +73,7 @@ double VariableStiffnessAdmittance::step(double f_e, double dt, double contact_f
   const double down = config_.max_retract_speed_m_s > 0.0 ? config_.max_retract_speed_m_s : kUnlimited;
   bool charge = true;
   if (!in_contact_ && up < kUnlimited) {
-    velocity_ = up;  // out of contact: towards the surface at the approach speed
+    velocity_ = config_.approach_speed_m_s(dt);  // out of contact: towards the surface
     charge = false;
   } else {
     // In contact no faster into the surface than a force rate the force stop can catch

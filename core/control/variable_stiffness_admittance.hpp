@@ -4,7 +4,8 @@
 // the commanded velocity follows Eq. (37) (ERRATA):
 //   ẋ_c = ((k_p + 1)·Δf + k_i·∫Δf dt + k_d·Δḟ + f_d) / b,   x_c(t) = x_c(t−1) + ẋ_c·Δt.
 // Positive ẋ_c moves along +Z of RE, into the surface. Departure (ForceControlConfig):
-// out of contact the tool approaches at max_approach_speed with ∫Δf frozen; in
+// out of contact the tool approaches at max_approach_speed (no faster than the touch's bound,
+// ForceControlConfig::approach_speed_m_s) with ∫Δf frozen; in
 // contact ẋ_c is limited to [−max_retract_speed, +min(max_approach_speed,
 // max_press_rate / k̂_e)] with conditional integration while limited; and, with the
 // dead-time compensation on (ForceControlConfig::compensate_latency_beyond_s), Δf is taken

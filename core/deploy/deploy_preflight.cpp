@@ -124,6 +124,24 @@ std::string gains_in_use(const DeployConfig& c) {
   return text;
 }
 
+std::string approach_in_use(const DeployConfig& c) {
+  const ForceControlConfig& f = c.controller.force;
+  if (!(f.max_approach_speed_m_s > 0.0)) return "";
+  const double v = f.approach_speed_m_s(c.period_s);
+  char text[320];
+  if (v < f.max_approach_speed_m_s)
+    std::snprintf(text, sizeof text,
+                  "guarded approach at %.3g mm/s (force.max_approach_speed_m_s %.3g mm/s, slowed so that a touch on "
+                  "%.0f N/m stays within %.3g N with the brake's %.3g ms of coast: force.touch_stiffness_n_per_m, "
+                  "touch_peak_n)",
+                  v * 1e3, f.max_approach_speed_m_s * 1e3, f.touch_stiffness_n_per_m, f.touch_peak_n,
+                  f.brake_coast_s * 1e3);
+  else
+    std::snprintf(text, sizeof text, "guarded approach at %.3g mm/s (the brake's coast %.3g ms)", v * 1e3,
+                  f.brake_coast_s * 1e3);
+  return text;
+}
+
 std::string stability_margin_in_use(const DeployConfig& c, const RobotTiming& timing) {
   // Printed, not enforced: the linearised model is conservative against the simulator on the
   // damped phantoms at their nominal stiffness (core/control/force_loop_margin.hpp).

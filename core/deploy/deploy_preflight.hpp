@@ -36,6 +36,11 @@ std::vector<std::string> apply_deploy_preflight(DeployConfig& config, const Robo
 /// apply_deploy_preflight) — which set of a latency schedule, and how it is scaled.
 std::string gains_in_use(const DeployConfig& config);
 
+/// One line: the guarded approach the controller runs (after apply_deploy_preflight): its speed
+/// and, when the touch's bound slows it (ForceControlConfig::approach_speed_m_s), why; "" when the
+/// approach is off (the paper's law).
+std::string approach_in_use(const DeployConfig& config);
+
 /// One line: the computed gain margin of the force loop the controller runs (after
 /// apply_deploy_preflight) behind the deploy's command latency, over the gains' validated
 /// stiffness range, on undamped contact (core/control/force_loop_margin.hpp), and the `hrcscan

@@ -44,6 +44,8 @@ DeployRun::DeployRun(const DeployRequest& request, DeployReporter reporter)
   // Which gains run, whatever quiet says: with a latency schedule, the set for this latency.
   gains_line_ = gains_in_use(cfg_);
   say(gains_line_);
+  approach_line_ = approach_in_use(cfg_);
+  if (!approach_line_.empty()) say(approach_line_);
   // The computed margin of the force loop behind this latency (printed, not enforced).
   if (const std::string margin = stability_margin_in_use(cfg_, timing); !margin.empty()) say(margin);
   devices_ = std::make_unique<DeployDevices>(cfg_);  // stamps the drivers' epochs; reads the URDF
@@ -160,6 +162,7 @@ int DeployRun::run(const std::atomic<bool>* stop) {
   extras.interrupted_by = signal;
   extras.realtime = cfg_.realtime.enabled;
   extras.gains = gains_line_;
+  extras.approach = approach_line_;
   extras.log = &log_stats;
   extras.ft = &fs;
   extras.haptic = &hs;

@@ -101,6 +101,7 @@ class DeployRun {
   DeployConfig cfg_;
   std::vector<std::string> overrides_;
   std::string gains_line_;
+  std::string approach_line_;  ///< approach_in_use
   std::function<std::string()> interrupted_by_;
   std::unique_ptr<DeployDevices> devices_;
   std::unique_ptr<drivers::HapticUdpDevice> haptic_;

@@ -37,6 +37,7 @@ std::string deploy_summary_json(const SessionResult& r, double period_s, const s
       extras.interrupted_by.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(extras.interrupted_by);
   doc["realtime"] = extras.realtime;
   doc["gains"] = extras.gains.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(extras.gains);
+  doc["approach"] = extras.approach.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(extras.approach);
   doc["ticks_skipped"] = r.skipped_ticks;
   doc["tick_overruns"] = r.overrun_ticks;
   const double nan = std::nan("");

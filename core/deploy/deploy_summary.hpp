@@ -19,6 +19,7 @@ struct DeployRunExtras {
   std::string interrupted_by;                       ///< "SIGINT", "SIGTERM", "SIGHUP" or ""
   bool realtime = false;                            ///< SCHED_FIFO etc. in force for the run
   std::string gains;                                ///< the gains the controller ran (gains_in_use), "" if not known
+  std::string approach;                             ///< its guarded approach (approach_in_use), "" if off
   const TickLogStats* log = nullptr;                ///< null: no log figures
   const drivers::NetFtStats* ft = nullptr;          ///< null: no F/T stream figures
   const drivers::HapticUdpStats* haptic = nullptr;  ///< null: no haptic stream figures
@@ -30,7 +31,8 @@ struct DeployRunExtras {
 /// null without one), stop_t_s, stop_detail (the human-readable reason), stop_action
 /// ("none" | "retract" | "hold"), retract_m, retract_end_t_s, peak_force_bound_n, log; then the
 /// real-time figures: interrupted_by (the signal, or null), realtime (bool), gains (the set the
-/// controller ran and its values at the deploy's latency, or null), ticks_skipped,
+/// controller ran and its values at the deploy's latency, or null), approach (its guarded
+/// approach's speed and what slowed it, or null: approach_in_use), ticks_skipped,
 /// tick_overruns, tick_lateness_p50_s / _p99_s / _max_s (over the rows written; null without),
 /// tick_duration_max_s, watchdog_fired, log_rows, log_rows_dropped, log_error (null if none);
 /// then the streams: ft {records, dropped, out_of_order, malformed} and haptic {packets, lost,

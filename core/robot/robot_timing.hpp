@@ -61,9 +61,11 @@ struct RobotTiming {
   /// on average (s): the lookahead plus half the jitter. What a gain set's
   /// validated latency range is compared with.
   /// With the speed channel: its delay plus half the jitter.
-  double command_latency_s() const {
-    return (command_channel == CommandChannel::kSpeed ? speed_delay_s : lookahead_s) + 0.5 * jitter_s;
-  }
+  double command_latency_s() const { return channel_latency_s() + 0.5 * jitter_s; }
+  /// The channel's own latency (s): the TT lookahead, or the speed channel's delay — what a
+  /// scenario's or a tune's latency condition sets.
+  double channel_latency_s() const { return command_channel == CommandChannel::kSpeed ? speed_delay_s : lookahead_s; }
+  double& channel_latency_s() { return command_channel == CommandChannel::kSpeed ? speed_delay_s : lookahead_s; }
   /// How long the arm goes on towards the surface after a brake while approaching at
   /// `speed_m_s` (s): TT 0 (the brake drops the queue and the arm stops where it is: the
   /// emulator's truth shows the force flat from the brake's tick); speed, the delay plus half

@@ -31,6 +31,10 @@ force:                       # Eqs. (32)-(37)
                              #   on 5000 N/m, and the law would press on after the brake. false: off
   touch_force_limit_n: 7.0    # ... and a tick early when the force at the tick's end plus its last rise
                              #   would pass this: on 10 000 N/m a tick of approach adds 4 N. 0: off
+  touch_stiffness_n_per_m: 10000  # the approach is no faster than keeps the worst touch on a spring this
+  touch_peak_n: 7.5          #   stiff within this: the early touch's worst, L/(2+c) + (1+c)·k·v·T with c the
+                             #   brake's coast in ticks. TT at 50 Hz 20 mm/s, the speed channel 11 mm/s
+                             #   (its 30 ms of coast: 20 mm/s made 12 N). 0, 0: off
   contact_off_n: 0.5         # contact lost below this: the guarded approach resumes
   max_retract_speed_m_s: 0.05   # |ẋ_c| away from the surface; 0 = off
   max_press_rate_n_per_s: 75  # in contact ẋ_c into the surface also <= this / k̂_e (the stiffness

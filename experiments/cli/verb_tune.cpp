@@ -45,7 +45,8 @@ class TuneVerb final : public Verb {
     app.add_option("--out", out_, "gains YAML to write (gains section); also <out>.convergence.csv/.png")->required();
     app.add_option("--duration", duration_,
                    "simulated seconds per run after the expected first contact (default 8; the approach from the "
-                   "start height at force.max_approach_speed_m_s comes on top)")
+                   "start height at the approach speed comes on top: force.max_approach_speed_m_s, no faster than "
+                   "force.touch_stiffness_n_per_m allows)")
         ->check(CLI::Range(5.0, 3600.0));
     app.add_option("--latency", latency_,
                    "command latency range a,b (s, TT lookahead): runs at a, (a+b)/2 and b (default 0.02,0.12)")
@@ -172,7 +173,7 @@ class TuneVerb final : public Verb {
       if (!deploy_.empty() && !timing_.empty()) throw InputError("--deploy/--timing", "give one of them, not both");
       const RobotTiming t = !deploy_.empty() ? load_deploy_timing(deploy_) : load_robot_timing(timing_);
       for (auto& sc : scenarios) sc.world.timing = t;
-      conditions.lookahead_s = {experiments::command_latency_condition(t)};
+      conditions.lookahead_s = {t.channel_latency_s()};
     } else {
       const std::vector<double> range = experiments::parse_number_list(latency_, "--latency");
       if (range.size() != 2 || !(range[0] <= range[1]))

@@ -1,20 +1,28 @@
 #include "experiments/run/replay.hpp"
 
+#include <cmath>
+
 #include "core/control/hybrid_controller.hpp"
 #include "core/io/atomic_file.hpp"
 #include "core/log/tick_log.hpp"
 
 namespace hrcscan {
 
+double replay_dt(double t_prev, double t, double period_s) {
+  const double gap = t - t_prev;
+  if (!(period_s > 0.0)) return gap;
+  const double periods = std::round(gap / period_s);
+  return periods >= 1.0 && std::abs(gap / period_s - periods) <= 0.25 ? periods * period_s : gap;
+}
+
 std::vector<ControllerOutput> replay(const std::vector<ControllerInput>& inputs, const ControllerConfig& config,
                                      const Parameters& params) {
   HybridController controller(config, params);
   std::vector<ControllerOutput> outputs;
   outputs.reserve(inputs.size());
-  for (std::size_t i = 0; i < inputs.size(); ++i) {
-    const double dt = i == 0 ? config.period_s : inputs[i].t - inputs[i - 1].t;
-    outputs.push_back(controller.step(inputs[i], dt));
-  }
+  for (std::size_t i = 0; i < inputs.size(); ++i)
+    outputs.push_back(controller.step(
+        inputs[i], i == 0 ? config.period_s : replay_dt(inputs[i - 1].t, inputs[i].t, config.period_s)));
   return outputs;
 }
 

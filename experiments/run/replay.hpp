@@ -11,8 +11,14 @@
 
 namespace hrcscan {
 
-/// Runs the controller over `inputs`; dt is the difference of consecutive times
-/// (the config's period for the first row).
+/// The dt replay steps the controller with between rows at `t_prev` and `t` (s): the whole
+/// periods between them, as the real-time loop steps it (a deploy log's `t` is each tick's
+/// measured start, off its deadline by the tick's lateness), or the difference itself where it
+/// is no whole number of periods (a log of another rate).
+double replay_dt(double t_prev, double t, double period_s);
+
+/// Runs the controller over `inputs`; dt is replay_dt of consecutive times (the config's period
+/// for the first row).
 std::vector<ControllerOutput> replay(const std::vector<ControllerInput>& inputs, const ControllerConfig& config,
                                      const Parameters& params);
 

@@ -39,7 +39,7 @@ std::vector<ConditionedScenario> expand_conditions(const std::vector<Scenario>& 
             ConditionedScenario v{base, base.name, 0.0, 0.0};
             Scenario& s = v.scenario;
             if (c.channel) s.world.timing.command_channel = *c.channel;
-            v.lookahead_s = command_latency_condition(s.world.timing);
+            v.lookahead_s = s.world.timing.channel_latency_s();
             if (!std::isnan(k) && k > 0.0) {
               s.world.stiffness_override_n_per_m = k;
               s.world.stiffness_scale = 1.0;
@@ -59,7 +59,11 @@ std::vector<ConditionedScenario> expand_conditions(const std::vector<Scenario>& 
             }
             if (!std::isnan(l)) set_command_latency(v, l);
             if (c.duration_after_contact_s > 0.0) {
-              const double v_app = s.controller.force.max_approach_speed_m_s;
+              // At the approach's speed on the robot it runs on (the touch's bound takes the
+              // brake's coast: ForceControlConfig::approach_speed_m_s).
+              ControllerConfig timed = s.controller;
+              apply_robot_timing(timed, s.world.timing, timed.period_s);
+              const double v_app = timed.force.approach_speed_m_s(timed.period_s);
               const double approach = v_app > 0.0 ? s.world.start_height_m / v_app : 0.0;
               s.duration_s = c.duration_after_contact_s + approach;
             }
@@ -68,13 +72,9 @@ std::vector<ConditionedScenario> expand_conditions(const std::vector<Scenario>& 
   return out;
 }
 
-double command_latency_condition(const RobotTiming& t) {
-  return t.command_channel == CommandChannel::kSpeed ? t.speed_delay_s : t.lookahead_s;
-}
-
 void set_command_latency(ConditionedScenario& v, double latency_s) {
   RobotTiming& t = v.scenario.world.timing;
-  (t.command_channel == CommandChannel::kSpeed ? t.speed_delay_s : t.lookahead_s) = latency_s;
+  t.channel_latency_s() = latency_s;
   v.lookahead_s = latency_s;
 }
 

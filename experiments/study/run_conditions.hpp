@@ -27,7 +27,7 @@ struct RunConditions {
   std::vector<double> contact_damping_ns_per_m;
   std::vector<double> start_height_m;  ///< tip height above the skin at the start
   /// Simulated seconds after the expected first contact (a start height h adds
-  /// h / max_approach_speed of approach); 0: the scenario's duration.
+  /// h / the approach speed, ForceControlConfig::approach_speed_m_s); 0: the scenario's duration.
   double duration_after_contact_s = 0.0;
 };
 
@@ -44,9 +44,6 @@ struct ConditionedScenario {
 /// nesting (lookahead innermost). Throws InputError for a value out of range.
 std::vector<ConditionedScenario> expand_conditions(const std::vector<Scenario>& scenarios, const RunConditions& c);
 
-/// A timing's latency condition (s): the TT lookahead, or the speed channel's delay when it
-/// commands through that channel (RobotTiming::command_latency_s() without the jitter).
-double command_latency_condition(const RobotTiming& t);
 /// Sets a variant's command latency: the TT lookahead, or the speed channel's delay when its
 /// scenario commands through that channel.
 void set_command_latency(ConditionedScenario& v, double latency_s);

@@ -93,24 +93,12 @@ inline void print_hil_row(const std::string& what, const HilFigures& f) {
 }
 
 /// Issue 10's HIL targets: approach <= 25 mm/s (+ the 50 ms window's rounding), RMS of f - 5 N
-/// <= 0.6 N and within ±1 N >= 90 % once settled, and, with `peak`, a true peak <= 7.5 N.
-inline void expect_hil_targets(const HilFigures& f, bool peak = true) {
+/// <= 0.6 N and within ±1 N >= 90 % once settled, and a true peak <= 7.5 N.
+inline void expect_hil_targets(const HilFigures& f) {
   EXPECT_LE(f.approach_m_s, 0.025 + 0.001);
-  if (peak) {
-    EXPECT_LE(f.peak_n, 7.5);
-  }
+  EXPECT_LE(f.peak_n, 7.5);
   EXPECT_LE(f.rms_n, 0.6);
   EXPECT_GE(f.within_share, 0.9);
-}
-
-/// The true touch peak's bound on the speed channel, where issue 10's 7.5 N is not met
-/// (measured, issue 22's note): the guarded approach descends at 20 mm/s and brakes on the
-/// tick's end force (a tick early below force.touch_force_limit_n); on TT the brake drops the
-/// queue and the arm stops at once (7.5 N met at 300-10 000 N/m, 20-200 ms), on the speed channel
-/// the twist changes only after its delay and its deceleration (v / acc): up to four ticks of
-/// approach then. Measured: 7.0 N on 2500, 6.7 N on 5000 and 12 N on 10 000 N/m at a 20 ms delay.
-inline double touch_peak_bound_n(double stiffness_n_per_m, double extra_s = 0.0) {
-  return std::max(7.5, 4.5 + stiffness_n_per_m * 0.02 * (4 * 0.02 + extra_s));
 }
 
 }  // namespace hrcscan::emulator::testing

@@ -8,13 +8,21 @@
 // period (the emulator's delay is 10 ms there, so that delay + deceleration fit in the period).
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <signal.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
+#include "core/log/tick_log.hpp"
 #include "tests/emulator/deploy_process.hpp"
 #include "tests/emulator/deploy_rig.hpp"
 #include "tests/emulator/hil_run.hpp"
@@ -62,18 +70,92 @@ TEST_P(DeploySpeedHil, HoldsTheForceFromTwentyMillimetres) {
   std::snprintf(what, sizeof what, "speed channel, delay 20 ms | %5.0f N/m", stiffness);
   print_hil_row(what, r.figures);
   // The touch: the speed channel has no queue for a brake to drop; the twist changes after the
-  // delay and at the acceleration limit (the early touch looks that far ahead: brake_coast_s),
-  // so the touch peak is 7.0 N on 2500 and 6.7 N on 5000 N/m, and 12 N on 10 000 N/m, beyond
-  // tuned_speed.yaml's 300-5000 N/m: there a tick of approach (4 N) and the 30 ms the arm goes
-  // on after the brake (6 N) are more than 7.5 N leaves — the channel's boundary, measured.
-  expect_hil_targets(r.figures, stiffness <= 5000.0);
-  EXPECT_LE(r.figures.peak_n, touch_peak_bound_n(stiffness, 0.02 + 0.02 / 1.0));  // delay + v / acc
+  // delay and at the acceleration limit, 30 ms of coast at 20 mm/s. The early touch looks that
+  // far ahead (brake_coast_s) and the approach slows to 11 mm/s for it (the controller's touch
+  // bound: 7.5 N on 10 000 N/m): at 20 mm/s a tick of approach (4 N) and the coast (6 N) had
+  // made a 12 N touch on 10 000 N/m.
+  expect_hil_targets(r.figures);
+  EXPECT_LE(r.figures.approach_m_s, 0.011 + 0.001);  // + the 50 ms window's rounding
 }
 
 INSTANTIATE_TEST_SUITE_P(Stiffness, DeploySpeedHil, ::testing::Values(300.0, 600.0, 2500.0, 5000.0, 10000.0),
                          [](const ::testing::TestParamInfo<double>& i) {
                            return std::to_string(std::lround(i.param)) + "Npm";
                          });
+
+/// One column of a tick log (or a replay's output), by name, as numbers.
+std::vector<double> log_column(const std::filesystem::path& path, const std::string& name) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  for (std::string cell; std::getline(hs, cell, ',');) names.push_back(cell);
+  const auto col = static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+  std::vector<double> out;
+  if (col == names.size()) return out;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::string cell;
+    for (std::size_t i = 0; i <= col && std::getline(ls, cell, ','); ++i) {
+    }
+    out.push_back(std::strtod(cell.c_str(), nullptr));
+  }
+  return out;
+}
+
+// A speed-channel deploy log replays as deployed with its deploy file (`hrcscan replay
+// --deploy`): the touch takes the robot's timing (the brake's coast looks ahead and slows the
+// approach to 11 mm/s), which replay reads from the same file, so every tick's command and brake
+// are the deployed ones. Given only a latency, replay takes TT's timing (no coast), approaches
+// at 20 mm/s, and differs from the first tick.
+TEST(DeploySpeed, ItsTickLogReplaysAsDeployedWithTheDeployFile) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "sanitizer build: a tick overrun would hold where the replay does not";
+#endif
+  DeployRig rig("speed_replay", speed_rig(5000.0, 0.02));
+  rig.params_line = kTunedParams;
+  const std::filesystem::path deploy_yaml = rig.write_config(0.05, speed_robot_lines());
+  const HilRun r = run_hil(rig, {"--config", deploy_yaml.string()}, 5.0);
+  assert_held(r);
+  // Nothing silent: the approach's speed and why it is slowed, on stderr and in the summary.
+  EXPECT_NE(r.err.find("guarded approach at 11 mm/s"), std::string::npos) << r.err;
+  std::ifstream summary_file(rig.dir() / "log.summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(summary_file, nullptr, false);
+  ASSERT_TRUE(summary.contains("approach")) << summary;
+  EXPECT_NE(summary["approach"].get<std::string>().find("slowed so that a touch on 10000 N/m stays within 7.5 N"),
+            std::string::npos)
+      << summary;
+  const std::filesystem::path log = rig.dir() / "log.csv";
+  const auto replay = [&](const std::vector<std::string>& timing, const std::string& name) {
+    std::vector<std::string> args = {"--config", std::string(HRCSCAN_DATA_DIR) + "/config/controller.yaml",
+                                     "--params", std::string(HRCSCAN_DATA_DIR) + "/params/emulator.yaml",
+                                     "--params", std::string(HRCSCAN_DATA_DIR) + "/params/tuned_speed.yaml",
+                                     "--input",  log.string(),
+                                     "--output", (rig.dir() / name).string()};
+    args.insert(args.end(), timing.begin(), timing.end());
+    HrcscanProcess p("replay", args, rig.dir());
+    EXPECT_EQ(p.wait(60.0), 0) << p.stderr_text();
+    return rig.dir() / name;
+  };
+  const std::filesystem::path as_deployed = replay({"--deploy", deploy_yaml.string()}, "replay.csv");
+  const std::filesystem::path as_tt = replay({"--latency", "0.02"}, "replay_tt.csv");
+  for (const std::string& column : tick_log_output_columns()) {  // the commands, the brake, f_e, k_v, k̂_e...
+    const std::vector<double> deployed = log_column(log, column), replayed = log_column(as_deployed, column);
+    ASSERT_GT(deployed.size(), 150u) << column;
+    ASSERT_EQ(replayed.size(), deployed.size()) << column;
+    for (std::size_t i = 0; i < deployed.size(); ++i) {
+      if (std::isnan(deployed[i])) {
+        ASSERT_TRUE(std::isnan(replayed[i])) << column << " row " << i;  // no figure (safety_value)
+      } else {
+        ASSERT_NEAR(replayed[i], deployed[i], 1e-9) << column << " row " << i;
+      }
+    }
+  }
+  const std::vector<double> deployed = log_column(log, "cmd_pz"), tt = log_column(as_tt, "cmd_pz");
+  ASSERT_EQ(tt.size(), deployed.size());
+  EXPECT_GT(std::abs(tt[1] - deployed[1]), 1e-4);  // a tick of 20 against 11 mm/s: 0.18 mm
+}
 
 TEST(DeploySpeed, SigkillLeavesTheArmAtRestWithinTPlusOnePeriod) {
   DeployRig rig("speed_sigkill", speed_rig(600.0, 0.01));

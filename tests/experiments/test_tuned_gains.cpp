@@ -142,7 +142,10 @@ TEST_F(TunedGains, HoldEverySurfaceUpToTwoHundredMillisecondsWhenTheHandIsStill)
   for (const GainComparisonRow& r : rows)
     for (std::size_t l = 0; l < 3; ++l) {
       SCOPED_TRACE(r.scenario + " @" + std::to_string(std::lround(r.lookahead_s[l] * 1000)) + " ms");
-      EXPECT_TRUE(r.meets[l]);  // the budget: 0.15 N belly, 0.3 N chest, doubled beyond 40 ms
+      const RunSummary& m = r.per_run[l];
+      EXPECT_TRUE(r.meets[l]) << "settling " << m.settling_time_s << " s, within 1 N " << m.within_1n_fraction
+                              << ", peak " << m.first_contact_peak_n << " N, RMS " << m.steady_rms_error_n
+                              << " N";  // the budget: 0.15 N belly, 0.3 N chest, doubled beyond 40 ms
       EXPECT_LE(r.per_run[l].steady_rms_error_n, steady_rms_budget(r.scenario, r.lookahead_s[l]));
       EXPECT_LE(r.per_run[l].first_contact_peak_n, 7.5);
     }

@@ -69,6 +69,19 @@ TEST(ControllerConfigFile, ErrorsNameFileAndKey) {
   EXPECT_EQ(touch.force.touch_force_limit_n, 7.0);
   EXPECT_TRUE(touch.force.reseed_filter_at_touch);
   EXPECT_EQ(touch.force.stiffness_estimation.touch_tick_from_n, 0.2);
+  const ControllerConfig bound = parse_controller_config(
+      "force: {touch_force_limit_n: 7, touch_stiffness_n_per_m: 8000, touch_peak_n: 7.5}", "c.yaml");
+  EXPECT_EQ(bound.force.touch_stiffness_n_per_m, 8000.0);
+  EXPECT_EQ(bound.force.touch_peak_n, 7.5);
+  EXPECT_NE(error_of("force: {touch_force_limit_n: 7, touch_stiffness_n_per_m: 8000}")
+                .find("force.touch_stiffness_n_per_m: the touch's bound takes both"),
+            std::string::npos);
+  EXPECT_NE(error_of("force: {touch_stiffness_n_per_m: 8000, touch_peak_n: 7.5}")
+                .find("force.touch_stiffness_n_per_m: bounds the early touch"),
+            std::string::npos);
+  EXPECT_NE(error_of("force: {touch_force_limit_n: 7, touch_stiffness_n_per_m: 8000, touch_peak_n: 6}")
+                .find("force.touch_peak_n: must be at least touch_force_limit_n"),
+            std::string::npos);
   EXPECT_NE(error_of("safety: [1, 2]").find("key safety: expected a mapping"), std::string::npos);
   EXPECT_NE(error_of("a: [1, 2").find("c.yaml:"), std::string::npos);  // syntax error with a line number
 }

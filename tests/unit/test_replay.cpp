@@ -1,5 +1,6 @@
 // Replay of the shipped example log: bit-identical twice, the closed-form
-// contact force recovered, rows out of order rejected, and the CLI's exit codes.
+// contact force recovered, whole periods between rows, rows out of order rejected, and the
+// CLI's exit codes.
 
 #include <gtest/gtest.h>
 
@@ -57,6 +58,17 @@ TEST(Replay, RecoversTheClosedFormContactForce) {
       ASSERT_NEAR(outputs[i].external_SS.force.y(), 0.0, 0.05) << "row " << i;
     }
   }
+}
+
+// A deploy log's t is each tick's measured start; the real-time loop steps the controller by
+// whole periods (one, or more after skipped deadlines), and so does replay. A log of another
+// rate keeps its own differences.
+TEST(Replay, StepsByTheWholePeriodsBetweenRows) {
+  EXPECT_EQ(replay_dt(1.000131, 1.020087, 0.02), 0.02);
+  EXPECT_EQ(replay_dt(1.000131, 1.060402, 0.02), 3 * 0.02);  // two deadlines skipped
+  EXPECT_EQ(replay_dt(0.0, 0.01, 0.02), 0.01);               // half a period: not this rate
+  EXPECT_EQ(replay_dt(0.0, 0.004, 0.004), 0.004);
+  EXPECT_DOUBLE_EQ(replay_dt(0.0, 0.033, 0.02), 0.033);  // neither
 }
 
 TEST(Replay, RowsOutOfOrderAreRejected) {

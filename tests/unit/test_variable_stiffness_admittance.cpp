@@ -240,7 +240,8 @@ TEST(VariableStiffnessAdmittance, LongApproachTouchesAtTheLimitWithoutAFirstPeak
 // below the limit plus the first partial tick's rise (7.5 N for 7 N on 10 000 N/m, where
 // a tick of approach is 4 N); without the limit it reaches contact_on + a tick, 8.5 N.
 // On 300 N/m (0.12 N a tick) the limit changes nothing. touches() foretells touched().
-double touch_peak(double k_e, double phase, double limit_n, double coast_s = 0.0) {
+double touch_peak(double k_e, double phase, double limit_n, double coast_s = 0.0, double touch_stiffness = 0.0,
+                  double touch_peak_n = 0.0) {
   ForceGains g;
   g.kp = 1.0;
   g.ki = 4.0;
@@ -248,8 +249,10 @@ double touch_peak(double k_e, double phase, double limit_n, double coast_s = 0.0
   ForceControlConfig fc;
   fc.touch_force_limit_n = limit_n;
   fc.brake_coast_s = coast_s;
+  fc.touch_stiffness_n_per_m = touch_stiffness;
+  fc.touch_peak_n = touch_peak_n;
   VariableStiffnessAdmittance a(g, fc);
-  const double dt = 0.02, v = fc.max_approach_speed_m_s, D = v * dt;
+  const double dt = 0.02, v = fc.approach_speed_m_s(dt), D = v * dt;
   const double x_s = 0.01 + D * (1.0 - phase);  // the contact `phase` of a tick before a tick's end
   double x = 0.0;
   for (int k = 0; k < 5000; ++k) {
@@ -295,6 +298,42 @@ TEST(VariableStiffnessAdmittance, TheEarlyTouchLooksAheadByTheBrakesCoast) {
   }
   EXPECT_LE(worst, 7.5 + 1e-9);
   EXPECT_GT(worst_blind, 8.5);
+}
+
+// With the touch's bound (touch_stiffness_n_per_m, touch_peak_n) the approach is no faster than
+// (P − L/(2 + c)) / ((1 + c)·k·T) with c the coast in ticks: for 7 N, 7.5 N and 10 000 N/m at
+// 50 Hz the configured 20 mm/s on TT (no coast) and 11 mm/s behind 30 ms of coast. The worst
+// touch over every phase, on every spring up to that stiffness and every coast, is then the peak
+// itself: the bound is the early touch's worst case, not a margin. Without it the speed channel's
+// coast makes 12 N of the same touch (as DeploySpeedHil measured on 10 000 N/m).
+TEST(VariableStiffnessAdmittance, TheTouchsBoundHoldsTheWorstTouchToItsPeak) {
+  ForceControlConfig fc;
+  fc.touch_force_limit_n = 7.0;
+  fc.touch_stiffness_n_per_m = 10000.0;
+  fc.touch_peak_n = 7.5;
+  EXPECT_DOUBLE_EQ(fc.approach_speed_m_s(0.02), 0.02);
+  fc.brake_coast_s = 0.03;
+  EXPECT_NEAR(fc.approach_speed_m_s(0.02), 0.011, 1e-12);
+  fc.touch_peak_n = 7.0;
+  EXPECT_NEAR(fc.approach_speed_m_s(0.02), 0.01, 1e-12);
+  fc.touch_peak_n = 7.5;
+  fc.touch_stiffness_n_per_m = 0.0;
+  EXPECT_DOUBLE_EQ(fc.approach_speed_m_s(0.02), 0.02);  // off
+  for (const double coast : {0.0, 0.01, 0.03, 0.06}) {
+    double worst_stiffest = 0.0;
+    for (const double k : {300.0, 2500.0, 5000.0, 10000.0})
+      for (double phase = 0.01; phase < 1.0; phase += 0.01) {
+        const double peak = touch_peak(k, phase, 7.0, coast, 10000.0, 7.5);
+        ASSERT_GT(peak, 0.0) << k << " " << phase;
+        EXPECT_LE(peak, 7.5 + 1e-9) << k << " " << coast << " " << phase;
+        if (k == 10000.0) worst_stiffest = std::max(worst_stiffest, peak);
+      }
+    EXPECT_GT(worst_stiffest, 7.3) << coast;  // tight: the bound is the worst case
+  }
+  double unbounded = 0.0;
+  for (double phase = 0.01; phase < 1.0; phase += 0.01)
+    unbounded = std::max(unbounded, touch_peak(10000.0, phase, 7.0, 0.03));
+  EXPECT_GT(unbounded, 11.5);
 }
 
 }  // namespace
