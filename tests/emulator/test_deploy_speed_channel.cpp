@@ -15,17 +15,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
-#include "core/log/tick_log.hpp"
 #include "tests/emulator/deploy_process.hpp"
 #include "tests/emulator/deploy_rig.hpp"
 #include "tests/emulator/hil_run.hpp"
+#include "tests/emulator/replay_oracle.hpp"
 
 namespace hrcscan::emulator {
 namespace {
@@ -83,27 +81,6 @@ INSTANTIATE_TEST_SUITE_P(Stiffness, DeploySpeedHil, ::testing::Values(300.0, 600
                            return std::to_string(std::lround(i.param)) + "Npm";
                          });
 
-/// One column of a tick log (or a replay's output), by name, as numbers.
-std::vector<double> log_column(const std::filesystem::path& path, const std::string& name) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream hs(line);
-  for (std::string cell; std::getline(hs, cell, ',');) names.push_back(cell);
-  const auto col = static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
-  std::vector<double> out;
-  if (col == names.size()) return out;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::string cell;
-    for (std::size_t i = 0; i <= col && std::getline(ls, cell, ','); ++i) {
-    }
-    out.push_back(std::strtod(cell.c_str(), nullptr));
-  }
-  return out;
-}
-
 // A speed-channel deploy log replays as deployed with its deploy file (`hrcscan replay
 // --deploy`): the touch takes the robot's timing (the brake's coast looks ahead and slows the
 // approach to 11 mm/s), which replay reads from the same file, so every tick's command and brake
@@ -126,32 +103,11 @@ TEST(DeploySpeed, ItsTickLogReplaysAsDeployedWithTheDeployFile) {
   EXPECT_NE(summary["approach"].get<std::string>().find("slowed so that a touch on 10000 N/m stays within 7.5 N"),
             std::string::npos)
       << summary;
+  const std::vector<std::string> params = {std::string(HRCSCAN_DATA_DIR) + "/params/emulator.yaml",
+                                           std::string(HRCSCAN_DATA_DIR) + "/params/tuned_speed.yaml"};
+  expect_replays_as_deployed(rig, replay_deploy_log(rig, params, {"--deploy", deploy_yaml.string()}, "replay.csv"));
   const std::filesystem::path log = rig.dir() / "log.csv";
-  const auto replay = [&](const std::vector<std::string>& timing, const std::string& name) {
-    std::vector<std::string> args = {"--config", std::string(HRCSCAN_DATA_DIR) + "/config/controller.yaml",
-                                     "--params", std::string(HRCSCAN_DATA_DIR) + "/params/emulator.yaml",
-                                     "--params", std::string(HRCSCAN_DATA_DIR) + "/params/tuned_speed.yaml",
-                                     "--input",  log.string(),
-                                     "--output", (rig.dir() / name).string()};
-    args.insert(args.end(), timing.begin(), timing.end());
-    HrcscanProcess p("replay", args, rig.dir());
-    EXPECT_EQ(p.wait(60.0), 0) << p.stderr_text();
-    return rig.dir() / name;
-  };
-  const std::filesystem::path as_deployed = replay({"--deploy", deploy_yaml.string()}, "replay.csv");
-  const std::filesystem::path as_tt = replay({"--latency", "0.02"}, "replay_tt.csv");
-  for (const std::string& column : tick_log_output_columns()) {  // the commands, the brake, f_e, k_v, k̂_e...
-    const std::vector<double> deployed = log_column(log, column), replayed = log_column(as_deployed, column);
-    ASSERT_GT(deployed.size(), 150u) << column;
-    ASSERT_EQ(replayed.size(), deployed.size()) << column;
-    for (std::size_t i = 0; i < deployed.size(); ++i) {
-      if (std::isnan(deployed[i])) {
-        ASSERT_TRUE(std::isnan(replayed[i])) << column << " row " << i;  // no figure (safety_value)
-      } else {
-        ASSERT_NEAR(replayed[i], deployed[i], 1e-9) << column << " row " << i;
-      }
-    }
-  }
+  const std::filesystem::path as_tt = replay_deploy_log(rig, params, {"--latency", "0.02"}, "replay_tt.csv");
   const std::vector<double> deployed = log_column(log, "cmd_pz"), tt = log_column(as_tt, "cmd_pz");
   ASSERT_EQ(tt.size(), deployed.size());
   EXPECT_GT(std::abs(tt[1] - deployed[1]), 1e-4);  // a tick of 20 against 11 mm/s: 0.18 mm

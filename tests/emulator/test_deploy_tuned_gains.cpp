@@ -4,7 +4,8 @@
 // Net F/T emulator reading a spring surface 5 mm under the probe (600 and 3000 N/m). Before,
 // the probe dived and the run stopped within 0.25 s at a true 26 N (52 N on 3000 N/m); now
 // deploy takes the gains without an override (validated for 20–120 ms), names the set it runs,
-// touches gently and holds f_d. The truth is the surface's force at every F/T record.
+// touches gently and holds f_d. The truth is the surface's force at every F/T record. Its tick
+// log replays as deployed (replay_oracle.hpp).
 
 #include <gtest/gtest.h>
 
@@ -14,6 +15,7 @@
 
 #include "tests/emulator/deploy_rig.hpp"
 #include "tests/emulator/deploy_process.hpp"
+#include "tests/emulator/replay_oracle.hpp"
 
 namespace hrcscan::emulator {
 namespace {
@@ -59,6 +61,12 @@ void holds_the_force_behind_the_shipped_lookahead(double stiffness_n_per_m) {
   EXPECT_LE(peak, 7.5);  // the first-contact bound, 1.5 |f_d|
   EXPECT_NEAR(mean, 5.0, 0.2);
   EXPECT_LE(worst, 1.0);
+  // Its tick log replays as deployed with the deploy file (the latency schedule's set and the
+  // touch): every output column on every row.
+  expect_replays_as_deployed(rig, replay_deploy_log(rig,
+                                                    {std::string(HRCSCAN_DATA_DIR) + "/params/emulator.yaml",
+                                                     std::string(HRCSCAN_DATA_DIR) + "/params/tuned.yaml"},
+                                                    {"--deploy", config.string()}, "replay.csv"));
 }
 
 TEST(DeployTunedGains, HoldTheForceOnASoftSurfaceBehindTheShippedLookahead) {
