@@ -32,25 +32,6 @@ double bench_seconds() {
   return s ? std::atof(s) : 60.0;
 }
 
-std::vector<double> column(const std::filesystem::path& log, const std::string& name) {
-  std::ifstream in(log);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
-  const auto col = static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
-  std::vector<double> v;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::string cell;
-    for (std::size_t i = 0; i <= col && std::getline(ls, cell, ','); ++i) {
-    }
-    v.push_back(std::stod(cell));
-  }
-  return v;
-}
-
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
@@ -154,9 +135,9 @@ void BM_DeployTickLateness(benchmark::State& state) {
       state.SkipWithError(("deploy exit " + std::to_string(code) + ": " + err).c_str());
       return;
     }
-    const auto late = column(rig.dir() / "log.csv", "tick_late_s");
-    const auto skipped = column(rig.dir() / "log.csv", "tick_skipped");
-    const auto dur = column(rig.dir() / "log.csv", "tick_dur_s");
+    const auto late = log_column(rig.dir() / "log.csv", "tick_late_s");
+    const auto skipped = log_column(rig.dir() / "log.csv", "tick_skipped");
+    const auto dur = log_column(rig.dir() / "log.csv", "tick_dur_s");
     state.counters["ticks"] = static_cast<double>(late.size());
     state.counters["late_p50_ms"] = 1e3 * quantile(late, 0.50);
     state.counters["late_p99_ms"] = 1e3 * quantile(late, 0.99);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/drivers/haptic_key_file.hpp"
+#include "core/io/csv_table.hpp"
 #include "core/log/tick_log.hpp"
 #include "core/robot/kinematics.hpp"
 #include "tests/emulator/deploy_process.hpp"
@@ -198,6 +199,14 @@ inline LogSummary summarize_log(const std::filesystem::path& path) {
     }
   }
   return s;
+}
+
+/// One column of a tick log (or a replay's output), by name, as numbers (InputError if absent).
+inline std::vector<double> log_column(const std::filesystem::path& path, const std::string& name) {
+  const CsvTable t = CsvTable::read(path);
+  std::vector<double> out;
+  for (std::size_t r = 0; r < t.rows(); ++r) out.push_back(t.number(r, name));
+  return out;
 }
 
 /// The tick count deploy reports on stderr ("hrcscan deploy: N ticks"); -1 if absent.

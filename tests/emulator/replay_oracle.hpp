@@ -6,42 +6,17 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "core/log/tick_log.hpp"
 #include "tests/emulator/deploy_process.hpp"
-#include "tests/emulator/deploy_rig.hpp"
+#include "tests/emulator/deploy_rig.hpp"  // log_column, CsvTable
 
 namespace hrcscan::emulator::testing {
-
-/// One column of a tick log (or a replay's output), by name, as numbers (NaN where not a
-/// number); empty if the column is absent.
-inline std::vector<double> log_column(const std::filesystem::path& path, const std::string& name) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream hs(line);
-  for (std::string cell; std::getline(hs, cell, ',');) names.push_back(cell);
-  const auto col = static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
-  std::vector<double> out;
-  if (col == names.size()) return out;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::string cell;
-    for (std::size_t i = 0; i <= col && std::getline(ls, cell, ','); ++i) {
-    }
-    out.push_back(std::strtod(cell.c_str(), nullptr));
-  }
-  return out;
-}
 
 /// Replays the rig's deploy log (log.csv) with the shipped controller, `params` and `timing`
 /// (e.g. {"--deploy", deploy.yaml}) into the rig's folder as `name`; returns its path.
@@ -56,19 +31,28 @@ inline std::filesystem::path replay_deploy_log(const DeployRig& rig, const std::
   return rig.dir() / name;
 }
 
-/// Every output column of `replayed` equals the deploy log's on every row (within 1e-9; NaN
-/// where the log has none).
+/// Every output column of `replayed` equals the deploy log's on every row: numbers within 1e-9
+/// (NaN where the log has none), words (safety, stop_action) exactly.
 inline void expect_replays_as_deployed(const DeployRig& rig, const std::filesystem::path& replayed_csv) {
-  const std::filesystem::path log = rig.dir() / "log.csv";
+  const CsvTable deployed = CsvTable::read(rig.dir() / "log.csv"), replayed = CsvTable::read(replayed_csv);
+  ASSERT_GT(deployed.rows(), 150u);
+  ASSERT_EQ(replayed.rows(), deployed.rows());
+  const auto number = [](const std::string& cell, double& x) {
+    char* end = nullptr;
+    x = std::strtod(cell.c_str(), &end);
+    return !cell.empty() && *end == '\0';
+  };
   for (const std::string& column : tick_log_output_columns()) {
-    const std::vector<double> deployed = log_column(log, column), replayed = log_column(replayed_csv, column);
-    ASSERT_GT(deployed.size(), 150u) << column;
-    ASSERT_EQ(replayed.size(), deployed.size()) << column;
-    for (std::size_t i = 0; i < deployed.size(); ++i) {
-      if (std::isnan(deployed[i])) {
-        ASSERT_TRUE(std::isnan(replayed[i])) << column << " row " << i;  // no figure (safety_value)
+    const std::size_t d = deployed.index(column), p = replayed.index(column);
+    for (std::size_t r = 0; r < deployed.rows(); ++r) {
+      double a = 0.0, b = 0.0;
+      if (!number(deployed.text(r, d), a)) {
+        ASSERT_EQ(replayed.text(r, p), deployed.text(r, d)) << column << " row " << r;
+      } else if (std::isnan(a)) {
+        ASSERT_TRUE(number(replayed.text(r, p), b) && std::isnan(b)) << column << " row " << r;
       } else {
-        ASSERT_NEAR(replayed[i], deployed[i], 1e-9) << column << " row " << i;
+        ASSERT_TRUE(number(replayed.text(r, p), b)) << column << " row " << r;
+        ASSERT_NEAR(b, a, 1e-9) << column << " row " << r;
       }
     }
   }
