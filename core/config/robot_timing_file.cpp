@@ -46,6 +46,11 @@ RobotTiming read_deploy_timing(const YamlReader& doc, const std::filesystem::pat
     if (robot->choice_or("command_channel", "tt", {"tt", "speed"}) == "speed")
       t.command_channel = CommandChannel::kSpeed;
     t.speed_t_s = robot->number_or("speed_t_s", t.speed_t_s, 1e-3, 10.0);
+    // The driver's speed-channel model (its delay, the commanded acc/arot: the arm reaches a
+    // twist no faster), under the timing's own, which an identified timing may lower to the arm's.
+    t.speed_delay_s = robot->number_or("speed_delay_s", t.speed_delay_s, 0.0, 1.0);
+    t.speed_acc_m_s2 = robot->number_or("speed_acc_m_s2", t.speed_acc_m_s2, 1e-3, 100.0);
+    t.speed_arot_rad_s2 = robot->number_or("speed_arot_rad_s2", t.speed_arot_rad_s2, 1e-3, 1000.0);
   }
   if (doc.has("timing_file")) {
     if (doc.has("timing")) doc.fail("timing_file", "give a timing section or a timing_file, not both");

@@ -29,7 +29,8 @@ namespace hrcscan {
 RobotTiming read_robot_timing(const YamlReader& timing, RobotTiming defaults = {});
 /// A timing file: a document with a top-level `timing:` mapping.
 RobotTiming load_robot_timing(const std::filesystem::path& path);
-/// The timing of a deploy file: its robot.lookahead_s (and robot.command_channel, robot.speed_t_s), laid under a `timing:` section or
+/// The timing of a deploy file: its robot.lookahead_s (and robot.command_channel, robot.speed_t_s,
+/// robot.speed_delay_s, robot.speed_acc_m_s2, robot.speed_arot_rad_s2), laid under a `timing:` section or
 /// the `timing:` of the file its `timing_file:` key names (relative to the deploy file;
 /// e.g. the output of `hrcscan identify-latency`), if it has one — not both.
 RobotTiming load_deploy_timing(const std::filesystem::path& deploy_yaml);

@@ -48,6 +48,10 @@ struct DeployConfig {
   /// calibrated load, |compensated force| must be below this (N).
   double free_space_limit_n = 1.0;
   DeployRealtime realtime;
+  /// Whether the speed channel's command delay was given (robot.speed_delay_s, the timing
+  /// section's or a timing file): deploy refuses the speed channel on the default
+  /// (apply_deploy_preflight); identify-latency, which measures it, runs without.
+  bool speed_delay_given = false;
 };
 
 /// Reads deploy.yaml; `extra_params` (e.g. --params) are merged after the

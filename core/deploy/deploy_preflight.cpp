@@ -55,6 +55,11 @@ std::vector<std::string> apply_deploy_preflight(DeployConfig& c, const RobotTimi
         "then --params friction.yaml; or choose --no-friction-compensation)");
   }
 
+  if (timing.command_channel == CommandChannel::kSpeed && !c.speed_delay_given)
+    problems.push_back(
+        "the speed channel's command delay is not given, and the gains, the touch and the tracking reflex "
+        "depend on it (identify it with `hrcscan identify-latency --robot <this file> --channel speed --out "
+        "timing.yaml`, then timing_file: timing.yaml, or robot.speed_delay_s)");
   apply_robot_timing(c.controller, timing, c.period_s);  // gains that name a reference latency are scaled to it
   const double latency = c.controller.command_latency_s;
   std::string gains_problem;

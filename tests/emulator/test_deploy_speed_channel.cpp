@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "tests/emulator/deploy_process.hpp"
@@ -32,9 +33,9 @@ using namespace testing;
 
 constexpr double kSpeedT = 0.06;
 
-std::string speed_robot_lines() {
+std::string speed_robot_lines(double delay_s = 0.02) {
   return "  command_channel: speed\n  speed_t_s: " + std::to_string(kSpeedT) +
-         "\n  speed_acc_m_s2: 1.0\n  speed_arot_rad_s2: 5.0\n  speed_delay_s: 0.02\n";
+         "\n  speed_acc_m_s2: 1.0\n  speed_arot_rad_s2: 5.0\n  speed_delay_s: " + std::to_string(delay_s) + "\n";
 }
 
 DeployRigOptions speed_rig(double stiffness, double delay_s) {
@@ -112,6 +113,35 @@ TEST(DeploySpeed, ItsTickLogReplaysAsDeployedWithTheDeployFile) {
   ASSERT_EQ(tt.size(), deployed.size());
   EXPECT_GT(std::abs(tt[1] - deployed[1]), 1e-4);  // a tick of 20 against 11 mm/s: 0.18 mm
 }
+
+// The ends of tuned_speed.yaml's validated delays, 10 and 30 ms (equivalent latency 30-50 ms),
+// on the softest and the stiffest spring: the same figures. The coast and with it the approach
+// speed follow the delay (30 ms: 40 ms of coast, 9.6 mm/s; 10 ms: 20 ms, 12.9 mm/s).
+class DeploySpeedHilDelay : public ::testing::TestWithParam<std::tuple<double, double>> {};
+
+TEST_P(DeploySpeedHilDelay, HoldsTheForceFromTwentyMillimetres) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "sanitizer build: control figures are measured in the release build";
+#endif
+  const auto [delay, stiffness] = GetParam();
+  DeployRig rig(
+      "speed_hil_" + std::to_string(std::lround(delay * 1e3)) + "ms_" + std::to_string(std::lround(stiffness)),
+      speed_rig(stiffness, delay));
+  rig.params_line = kTunedParams;
+  const HilRun r = run_hil(rig, {"--config", rig.write_config(0.05, speed_robot_lines(delay)).string()}, 8.0);
+  assert_held(r);
+  char what[64];
+  std::snprintf(what, sizeof what, "speed channel, delay %2.0f ms | %5.0f N/m", delay * 1e3, stiffness);
+  print_hil_row(what, r.figures);
+  expect_hil_targets(r.figures);
+}
+
+INSTANTIATE_TEST_SUITE_P(DelayStiffness, DeploySpeedHilDelay,
+                         ::testing::Combine(::testing::Values(0.01, 0.03), ::testing::Values(300.0, 10000.0)),
+                         [](const ::testing::TestParamInfo<std::tuple<double, double>>& i) {
+                           return std::to_string(std::lround(std::get<0>(i.param) * 1e3)) + "ms_" +
+                                  std::to_string(std::lround(std::get<1>(i.param))) + "Npm";
+                         });
 
 TEST(DeploySpeed, SigkillLeavesTheArmAtRestWithinTPlusOnePeriod) {
   DeployRig rig("speed_sigkill", speed_rig(600.0, 0.01));

@@ -19,6 +19,7 @@ deploy::DeployConfig from_files(double lo = 0.02, double hi = 0.12) {
   c.params.load.gravity_n = 3.0;
   c.params.from_file = {"load.yaml", "friction.yaml", "gains.yaml"};
   c.params.gains_validated.latency_s = ValidatedRange{lo, hi};
+  c.speed_delay_given = true;  // as a deploy file that names it (robot.speed_delay_s or the timing's)
   return c;
 }
 
@@ -79,6 +80,22 @@ TEST(DeployPreflight, TheCommandLatencyIncludesHalfTheJitter) {
   const auto notes = deploy::apply_deploy_preflight(c, t, {.allow_unvalidated_gains = true}, "deploy.yaml");
   ASSERT_EQ(notes.size(), 1u);
   EXPECT_NE(notes[0].find("--allow-unvalidated-gains"), std::string::npos);
+}
+
+// No default standing in for what must be identified: the speed channel's delay chooses the
+// gains and sets the touch's coast, so deploy refuses a file that does not name it.
+TEST(DeployPreflight, TheSpeedChannelsDelayMustBeGiven) {
+  RobotTiming speed;
+  speed.command_channel = CommandChannel::kSpeed;
+  deploy::DeployConfig c = from_files(0.02, 0.12);
+  c.params.gains_validated.command_channel = "speed";
+  EXPECT_EQ(refusal(c, speed), "");
+  c.speed_delay_given = false;
+  const std::string err = refusal(c, speed);
+  EXPECT_NE(err.find("the speed channel's command delay is not given"), std::string::npos) << err;
+  EXPECT_NE(err.find("hrcscan identify-latency --robot <this file> --channel speed"), std::string::npos) << err;
+  c.params.gains_validated.command_channel.clear();
+  EXPECT_EQ(refusal(c, RobotTiming{}), "");  // TT: its lookahead is a setting
 }
 
 TEST(DeployPreflight, GainsValidatedThroughAnotherChannelAreRefused) {

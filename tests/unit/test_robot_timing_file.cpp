@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "core/config/robot_timing_file.hpp"
+#include "core/deploy/deploy_config.hpp"
 #include "core/io/input_error.hpp"
 
 namespace hrcscan {
@@ -154,6 +155,43 @@ TEST(RobotTimingFile, DeployTimingTakesTheRobotsChannel) {
   EXPECT_EQ(a.speed_delay_s, 0.03);
   std::ofstream(dir / "b.yaml") << "robot: {lookahead_s: 0.05}\n";
   EXPECT_EQ(load_deploy_timing(dir / "b.yaml").command_channel, CommandChannel::kTt);
+  fs::remove_all(dir);
+}
+
+// The speed channel is one channel for the driver and the controller: the driver's delay and
+// acc (robot.speed_delay_s, speed_acc_m_s2) reach the timing the controller's gains and touch
+// take, the timing's delay reaches the driver's tracking model, a disagreement is refused, and
+// whether the delay was given at all is recorded (deploy refuses the default).
+TEST(RobotTimingFile, TheDriversSpeedModelAndTheTimingAreOneChannel) {
+  const fs::path dir = test_dir("speed_one");
+  const std::string head = std::string("controller: ") + HRCSCAN_DATA_DIR +
+                           "/config/controller.yaml\nrobot:\n  urdf: " + HRCSCAN_DATA_DIR +
+                           "/robots/elite_ec66.urdf\n  command_channel: speed\n";
+  std::ofstream(dir / "a.yaml") << head << "  speed_delay_s: 0.03\n  speed_acc_m_s2: 0.5\n";
+  const RobotTiming a = load_deploy_timing(dir / "a.yaml");
+  EXPECT_EQ(a.speed_delay_s, 0.03);
+  EXPECT_EQ(a.speed_acc_m_s2, 0.5);
+  const deploy::DeployConfig ca = deploy::load_deploy_config(dir / "a.yaml");
+  EXPECT_EQ(ca.robot.speed_delay_s, 0.03);
+  EXPECT_TRUE(ca.speed_delay_given);
+  // The timing's own delay reaches the driver.
+  std::ofstream(dir / "b.yaml") << head << "timing: {speed_delay_s: 0.04}\n";
+  const deploy::DeployConfig cb = deploy::load_deploy_config(dir / "b.yaml");
+  EXPECT_EQ(cb.robot.speed_delay_s, 0.04);
+  EXPECT_TRUE(cb.speed_delay_given);
+  // Two delays that disagree: refused, naming both.
+  std::ofstream(dir / "c.yaml") << head << "  speed_delay_s: 0.03\ntiming: {speed_delay_s: 0.04}\n";
+  try {
+    (void)deploy::load_deploy_config(dir / "c.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot.speed_delay_s: is 0.03 s but the timing's speed_delay_s is 0.04 s"),
+              std::string::npos)
+        << e.what();
+  }
+  // None: the default, recorded as not given.
+  std::ofstream(dir / "d.yaml") << head;
+  EXPECT_FALSE(deploy::load_deploy_config(dir / "d.yaml").speed_delay_given);
   fs::remove_all(dir);
 }
 
