@@ -51,7 +51,7 @@ const std::vector<std::string>& tick_log_output_columns() {
 }
 
 const std::vector<std::string>& tick_log_timing_columns() {
-  static const std::vector<std::string> cols = {"tick_late_s", "tick_dur_s", "tick_skipped"};
+  static const std::vector<std::string> cols = {"tick_late_s", "tick_dur_s", "tick_skipped", "tick_unplayed"};
   return cols;
 }
 
@@ -62,6 +62,7 @@ void append_timing_cells(std::string& line, const TickTiming& timing) {
   char buf[24];
   const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, timing.skipped);
   line.append(buf, ec == std::errc() ? ptr : buf);
+  line += timing.unplayed ? ",1" : ",0";
 }
 
 const std::vector<std::string>& tick_log_extreme_columns() {

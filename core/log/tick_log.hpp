@@ -24,7 +24,8 @@ const std::vector<std::string>& tick_log_input_columns();
 const std::vector<std::string>& tick_log_output_columns();
 /// Timing columns, in a row with outputs after any extra columns (then the extremes, below):
 /// tick_late_s (the tick's start after its deadline, s), tick_dur_s (its duration, s),
-/// tick_skipped (deadlines skipped just before it after an overrun). Measured on a
+/// tick_skipped (deadlines skipped just before it after an overrun), tick_unplayed (1: the robot
+/// took no target, the controller continued from the measured pose). Measured on a
 /// wall clock (deploy); 0 on a simulated clock, so a simulated log stays bit-identical.
 const std::vector<std::string>& tick_log_timing_columns();
 

@@ -128,6 +128,7 @@ bool Session::step_tick(double t_s, double dt_s) {
     }
   }
   const ControllerOutput out = controller_.step(in, dt_s);
+  unplayed_ = false;
   record_stop(out, t_s);
   if (watchdog_fired_.load(std::memory_order_acquire)) {
     // Held from the watchdog thread during this tick: nothing more is sent (the next tick
@@ -165,6 +166,7 @@ bool Session::step_tick(double t_s, double dt_s) {
       robot_.hold();
     } else if (!robot_.taking_targets() && have_state_) {
       controller_.continue_from(state_.tcp_RB);  // not played: the arm rests where it is
+      unplayed_ = true;
     }
   }
   retracting_ = out.stop_action == StopAction::kRetract && !robot_failed_ && !watchdog_fired_.load();
@@ -183,7 +185,9 @@ bool Session::step_tick(double t_s, double dt_s) {
 
 void Session::emit(const TickTiming& timing) {
   if (sink_) {
-    sink_->set_timing(timing);
+    TickTiming t = timing;
+    t.unplayed = unplayed_;
+    sink_->set_timing(t);
     sink_->write(last_input_, last_output_);
     if (!log_failed_) {
       if (const char* why = sink_->failure()) {

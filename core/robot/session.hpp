@@ -34,6 +34,9 @@ struct TickTiming {
   double lateness_s = 0.0;  ///< the tick's measured start minus its deadline (s, >= 0 but for clock granularity)
   double duration_s = 0.0;  ///< from the tick's start to its target sent or hold done (s)
   long skipped = 0;         ///< deadlines skipped just before this tick (the previous tick overran them)
+  /// The robot took no target this tick (an EC re-initialising TT after a brake): the controller
+  /// continued from the measured pose (HybridController::continue_from), which replay repeats.
+  bool unplayed = false;
 };
 
 /// Receives every tick (the tick log writer implements this). Called on the control
@@ -152,9 +155,9 @@ class Session {
   bool have_input_ = false;
   bool robot_failed_ = false, ft_failed_ = false, haptic_failed_ = false;
   bool retracting_ = false;
-  bool relieving_ = false;
-  bool have_state_ =
-      false;  ///< state_ holds a measured state  ///< this retract is the robot's own move (RobotInterface::relieve), not streamed
+  bool relieving_ = false;   ///< this retract is the robot's own move (RobotInterface::relieve), not streamed
+  bool have_state_ = false;  ///< state_ holds a measured state
+  bool unplayed_ = false;    ///< this tick's target was not taken (TickTiming::unplayed)
   ControllerOutput last_output_;
   SessionResult result_;
 

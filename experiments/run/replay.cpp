@@ -4,6 +4,7 @@
 
 #include "core/control/hybrid_controller.hpp"
 #include "core/io/atomic_file.hpp"
+#include "core/io/csv_table.hpp"
 #include "core/log/tick_log.hpp"
 
 namespace hrcscan {
@@ -16,20 +17,25 @@ double replay_dt(double t_prev, double t, double period_s) {
 }
 
 std::vector<ControllerOutput> replay(const std::vector<ControllerInput>& inputs, const ControllerConfig& config,
-                                     const Parameters& params) {
+                                     const Parameters& params, const std::vector<bool>& unplayed) {
   HybridController controller(config, params);
   std::vector<ControllerOutput> outputs;
   outputs.reserve(inputs.size());
-  for (std::size_t i = 0; i < inputs.size(); ++i)
-    outputs.push_back(controller.step(
-        inputs[i], i == 0 ? config.period_s : replay_dt(inputs[i - 1].t, inputs[i].t, config.period_s)));
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const double dt = i == 0 ? config.period_s : replay_dt(inputs[i - 1].t, inputs[i].t, config.period_s);
+    outputs.push_back(controller.step(inputs[i], dt));
+    if (i < unplayed.size() && unplayed[i]) controller.continue_from(inputs[i].tcp_RB);
+  }
   return outputs;
 }
 
 std::size_t replay_file(const std::filesystem::path& input, const std::filesystem::path& output,
                         const ControllerConfig& config, const Parameters& params) {
   const std::vector<ControllerInput> inputs = read_tick_log_inputs(input);
-  const std::vector<ControllerOutput> outputs = replay(inputs, config, params);
+  std::vector<bool> unplayed;
+  if (const CsvTable table = CsvTable::read(input); table.has("tick_unplayed"))
+    for (std::size_t r = 0; r < table.rows(); ++r) unplayed.push_back(table.number(r, "tick_unplayed") != 0.0);
+  const std::vector<ControllerOutput> outputs = replay(inputs, config, params, unplayed);
   AtomicFile file(output);
   TickLogWriter writer(file.stream());
   for (std::size_t i = 0; i < inputs.size(); ++i) writer.write(inputs[i], outputs[i]);

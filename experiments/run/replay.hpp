@@ -18,11 +18,14 @@ namespace hrcscan {
 double replay_dt(double t_prev, double t, double period_s);
 
 /// Runs the controller over `inputs`; dt is replay_dt of consecutive times (the config's period
-/// for the first row).
+/// for the first row). Where `unplayed` (empty: none) marks a row, the robot took no target
+/// that tick and the controller continued from the row's measured pose, as the session did
+/// (the tick log's tick_unplayed).
 std::vector<ControllerOutput> replay(const std::vector<ControllerInput>& inputs, const ControllerConfig& config,
-                                     const Parameters& params);
+                                     const Parameters& params, const std::vector<bool>& unplayed = {});
 
-/// Reads `input`, replays it and writes `output` (input columns + output columns) atomically.
+/// Reads `input` (with its tick_unplayed column where it has one), replays it and writes
+/// `output` (input columns + output columns) atomically.
 /// Returns the number of rows.
 std::size_t replay_file(const std::filesystem::path& input, const std::filesystem::path& output,
                         const ControllerConfig& config, const Parameters& params);

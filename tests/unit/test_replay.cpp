@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/config/controller_config_file.hpp"
+#include "core/control/hybrid_controller.hpp"
 #include "core/config/parameters_file.hpp"
 #include "core/io/csv_table.hpp"
 #include "core/io/input_error.hpp"
@@ -39,6 +40,27 @@ TEST(Replay, TwiceGivesBitIdenticalOutput) {
   const std::string a = slurp(tmp("replay_a.csv"));
   EXPECT_GT(a.size(), 10000u);
   EXPECT_EQ(a, slurp(tmp("replay_b.csv")));
+}
+
+// A tick the robot did not take (an EC re-initialising TT after a brake): the session had the
+// controller continue from the measured pose, and so does replay where tick_unplayed marks it.
+TEST(Replay, ContinuesFromTheMeasuredPoseWhereTheRobotTookNoTarget) {
+  const ControllerConfig cfg = load_controller_config(kData + "/config/controller.yaml");
+  const Parameters params = load_parameters(kData + "/params/example.yaml");
+  const auto inputs = read_tick_log_inputs(kExample);
+  ASSERT_GT(inputs.size(), 60u);
+  std::vector<bool> unplayed(inputs.size(), false);
+  unplayed[40] = true;
+  const auto plain = replay(inputs, cfg, params), marked = replay(inputs, cfg, params, unplayed);
+  HybridController by_hand(cfg, params);
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const double dt = i == 0 ? cfg.period_s : replay_dt(inputs[i - 1].t, inputs[i].t, cfg.period_s);
+    const ControllerOutput out = by_hand.step(inputs[i], dt);
+    ASSERT_EQ(out.cmd_RB.p, marked[i].cmd_RB.p) << "row " << i;
+    if (i == 40) by_hand.continue_from(inputs[i].tcp_RB);
+  }
+  for (std::size_t i = 0; i <= 40; ++i) ASSERT_EQ(plain[i].cmd_RB.p, marked[i].cmd_RB.p) << "row " << i;
+  EXPECT_NE(plain[41].cmd_RB.p, marked[41].cmd_RB.p);  // from the measured pose, not the last target
 }
 
 TEST(Replay, RecoversTheClosedFormContactForce) {

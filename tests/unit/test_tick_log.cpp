@@ -69,7 +69,7 @@ TEST(TickLog, TheForceExtremesRoundTripAndOldLogsReadNone) {
   w.extra()[0] = 3.0;
   w.write(in, ControllerOutput{});
   const std::string text = ss.str();
-  EXPECT_NE(text.find("tick_skipped,fx_min,fy_min,fz_min,fx_max,fy_max,fz_max\n"), std::string::npos);
+  EXPECT_NE(text.find("tick_skipped,tick_unplayed,fx_min,fy_min,fz_min,fx_max,fy_max,fz_max\n"), std::string::npos);
   const auto rows = parse_tick_log_inputs(text, "log.csv");
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].ft_force_min_SS, in.ft_force_min_SS);
