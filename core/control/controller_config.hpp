@@ -129,7 +129,7 @@ struct ForceControlConfig {
     if (!(touch_stiffness_n_per_m > 0.0 && touch_peak_n > 0.0 && touch_force_limit_n > 0.0 && dt > 0.0))
       return max_approach_speed_m_s;
     const double c = brake_coast_s / dt;
-    const double room = touch_peak_n - touch_force_limit_n / (2.0 + c);
+    const double room = std::max(0.0, touch_peak_n - touch_force_limit_n / (2.0 + c));  // > 0 as parsed
     return std::min(max_approach_speed_m_s, room / ((1.0 + c) * touch_stiffness_n_per_m * dt));
   }
   /// Contact is lost when the force along f_d falls below this (N): the guarded
