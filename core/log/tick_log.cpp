@@ -144,8 +144,7 @@ void TickLogWriter::write(const ControllerInput& in, const ControllerOutput& out
   out_ << line_;
 }
 
-namespace {
-std::vector<ControllerInput> inputs_from_table(const CsvTable& table) {
+std::vector<ControllerInput> tick_log_inputs(const CsvTable& table) {
   table.require(tick_log_input_columns());
   std::vector<std::size_t> idx;
   for (const auto& c : tick_log_input_columns()) idx.push_back(table.index(c));
@@ -188,14 +187,13 @@ std::vector<ControllerInput> inputs_from_table(const CsvTable& table) {
   }
   return rows;
 }
-}  // namespace
 
 std::vector<ControllerInput> read_tick_log_inputs(const std::filesystem::path& path) {
-  return inputs_from_table(CsvTable::read(path));
+  return tick_log_inputs(CsvTable::read(path));
 }
 
 std::vector<ControllerInput> parse_tick_log_inputs(std::string_view text, const std::string& name) {
-  return inputs_from_table(CsvTable::parse(text, name));
+  return tick_log_inputs(CsvTable::parse(text, name));
 }
 
 }  // namespace hrcscan

@@ -15,6 +15,8 @@
 
 namespace hrcscan {
 
+class CsvTable;  // core/io/csv_table.hpp
+
 /// Input columns: t,px,py,pz,qw,qx,qy,qz,fx,fy,fz,tx,ty,tz,hx,hy,hz,hqw,hqx,hqy,hqz,button
 const std::vector<std::string>& tick_log_input_columns();
 /// Output columns: cmd_px,...,cmd_qz,fex,fey,fez,mex,mey,mez,fd,kv,safety (DESIGN.md), then
@@ -68,6 +70,8 @@ class TickLogWriter final : public TickSink {
 std::vector<ControllerInput> read_tick_log_inputs(const std::filesystem::path& path);
 /// The same from text, as if read from a file called `name`.
 std::vector<ControllerInput> parse_tick_log_inputs(std::string_view text, const std::string& name);
+/// The same from a table already read (a reader that also wants other columns reads it once).
+std::vector<ControllerInput> tick_log_inputs(const CsvTable& table);
 
 /// Formats one row's input cells / output cells (comma-joined, no newline).
 void append_input_cells(std::string& line, const ControllerInput& in);

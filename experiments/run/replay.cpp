@@ -31,9 +31,10 @@ std::vector<ControllerOutput> replay(const std::vector<ControllerInput>& inputs,
 
 std::size_t replay_file(const std::filesystem::path& input, const std::filesystem::path& output,
                         const ControllerConfig& config, const Parameters& params) {
-  const std::vector<ControllerInput> inputs = read_tick_log_inputs(input);
+  const CsvTable table = CsvTable::read(input);
+  const std::vector<ControllerInput> inputs = tick_log_inputs(table);
   std::vector<bool> unplayed;
-  if (const CsvTable table = CsvTable::read(input); table.has("tick_unplayed"))
+  if (table.has("tick_unplayed"))
     for (std::size_t r = 0; r < table.rows(); ++r) unplayed.push_back(table.number(r, "tick_unplayed") != 0.0);
   const std::vector<ControllerOutput> outputs = replay(inputs, config, params, unplayed);
   AtomicFile file(output);
