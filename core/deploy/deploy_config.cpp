@@ -4,11 +4,9 @@
 
 #include "core/config/controller_config_file.hpp"
 #include "core/config/parameters_file.hpp"
-#include "core/config/robot_timing_file.hpp"
 #include "core/config/yaml_reader.hpp"
 #include "core/drivers/haptic_key_file.hpp"
 #include "core/drivers/posix_socket.hpp"
-#include "core/io/csv_table.hpp"  // format_double
 #include "core/io/input_error.hpp"
 
 namespace hrcscan::deploy {
@@ -253,21 +251,12 @@ DeployConfig read(const YamlReader& doc, const std::filesystem::path& base, cons
   }
   if (auto h = doc.optional_child("haptic")) read_haptic(*h, base, c.haptic);
   if (auto rt = doc.optional_child("realtime")) read_realtime(*rt, c.realtime);
-  if (c.robot.command_channel == CommandChannel::kSpeed) {
-    // One channel: the driver's tracking model takes the delay the controller's timing has
-    // (read_deploy_timing lays robot.speed_delay_s under the timing section's or file's), and a
-    // timing that says otherwise than robot.speed_delay_s is refused rather than one of them
-    // silently winning.
-    const RobotTiming timing = read_deploy_timing(doc, base);
-    const bool in_robot = doc.has("robot") && doc.child("robot").has("speed_delay_s");
-    if (in_robot && timing.speed_delay_s != c.robot.speed_delay_s)
-      doc.child("robot").fail("speed_delay_s", "is " + format_double(c.robot.speed_delay_s) +
-                                                   " s but the timing's speed_delay_s is " +
-                                                   format_double(timing.speed_delay_s) + " s: give one of them");
-    c.robot.speed_delay_s = timing.speed_delay_s;
-    c.speed_delay_given =
-        in_robot || doc.has("timing_file") || (doc.has("timing") && doc.child("timing").has("speed_delay_s"));
-  }
+  // Where the speed channel's delay was given (apply_deploy_preflight aligns the driver's with
+  // the timing's): read here without loading a timing file, which identify-latency may be about
+  // to write.
+  c.speed_delay_in_robot = doc.has("robot") && doc.child("robot").has("speed_delay_s");
+  c.speed_delay_given = c.speed_delay_in_robot || doc.has("timing_file") ||
+                        (doc.has("timing") && doc.child("timing").has("speed_delay_s"));
   c.robot.period_s = c.period_s;
   // The speed channel's twist is taken from what the controller builds its target on.
   c.robot.speed_from_measured = c.controller.target_base == TargetBase::kCurrentPose;

@@ -49,9 +49,12 @@ struct DeployConfig {
   double free_space_limit_n = 1.0;
   DeployRealtime realtime;
   /// Whether the speed channel's command delay was given (robot.speed_delay_s, the timing
-  /// section's or a timing file): deploy refuses the speed channel on the default
-  /// (apply_deploy_preflight); identify-latency, which measures it, runs without.
+  /// section's or a timing file), and whether in robot.speed_delay_s: deploy refuses the speed
+  /// channel on the default and a robot.speed_delay_s the timing contradicts, and gives the
+  /// driver the timing's delay (apply_deploy_preflight); identify-latency, which measures it,
+  /// runs without.
   bool speed_delay_given = false;
+  bool speed_delay_in_robot = false;
 };
 
 /// Reads deploy.yaml; `extra_params` (e.g. --params) are merged after the

@@ -55,11 +55,21 @@ std::vector<std::string> apply_deploy_preflight(DeployConfig& c, const RobotTimi
         "then --params friction.yaml; or choose --no-friction-compensation)");
   }
 
-  if (timing.command_channel == CommandChannel::kSpeed && !c.speed_delay_given)
-    problems.push_back(
-        "the speed channel's command delay is not given, and the gains, the touch and the tracking reflex "
-        "depend on it (identify it with `hrcscan identify-latency --robot <this file> --channel speed --out "
-        "timing.yaml`, then timing_file: timing.yaml, or robot.speed_delay_s)");
+  if (timing.command_channel == CommandChannel::kSpeed) {
+    // One channel: the driver's tracking model takes the delay the controller's timing has
+    // (load_deploy_timing lays robot.speed_delay_s under the timing section's or file's); a
+    // timing that says otherwise than robot.speed_delay_s is refused rather than one silently
+    // winning, and so is the default.
+    if (c.speed_delay_in_robot && timing.speed_delay_s != c.robot.speed_delay_s)
+      problems.push_back("robot.speed_delay_s: is " + seconds(c.robot.speed_delay_s) +
+                         " but the timing's speed_delay_s is " + seconds(timing.speed_delay_s) + ": give one of them");
+    c.robot.speed_delay_s = timing.speed_delay_s;
+    if (!c.speed_delay_given)
+      problems.push_back(
+          "the speed channel's command delay is not given, and the gains, the touch and the tracking reflex "
+          "depend on it (identify it with `hrcscan identify-latency --robot <this file> --channel speed --out "
+          "timing.yaml`, then timing_file: timing.yaml, or robot.speed_delay_s)");
+  }
   apply_robot_timing(c.controller, timing, c.period_s);  // gains that name a reference latency are scaled to it
   const double latency = c.controller.command_latency_s;
   std::string gains_problem;

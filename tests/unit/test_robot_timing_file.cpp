@@ -11,6 +11,7 @@
 
 #include "core/config/robot_timing_file.hpp"
 #include "core/deploy/deploy_config.hpp"
+#include "core/deploy/deploy_preflight.hpp"
 #include "core/io/input_error.hpp"
 
 namespace hrcscan {
@@ -160,29 +161,38 @@ TEST(RobotTimingFile, DeployTimingTakesTheRobotsChannel) {
 
 // The speed channel is one channel for the driver and the controller: the driver's delay and
 // acc (robot.speed_delay_s, speed_acc_m_s2) reach the timing the controller's gains and touch
-// take, the timing's delay reaches the driver's tracking model, a disagreement is refused, and
-// whether the delay was given at all is recorded (deploy refuses the default).
+// take, deploy's preflight gives the timing's delay to the driver's tracking model and refuses a
+// disagreement, and whether the delay was given at all is recorded (deploy refuses the default).
+// Reading the deploy file loads no timing file: identify-latency may be about to write it.
 TEST(RobotTimingFile, TheDriversSpeedModelAndTheTimingAreOneChannel) {
   const fs::path dir = test_dir("speed_one");
   const std::string head = std::string("controller: ") + HRCSCAN_DATA_DIR +
                            "/config/controller.yaml\nrobot:\n  urdf: " + HRCSCAN_DATA_DIR +
                            "/robots/elite_ec66.urdf\n  command_channel: speed\n";
+  // As deploy runs it: its config, its timing, the preflight (load, friction and gains waived).
+  const auto preflight = [&](const std::string& name) {
+    deploy::DeployConfig c = deploy::load_deploy_config(dir / name);
+    deploy::apply_deploy_preflight(
+        c, load_deploy_timing(dir / name),
+        {.no_load_compensation = true, .no_friction_compensation = true, .allow_unvalidated_gains = true}, name);
+    return c;
+  };
   std::ofstream(dir / "a.yaml") << head << "  speed_delay_s: 0.03\n  speed_acc_m_s2: 0.5\n";
   const RobotTiming a = load_deploy_timing(dir / "a.yaml");
   EXPECT_EQ(a.speed_delay_s, 0.03);
   EXPECT_EQ(a.speed_acc_m_s2, 0.5);
-  const deploy::DeployConfig ca = deploy::load_deploy_config(dir / "a.yaml");
+  const deploy::DeployConfig ca = preflight("a.yaml");
   EXPECT_EQ(ca.robot.speed_delay_s, 0.03);
   EXPECT_TRUE(ca.speed_delay_given);
   // The timing's own delay reaches the driver.
   std::ofstream(dir / "b.yaml") << head << "timing: {speed_delay_s: 0.04}\n";
-  const deploy::DeployConfig cb = deploy::load_deploy_config(dir / "b.yaml");
+  const deploy::DeployConfig cb = preflight("b.yaml");
   EXPECT_EQ(cb.robot.speed_delay_s, 0.04);
   EXPECT_TRUE(cb.speed_delay_given);
   // Two delays that disagree: refused, naming both.
   std::ofstream(dir / "c.yaml") << head << "  speed_delay_s: 0.03\ntiming: {speed_delay_s: 0.04}\n";
   try {
-    (void)deploy::load_deploy_config(dir / "c.yaml");
+    (void)preflight("c.yaml");
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("robot.speed_delay_s: is 0.03 s but the timing's speed_delay_s is 0.04 s"),
@@ -192,6 +202,9 @@ TEST(RobotTimingFile, TheDriversSpeedModelAndTheTimingAreOneChannel) {
   // None: the default, recorded as not given.
   std::ofstream(dir / "d.yaml") << head;
   EXPECT_FALSE(deploy::load_deploy_config(dir / "d.yaml").speed_delay_given);
+  // A timing file yet to be written (identify-latency's --out): the deploy file still reads.
+  std::ofstream(dir / "e.yaml") << head << "timing_file: not_yet.yaml\n";
+  EXPECT_TRUE(deploy::load_deploy_config(dir / "e.yaml").speed_delay_given);
   fs::remove_all(dir);
 }
 
