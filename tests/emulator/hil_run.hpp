@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "tests/emulator/deploy_process.hpp"
@@ -99,6 +100,21 @@ inline void expect_hil_targets(const HilFigures& f) {
   EXPECT_LE(f.peak_n, 7.5);
   EXPECT_LE(f.rms_n, 0.6);
   EXPECT_GE(f.within_share, 0.9);
+}
+
+/// A held run's checks in the order every HIL test takes them: held (fatal), its row for the note
+/// and the README under `what`, issue 10's targets.
+inline void expect_held_to_targets(const HilRun& r, const std::string& what) {
+  assert_held(r);
+  if (::testing::Test::HasFatalFailure()) return;
+  print_hil_row(what, r.figures);
+  expect_hil_targets(r.figures);
+}
+
+/// The name of a (latency s, stiffness N/m) test parameter: "30ms_2500Npm".
+inline std::string latency_stiffness_name(const ::testing::TestParamInfo<std::tuple<double, double>>& i) {
+  return std::to_string(std::lround(std::get<0>(i.param) * 1e3)) + "ms_" +
+         std::to_string(std::lround(std::get<1>(i.param))) + "Npm";
 }
 
 }  // namespace hrcscan::emulator::testing

@@ -30,20 +30,15 @@ TEST_P(DeployHilStiffnessRange, HoldsTheForceOnAnUndampedSpring) {
 #endif
   const auto [lookahead, stiffness] = GetParam();
   const HilRun r = run_tt_hil("hil_range", lookahead, stiffness);
-  assert_held(r);
   char what[64];
   std::snprintf(what, sizeof what, "lookahead %3.0f ms | %5.0f N/m", lookahead * 1e3, stiffness);
-  print_hil_row(what, r.figures);
-  expect_hil_targets(r.figures);
+  expect_held_to_targets(r, what);
 }
 
 INSTANTIATE_TEST_SUITE_P(LookaheadStiffness, DeployHilStiffnessRange,
                          ::testing::Combine(::testing::Values(0.02, 0.03, 0.11, 0.2),
                                             ::testing::Values(300.0, 5000.0, 10000.0)),
-                         [](const ::testing::TestParamInfo<std::tuple<double, double>>& i) {
-                           return std::to_string(std::lround(std::get<0>(i.param) * 1e3)) + "ms_" +
-                                  std::to_string(std::lround(std::get<1>(i.param))) + "Npm";
-                         });
+                         latency_stiffness_name);
 
 }  // namespace
 }  // namespace hrcscan::emulator

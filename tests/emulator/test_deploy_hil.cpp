@@ -32,22 +32,17 @@ TEST_P(DeployHil, HoldsTheForceFromTwentyMillimetres) {
 #endif
   const auto [lookahead, stiffness] = GetParam();
   const HilRun r = run_tt_hil("hil", lookahead, stiffness);
-  assert_held(r);
   char what[96];
   std::snprintf(what, sizeof what, "EC model %-7s | lookahead %3.0f ms | %5.0f N/m", ec_tt_model_name().c_str(),
                 lookahead * 1e3, stiffness);
-  print_hil_row(what, r.figures);
   // The touch peak too (it was 7.8 N at 30 ms on 2500 N/m before the touch braked on the
   // tick's end force and a tick early, and the F/T filter restarted at the touch).
-  expect_hil_targets(r.figures);
+  expect_held_to_targets(r, what);
 }
 
 INSTANTIATE_TEST_SUITE_P(LookaheadStiffness, DeployHil,
                          ::testing::Combine(::testing::Values(0.03, 0.11, 0.2), ::testing::Values(600.0, 2500.0)),
-                         [](const ::testing::TestParamInfo<std::tuple<double, double>>& i) {
-                           return std::to_string(std::lround(std::get<0>(i.param) * 1e3)) + "ms_" +
-                                  std::to_string(std::lround(std::get<1>(i.param))) + "Npm";
-                         });
+                         latency_stiffness_name);
 
 }  // namespace
 }  // namespace hrcscan::emulator

@@ -129,19 +129,14 @@ TEST_P(DeploySpeedHilDelay, HoldsTheForceFromTwentyMillimetres) {
       speed_rig(stiffness, delay));
   rig.params_line = kTunedParams;
   const HilRun r = run_hil(rig, {"--config", rig.write_config(0.05, speed_robot_lines(delay)).string()}, 8.0);
-  assert_held(r);
   char what[64];
   std::snprintf(what, sizeof what, "speed channel, delay %2.0f ms | %5.0f N/m", delay * 1e3, stiffness);
-  print_hil_row(what, r.figures);
-  expect_hil_targets(r.figures);
+  expect_held_to_targets(r, what);
 }
 
 INSTANTIATE_TEST_SUITE_P(DelayStiffness, DeploySpeedHilDelay,
                          ::testing::Combine(::testing::Values(0.01, 0.03), ::testing::Values(300.0, 10000.0)),
-                         [](const ::testing::TestParamInfo<std::tuple<double, double>>& i) {
-                           return std::to_string(std::lround(std::get<0>(i.param) * 1e3)) + "ms_" +
-                                  std::to_string(std::lround(std::get<1>(i.param))) + "Npm";
-                         });
+                         latency_stiffness_name);
 
 TEST(DeploySpeed, SigkillLeavesTheArmAtRestWithinTPlusOnePeriod) {
   DeployRig rig("speed_sigkill", speed_rig(600.0, 0.01));
